@@ -1,0 +1,7 @@
+//! Fault laws: piecewise-affine connections that switch on a linear functional of the
+//! displacement (the pedestal looseness of Ma et al. 2013 now; a bearing clearance or a rub with
+//! a gap later is a new constructor here, not a new solver).
+
+mod law;
+
+pub use law::{Functional, Looseness, LoosenessModel, Regime, SwitchingLaw};

@@ -1,0 +1,1 @@
+//! Thin helpers over faer for the few dense operations the library needs.

@@ -1,0 +1,236 @@
+//! The case file: TOML, SI units, node numbers 1-based (schema in `docs/case-file.md`).
+//!
+//! These structs mirror the file one to one; [`crate::model::Model::from_case`] turns a
+//! validated case into matrices. Choices are parsed into enums here so that the library never
+//! compares strings.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole case file.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Short name, used in titles.
+    pub name: Option<String>,
+    pub description: Option<String>,
+    /// Default running speed for `simulate`/`sweep` (r/min); the CLI's `--speed` overrides it.
+    pub speed_rpm: Option<f64>,
+    #[serde(default)]
+    pub material: Vec<MaterialSpec>,
+    #[serde(default)]
+    pub shaft: Vec<ShaftRow>,
+    #[serde(default)]
+    pub disc: Vec<DiscSpec>,
+    #[serde(default)]
+    pub bearing: Vec<BearingSpec>,
+    #[serde(default)]
+    pub pedestal: Vec<PedestalSpec>,
+    #[serde(default)]
+    pub unbalance: Vec<UnbalanceSpec>,
+    pub damping: Option<DampingSpec>,
+    pub gravity: Option<GravitySpec>,
+}
+
+/// An isotropic material. `G = E / (2(1+ν))` unless `G` is given.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    pub name: String,
+    /// Young's modulus (Pa).
+    #[serde(rename = "E")]
+    pub e: f64,
+    /// Shear modulus (Pa).
+    #[serde(rename = "G")]
+    pub g: Option<f64>,
+    /// Density (kg/m³).
+    pub rho: f64,
+    /// Poisson's ratio (also sets the Timoshenko shear coefficient).
+    #[serde(default = "default_nu")]
+    pub nu: f64,
+}
+
+fn default_nu() -> f64 {
+    0.3
+}
+fn default_one() -> usize {
+    1
+}
+fn default_true() -> bool {
+    true
+}
+
+/// One row of shaft elements, left to right: `n` equal elements of `length` each.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ShaftRow {
+    /// Length of each element of this row (m).
+    pub length: f64,
+    /// Outer diameter (m).
+    pub od: f64,
+    /// Inner diameter (m), 0 for a solid shaft.
+    #[serde(default)]
+    pub id: f64,
+    pub material: String,
+    #[serde(default = "default_one")]
+    pub n: usize,
+    /// Timoshenko shear deformation (false: Euler–Bernoulli).
+    #[serde(default = "default_true")]
+    pub shear: bool,
+    #[serde(default = "default_true")]
+    pub rotary_inertia: bool,
+    #[serde(default = "default_true")]
+    pub gyroscopic: bool,
+}
+
+/// A rigid disc at a node, given by mass properties or by geometry and material.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DiscSpec {
+    pub node: usize,
+    /// kg
+    pub mass: Option<f64>,
+    /// Diametral moment of inertia (kg·m²).
+    #[serde(rename = "Id")]
+    pub id_inertia: Option<f64>,
+    /// Polar moment of inertia (kg·m²).
+    #[serde(rename = "Ip")]
+    pub ip_inertia: Option<f64>,
+    /// Geometry (m) and material, used when `mass` is absent.
+    pub od: Option<f64>,
+    pub id: Option<f64>,
+    pub width: Option<f64>,
+    pub material: Option<String>,
+}
+
+/// A linear bearing between a shaft node and ground or a pedestal.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BearingSpec {
+    pub node: usize,
+    pub kyy: f64,
+    pub kzz: f64,
+    #[serde(default)]
+    pub kyz: f64,
+    #[serde(default)]
+    pub kzy: f64,
+    #[serde(default)]
+    pub cyy: f64,
+    #[serde(default)]
+    pub czz: f64,
+    #[serde(default)]
+    pub cyz: f64,
+    #[serde(default)]
+    pub czy: f64,
+    /// `"ground"` or the name of a pedestal.
+    #[serde(default = "default_ground")]
+    pub to: String,
+}
+
+fn default_ground() -> String {
+    "ground".to_string()
+}
+
+/// A support mass with its own DOF, connected to the base by `support`.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PedestalSpec {
+    pub name: String,
+    /// kg
+    pub mass: f64,
+    /// The pedestal's DOF; one direction, `["y"]` (the seed) or `["z"]`.
+    #[serde(default = "default_dofs")]
+    pub dofs: Vec<Direction>,
+    pub support: SupportSpec,
+}
+
+fn default_dofs() -> Vec<Direction> {
+    vec![Direction::Y]
+}
+
+/// A transverse direction.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Hash)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Y,
+    Z,
+}
+
+/// Pedestal-to-base connection.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SupportSpec {
+    pub law: SupportLawKind,
+    /// Looseness form (default simplified, the seed's working model).
+    pub model: Option<LoosenessForm>,
+    /// Linear law: stiffness (N/m) and damping (N·s/m).
+    pub k: Option<f64>,
+    pub c: Option<f64>,
+    /// Looseness law (seed Eqs. 2–4).
+    pub kb: Option<f64>,
+    pub cb: Option<f64>,
+    pub kb1: Option<f64>,
+    pub cb1: Option<f64>,
+    pub kb2: Option<f64>,
+    pub cb2: Option<f64>,
+    /// δ1 (m); `inf` where it is never reached.
+    pub clearance: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SupportLawKind {
+    Linear,
+    Looseness,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum LoosenessForm {
+    Simplified,
+    Full,
+}
+
+/// An unbalance `m·r` at a node: `F_y = m r Ω² cos(Ωt + φ)`, `F_z = m r Ω² sin(Ωt + φ)`.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct UnbalanceSpec {
+    pub node: usize,
+    /// kg·m
+    pub mr: f64,
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// Proportional (Rayleigh) damping `C1 = α M + β K` of the shaft and discs.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// From modal damping ratios at the first two critical speeds (corrected seed Eq. 7).
+    pub rayleigh: Option<RayleighSpec>,
+    /// Explicit coefficients (1/s and s); exclusive with `rayleigh`.
+    pub alpha: Option<f64>,
+    pub beta: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RayleighSpec {
+    pub xi1: f64,
+    pub xi2: f64,
+    /// Critical speeds to use (r/min); computed from the model (without C1) when absent.
+    pub n1_rpm: Option<f64>,
+    pub n2_rpm: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GravitySpec {
+    #[serde(default = "default_true")]
+    pub enabled: bool,
+    #[serde(default = "default_g")]
+    pub g: f64,
+}
+
+fn default_g() -> f64 {
+    9.81
+}

@@ -1,0 +1,3 @@
+//! The rotor model: case file, elements, assembly.
+
+pub mod case;
