@@ -49,6 +49,22 @@ pub struct MaterialSpec {
     pub nu: f64,
 }
 
+impl Case {
+    /// Number of pedestals (each owns one DOF appended after the shaft DOF).
+    pub fn pedestals_len(&self) -> usize {
+        self.pedestal.len()
+    }
+    /// Number of shaft nodes, `Σ n + 1` over the shaft rows (0 without rows).
+    pub fn n_nodes(&self) -> usize {
+        let n: usize = self.shaft.iter().map(|r| r.n).sum();
+        if n == 0 {
+            0
+        } else {
+            n + 1
+        }
+    }
+}
+
 fn default_nu() -> f64 {
     0.3
 }
