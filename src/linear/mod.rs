@@ -1,7 +1,11 @@
 //! Linear rotordynamics: modal analysis, critical speeds, Campbell diagram, unbalance response.
 
+mod campbell;
 mod critical;
 pub mod modal;
+pub mod unbalance;
 
+pub use campbell::{campbell, Campbell};
 pub use critical::{critical_speeds, critical_speeds_with};
 pub use modal::{modal, Modal, Mode, Whirl};
+pub use unbalance::{response_at, unbalance_response, Peak, UnbalanceResponse};

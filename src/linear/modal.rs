@@ -48,8 +48,10 @@ pub struct Modal {
     pub overdamped: usize,
 }
 
-/// Frequencies below this fraction of the largest |λ| are treated as real (overdamped).
-const REAL_EIG_TOL: f64 = 1e-9;
+/// Eigenvalues with `|Im λ| ≤ REAL_EIG_TOL·|λ|` (ξ > 0.9999995) are treated as real (overdamped). The βK part
+/// of Rayleigh damping makes the high shaft modes overdamped; their slow roots cluster near
+/// `−1/β`, and the computed cluster carries spurious imaginary parts far above ε|λ|.
+const REAL_EIG_TOL: f64 = 1e-3;
 
 /// Whirl sense of a displacement shape: forward when the translational ellipses turn y → z,
 /// i.e. `Σ Im(conj(φ_y) φ_z) < 0` for `x ∝ Re(φ e^{iωt})`, ω > 0.
@@ -72,11 +74,10 @@ pub fn modal(model: &Model, omega: f64, sup: LinearSupport) -> Result<Modal> {
     let (d, k) = model.linear_matrices(omega, sup);
     let ss = linalg::ScaledStateSpace::new(&model.m, &d, &k)?;
     let (vals, vecs) = linalg::eigen(&ss.a)?;
-    let scale = vals.iter().map(|v| v.norm()).fold(0.0, f64::max);
     let mut modes = Vec::new();
     let mut overdamped = 0;
     for (j, lam) in vals.iter().enumerate() {
-        if lam.im.abs() <= REAL_EIG_TOL * scale {
+        if lam.im.abs() <= REAL_EIG_TOL * lam.norm() {
             overdamped += 1;
             continue;
         }
@@ -97,6 +98,7 @@ pub fn modal(model: &Model, omega: f64, sup: LinearSupport) -> Result<Modal> {
         });
     }
     modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    split_degenerate_pairs(model, &mut modes);
     Ok(Modal {
         speed_rpm: omega * 30.0 / std::f64::consts::PI,
         modes,
@@ -113,6 +115,58 @@ pub fn forward_frequencies(model: &Model, omega: f64, sup: LinearSupport) -> Res
         .filter(|m| m.whirl == Whirl::Forward)
         .map(|m| m.eigenvalue.im)
         .collect())
+}
+
+/// Relative eigenvalue distance below which two modes are one degenerate pair.
+const DEGENERATE_TOL: f64 = 1e-8;
+
+/// The whirl form `w(p, q) = Σ (conj(p_y) q_z − conj(p_z) q_y) / 2i` (Hermitian;
+/// `w(φ, φ) = Σ Im(conj(φ_y) φ_z)`, negative for forward whirl).
+fn whirl_form(model: &Model, p: &[c64], q: &[c64]) -> c64 {
+    let mut s = c64::new(0.0, 0.0);
+    for node in 1..=model.n_nodes() {
+        let (iy, iz) = (model.dof(node, NodeDof::Y), model.dof(node, NodeDof::Z));
+        s += p[iy].conj() * q[iz] - p[iz].conj() * q[iy];
+    }
+    s * c64::new(0.0, -0.5)
+}
+
+/// An isotropic rotor at rest has degenerate pairs whose eigenvectors are an arbitrary basis
+/// of the pair's plane (often two planar modes). Rotate each pair to its pure forward and pure
+/// backward circular combinations (the eigenvectors of the whirl form restricted to the pair),
+/// so that whirl counts and critical speeds are well defined.
+fn split_degenerate_pairs(model: &Model, modes: &mut [Mode]) {
+    let mut i = 0;
+    while i + 1 < modes.len() {
+        let (l1, l2) = (modes[i].eigenvalue, modes[i + 1].eigenvalue);
+        if (l1 - l2).norm() > DEGENERATE_TOL * l1.norm() {
+            i += 1;
+            continue;
+        }
+        let (a, b) = (modes[i].shape.clone(), modes[i + 1].shape.clone());
+        let p = whirl_form(model, &a, &a).re;
+        let r = whirl_form(model, &b, &b).re;
+        let q = whirl_form(model, &a, &b);
+        let disc = (0.25 * (p - r) * (p - r) + q.norm_sqr()).sqrt();
+        for (k, mu) in [0.5 * (p + r) - disc, 0.5 * (p + r) + disc]
+            .into_iter()
+            .enumerate()
+        {
+            // Eigenvector of [[p, q], [q̄, r]] for μ.
+            let (c1, c2) = if q.norm() > 0.0 {
+                (q, c64::new(mu - p, 0.0))
+            } else if (mu - p).abs() <= (mu - r).abs() {
+                (c64::new(1.0, 0.0), c64::new(0.0, 0.0))
+            } else {
+                (c64::new(0.0, 0.0), c64::new(1.0, 0.0))
+            };
+            let mut shape: Vec<c64> = a.iter().zip(&b).map(|(x, y)| c1 * x + c2 * y).collect();
+            normalise(model, &mut shape);
+            modes[i + k].whirl = whirl_of(model, &shape);
+            modes[i + k].shape = shape;
+        }
+        i += 2;
+    }
 }
 
 /// Scale a shape so that its largest translational component is 1 (real, positive).

@@ -1,0 +1,62 @@
+//! Campbell diagram: damped natural frequencies against spin speed, with the 1X crossings.
+
+use super::critical::critical_speeds_with;
+use super::modal::{modal, Whirl};
+use crate::error::Result;
+use crate::model::{LinearSupport, Model};
+use serde::Serialize;
+
+/// Frequencies of the lowest modes at each speed.
+#[derive(Debug, Clone, Serialize)]
+pub struct Campbell {
+    pub speeds_rpm: Vec<f64>,
+    /// `frequencies_hz[i][j]`: j-th mode (ascending) at speed i.
+    pub frequencies_hz: Vec<Vec<f64>>,
+    pub whirl: Vec<Vec<Whirl>>,
+    pub damping_ratio: Vec<Vec<f64>>,
+    /// Forward-whirl crossings with 1X inside the speed range (r/min).
+    pub critical_speeds_rpm: Vec<f64>,
+}
+
+/// Campbell diagram over `speeds_rpm` (ascending) with the lowest `n_modes` modes; speeds are
+/// computed in parallel (each speed is independent, results are in input order).
+pub fn campbell(
+    model: &Model,
+    speeds_rpm: &[f64],
+    n_modes: usize,
+    sup: LinearSupport,
+) -> Result<Campbell> {
+    use rayon::prelude::*;
+    let per: Vec<_> = speeds_rpm
+        .par_iter()
+        .map(|&n| {
+            let m = modal(model, n * std::f64::consts::PI / 30.0, sup)?;
+            let modes = &m.modes[..n_modes.min(m.modes.len())];
+            Ok((
+                modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
+                modes.iter().map(|m| m.whirl).collect::<Vec<_>>(),
+                modes.iter().map(|m| m.damping_ratio).collect::<Vec<_>>(),
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let lo = speeds_rpm.first().copied().unwrap_or(0.0);
+    let hi = speeds_rpm.last().copied().unwrap_or(0.0);
+    let critical_speeds_rpm = if hi > lo {
+        critical_speeds_with(model, lo, hi, sup)?
+    } else {
+        vec![]
+    };
+    let mut c = Campbell {
+        speeds_rpm: speeds_rpm.to_vec(),
+        frequencies_hz: vec![],
+        whirl: vec![],
+        damping_ratio: vec![],
+        critical_speeds_rpm,
+    };
+    for (f, w, z) in per {
+        c.frequencies_hz.push(f);
+        c.whirl.push(w);
+        c.damping_ratio.push(z);
+    }
+    Ok(c)
+}

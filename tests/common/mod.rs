@@ -1,0 +1,86 @@
+//! Shared builders of reference cases for the integration tests.
+#![allow(dead_code)]
+
+use rotorfault::model::case::*;
+
+pub fn steel(rho: f64) -> MaterialSpec {
+    MaterialSpec {
+        name: "steel".into(),
+        e: 2.07e11,
+        g: None,
+        rho,
+        nu: 0.3,
+    }
+}
+
+pub fn row(length: f64, od: f64, n: usize, shear: bool, rotary: bool, gyro: bool) -> ShaftRow {
+    ShaftRow {
+        length,
+        od,
+        id: 0.0,
+        material: "steel".into(),
+        n,
+        shear,
+        rotary_inertia: rotary,
+        gyroscopic: gyro,
+    }
+}
+
+pub fn bearing(node: usize, k: f64, c: f64) -> BearingSpec {
+    BearingSpec {
+        node,
+        kyy: k,
+        kzz: k,
+        kyz: 0.0,
+        kzy: 0.0,
+        cyy: c,
+        czz: c,
+        cyz: 0.0,
+        czy: 0.0,
+        to: "ground".into(),
+    }
+}
+
+pub fn point_disc(node: usize, mass: f64, id: f64, ip: f64) -> DiscSpec {
+    DiscSpec {
+        node,
+        mass: Some(mass),
+        id_inertia: Some(id),
+        ip_inertia: Some(ip),
+        od: None,
+        id: None,
+        width: None,
+        material: None,
+    }
+}
+
+pub fn empty_case() -> Case {
+    Case {
+        name: Some("test".into()),
+        description: None,
+        speed_rpm: None,
+        material: vec![steel(7850.0)],
+        shaft: vec![],
+        disc: vec![],
+        bearing: vec![],
+        pedestal: vec![],
+        unbalance: vec![],
+        damping: None,
+        gravity: None,
+    }
+}
+
+/// A pinned–pinned shaft (very stiff bearings at both ends) of `n` equal elements.
+pub fn pinned_beam(length: f64, od: f64, n: usize, shear: bool, rotary: bool) -> Case {
+    let mut c = empty_case();
+    c.shaft = vec![row(length / n as f64, od, n, shear, rotary, false)];
+    c.bearing = vec![bearing(1, 1e15, 0.0), bearing(n + 1, 1e15, 0.0)];
+    c
+}
+
+/// The seed rig as shipped.
+pub fn seed_case() -> Case {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/ma2013.toml"))
+        .expect("cases/ma2013.toml");
+    toml::from_str(&text).expect("seed case parses")
+}
