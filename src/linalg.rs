@@ -131,16 +131,15 @@ impl ScaledStateSpace {
         Ok(ScaledStateSpace { phi, s, a })
     }
 
-    /// Physical displacement of a scaled state vector (complex eigenvector column `j`).
-    pub fn displacement(&self, vecs: &Mat<c64>, j: usize) -> Vec<c64> {
+    /// Physical displacements `u = Φ S⁻¹ x₁` of the eigenvector columns `cols` of `vecs`
+    /// (one n×len(cols) complex matrix, formed with two real products).
+    pub fn displacements(&self, vecs: &Mat<c64>, cols: &[usize]) -> Mat<c64> {
         let n = self.phi.nrows();
-        (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|k| vecs[(k, j)] * (self.phi[(i, k)] / self.s[k]))
-                    .fold(c64::new(0.0, 0.0), |a, b| a + b)
-            })
-            .collect()
+        let re = Mat::<f64>::from_fn(n, cols.len(), |k, j| vecs[(k, cols[j])].re / self.s[k]);
+        let im = Mat::<f64>::from_fn(n, cols.len(), |k, j| vecs[(k, cols[j])].im / self.s[k]);
+        let ur = &self.phi * &re;
+        let ui = &self.phi * &im;
+        Mat::<c64>::from_fn(n, cols.len(), |i, j| c64::new(ur[(i, j)], ui[(i, j)]))
     }
 }
 

@@ -74,17 +74,20 @@ pub fn modal(model: &Model, omega: f64, sup: LinearSupport) -> Result<Modal> {
     let (d, k) = model.linear_matrices(omega, sup);
     let ss = linalg::ScaledStateSpace::new(&model.m, &d, &k)?;
     let (vals, vecs) = linalg::eigen(&ss.a)?;
-    let mut modes = Vec::new();
     let mut overdamped = 0;
+    let mut cols = Vec::new();
     for (j, lam) in vals.iter().enumerate() {
         if lam.im.abs() <= REAL_EIG_TOL * lam.norm() {
             overdamped += 1;
-            continue;
+        } else if lam.im > 0.0 {
+            cols.push(j);
         }
-        if lam.im < 0.0 {
-            continue;
-        }
-        let mut shape = ss.displacement(&vecs, j);
+    }
+    let shapes = ss.displacements(&vecs, &cols);
+    let mut modes = Vec::with_capacity(cols.len());
+    for (c, &j) in cols.iter().enumerate() {
+        let lam = vals[j];
+        let mut shape: Vec<c64> = (0..model.ndof).map(|i| shapes[(i, c)]).collect();
         normalise(model, &mut shape);
         let wn = lam.norm();
         modes.push(Mode {
@@ -93,7 +96,7 @@ pub fn modal(model: &Model, omega: f64, sup: LinearSupport) -> Result<Modal> {
             damping_ratio: -lam.re / wn,
             log_decrement: -2.0 * std::f64::consts::PI * lam.re / lam.im,
             whirl: whirl_of(model, &shape),
-            eigenvalue: *lam,
+            eigenvalue: lam,
             shape,
         });
     }

@@ -1,6 +1,7 @@
 //! The rotor model: case file, elements, assembly.
 
 mod assembly;
+pub mod load;
 pub mod case;
 pub mod element;
 

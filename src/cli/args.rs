@@ -1,0 +1,145 @@
+//! Command-line flags: one definition per flag, with its help.
+
+use super::{CliError, CliResult};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "rotorfault", version, about = "Nonlinear rotordynamics with faults: FE rotor models, exact piecewise-linear solvers, and the analyses of the trade.")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Damped natural frequencies, damping ratios, log decrements and whirl at one speed.
+    Modal(ModalArgs),
+    /// Critical speeds: forward-whirl crossings of the 1X line.
+    Critical(CriticalArgs),
+    /// Campbell diagram over a speed range.
+    Campbell(CampbellArgs),
+    /// Steady-state unbalance response vs speed, with API 617 margins.
+    Unbalance(UnbalanceArgs),
+}
+
+/// Flags every command on a case takes.
+#[derive(Args, Debug, Clone)]
+pub struct CaseArgs {
+    /// The case file (TOML).
+    pub case: PathBuf,
+    /// Override a case value: dotted TOML path, e.g. `pedestal[0].support.kb1=2e4`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write data files and figures into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Linear regime of looseness supports: `contact` (k_b, c_b) or `bolts` (k_b1, c_b1).
+    #[arg(long, default_value = "contact", value_parser = ["contact", "bolts"])]
+    pub regime: String,
+}
+
+#[derive(Args, Debug)]
+pub struct ModalArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Spin speed (r/min).
+    #[arg(long, value_name = "RPM")]
+    pub speed: f64,
+    /// Number of modes to report.
+    #[arg(long, default_value_t = 10)]
+    pub modes: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct CriticalArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Speed range searched (r/min), `MIN:MAX`.
+    #[arg(long, default_value = "100:30000", value_name = "MIN:MAX")]
+    pub range: String,
+}
+
+#[derive(Args, Debug)]
+pub struct CampbellArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Speeds (r/min), `START:STOP:STEP`.
+    #[arg(long, value_name = "A:B:STEP")]
+    pub speeds: String,
+    /// Number of modes drawn.
+    #[arg(long, default_value_t = 8)]
+    pub modes: usize,
+}
+
+#[derive(Args, Debug)]
+pub struct UnbalanceArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Speeds (r/min), `START:STOP:STEP`.
+    #[arg(long, value_name = "A:B:STEP")]
+    pub speeds: String,
+    /// Response node (1-based).
+    #[arg(long)]
+    pub node: usize,
+    /// Response direction.
+    #[arg(long, default_value = "y", value_parser = ["y", "z"])]
+    pub dir: String,
+    /// Operating speed range for API 617 separation margins (r/min), `MIN:MAX`.
+    #[arg(long, value_name = "MIN:MAX")]
+    pub operating: Option<String>,
+}
+
+/// Parse `A:B:STEP` (inclusive of B when it falls on the grid).
+pub fn parse_step_range(flag: &str, s: &str) -> CliResult<Vec<f64>> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let bad = |why: &str| CliError::usage(format!("{flag} {s}: {why} (expected START:STOP:STEP)"));
+    if parts.len() != 3 {
+        return Err(bad("three numbers needed"));
+    }
+    let v: Vec<f64> = parts
+        .iter()
+        .map(|p| p.trim().parse::<f64>().map_err(|_| bad(&format!("`{p}` is not a number"))))
+        .collect::<CliResult<_>>()?;
+    let (a, b, step) = (v[0], v[1], v[2]);
+    if !(a.is_finite() && b.is_finite() && step.is_finite()) {
+        return Err(bad("values must be finite"));
+    }
+    if a < 0.0 {
+        return Err(bad("speeds must be non-negative"));
+    }
+    if step <= 0.0 || b <= a {
+        return Err(bad("empty range: need STOP > START and STEP > 0"));
+    }
+    let n = ((b - a) / step + 1e-9).floor() as usize + 1;
+    if n > 1_000_000 {
+        return Err(bad("more than a million points"));
+    }
+    Ok((0..n).map(|i| a + step * i as f64).collect())
+}
+
+/// Parse `MIN:MAX`.
+pub fn parse_pair(flag: &str, s: &str) -> CliResult<(f64, f64)> {
+    let bad = |why: &str| CliError::usage(format!("{flag} {s}: {why} (expected MIN:MAX)"));
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 2 {
+        return Err(bad("two numbers needed"));
+    }
+    let a: f64 = parts[0].trim().parse().map_err(|_| bad("not a number"))?;
+    let b: f64 = parts[1].trim().parse().map_err(|_| bad("not a number"))?;
+    if !(a.is_finite() && b.is_finite()) || a < 0.0 || b <= a {
+        return Err(bad("need 0 <= MIN < MAX"));
+    }
+    Ok((a, b))
+}
+
+/// Check a speed given on the command line.
+pub fn check_speed(flag: &str, rpm: f64) -> CliResult<f64> {
+    if !rpm.is_finite() || rpm < 0.0 {
+        return Err(CliError::usage(format!("{flag} {rpm}: speed must be a finite, non-negative r/min")));
+    }
+    Ok(rpm)
+}

@@ -1,0 +1,194 @@
+//! `modal`, `critical`, `campbell`, `unbalance`.
+
+use super::args::{self, CampbellArgs, CaseArgs, CriticalArgs, ModalArgs, UnbalanceArgs};
+use super::output::OutDir;
+use super::{CliError, CliResult};
+use crate::linear;
+use crate::model::{load::load_case, Case, LinearSupport, Model, NodeDof};
+use serde_json::json;
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// Load, override and build the model of a command's case.
+pub fn build(common: &CaseArgs) -> CliResult<(Case, Model)> {
+    let case = load_case(&common.case, &common.set)?;
+    let model = Model::from_case(&case).map_err(|e| match e {
+        crate::Error::Input(m) => CliError::usage(format!("{}: {m}", common.case.display())),
+        other => other.into(),
+    })?;
+    Ok((case, model))
+}
+
+fn regime(common: &CaseArgs) -> LinearSupport {
+    match common.regime.as_str() {
+        "bolts" => LinearSupport::Bolts,
+        _ => LinearSupport::Contact,
+    }
+}
+
+fn print_json(v: &serde_json::Value) {
+    println!("{}", serde_json::to_string_pretty(v).expect("JSON of plain data"));
+}
+
+pub fn modal(a: ModalArgs) -> CliResult<()> {
+    let speed = args::check_speed("--speed", a.speed)?;
+    let (_, model) = build(&a.common)?;
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let m = linear::modal(&model, speed * RPM, regime(&a.common))?;
+    let modes = &m.modes[..a.modes.min(m.modes.len())];
+    let report = json!({
+        "speed_rpm": speed,
+        "modes": modes.iter().map(|md| json!({
+            "frequency_hz": md.frequency_hz,
+            "natural_frequency_hz": md.natural_frequency_hz,
+            "damping_ratio": md.damping_ratio,
+            "log_decrement": md.log_decrement,
+            "whirl": md.whirl,
+        })).collect::<Vec<_>>(),
+        "overdamped": m.overdamped,
+    });
+    if let Some(out) = &out {
+        let mut cols = vec![("x_m".to_string(), model.node_x.clone())];
+        for (i, md) in modes.iter().enumerate() {
+            for (name, d) in [("y", NodeDof::Y), ("z", NodeDof::Z)] {
+                cols.push((
+                    format!("mode{}_{name}_re", i + 1),
+                    (1..=model.n_nodes()).map(|n| md.shape[model.dof(n, d)].re).collect(),
+                ));
+                cols.push((
+                    format!("mode{}_{name}_im", i + 1),
+                    (1..=model.n_nodes()).map(|n| md.shape[model.dof(n, d)].im).collect(),
+                ));
+            }
+        }
+        out.csv("mode_shapes.csv", &cols)?;
+        out.finish(&report)?;
+    }
+    if a.common.json {
+        print_json(&report);
+    } else {
+        println!("Damped modes of {} at {speed} r/min", model.name);
+        println!("{:>4} {:>12} {:>10} {:>10} {:>9}", "mode", "freq (Hz)", "xi", "log dec", "whirl");
+        for (i, md) in modes.iter().enumerate() {
+            println!(
+                "{:>4} {:>12.4} {:>10.5} {:>10.5} {:>9}",
+                i + 1,
+                md.frequency_hz,
+                md.damping_ratio,
+                md.log_decrement,
+                format!("{:?}", md.whirl).to_lowercase()
+            );
+        }
+    }
+    Ok(())
+}
+
+pub fn critical(a: CriticalArgs) -> CliResult<()> {
+    let (lo, hi) = args::parse_pair("--range", &a.range)?;
+    let (_, model) = build(&a.common)?;
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let c = linear::critical_speeds_with(&model, lo, hi, regime(&a.common))?;
+    let report = json!({ "critical_speeds_rpm": c });
+    if let Some(out) = &out {
+        out.csv("critical_speeds.csv", &[("critical_speed_rpm".into(), c.clone())])?;
+        out.finish(&report)?;
+    }
+    if a.common.json {
+        print_json(&report);
+    } else {
+        println!("Critical speeds of {} (forward whirl = 1X):", model.name);
+        for (i, n) in c.iter().enumerate() {
+            println!("  {}: {n:.1} r/min ({:.3} Hz)", i + 1, n / 60.0);
+        }
+    }
+    Ok(())
+}
+
+pub fn campbell(a: CampbellArgs) -> CliResult<()> {
+    let speeds = args::parse_step_range("--speeds", &a.speeds)?;
+    let (_, model) = build(&a.common)?;
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let c = linear::campbell(&model, &speeds, a.modes, regime(&a.common))?;
+    let report = json!({
+        "speeds_rpm": c.speeds_rpm,
+        "frequencies_hz": c.frequencies_hz,
+        "whirl": c.whirl,
+        "critical_speeds_rpm": c.critical_speeds_rpm,
+    });
+    if let Some(out) = &out {
+        let n = c.frequencies_hz.iter().map(|f| f.len()).min().unwrap_or(0);
+        let mut cols = vec![("speed_rpm".to_string(), c.speeds_rpm.clone())];
+        for j in 0..n {
+            cols.push((format!("mode{}_hz", j + 1), c.frequencies_hz.iter().map(|f| f[j]).collect()));
+            cols.push((
+                format!("mode{}_forward", j + 1),
+                c.whirl.iter().map(|w| if w[j] == linear::Whirl::Forward { 1.0 } else { 0.0 }).collect(),
+            ));
+        }
+        out.csv("campbell.csv", &cols)?;
+        // FIGURE: super::figures::campbell(out, &c)?;
+        out.finish(&report)?;
+    }
+    if a.common.json {
+        print_json(&report);
+    } else {
+        println!("Campbell diagram of {}: {} speeds, {} modes", model.name, speeds.len(), a.modes);
+        for n in &c.critical_speeds_rpm {
+            println!("  1X crossing (critical speed): {n:.1} r/min");
+        }
+    }
+    Ok(())
+}
+
+pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
+    let speeds = args::parse_step_range("--speeds", &a.speeds)?;
+    let operating = a.operating.as_deref().map(|s| args::parse_pair("--operating", s)).transpose()?;
+    let (_, model) = build(&a.common)?;
+    if a.node == 0 || a.node > model.n_nodes() {
+        return Err(CliError::usage(format!(
+            "--node {}: out of range 1..={}",
+            a.node,
+            model.n_nodes()
+        )));
+    }
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let d = if a.dir == "z" { NodeDof::Z } else { NodeDof::Y };
+    let dof = model.dof(a.node, d);
+    let r = linear::unbalance_response(&model, &speeds, dof, regime(&a.common), operating)?;
+    let report = json!({
+        "node": a.node,
+        "dir": a.dir,
+        "speeds_rpm": r.speeds_rpm,
+        "amplitude_m": r.amplitude,
+        "phase_deg": r.phase_deg,
+        "peaks": r.peaks,
+    });
+    if let Some(out) = &out {
+        out.csv(
+            "unbalance_response.csv",
+            &[
+                ("speed_rpm".into(), r.speeds_rpm.clone()),
+                ("amplitude_um".into(), r.amplitude.iter().map(|a| a * 1e6).collect()),
+                ("phase_deg".into(), r.phase_deg.clone()),
+            ],
+        )?;
+        // FIGURE: super::figures::unbalance(out, &r, &format!("node {} {}", a.node, a.dir), operating)?;
+        out.finish(&report)?;
+    }
+    if a.common.json {
+        print_json(&report);
+    } else {
+        println!("Unbalance response of {} at node {} ({})", model.name, a.node, a.dir);
+        for p in &r.peaks {
+            print!("  peak {:.1} r/min: {:.3} um", p.speed_rpm, p.amplitude * 1e6);
+            if let Some(af) = p.amplification_factor {
+                print!(", AF {af:.2}");
+            }
+            if let (Some(sm), Some(req)) = (p.separation_margin_pct, p.required_margin_pct) {
+                print!(", SM {sm:.1} % (API 617 requires {req:.1} %)");
+            }
+            println!();
+        }
+    }
+    Ok(())
+}
