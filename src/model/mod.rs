@@ -1,3 +1,6 @@
 //! The rotor model: case file, elements, assembly.
 
 pub mod case;
+pub mod load;
+pub mod overrides;
+pub mod validate;
