@@ -763,7 +763,8 @@ fn check_support(c: &mut Checker, p: &KeyPath, s: &SupportSpec) {
         ("clearance", s.clearance.is_some()),
     ];
     let full = s.model == Some(LoosenessForm::Full);
-    let (foreign, needed, other): (Vec<&str>, Vec<(&str, Option<f64>)>, &str) = match s.law {
+    type Needed<'a> = Vec<(&'a str, Option<f64>)>;
+    let (foreign, needed, other): (Vec<&str>, Needed, &str) = match s.law {
         SupportLawKind::Linear => (
             looseness_keys.iter().filter(|k| k.1).map(|k| k.0).collect(),
             vec![("k", s.k), ("c", s.c)],
