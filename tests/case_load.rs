@@ -237,3 +237,18 @@ fn document_level_api() {
     );
     assert!(load_case_str(&doc.to_string(), "b", &[]).is_ok());
 }
+
+#[test]
+fn created_subtable_stays_with_its_entry() {
+    // A table created inside the first of two [[pedestal]] entries must not be printed after
+    // the second one (where TOML would attach it to the wrong pedestal).
+    let mut doc: toml_edit::DocumentMut = "[[pedestal]]\nname = \"a\"\nmass = 1.0\n\n\
+        [[pedestal]]\nname = \"b\"\nmass = 2.0\n[pedestal.support]\nlaw = \"linear\"\n"
+        .parse()
+        .unwrap();
+    apply_override(&mut doc, "pedestal[0].support.law=looseness").unwrap();
+    let v: toml::Value = toml::from_str(&doc.to_string()).unwrap();
+    let peds = v["pedestal"].as_array().unwrap();
+    assert_eq!(peds[0]["support"]["law"].as_str(), Some("looseness"));
+    assert_eq!(peds[1]["support"]["law"].as_str(), Some("linear"));
+}
