@@ -1,11 +1,15 @@
-//! The rotor model: case file, elements, assembly.
+//! The rotor model: case file (schema, loading with located messages, overrides), elements,
+//! assembly.
 
 mod assembly;
-pub mod load;
 pub mod case;
 pub mod element;
+pub mod load;
+pub mod overrides;
+pub mod validate;
 
 pub use assembly::{
     rayleigh_coefficients, LinearSupport, Model, NodeDof, Pedestal, Rayleigh, Support, Unbalance,
 };
 pub use case::Case;
+pub use load::{load_case, load_case_str, CaseSource};
