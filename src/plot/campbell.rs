@@ -1,0 +1,310 @@
+//! `campbell`: natural frequencies vs speed, forward and backward whirl, excitation lines
+//! (1X, optionally 2X, …) and their crossings (critical speeds), marked and labelled.
+
+use crate::error::{Error, Result};
+use crate::plot::render::*;
+use crate::plot::style::*;
+#[allow(unused_imports)]
+use crate::plot::style::{BLACK, BLUE, YELLOW};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+use std::path::Path;
+
+/// Whirl direction of a mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Whirl {
+    Forward,
+    Backward,
+    /// Mixed or not classified (e.g. a pedestal mode): drawn in grey.
+    Other,
+}
+
+/// One mode's frequency against speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampbellCurve {
+    /// Drawn at the right end of the curve (e.g. `"1F"`, `"2B"`); may be empty.
+    pub label: String,
+    pub whirl: Whirl,
+    pub speed_rpm: Vec<f64>,
+    pub freq_hz: Vec<f64>,
+}
+
+/// A crossing of a mode with an excitation line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Crossing {
+    pub speed_rpm: f64,
+    pub freq_hz: f64,
+    pub whirl: Whirl,
+    pub label: String,
+}
+
+/// A Campbell diagram.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampbellPlot {
+    pub title: String,
+    pub curves: Vec<CampbellCurve>,
+    /// Excitation orders drawn as lines f = order · n/60 (default `[1.0]`).
+    pub orders: Vec<f64>,
+    /// Crossings to mark; `None`: computed from the curves and the 1X line by linear
+    /// interpolation ([`campbell_crossings`]).
+    pub crossings: Option<Vec<Crossing>>,
+    /// Upper frequency limit (Hz); default: 5 % above the highest curve.
+    pub max_freq_hz: Option<f64>,
+    pub size: (u32, u32),
+}
+
+impl CampbellPlot {
+    pub fn new(title: impl Into<String>, curves: Vec<CampbellCurve>) -> Self {
+        CampbellPlot {
+            title: title.into(),
+            curves,
+            orders: vec![1.0],
+            crossings: None,
+            max_freq_hz: None,
+            size: (1200, 800),
+        }
+    }
+}
+
+/// Crossings of every curve with the line f = order · n/60, by linear interpolation between
+/// consecutive samples (sign change of f_mode − f_excitation), labelled `"<n> r/min"`.
+pub fn campbell_crossings(curves: &[CampbellCurve], order: f64) -> Vec<Crossing> {
+    let mut out = Vec::new();
+    for c in curves {
+        for i in 1..c.speed_rpm.len().min(c.freq_hz.len()) {
+            let (n0, n1) = (c.speed_rpm[i - 1], c.speed_rpm[i]);
+            let d0 = c.freq_hz[i - 1] - order * n0 / 60.0;
+            let d1 = c.freq_hz[i] - order * n1 / 60.0;
+            if !(d0.is_finite() && d1.is_finite()) {
+                continue;
+            }
+            if (d0 > 0.0 && d1 <= 0.0) || (d0 < 0.0 && d1 >= 0.0) || (d0 == 0.0 && i == 1) {
+                let t = if d0 == d1 { 0.0 } else { d0 / (d0 - d1) };
+                let n = n0 + t * (n1 - n0);
+                out.push(Crossing {
+                    speed_rpm: n,
+                    freq_hz: order * n / 60.0,
+                    whirl: c.whirl,
+                    label: format!("{:.0} r/min", n),
+                });
+            }
+        }
+    }
+    out.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+    out
+}
+
+/// Draw a Campbell diagram into `<stem>.svg` and `<stem>.png`.
+pub fn campbell(stem: &Path, plot: &CampbellPlot) -> Result<FigureFiles> {
+    let f = "campbell";
+    check_nonempty(f, "the list of curves", plot.curves.len())?;
+    for c in &plot.curves {
+        let what = format!("curve `{}`", c.label);
+        check_nonempty(f, &what, c.speed_rpm.len())?;
+        check_same_len(f, &what, c.speed_rpm.len(), c.freq_hz.len())?;
+        check_finite(f, &format!("{what} speed"), &c.speed_rpm)?;
+        check_finite(f, &format!("{what} frequency"), &c.freq_hz)?;
+    }
+    check_finite(f, "orders", &plot.orders)?;
+    if let Some(cr) = &plot.crossings {
+        for c in cr {
+            check_finite(f, "crossing", &[c.speed_rpm, c.freq_hz])?;
+        }
+    }
+    if let Some(m) = plot.max_freq_hz {
+        if !(m.is_finite() && m > 0.0) {
+            return Err(Error::input(format!(
+                "{f}: max_freq_hz must be positive, got {m}"
+            )));
+        }
+    }
+    render(stem, plot)
+}
+
+fn whirl_style(w: Whirl) -> (RGBColor, bool, &'static str) {
+    match w {
+        Whirl::Forward => (BLUE, false, "Forward whirl"),
+        Whirl::Backward => (VERMILLION, true, "Backward whirl"),
+        Whirl::Other => (GREY, false, "Other mode"),
+    }
+}
+
+impl Figure for CampbellPlot {
+    fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+        let s = SIZES;
+        let body = title_band(root, &self.title, &s)?;
+        let (n_lo, n_hi) =
+            min_max(self.curves.iter().flat_map(|c| c.speed_rpm.iter())).unwrap_or((0.0, 1.0));
+        let (n_lo, n_hi) = if n_hi > n_lo {
+            (n_lo.min(0.0), n_hi)
+        } else {
+            padded(n_lo, n_hi, 0.0)
+        };
+        let f_max_data = min_max(self.curves.iter().flat_map(|c| c.freq_hz.iter()))
+            .map(|(_, b)| b)
+            .unwrap_or(1.0);
+        let f_hi = self.max_freq_hz.unwrap_or(if f_max_data > 0.0 {
+            1.05 * f_max_data
+        } else {
+            1.0
+        });
+        let f_lo = 0.0f64.min(
+            min_max(self.curves.iter().flat_map(|c| c.freq_hz.iter()))
+                .map(|(a, _)| a)
+                .unwrap_or(0.0),
+        );
+        let xdec = tick_decimals(n_hi - n_lo);
+        let ydec = tick_decimals(f_hi - f_lo);
+        let right_labels = self.curves.iter().any(|c| !c.label.is_empty());
+        let mut ch = ChartBuilder::on(&body)
+            .margin_left(10)
+            .margin_right(if right_labels { 70 } else { 30 })
+            .margin_top(8)
+            .margin_bottom(4)
+            .x_label_area_size(s.tick * 2 + s.label + 20)
+            .y_label_area_size(y_label_area((f_lo, f_hi), ydec, &s))
+            .build_cartesian_2d(n_lo..n_hi, f_lo..f_hi)?;
+        ch.configure_mesh()
+            .light_line_style(TRANSPARENT)
+            .bold_line_style(GRID)
+            .axis_style(BLACK.stroke_width(1))
+            .x_label_formatter(&|v| fmt_tick(*v, xdec))
+            .y_label_formatter(&|v| fmt_tick(*v, ydec))
+            .x_labels(9)
+            .y_labels(8)
+            .label_style(font(s.tick))
+            .axis_desc_style(font(s.label))
+            .x_desc("Speed (r/min)")
+            .y_desc("Natural frequency (Hz)")
+            .draw()?;
+        // Excitation lines, clipped to the plot.
+        for (k, &o) in self.orders.iter().enumerate() {
+            if o <= 0.0 {
+                continue;
+            }
+            let n_end = n_hi.min(60.0 * f_hi / o);
+            let pts = vec![
+                (n_lo.max(0.0), o * n_lo.max(0.0) / 60.0),
+                (n_end, o * n_end / 60.0),
+            ];
+            let color = if k == 0 { BLACK } else { GREY };
+            let label = crate::plot::spectrum::order_label(o);
+            let a = if k == 0 {
+                ch.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?
+            } else {
+                ch.draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    4,
+                    6,
+                    color.stroke_width(2),
+                ))?
+            };
+            a.label(label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(2))
+            });
+            // Name the line at its end.
+            let (xe, ye) = pts[1];
+            ch.draw_series(std::iter::once(Text::new(
+                label,
+                (xe, ye),
+                font_at(s.annotation, HPos::Right, VPos::Bottom),
+            )))?;
+        }
+        let mut seen = [false; 3];
+        let mut ends: Vec<(f64, f64, String, RGBColor)> = Vec::new();
+        for c in &self.curves {
+            let (color, dashed, name) = whirl_style(c.whirl);
+            let pts: Vec<(f64, f64)> = c
+                .speed_rpm
+                .iter()
+                .copied()
+                .zip(c.freq_hz.iter().copied())
+                .collect();
+            let a = if dashed {
+                ch.draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    12,
+                    6,
+                    color.stroke_width(3),
+                ))?
+            } else {
+                ch.draw_series(LineSeries::new(pts.clone(), color.stroke_width(3)))?
+            };
+            let idx = c.whirl as usize;
+            if !seen[idx] {
+                seen[idx] = true;
+                a.label(name).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
+                });
+            }
+            if let Some(&(xe, ye)) = pts.last() {
+                if !c.label.is_empty() && ye <= f_hi {
+                    ends.push((xe, ye, c.label.clone(), color));
+                }
+            }
+        }
+        // Curve labels at the right end, pushed apart vertically.
+        ends.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let min_gap = (f_hi - f_lo) * (s.annotation as f64 + 4.0)
+            / ch.plotting_area().dim_in_pixel().1.max(1) as f64;
+        let mut last_y = f64::NEG_INFINITY;
+        for (xe, ye, label, color) in ends {
+            let y = ye.max(last_y + min_gap);
+            last_y = y;
+            ch.draw_series(std::iter::once(Text::new(
+                format!(" {label}"),
+                (xe, y),
+                (FONT, s.annotation).into_font().color(&color).pos(
+                    plotters::style::text_anchor::Pos::new(HPos::Left, VPos::Center),
+                ),
+            )))?;
+        }
+        let crossings = self
+            .crossings
+            .clone()
+            .unwrap_or_else(|| campbell_crossings(&self.curves, 1.0));
+        let mut first = true;
+        for (i, c) in crossings.iter().enumerate() {
+            if c.freq_hz > f_hi {
+                continue;
+            }
+            let filled = c.whirl != Whirl::Backward;
+            let style = if filled {
+                BLACK.filled()
+            } else {
+                BLACK.stroke_width(2)
+            };
+            let a = ch.draw_series(std::iter::once(Circle::new(
+                (c.speed_rpm, c.freq_hz),
+                7,
+                style,
+            )))?;
+            if first {
+                first = false;
+                a.label("Crossing (critical speed)")
+                    .legend(|(x, y)| Circle::new((x + 14, y), 7, BLACK.filled()));
+            }
+            // Label above-left of the marker, alternating rows to avoid collisions.
+            let dy = (f_hi - f_lo) * (0.03 + 0.045 * (i % 2) as f64);
+            ch.draw_series(std::iter::once(Text::new(
+                c.label.clone(),
+                (c.speed_rpm, c.freq_hz + dy),
+                font_at(s.annotation, HPos::Right, VPos::Bottom),
+            )))?;
+        }
+        ch.configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .margin(12)
+            .legend_area_size(36)
+            .background_style(WHITE.mix(0.9))
+            .border_style(LIGHT_GREY)
+            .label_font(font(s.legend))
+            .draw()?;
+        Ok(())
+    }
+}

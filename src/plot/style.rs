@@ -1,0 +1,154 @@
+//! Shared look: the Okabe–Ito palette, the bundled font, text sizes, tick-label formatting.
+//!
+//! Okabe, M. & Ito, K. (2008), *Color Universal Design*: eight colours distinguishable under
+//! the common colour-vision deficiencies. Lines use them in the order of [`SERIES`], which
+//! keeps the weak yellow last; beyond eight series the dash pattern changes as well.
+
+use plotters::style::{FontStyle, RGBColor};
+
+/// Okabe–Ito colours.
+pub const BLACK: RGBColor = RGBColor(0, 0, 0);
+pub const ORANGE: RGBColor = RGBColor(230, 159, 0);
+pub const SKY_BLUE: RGBColor = RGBColor(86, 180, 233);
+pub const BLUISH_GREEN: RGBColor = RGBColor(0, 158, 115);
+pub const YELLOW: RGBColor = RGBColor(240, 228, 66);
+pub const BLUE: RGBColor = RGBColor(0, 114, 178);
+pub const VERMILLION: RGBColor = RGBColor(213, 94, 0);
+pub const REDDISH_PURPLE: RGBColor = RGBColor(204, 121, 167);
+/// Neutral greys for grids, bands and the "no verdict" categories.
+pub const GREY: RGBColor = RGBColor(120, 120, 120);
+pub const LIGHT_GREY: RGBColor = RGBColor(215, 215, 215);
+pub const GRID: RGBColor = RGBColor(232, 232, 232);
+
+/// Series colours in order of use.
+pub const SERIES: [RGBColor; 8] = [
+    BLUE,
+    VERMILLION,
+    BLUISH_GREEN,
+    ORANGE,
+    REDDISH_PURPLE,
+    SKY_BLUE,
+    BLACK,
+    YELLOW,
+];
+
+/// Colour of series `i`.
+pub fn series_color(i: usize) -> RGBColor {
+    SERIES[i % SERIES.len()]
+}
+
+/// Font family name under which the bundled DejaVu Sans is registered.
+pub const FONT: &str = "sans-serif";
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Register the bundled font with plotters (idempotent, thread-safe). Plotters is built
+/// without system fonts, so nothing renders text before this.
+pub fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            // The bundled file is a valid TrueType font; a failure here is a build defect.
+            if plotters::style::register_font(FONT, style, FONT_BYTES).is_err() {
+                panic!("bundled font assets/fonts/DejaVuSans.ttf is not a valid font");
+            }
+        }
+    });
+}
+
+/// Text sizes in pixels (for the default 1200-pixel-wide figures).
+#[derive(Debug, Clone, Copy)]
+pub struct Sizes {
+    pub title: u32,
+    pub label: u32,
+    pub tick: u32,
+    pub legend: u32,
+    pub panel_title: u32,
+    pub annotation: u32,
+}
+
+pub const SIZES: Sizes = Sizes {
+    title: 30,
+    label: 24,
+    tick: 19,
+    legend: 19,
+    panel_title: 21,
+    annotation: 17,
+};
+
+/// Smaller text for small-multiple panels.
+pub const SMALL: Sizes = Sizes {
+    title: 30,
+    label: 19,
+    tick: 16,
+    legend: 16,
+    panel_title: 19,
+    annotation: 15,
+};
+
+/// Number of decimals that tick labels need on an axis spanning `span` (about 5–10 ticks).
+pub fn tick_decimals(span: f64) -> usize {
+    if !(span.is_finite() && span > 0.0) {
+        return 2;
+    }
+    let step = span / 8.0;
+    let d = -step.log10().floor();
+    d.clamp(0.0, 8.0) as usize
+}
+
+/// Tick label: fixed decimals, true minus sign, no "-0".
+pub fn fmt_tick(v: f64, decimals: usize) -> String {
+    let s = format!("{:.*}", decimals, v);
+    let zero = s
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.');
+    if zero {
+        return s.trim_start_matches('-').to_string();
+    }
+    if let Some(rest) = s.strip_prefix('-') {
+        format!("\u{2212}{rest}")
+    } else {
+        s
+    }
+}
+
+/// Tick label for a log axis: `10⁻⁶`-style at decades, a short mantissa form elsewhere.
+pub fn fmt_log_tick(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let e = v.log10();
+    let er = e.round();
+    if (e - er).abs() < 1e-9 {
+        let n = er as i64;
+        if (-2..=3).contains(&n) {
+            return fmt_tick(v, (-n).max(0) as usize);
+        }
+        return format!("10{}", superscript(n));
+    }
+    let m = v / 10f64.powf(e.floor());
+    let n = e.floor() as i64;
+    if (-2..=3).contains(&n) {
+        fmt_tick(v, (-n).max(0) as usize)
+    } else {
+        format!("{}·10{}", fmt_tick(m, 0), superscript(n))
+    }
+}
+
+fn superscript(n: i64) -> String {
+    let digits = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut s = String::new();
+    if n < 0 {
+        s.push('⁻');
+    }
+    for c in n.unsigned_abs().to_string().chars() {
+        s.push(digits[c.to_digit(10).unwrap_or(0) as usize]);
+    }
+    s
+}
+
+/// Approximate width in pixels of `text` at `px` (DejaVu Sans averages ~0.6 em).
+pub fn text_width(text: &str, px: u32) -> u32 {
+    (text.chars().count() as f64 * px as f64 * 0.62).ceil() as u32
+}

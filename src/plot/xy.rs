@@ -1,0 +1,356 @@
+//! `orbit` and `poincare`: x–y panels (optionally at equal axis scales), alone or as a grid
+//! of small multiples with a label per panel.
+
+use crate::error::{Error, Result};
+use crate::plot::render::*;
+use crate::plot::style::*;
+#[allow(unused_imports)]
+use crate::plot::style::{BLACK, BLUE, YELLOW};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+use std::path::Path;
+
+/// One orbit: the journal's path in the y–z plane. Drawn with z horizontal and y vertical
+/// (up), as seen looking along the shaft.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OrbitData {
+    /// Panel title, e.g. `"λ = 3"`.
+    pub label: String,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    /// Optional points marked on the orbit (e.g. once-per-revolution samples), `y` and `z`.
+    pub mark_y: Vec<f64>,
+    pub mark_z: Vec<f64>,
+}
+
+impl OrbitData {
+    pub fn new(label: impl Into<String>, y: Vec<f64>, z: Vec<f64>) -> Self {
+        OrbitData {
+            label: label.into(),
+            y,
+            z,
+            ..Default::default()
+        }
+    }
+}
+
+/// One or more orbits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrbitPlot {
+    pub title: String,
+    pub orbits: Vec<OrbitData>,
+    /// Unit of the data, used in the axis labels (default `"µm"`).
+    pub unit: String,
+    /// Columns of the grid (default: about √n).
+    pub cols: Option<usize>,
+    /// Same scale (units per pixel) in every panel, so sizes compare; default: each panel
+    /// fills its box (always at equal y and z scales within a panel).
+    pub shared_scale: bool,
+}
+
+impl OrbitPlot {
+    pub fn new(title: impl Into<String>, orbits: Vec<OrbitData>) -> Self {
+        OrbitPlot {
+            title: title.into(),
+            orbits,
+            unit: "µm".into(),
+            cols: None,
+            shared_scale: false,
+        }
+    }
+}
+
+/// One Poincaré section panel.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PoincarePanel {
+    /// Parameter label, e.g. `"λ = 2"`.
+    pub label: String,
+    /// Verdict shown in the panel title, e.g. `"P2"`, `"chaotic"`.
+    pub verdict: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+/// Poincaré maps as small multiples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoincarePlot {
+    pub title: String,
+    pub panels: Vec<PoincarePanel>,
+    /// Axis labels with units, e.g. `"z (µm)"`, `"y (µm)"` or `"y (µm)"`, `"ẏ (mm/s)"`.
+    pub x_label: String,
+    pub y_label: String,
+    /// Equal scales on both axes (for y–z sections).
+    pub equal_aspect: bool,
+    pub cols: Option<usize>,
+}
+
+impl PoincarePlot {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        panels: Vec<PoincarePanel>,
+    ) -> Self {
+        PoincarePlot {
+            title: title.into(),
+            panels,
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            equal_aspect: false,
+            cols: None,
+        }
+    }
+}
+
+fn check_xy(f: &str, what: &str, x: &[f64], y: &[f64]) -> Result<()> {
+    check_nonempty(f, what, x.len())?;
+    check_same_len(f, what, x.len(), y.len())?;
+    check_finite(f, &format!("{what} (horizontal)"), x)?;
+    check_finite(f, &format!("{what} (vertical)"), y)?;
+    Ok(())
+}
+
+/// Draw orbits into `<stem>.svg` and `<stem>.png`: one panel per orbit, z horizontal,
+/// y vertical, equal scales.
+pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
+    let f = "orbit";
+    check_nonempty(f, "the list of orbits", plot.orbits.len())?;
+    for o in &plot.orbits {
+        let what = format!("orbit `{}`", o.label);
+        check_xy(f, &what, &o.z, &o.y)?;
+        check_same_len(f, &format!("{what} marks"), o.mark_z.len(), o.mark_y.len())?;
+        check_finite(f, &format!("{what} marks"), &o.mark_y)?;
+        check_finite(f, &format!("{what} marks"), &o.mark_z)?;
+    }
+    let panels: Vec<XyPanel> = plot
+        .orbits
+        .iter()
+        .map(|o| XyPanel {
+            title: o.label.clone(),
+            x: o.z.clone(),
+            y: o.y.clone(),
+            line: true,
+            mark_x: o.mark_z.clone(),
+            mark_y: o.mark_y.clone(),
+        })
+        .collect();
+    let g = XyGrid {
+        title: plot.title.clone(),
+        x_label: format!("z ({})", plot.unit),
+        y_label: format!("y ({})", plot.unit),
+        panels,
+        equal: true,
+        shared_scale: plot.shared_scale,
+        cols: plot.cols,
+    };
+    render(stem, &g)
+}
+
+/// Draw Poincaré maps into `<stem>.svg` and `<stem>.png`, one panel per parameter value, each
+/// titled `"<label> — <verdict>"`.
+pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
+    let f = "poincare";
+    check_nonempty(f, "the list of panels", plot.panels.len())?;
+    for p in &plot.panels {
+        check_xy(f, &format!("panel `{}`", p.label), &p.x, &p.y)?;
+    }
+    let panels = plot
+        .panels
+        .iter()
+        .map(|p| XyPanel {
+            title: match (p.label.is_empty(), p.verdict.is_empty()) {
+                (false, false) => format!("{} — {}", p.label, p.verdict),
+                (false, true) => p.label.clone(),
+                (true, _) => p.verdict.clone(),
+            },
+            x: p.x.clone(),
+            y: p.y.clone(),
+            line: false,
+            mark_x: vec![],
+            mark_y: vec![],
+        })
+        .collect();
+    let g = XyGrid {
+        title: plot.title.clone(),
+        x_label: plot.x_label.clone(),
+        y_label: plot.y_label.clone(),
+        panels,
+        equal: plot.equal_aspect,
+        shared_scale: false,
+        cols: plot.cols,
+    };
+    if g.panels.is_empty() {
+        return Err(Error::input("poincare: no panels"));
+    }
+    render(stem, &g)
+}
+
+pub(crate) struct XyPanel {
+    title: String,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    line: bool,
+    mark_x: Vec<f64>,
+    mark_y: Vec<f64>,
+}
+
+pub(crate) struct XyGrid {
+    title: String,
+    x_label: String,
+    y_label: String,
+    panels: Vec<XyPanel>,
+    equal: bool,
+    shared_scale: bool,
+    cols: Option<usize>,
+}
+
+const PANEL_W: u32 = 440;
+const PANEL_H: u32 = 440;
+
+impl XyGrid {
+    fn sizes(&self) -> Sizes {
+        if self.panels.len() == 1 {
+            SIZES
+        } else {
+            SMALL
+        }
+    }
+}
+
+impl Figure for XyGrid {
+    fn size(&self) -> (u32, u32) {
+        let (rows, cols) = grid_dims(self.panels.len(), self.cols);
+        if self.panels.len() == 1 {
+            return (900, 900);
+        }
+        let title = if self.title.is_empty() {
+            0
+        } else {
+            SIZES.title * 2
+        };
+        (cols as u32 * PANEL_W, rows as u32 * PANEL_H + title)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+        let s = self.sizes();
+        let body = title_band(root, &self.title, &SIZES)?;
+        let (rows, cols) = grid_dims(self.panels.len(), self.cols);
+        let cells = body.split_evenly((rows, cols));
+        // Data boxes (centre, half spans) per panel.
+        let boxes: Vec<((f64, f64), (f64, f64))> = self
+            .panels
+            .iter()
+            .map(|p| {
+                let (x0, x1) = min_max(p.x.iter().chain(&p.mark_x)).unwrap_or((0.0, 1.0));
+                let (y0, y1) = min_max(p.y.iter().chain(&p.mark_y)).unwrap_or((0.0, 1.0));
+                let (x0, x1) = padded(x0, x1, 0.06);
+                let (y0, y1) = padded(y0, y1, 0.06);
+                (
+                    (0.5 * (x0 + x1), 0.5 * (y0 + y1)),
+                    (0.5 * (x1 - x0), 0.5 * (y1 - y0)),
+                )
+            })
+            .collect();
+        let shared_half = boxes
+            .iter()
+            .map(|b| b.1 .0.max(b.1 .1))
+            .fold(0.0f64, f64::max);
+        for (k, p) in self.panels.iter().enumerate() {
+            let cell = &cells[k];
+            let area = title_band(
+                cell,
+                &p.title,
+                &Sizes {
+                    title: s.panel_title,
+                    ..s
+                },
+            )?;
+            let ((cx, cy), (hx, hy)) = boxes[k];
+            // Tick decimals from the largest plausible span.
+            let span_guess = 2.0
+                * if self.shared_scale {
+                    shared_half
+                } else {
+                    hx.max(hy)
+                };
+            let dec = tick_decimals(span_guess / 1.6);
+            let ylab_w = y_label_area((cy - span_guess, cy + span_guess), dec, &s);
+            let xlab_h = s.tick * 2 + s.label + 12;
+            let build = |xr: (f64, f64), yr: (f64, f64)| {
+                ChartBuilder::on(&area)
+                    .margin_left(6)
+                    .margin_right(18)
+                    .margin_top(4)
+                    .margin_bottom(4)
+                    .x_label_area_size(xlab_h)
+                    .y_label_area_size(ylab_w)
+                    .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+            };
+            let (pw, ph) = build((0.0, 1.0), (0.0, 1.0))?
+                .plotting_area()
+                .dim_in_pixel();
+            let (pw, ph) = (pw.max(1) as f64, ph.max(1) as f64);
+            let (hx, hy) = if self.equal {
+                // Units per pixel equal on both axes.
+                let half = if self.shared_scale {
+                    shared_half
+                } else {
+                    hx.max(hy)
+                };
+                let upp = if self.shared_scale {
+                    2.0 * half / pw.min(ph)
+                } else {
+                    (2.0 * hx / pw).max(2.0 * hy / ph)
+                };
+                (upp * pw / 2.0, upp * ph / 2.0)
+            } else {
+                (hx, hy)
+            };
+            let xr = (cx - hx, cx + hx);
+            let yr = (cy - hy, cy + hy);
+            let xdec = tick_decimals(2.0 * hx);
+            let ydec = tick_decimals(2.0 * hy);
+            let mut ch = build(xr, yr)?;
+            let nx = ((pw / (text_width(&fmt_tick(cx + hx, xdec), s.tick) as f64 * 2.2)) as usize)
+                .clamp(3, 7);
+            ch.configure_mesh()
+                .light_line_style(TRANSPARENT)
+                .bold_line_style(GRID)
+                .axis_style(BLACK.stroke_width(1))
+                .x_label_formatter(&|v| fmt_tick(*v, xdec))
+                .y_label_formatter(&|v| fmt_tick(*v, ydec))
+                .x_labels(nx)
+                .y_labels(6)
+                .label_style(font(s.tick))
+                .axis_desc_style(font(s.label))
+                .x_desc(self.x_label.clone())
+                .y_desc(self.y_label.clone())
+                .draw()?;
+            if p.line {
+                let pts: Vec<(f64, f64)> = p.x.iter().copied().zip(p.y.iter().copied()).collect();
+                ch.draw_series(LineSeries::new(pts, BLUE.stroke_width(2)))?;
+                ch.draw_series(
+                    p.mark_x
+                        .iter()
+                        .zip(&p.mark_y)
+                        .map(|(&x, &y)| Circle::new((x, y), 4, BLACK.filled())),
+                )?;
+            } else {
+                let r = if p.x.len() > 2000 { 1 } else { 2 };
+                ch.draw_series(
+                    p.x.iter()
+                        .zip(&p.y)
+                        .map(|(&x, &y)| Circle::new((x, y), r, BLUE.filled())),
+                )?;
+                // Point count, bottom right: "n = 200".
+                ch.plotting_area().strip_coord_spec().draw(&Text::new(
+                    format!("{} points", p.x.len()),
+                    (pw as i32 - 6, ph as i32 - 6),
+                    font_at(s.annotation, HPos::Right, VPos::Bottom).color(&GREY),
+                ))?;
+            }
+        }
+        Ok(())
+    }
+}
