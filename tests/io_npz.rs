@@ -117,6 +117,10 @@ fn npz_round_trip() {
     assert!(v.is_empty());
     // The member bytes are exactly the .npy encoding.
     assert_eq!(members[0].1, npy_bytes(&a).unwrap());
+    // For a manual check with Python's zipfile / NumPy: keep a copy.
+    if let Some(p) = std::env::var_os("ROTORFAULT_NPZ_CHECK") {
+        std::fs::write(p, &bytes).unwrap();
+    }
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! (1X, optionally 2X, …) and their crossings (critical speeds), marked and labelled.
 
 use crate::error::{Error, Result};
+#[allow(unused_imports)]
+use crate::plot::pen::{stroke, stroke_data, Clip, Target};
 use crate::plot::render::*;
 use crate::plot::style::*;
 #[allow(unused_imports)]
@@ -135,7 +137,7 @@ impl Figure for CampbellPlot {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
         let (n_lo, n_hi) =
@@ -182,37 +184,50 @@ impl Figure for CampbellPlot {
             .x_desc("Speed (r/min)")
             .y_desc("Natural frequency (Hz)")
             .draw()?;
-        // Excitation lines, clipped to the plot.
+        // Excitation lines (clipped to the plot by the pen).
+        let mut norm: Vec<(f64, f64)> = Vec::new();
+        let nrm = |x: f64, y: f64| ((x - n_lo) / (n_hi - n_lo), (y - f_lo) / (f_hi - f_lo));
         for (k, &o) in self.orders.iter().enumerate() {
             if o <= 0.0 {
                 continue;
             }
+            let n0 = n_lo.max(0.0);
             let n_end = n_hi.min(60.0 * f_hi / o);
-            let pts = vec![
-                (n_lo.max(0.0), o * n_lo.max(0.0) / 60.0),
-                (n_end, o * n_end / 60.0),
-            ];
             let color = if k == 0 { BLACK } else { GREY };
+            let dashed = k > 0;
+            stroke_data(
+                &ch,
+                [(n0, o * n0 / 60.0), (n_hi, o * n_hi / 60.0)],
+                color,
+                2,
+                dashed.then_some((4.0, 5.0)),
+                tgt,
+            )?;
+            for i in 0..=20 {
+                let n = n0 + (n_end - n0) * i as f64 / 20.0;
+                norm.push(nrm(n, o * n / 60.0));
+            }
             let label = crate::plot::spectrum::order_label(o);
-            let a = if k == 0 {
-                ch.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?
+            ch.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+                .label(label.clone())
+                .legend(move |(x, y)| {
+                    let [a, b] = crate::plot::line::legend_segments(dashed);
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(a.0, 0), (a.1, 0)], color.stroke_width(2))
+                        + PathElement::new(vec![(b.0, 0), (b.1, 0)], color.stroke_width(2))
+                });
+            // Name the line at its end, inside the plot.
+            // Leaving through the right edge: above-left of the end (clear of the rising
+            // line); through the top: right of the end.
+            let (h, v, txt) = if n_end >= n_hi {
+                (HPos::Right, VPos::Bottom, format!("{label} "))
             } else {
-                ch.draw_series(DashedLineSeries::new(
-                    pts.clone(),
-                    4,
-                    6,
-                    color.stroke_width(2),
-                ))?
+                (HPos::Left, VPos::Top, format!("  {label}"))
             };
-            a.label(label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(2))
-            });
-            // Name the line at its end.
-            let (xe, ye) = pts[1];
             ch.draw_series(std::iter::once(Text::new(
-                label,
-                (xe, ye),
-                font_at(s.annotation, HPos::Right, VPos::Bottom),
+                txt,
+                (n_end, o * n_end / 60.0),
+                font_at(s.annotation, h, v),
             )))?;
         }
         let mut seen = [false; 3];
@@ -225,25 +240,29 @@ impl Figure for CampbellPlot {
                 .copied()
                 .zip(c.freq_hz.iter().copied())
                 .collect();
-            let a = if dashed {
-                ch.draw_series(DashedLineSeries::new(
-                    pts.clone(),
-                    12,
-                    6,
-                    color.stroke_width(3),
-                ))?
-            } else {
-                ch.draw_series(LineSeries::new(pts.clone(), color.stroke_width(3)))?
-            };
+            norm.extend(pts.iter().map(|&(x, y)| nrm(x, y)));
+            stroke_data(
+                &ch,
+                pts.clone(),
+                color,
+                3,
+                dashed.then_some((12.0, 6.0)),
+                tgt,
+            )?;
             let idx = c.whirl as usize;
             if !seen[idx] {
                 seen[idx] = true;
-                a.label(name).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
-                });
+                ch.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+                    .label(name)
+                    .legend(move |(x, y)| {
+                        let [a, b] = crate::plot::line::legend_segments(dashed);
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(a.0, 0), (a.1, 0)], color.stroke_width(3))
+                            + PathElement::new(vec![(b.0, 0), (b.1, 0)], color.stroke_width(3))
+                    });
             }
             if let Some(&(xe, ye)) = pts.last() {
-                if !c.label.is_empty() && ye <= f_hi {
+                if !c.label.is_empty() && ye <= f_hi && ye >= f_lo {
                     ends.push((xe, ye, c.label.clone(), color));
                 }
             }
@@ -268,37 +287,53 @@ impl Figure for CampbellPlot {
             .crossings
             .clone()
             .unwrap_or_else(|| campbell_crossings(&self.curves, 1.0));
-        let mut first = true;
-        for (i, c) in crossings.iter().enumerate() {
-            if c.freq_hz > f_hi {
+        let any_forward = crossings.iter().any(|c| c.whirl != Whirl::Backward);
+        let mut first = [true; 2];
+        let (pw, ph) = ch.plotting_area().dim_in_pixel();
+        let (dx, dy) = (
+            10.0 * (n_hi - n_lo) / pw.max(1) as f64,
+            8.0 * (f_hi - f_lo) / ph.max(1) as f64,
+        );
+        for c in crossings.iter() {
+            if c.freq_hz > f_hi || c.freq_hz < f_lo {
                 continue;
             }
-            let filled = c.whirl != Whirl::Backward;
-            let style = if filled {
-                BLACK.filled()
-            } else {
+            let backward = c.whirl == Whirl::Backward;
+            let style = if backward {
                 BLACK.stroke_width(2)
+            } else {
+                BLACK.filled()
             };
-            let a = ch.draw_series(std::iter::once(Circle::new(
+            ch.draw_series(std::iter::once(Circle::new(
                 (c.speed_rpm, c.freq_hz),
                 7,
                 style,
             )))?;
-            if first {
-                first = false;
-                a.label("Crossing (critical speed)")
-                    .legend(|(x, y)| Circle::new((x + 14, y), 7, BLACK.filled()));
+            let k = backward as usize;
+            if first[k] {
+                first[k] = false;
+                let a = ch.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?;
+                if backward {
+                    a.label("Backward crossing")
+                        .legend(|(x, y)| Circle::new((x + 14, y), 7, BLACK.stroke_width(2)));
+                } else {
+                    a.label("Critical speed (1X crossing)")
+                        .legend(|(x, y)| Circle::new((x + 14, y), 7, BLACK.filled()));
+                }
             }
-            // Label above-left of the marker, alternating rows to avoid collisions.
-            let dy = (f_hi - f_lo) * (0.03 + 0.045 * (i % 2) as f64);
-            ch.draw_series(std::iter::once(Text::new(
-                c.label.clone(),
-                (c.speed_rpm, c.freq_hz + dy),
-                font_at(s.annotation, HPos::Right, VPos::Bottom),
-            )))?;
+            // Label forward crossings (the ones unbalance excites), right of and below the
+            // marker, where the rising excitation line leaves room.
+            if !backward || !any_forward {
+                ch.draw_series(std::iter::once(Text::new(
+                    c.label.clone(),
+                    (c.speed_rpm + dx, c.freq_hz - dy),
+                    font_at(s.annotation, HPos::Left, VPos::Top),
+                )))?;
+            }
         }
+        let corner = crate::plot::line::best_corner(&crate::plot::line::densify(&norm), 0.36, 0.32);
         ch.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(corner.pos())
             .margin(12)
             .legend_area_size(36)
             .background_style(WHITE.mix(0.9))

@@ -3,6 +3,8 @@
 //! vertical markers (resonance peaks) and shaded spans (API 617 separation-margin bands).
 
 use crate::error::Result;
+#[allow(unused_imports)]
+use crate::plot::pen::{stroke, stroke_data, Clip, Target};
 use crate::plot::render::*;
 use crate::plot::style::*;
 #[allow(unused_imports)]
@@ -130,6 +132,25 @@ impl Corner {
     }
 }
 
+/// Points along a normalised polyline at most 0.01 apart (so that occupancy tests see the
+/// segments between sparse vertices).
+pub(crate) fn densify(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(pts.len());
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+        let k = ((d / 0.01).ceil() as usize).clamp(1, 200);
+        for i in 0..k {
+            let t = i as f64 / k as f64;
+            out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+        }
+    }
+    if let Some(&l) = pts.last() {
+        out.push(l);
+    }
+    out
+}
+
 /// The corner whose box (`fw` × `fh` of the plot, in normalised units) holds the fewest
 /// points; `pts` are normalised to 0..1 (y up).
 pub(crate) fn best_corner(pts: &[(f64, f64)], fw: f64, fh: f64) -> Corner {
@@ -188,12 +209,44 @@ pub fn line_plot(stem: &Path, plot: &LinePlot) -> Result<FigureFiles> {
     render(stem, plot)
 }
 
+/// Legend sample segments: one solid line or two dashes, in pixels from the anchor.
+pub(crate) fn legend_segments(dashed: bool) -> [(i32, i32); 2] {
+    if dashed {
+        [(0, 11), (17, 28)]
+    } else {
+        [(0, 14), (14, 28)]
+    }
+}
+
+/// Place labels (centre x in pixels, width) in the fewest rows without overlaps.
+pub(crate) fn pack_rows(items: &[(f64, f64)], max_rows: usize) -> Vec<usize> {
+    let mut rows: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut out = Vec::new();
+    for &(cx, w) in items {
+        let (a, b) = (cx - w / 2.0 - 4.0, cx + w / 2.0 + 4.0);
+        let r = rows
+            .iter()
+            .position(|row| row.iter().all(|&(c, d)| b <= c || a >= d));
+        let r = match r {
+            Some(r) => r,
+            None if rows.len() < max_rows => {
+                rows.push(Vec::new());
+                rows.len() - 1
+            }
+            None => rows.len() - 1,
+        };
+        rows[r].push((a, b));
+        out.push(r);
+    }
+    out
+}
+
 impl Figure for LinePlot {
     fn size(&self) -> (u32, u32) {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
         let xr = self.x_range.unwrap_or_else(|| {
@@ -211,30 +264,89 @@ impl Figure for LinePlot {
             }
         });
         let n = self.panels.len();
-        let (_, h) = body.dim_in_pixel();
+        let (bw, h) = body.dim_in_pixel();
         let x_area = s.tick * 2 + s.label + 20;
-        // Equal plot heights: the last panel also carries the x axis.
-        let inner = (h.saturating_sub(x_area)) / n as u32;
-        let mut rest = body;
-        let yranges: Vec<(f64, f64, usize)> = self.panels.iter().map(panel_range).collect();
+        let mut yranges: Vec<(f64, f64, usize)> = self.panels.iter().map(panel_range).collect();
+        // If every corner of the first panel holds data, raise its (linear) top so that the
+        // legend gets an empty band instead of covering curves.
+        if let Some(p0) = self.panels.first() {
+            let labelled = p0.series.iter().filter(|s| !s.label.is_empty()).count();
+            if labelled > 0 && !p0.log_y {
+                let (lo, hi, _) = yranges[0];
+                let fh = 0.1 + 0.07 * p0.series.len() as f64;
+                let pts: Vec<(f64, f64)> = p0
+                    .series
+                    .iter()
+                    .flat_map(|s| {
+                        densify(
+                            &s.x.iter()
+                                .zip(&s.y)
+                                .map(|(&x, &y)| ((x - xr.0) / (xr.1 - xr.0), (y - lo) / (hi - lo)))
+                                .collect::<Vec<_>>(),
+                        )
+                    })
+                    .collect();
+                let c = best_corner(&pts, 0.32, fh);
+                let (fx, fy) = match c {
+                    Corner::UpperRight => (1.0 - 0.32, 1.0 - fh),
+                    Corner::UpperLeft => (0.0, 1.0 - fh),
+                    Corner::LowerRight => (1.0 - 0.32, 0.0),
+                    Corner::LowerLeft => (0.0, 0.0),
+                };
+                let occupied = pts
+                    .iter()
+                    .any(|(x, y)| *x >= fx && *x <= fx + 0.32 && *y >= fy && *y <= fy + fh);
+                if occupied {
+                    let new_hi = hi + (hi - lo) * fh / (1.0 - fh);
+                    yranges[0] = (lo, new_hi, tick_decimals(new_hi - lo));
+                }
+            }
+        }
         let y_area = yranges
             .iter()
             .zip(&self.panels)
             .map(|((a, b, d), p)| {
                 if p.log_y {
-                    s.tick * 4 + s.label + 22
+                    let w = log_ticks(*a, *b)
+                        .iter()
+                        .map(|v| text_width(&fmt_log_tick(*v), s.tick))
+                        .max()
+                        .unwrap_or(40);
+                    w + s.label + 22
                 } else {
                     y_label_area((*a, *b), *d, &s)
                 }
             })
             .max()
             .unwrap_or(100);
+        // Label rows above the first panel for markers and bands.
+        let plot_w = bw as f64 - y_area as f64 - 40.0;
+        let to_px = |x: f64| (x - xr.0) / (xr.1 - xr.0) * plot_w;
+        let mut items: Vec<(f64, f64)> = Vec::new();
+        for m in &self.markers {
+            if !m.label.is_empty() {
+                items.push((to_px(m.x), text_width(&m.label, s.annotation) as f64));
+            }
+        }
+        for b in &self.bands {
+            if !b.label.is_empty() {
+                items.push((
+                    to_px(0.5 * (b.x0 + b.x1)),
+                    text_width(&b.label, s.annotation) as f64,
+                ));
+            }
+        }
+        let rows = pack_rows(&items, 3);
+        let n_rows = rows.iter().map(|r| r + 1).max().unwrap_or(0) as u32;
+        let strip = n_rows * (s.annotation + 8);
+        let inner = (h.saturating_sub(x_area + strip)) / n as u32;
+        let mut rest = body;
         for (pi, p) in self.panels.iter().enumerate() {
             let last = pi + 1 == n;
             let area = if last {
                 rest.clone()
             } else {
-                let (a, b) = rest.split_vertically(inner);
+                let (a, b) = rest.split_vertically(inner + if pi == 0 { strip } else { 0 });
                 rest = b;
                 a
             };
@@ -242,22 +354,66 @@ impl Figure for LinePlot {
             let mut cb = ChartBuilder::on(&area);
             cb.margin_left(10)
                 .margin_right(30)
-                .margin_top(if pi == 0 { 8 } else { 14 })
+                .margin_top(if pi == 0 { 8 + strip } else { 14 })
                 .margin_bottom(4)
                 .y_label_area_size(y_area)
                 .x_label_area_size(if last { x_area } else { 0 });
-            let top = pi == 0;
+            let legend = pi == 0
+                || self.panels[0]
+                    .series
+                    .iter()
+                    .map(|s| &s.label)
+                    .ne(p.series.iter().map(|s| &s.label));
+            let rows_here = if pi == 0 { Some(&rows[..]) } else { None };
             if p.log_y {
                 let mut ch =
                     cb.build_cartesian_2d(xr.0..xr.1, (ylo..yhi).log_scale().base(10.0))?;
-                self.panel_body(&mut ch, p, pi, last, top, xr, (ylo.log10(), yhi.log10()))?;
+                self.panel_body(
+                    &mut ch,
+                    &area,
+                    p,
+                    pi,
+                    last,
+                    legend,
+                    rows_here,
+                    xr,
+                    (ylo.log10(), yhi.log10()),
+                    yranges[pi],
+                    tgt,
+                )?;
             } else {
                 let mut ch = cb.build_cartesian_2d(xr.0..xr.1, ylo..yhi)?;
-                self.panel_body(&mut ch, p, pi, last, top, xr, (ylo, yhi))?;
+                self.panel_body(
+                    &mut ch,
+                    &area,
+                    p,
+                    pi,
+                    last,
+                    legend,
+                    rows_here,
+                    xr,
+                    (ylo, yhi),
+                    yranges[pi],
+                    tgt,
+                )?;
             }
         }
         Ok(())
     }
+}
+
+/// Decades (and 2, 5 multiples) inside a log range.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let mut v = Vec::new();
+    let mut e = lo.log10().floor() as i32;
+    while (e as f64) <= hi.log10().ceil() {
+        let d = 10f64.powi(e);
+        if d >= lo * 0.999 && d <= hi * 1.001 {
+            v.push(d);
+        }
+        e += 1;
+    }
+    v
 }
 
 /// (lo, hi, decimals) of a panel's y axis.
@@ -277,23 +433,27 @@ fn panel_range(p: &Panel) -> (f64, f64, usize) {
 
 impl LinePlot {
     #[allow(clippy::too_many_arguments)]
-    fn panel_body<
-        'a,
-        DB: DrawingBackend + 'a,
-        Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
-    >(
+    fn panel_body<'a, DB, Y>(
         &self,
         ch: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>,
+        panel: &DrawingArea<DB, Shift>,
         p: &Panel,
         pi: usize,
         last: bool,
-        top: bool,
+        legend: bool,
+        label_rows: Option<&[usize]>,
         xr: (f64, f64),
         yr_t: (f64, f64),
-    ) -> DResult<DB> {
+        yr_full: (f64, f64, usize),
+        tgt: Target,
+    ) -> DResult<DB>
+    where
+        DB: DrawingBackend + 'a,
+        Y: Ranged<ValueType = f64> + plotters::coord::ranged1d::ValueFormatter<f64>,
+    {
         let s = SIZES;
         let xdec = tick_decimals(xr.1 - xr.0);
-        let (ylo, yhi, ydec) = panel_range(p);
+        let (ylo, yhi, ydec) = yr_full;
         let log = p.log_y;
         let xfmt = move |v: &f64| fmt_tick(*v, xdec);
         let yfmt = move |v: &f64| {
@@ -322,45 +482,44 @@ impl LinePlot {
             }
             mesh.draw()?;
         }
-        // Bands under everything, then markers.
-        for (bi, b) in self.bands.iter().enumerate() {
-            let fill = SKY_BLUE.mix(0.22).filled();
+        // Bands under everything, then markers; their labels in the strip above panel 0.
+        for b in &self.bands {
             ch.draw_series(std::iter::once(Rectangle::new(
                 [(b.x0.min(b.x1), ylo), (b.x0.max(b.x1), yhi)],
-                fill,
+                SKY_BLUE.mix(0.22).filled(),
             )))?;
-            if top && !b.label.is_empty() {
-                let xm = 0.5 * (b.x0 + b.x1);
-                let ytxt = y_at_frac(ylo, yhi, log, 0.97 - 0.07 * (bi % 2) as f64);
-                ch.draw_series(std::iter::once(Text::new(
-                    b.label.clone(),
-                    (xm, ytxt),
-                    font_at(s.annotation, HPos::Center, VPos::Top),
-                )))?;
-            }
         }
-        for (mi, m) in self.markers.iter().enumerate() {
-            ch.draw_series(DashedLineSeries::new(
-                [(m.x, ylo), (m.x, yhi)],
-                8,
-                5,
-                GREY.stroke_width(2),
-            ))?;
-            if top && !m.label.is_empty() {
-                // Right of the line unless near the right edge; stagger to avoid collisions.
-                let right = (m.x - xr.0) / (xr.1 - xr.0) < 0.8;
-                let ytxt = y_at_frac(ylo, yhi, log, 0.90 - 0.07 * (mi % 3) as f64);
-                let dx = (xr.1 - xr.0) * 0.006;
-                let (x, hp) = if right {
-                    (m.x + dx, HPos::Left)
-                } else {
-                    (m.x - dx, HPos::Right)
-                };
-                ch.draw_series(std::iter::once(Text::new(
-                    m.label.clone(),
-                    (x, ytxt),
-                    font_at(s.annotation, hp, VPos::Center),
-                )))?;
+        for m in &self.markers {
+            stroke_data(ch, [(m.x, ylo), (m.x, yhi)], GREY, 2, Some((8.0, 5.0)), tgt)?;
+        }
+        if let Some(rows) = label_rows {
+            let (bx, by) = panel.get_base_pixel();
+            let (_, top) = ch.plotting_area().get_base_pixel();
+            let labels = self
+                .markers
+                .iter()
+                .filter(|m| !m.label.is_empty())
+                .map(|m| (m.x, m.label.clone()))
+                .chain(
+                    self.bands
+                        .iter()
+                        .filter(|b| !b.label.is_empty())
+                        .map(|b| (0.5 * (b.x0 + b.x1), b.label.clone())),
+                );
+            let row_h = (s.annotation + 8) as i32;
+            for ((x, label), &r) in labels.zip(rows) {
+                let (px, _) = ch.backend_coord(&(x, ylo));
+                // Keep the label inside the panel horizontally.
+                let half = text_width(&label, s.annotation) as i32 / 2 + 4;
+                let (pw_all, _) = panel.dim_in_pixel();
+                let px = (px - bx).clamp(half, pw_all as i32 - half) + bx;
+                // Row 0 nearest the plot.
+                let y = top - by - 6 - r as i32 * row_h;
+                panel.draw(&Text::new(
+                    label,
+                    (px - bx, y),
+                    font_at(s.annotation, HPos::Center, VPos::Bottom),
+                ))?;
             }
         }
         let (pw, _) = ch.plotting_area().dim_in_pixel();
@@ -368,28 +527,37 @@ impl LinePlot {
         for (si, sr) in p.series.iter().enumerate() {
             let color = series_color(si);
             let pts = decimate(&sr.x, &sr.y, pw as usize);
-            for &(x, y) in pts.iter().step_by((pts.len() / 400).max(1)) {
-                let yt = if log { y.log10() } else { y };
-                norm_pts.push((
-                    (x - xr.0) / (xr.1 - xr.0),
-                    (yt - yr_t.0) / (yr_t.1 - yr_t.0),
-                ));
-            }
-            let style = color.stroke_width(3);
-            let anno = if sr.dashed || si >= SERIES.len() {
-                ch.draw_series(DashedLineSeries::new(pts, 12, 6, style))?
-            } else if pts.len() == 1 {
-                ch.draw_series(std::iter::once(Circle::new(pts[0], 4, color.filled())))?
+            let norm: Vec<(f64, f64)> = pts
+                .iter()
+                .step_by((pts.len() / 400).max(1))
+                .map(|&(x, y)| {
+                    let yt = if log { y.log10() } else { y };
+                    (
+                        (x - xr.0) / (xr.1 - xr.0),
+                        (yt - yr_t.0) / (yr_t.1 - yr_t.0),
+                    )
+                })
+                .collect();
+            norm_pts.extend(densify(&norm));
+            let dashed = sr.dashed || si >= SERIES.len();
+            let width = if pts.len() > pw as usize { 2 } else { 3 };
+            if pts.len() == 1 {
+                ch.draw_series(std::iter::once(Circle::new(pts[0], 5, color.filled())))?;
             } else {
-                ch.draw_series(LineSeries::new(pts, style))?
-            };
+                stroke_data(ch, pts, color, width, dashed.then_some((12.0, 6.0)), tgt)?;
+            }
             if !sr.label.is_empty() {
-                anno.label(sr.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 28, y)], color.stroke_width(3))
-                });
+                ch.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+                    .label(sr.label.clone())
+                    .legend(move |(x, y)| {
+                        let [a, b] = legend_segments(dashed);
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(a.0, 0), (a.1, 0)], color.stroke_width(3))
+                            + PathElement::new(vec![(b.0, 0), (b.1, 0)], color.stroke_width(3))
+                    });
             }
         }
-        if p.series.iter().any(|s| !s.label.is_empty()) {
+        if legend && p.series.iter().any(|s| !s.label.is_empty()) {
             let corner = best_corner(&norm_pts, 0.32, 0.1 + 0.07 * p.series.len() as f64);
             ch.configure_series_labels()
                 .position(corner.pos())
@@ -401,13 +569,5 @@ impl LinePlot {
                 .draw()?;
         }
         Ok(())
-    }
-}
-
-fn y_at_frac(lo: f64, hi: f64, log: bool, f: f64) -> f64 {
-    if log {
-        10f64.powf(lo.log10() + f * (hi.log10() - lo.log10()))
-    } else {
-        lo + f * (hi - lo)
     }
 }

@@ -21,6 +21,7 @@
 //! | [`mode_shape`] | normalised mode shapes along the shaft |
 
 pub mod line;
+mod pen;
 pub mod render;
 pub mod style;
 

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::atomic::{commit_temp, temp_path_for, write_atomic};
+use crate::plot::pen::Target;
 use crate::plot::style::{ensure_font, fmt_tick, text_width, Sizes, FONT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -22,7 +23,7 @@ pub(crate) type DResult<DB> = std::result::Result<(), DErr<DB>>;
 /// A figure that can draw itself on any backend.
 pub(crate) trait Figure {
     fn size(&self) -> (u32, u32);
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB>;
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB>;
 }
 
 fn draw_err(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -60,7 +61,8 @@ pub(crate) fn render<F: Figure>(stem: &Path, fig: &F) -> Result<FigureFiles> {
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| draw_err(&files.svg, e))?;
-        fig.draw(&root).map_err(|e| draw_err(&files.svg, e))?;
+        fig.draw(&root, Target::Svg)
+            .map_err(|e| draw_err(&files.svg, e))?;
         root.present().map_err(|e| draw_err(&files.svg, e))?;
     }
     write_atomic(&files.svg, svg.as_bytes())?;
@@ -69,7 +71,8 @@ pub(crate) fn render<F: Figure>(stem: &Path, fig: &F) -> Result<FigureFiles> {
     let res = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| draw_err(&files.png, e))?;
-        fig.draw(&root).map_err(|e| draw_err(&files.png, e))?;
+        fig.draw(&root, Target::Png)
+            .map_err(|e| draw_err(&files.png, e))?;
         root.present().map_err(|e| draw_err(&files.png, e))?;
         Ok(())
     })();

@@ -2,6 +2,8 @@
 //! (spectrum cascade: one spectrum per parameter value, pseudo-3-D with hidden lines removed).
 
 use crate::error::{Error, Result};
+#[allow(unused_imports)]
+use crate::plot::pen::{stroke, stroke_data, Clip, Target};
 use crate::plot::render::*;
 use crate::plot::style::*;
 #[allow(unused_imports)]
@@ -146,7 +148,7 @@ impl Figure for SpectrumPlot {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
         let (o_lo, o_hi) = min_max(&self.order).unwrap_or((0.0, 1.0));
@@ -220,10 +222,7 @@ impl Figure for SpectrumPlot {
                     .map(|(&x, &y)| Circle::new((x, y), 3, BLUE.filled())),
             )?;
         } else {
-            ch.draw_series(LineSeries::new(
-                decimate(&ox, &oy, pw as usize),
-                BLUE.stroke_width(2),
-            ))?;
+            stroke_data(&ch, decimate(&ox, &oy, pw as usize), BLUE, 2, None, tgt)?;
         }
         let labels: Vec<(f64, f64, String)> = match &self.peaks {
             Peaks::None => vec![],
@@ -345,7 +344,7 @@ impl Figure for WaterfallPlot {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
         let (w, h) = body.dim_in_pixel();
@@ -485,7 +484,14 @@ impl Figure for WaterfallPlot {
                 vec![base_l, base_r],
                 GREY.stroke_width(1),
             ))?;
-            body.draw(&PathElement::new(pts, BLUE.stroke_width(2)))?;
+            let fpts: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (x as f64, y as f64)).collect();
+            let clip = Clip {
+                x0: 0.0,
+                y0: 0.0,
+                x1: w,
+                y1: h,
+            };
+            stroke(&body, &fpts, &clip, BLUE, 2, None, tgt)?;
             body.draw(&Text::new(
                 l.label.clone(),
                 (base_r.0 + 8, base_r.1),
@@ -520,10 +526,11 @@ impl Figure for WaterfallPlot {
             font_at(s.label, HPos::Center, VPos::Top),
         ))?;
         // Parameter axis name above the back line's label.
+        // Right-aligned to the figure edge so that long names are never cut off.
         body.draw(&Text::new(
             self.param_label.clone(),
-            p(px(o_hi, n - 1) + 8.0, py(0.0, n - 1) - s.label as f64 - 8.0),
-            font_at(s.label, HPos::Left, VPos::Bottom),
+            p(w - 12.0, py(0.0, n - 1) - s.annotation as f64 - 10.0),
+            font_at(s.label, HPos::Right, VPos::Bottom),
         ))?;
         Ok(())
     }

@@ -86,14 +86,26 @@ pub const SMALL: Sizes = Sizes {
     annotation: 15,
 };
 
-/// Number of decimals that tick labels need on an axis spanning `span` (about 5–10 ticks).
+/// Number of decimals that tick labels need on an axis spanning `span`. Plotters places at
+/// most ~10 ticks at 1, 2 or 5 × 10^k; the smallest such step for 10 ticks bounds its step
+/// from below, so these decimals are always enough and rarely one too many.
 pub fn tick_decimals(span: f64) -> usize {
     if !(span.is_finite() && span > 0.0) {
         return 2;
     }
-    let step = span / 8.0;
-    let d = -step.log10().floor();
-    d.clamp(0.0, 8.0) as usize
+    let raw = span / 10.0;
+    let e = 10f64.powf(raw.log10().floor());
+    let m = raw / e;
+    let step = if m <= 1.0 + 1e-9 {
+        e
+    } else if m <= 2.0 + 1e-9 {
+        2.0 * e
+    } else if m <= 5.0 + 1e-9 {
+        5.0 * e
+    } else {
+        10.0 * e
+    };
+    (-(step.log10() + 1e-9).floor()).clamp(0.0, 8.0) as usize
 }
 
 /// Tick label: fixed decimals, true minus sign, no "-0".

@@ -3,6 +3,8 @@
 
 use crate::error::{Error, Result};
 use crate::plot::line::VMarker;
+#[allow(unused_imports)]
+use crate::plot::pen::{stroke, stroke_data, Clip, Target};
 use crate::plot::render::*;
 use crate::plot::style::*;
 #[allow(unused_imports)]
@@ -124,6 +126,43 @@ impl Category {
     }
 }
 
+/// A legend of category swatches, drawn at the top left of `area`.
+pub(crate) fn category_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    present: &[Category],
+    s: &Sizes,
+) -> DResult<DB> {
+    let top = 30;
+    area.draw(&Text::new(
+        "Motion",
+        (10, top),
+        font_at(s.legend, HPos::Left, VPos::Top),
+    ))?;
+    for (k, c) in present.iter().enumerate() {
+        let y = top + 40 + k as i32 * (s.legend as i32 + 14);
+        let sw = [(10, y), (40, y + s.legend as i32)];
+        area.draw(&Rectangle::new(sw, c.color().filled()))?;
+        area.draw(&Rectangle::new(sw, BLACK.stroke_width(1)))?;
+        area.draw(&Text::new(
+            c.label(),
+            (50, y + s.legend as i32 / 2),
+            font_at(s.legend, HPos::Left, VPos::Center),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Width of [`category_legend`] for these categories.
+pub(crate) fn category_legend_width(present: &[Category], s: &Sizes) -> u32 {
+    present
+        .iter()
+        .map(|c| text_width(c.label(), s.legend))
+        .max()
+        .unwrap_or(80)
+        .max(text_width("Motion", s.legend))
+        + 70
+}
+
 /// Poincaré values at one parameter value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BifurcationColumn {
@@ -170,7 +209,7 @@ impl BifurcationPlot {
 }
 
 /// Draw a bifurcation diagram into `<stem>.svg` and `<stem>.png`. Points are merged at pixel
-/// resolution (so the SVG stays small for dense sweeps) and drawn as 1.5-pixel dots.
+/// resolution (so the SVG stays small for dense sweeps) and drawn as 3-pixel dots.
 pub fn bifurcation(stem: &Path, plot: &BifurcationPlot) -> Result<FigureFiles> {
     let f = "bifurcation";
     check_nonempty(f, "the list of columns", plot.columns.len())?;
@@ -192,14 +231,38 @@ pub fn bifurcation(stem: &Path, plot: &BifurcationPlot) -> Result<FigureFiles> {
     render(stem, plot)
 }
 
+impl BifurcationPlot {
+    fn category(&self, c: &BifurcationColumn) -> Category {
+        if self.color_by_verdict {
+            Category::parse(c.verdict.as_deref().unwrap_or("")).unwrap_or(Category::Undetermined)
+        } else {
+            Category::P1
+        }
+    }
+}
+
 impl Figure for BifurcationPlot {
     fn size(&self) -> (u32, u32) {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
+        let mut present: Vec<Category> = if self.color_by_verdict {
+            self.columns.iter().map(|c| self.category(c)).collect()
+        } else {
+            vec![]
+        };
+        present.sort();
+        present.dedup();
+        let (plot_area, legend_area) = if self.color_by_verdict {
+            let (bw, _) = body.dim_in_pixel();
+            let (a, b) = body.split_horizontally(bw - category_legend_width(&present, &s));
+            (a, Some(b))
+        } else {
+            (body.clone(), None)
+        };
         let (p0, p1) = min_max(self.columns.iter().map(|c| &c.param)).unwrap_or((0.0, 1.0));
         let (x0, x1) = padded(p0, p1, 0.02);
         let (v0, v1) =
@@ -207,13 +270,34 @@ impl Figure for BifurcationPlot {
         let (y0, y1) = padded(v0, v1, 0.05);
         let xdec = tick_decimals(x1 - x0);
         let ydec = tick_decimals(y1 - y0);
-        let mut ch = ChartBuilder::on(&body)
+        // Mark labels in rows above the plot.
+        let y_area = y_label_area((y0, y1), ydec, &s);
+        let (aw, _) = plot_area.dim_in_pixel();
+        let plot_w = aw as f64 - y_area as f64 - 40.0;
+        let items: Vec<(f64, f64)> = self
+            .marks
+            .iter()
+            .map(|m| {
+                (
+                    (m.x - x0) / (x1 - x0) * plot_w,
+                    text_width(&m.label, s.annotation) as f64,
+                )
+            })
+            .collect();
+        let rows = crate::plot::line::pack_rows(&items, 3);
+        let n_rows = if self.marks.iter().any(|m| !m.label.is_empty()) {
+            rows.iter().map(|r| r + 1).max().unwrap_or(0) as u32
+        } else {
+            0
+        };
+        let row_h = s.annotation + 8;
+        let mut ch = ChartBuilder::on(&plot_area)
             .margin_left(10)
             .margin_right(30)
-            .margin_top(8)
+            .margin_top(8 + n_rows * row_h)
             .margin_bottom(4)
             .x_label_area_size(s.tick * 2 + s.label + 20)
-            .y_label_area_size(y_label_area((y0, y1), ydec, &s))
+            .y_label_area_size(y_area)
             .build_cartesian_2d(x0..x1, y0..y1)?;
         ch.configure_mesh()
             .light_line_style(TRANSPARENT)
@@ -228,71 +312,49 @@ impl Figure for BifurcationPlot {
             .x_desc(self.x_label.clone())
             .y_desc(self.y_label.clone())
             .draw()?;
-        for (i, m) in self.marks.iter().enumerate() {
-            ch.draw_series(DashedLineSeries::new(
-                [(m.x, y0), (m.x, y1)],
-                6,
-                5,
-                GREY.stroke_width(1),
-            ))?;
+        let (bx, by) = plot_area.get_base_pixel();
+        let (_, top) = ch.plotting_area().get_base_pixel();
+        for (m, &r) in self.marks.iter().zip(&rows) {
+            stroke_data(&ch, [(m.x, y0), (m.x, y1)], GREY, 2, Some((6.0, 5.0)), tgt)?;
             if !m.label.is_empty() {
-                let yt = y1 - (y1 - y0) * (0.01 + 0.05 * (i % 2) as f64);
-                ch.draw_series(std::iter::once(Text::new(
+                let (px, _) = ch.backend_coord(&(m.x, y0));
+                plot_area.draw(&Text::new(
                     m.label.clone(),
-                    (m.x, yt),
-                    font_at(s.annotation, HPos::Center, VPos::Top),
-                )))?;
+                    (px - bx, top - by - 6 - r as i32 * row_h as i32),
+                    font_at(s.annotation, HPos::Center, VPos::Bottom),
+                ))?;
             }
         }
+        // Merge points on a 2-pixel grid (per category; dots are 3 pixels wide) to keep the
+        // SVG small for dense sweeps.
         let (pw, ph) = ch.plotting_area().dim_in_pixel();
         let (pw, ph) = (pw as f64, ph as f64);
-        let mut seen: HashSet<(i64, i64, u8)> = HashSet::new();
+        let mut seen: HashSet<(i64, i64, usize)> = HashSet::new();
         let mut pts: Vec<Vec<(f64, f64)>> = vec![Vec::new(); Category::ALL.len()];
         for c in &self.columns {
-            let cat = if self.color_by_verdict {
-                Category::parse(c.verdict.as_deref().unwrap_or(""))
-                    .unwrap_or(Category::Undetermined)
-            } else {
-                Category::P1
-            };
+            let cat = self.category(c);
             let ci = Category::ALL.iter().position(|k| *k == cat).unwrap_or(0);
-            let xp = ((c.param - x0) / (x1 - x0) * pw).round() as i64;
+            let xp = ((c.param - x0) / (x1 - x0) * pw / 2.0).round() as i64;
             for &v in &c.values {
-                let yp = ((v - y0) / (y1 - y0) * ph * 2.0).round() as i64;
-                if seen.insert((xp, yp, ci as u8)) {
+                let yp = ((v - y0) / (y1 - y0) * ph / 2.0).round() as i64;
+                if seen.insert((xp, yp, ci)) {
                     pts[ci].push((c.param, v));
                 }
             }
         }
         for (ci, list) in pts.iter().enumerate() {
-            if list.is_empty() {
-                continue;
-            }
-            let cat = Category::ALL[ci];
             let color = if self.color_by_verdict {
-                cat.color()
+                Category::ALL[ci].color()
             } else {
                 BLACK
             };
-            let a = ch.draw_series(
+            ch.draw_series(
                 list.iter()
                     .map(move |&(x, y)| Circle::new((x, y), 1.5, color.filled())),
             )?;
-            if self.color_by_verdict {
-                a.label(cat.label()).legend(move |(x, y)| {
-                    Rectangle::new([(x + 4, y - 6), (x + 16, y + 6)], color.filled())
-                });
-            }
         }
-        if self.color_by_verdict {
-            ch.configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .margin(12)
-                .legend_area_size(26)
-                .background_style(WHITE.mix(0.9))
-                .border_style(LIGHT_GREY)
-                .label_font(font(s.legend))
-                .draw()?;
+        if let Some(la) = legend_area {
+            category_legend(&la, &present, &s)?;
         }
         Ok(())
     }
@@ -397,7 +459,7 @@ impl Figure for VerdictMap {
         self.size
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, _tgt: Target) -> DResult<DB> {
         let s = SIZES;
         let body = title_band(root, &self.title, &s)?;
         let cats: Vec<Vec<Category>> = self
@@ -412,12 +474,7 @@ impl Figure for VerdictMap {
         let mut present: Vec<Category> = cats.iter().flatten().copied().collect();
         present.sort();
         present.dedup();
-        let legend_w = present
-            .iter()
-            .map(|c| text_width(c.label(), s.legend))
-            .max()
-            .unwrap_or(80)
-            + 70;
+        let legend_w = category_legend_width(&present, &s);
         let (bw, _) = body.dim_in_pixel();
         let (plot_area, legend_area) = body.split_horizontally(bw - legend_w);
         let ex = edges(&self.x);
@@ -457,8 +514,14 @@ impl Figure for VerdictMap {
                     c.color().filled(),
                 )))?;
                 if annotate {
+                    // Periodic cells show their period (P8, P16), others the short name.
+                    let text = if *c == Category::P5Plus {
+                        self.verdicts[j][i].trim().to_ascii_uppercase()
+                    } else {
+                        c.short().to_string()
+                    };
                     ch.draw_series(std::iter::once(Text::new(
-                        c.short(),
+                        text,
                         (self.x[i], self.y[j]),
                         (FONT, s.annotation.min((cell_h * 0.6) as u32).max(10))
                             .into_font()
@@ -486,29 +549,7 @@ impl Figure for VerdictMap {
                 )))?;
             }
         }
-        // Legend: swatches on the right.
-        let top = 30;
-        legend_area.draw(&Text::new(
-            "Motion",
-            (10, top),
-            font_at(s.legend, HPos::Left, VPos::Top),
-        ))?;
-        for (k, c) in present.iter().enumerate() {
-            let y = top + 40 + k as i32 * (s.legend as i32 + 14);
-            legend_area.draw(&Rectangle::new(
-                [(10, y), (40, y + s.legend as i32)],
-                c.color().filled(),
-            ))?;
-            legend_area.draw(&Rectangle::new(
-                [(10, y), (40, y + s.legend as i32)],
-                BLACK.stroke_width(1),
-            ))?;
-            legend_area.draw(&Text::new(
-                c.label(),
-                (50, y + s.legend as i32 / 2),
-                font_at(s.legend, HPos::Left, VPos::Center),
-            ))?;
-        }
+        category_legend(&legend_area, &present, &s)?;
         Ok(())
     }
 }

@@ -2,13 +2,14 @@
 //! of small multiples with a label per panel.
 
 use crate::error::{Error, Result};
+#[allow(unused_imports)]
+use crate::plot::pen::{stroke, stroke_data, Clip, Target};
 use crate::plot::render::*;
 use crate::plot::style::*;
 #[allow(unused_imports)]
 use crate::plot::style::{BLACK, BLUE, YELLOW};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 use std::path::Path;
 
 /// One orbit: the journal's path in the y–z plane. Drawn with z horizontal and y vertical
@@ -159,10 +160,13 @@ pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
         .panels
         .iter()
         .map(|p| XyPanel {
-            title: match (p.label.is_empty(), p.verdict.is_empty()) {
-                (false, false) => format!("{} — {}", p.label, p.verdict),
-                (false, true) => p.label.clone(),
-                (true, _) => p.verdict.clone(),
+            title: {
+                let head = match (p.label.is_empty(), p.verdict.is_empty()) {
+                    (false, false) => format!("{} — {}", p.label, p.verdict),
+                    (false, true) => p.label.clone(),
+                    (true, _) => p.verdict.clone(),
+                };
+                format!("{head}  ({} points)", p.x.len())
             },
             x: p.x.clone(),
             y: p.y.clone(),
@@ -232,7 +236,7 @@ impl Figure for XyGrid {
         (cols as u32 * PANEL_W, rows as u32 * PANEL_H + title)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DResult<DB> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, tgt: Target) -> DResult<DB> {
         let s = self.sizes();
         let body = title_band(root, &self.title, &SIZES)?;
         let (rows, cols) = grid_dims(self.panels.len(), self.cols);
@@ -329,7 +333,7 @@ impl Figure for XyGrid {
                 .draw()?;
             if p.line {
                 let pts: Vec<(f64, f64)> = p.x.iter().copied().zip(p.y.iter().copied()).collect();
-                ch.draw_series(LineSeries::new(pts, BLUE.stroke_width(2)))?;
+                stroke_data(&ch, pts, BLUE, 2, None, tgt)?;
                 ch.draw_series(
                     p.mark_x
                         .iter()
@@ -337,18 +341,24 @@ impl Figure for XyGrid {
                         .map(|(&x, &y)| Circle::new((x, y), 4, BLACK.filled())),
                 )?;
             } else {
-                let r = if p.x.len() > 2000 { 1 } else { 2 };
+                // Few distinct points (periodic motion) are drawn large enough to see.
+                let mut distinct: Vec<(i64, i64)> =
+                    p.x.iter()
+                        .zip(&p.y)
+                        .map(|(&x, &y)| ((x / hx * 500.0) as i64, (y / hy * 500.0) as i64))
+                        .collect();
+                distinct.sort_unstable();
+                distinct.dedup();
+                let r = match distinct.len() {
+                    0..=64 => 5,
+                    65..=2000 => 2,
+                    _ => 1,
+                };
                 ch.draw_series(
                     p.x.iter()
                         .zip(&p.y)
                         .map(|(&x, &y)| Circle::new((x, y), r, BLUE.filled())),
                 )?;
-                // Point count, bottom right: "n = 200".
-                ch.plotting_area().strip_coord_spec().draw(&Text::new(
-                    format!("{} points", p.x.len()),
-                    (pw as i32 - 6, ph as i32 - 6),
-                    font_at(s.annotation, HPos::Right, VPos::Bottom).color(&GREY),
-                ))?;
             }
         }
         Ok(())
