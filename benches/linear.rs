@@ -6,7 +6,8 @@ use rotorfault::model::{Case, LinearSupport, Model};
 use std::hint::black_box;
 
 fn seed() -> Model {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/ma2013.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/ma2013.toml")).unwrap();
     let case: Case = toml::from_str(&text).unwrap();
     Model::from_case(&case).unwrap()
 }
@@ -14,7 +15,14 @@ fn seed() -> Model {
 fn bench(c: &mut Criterion) {
     let model = seed();
     c.bench_function("modal seed rig 1680 rpm", |b| {
-        b.iter(|| modal(black_box(&model), 1680.0 * std::f64::consts::PI / 30.0, LinearSupport::Contact).unwrap())
+        b.iter(|| {
+            modal(
+                black_box(&model),
+                1680.0 * std::f64::consts::PI / 30.0,
+                LinearSupport::Contact,
+            )
+            .unwrap()
+        })
     });
     let speeds: Vec<f64> = (0..200).map(|i| 50.0 * i as f64).collect();
     let mut g = c.benchmark_group("campbell");

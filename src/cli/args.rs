@@ -5,7 +5,11 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "rotorfault", version, about = "Nonlinear rotordynamics with faults: FE rotor models, exact piecewise-linear solvers, and the analyses of the trade.")]
+#[command(
+    name = "rotorfault",
+    version,
+    about = "Nonlinear rotordynamics with faults: FE rotor models, exact piecewise-linear solvers, and the analyses of the trade."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -102,7 +106,11 @@ pub fn parse_step_range(flag: &str, s: &str) -> CliResult<Vec<f64>> {
     }
     let v: Vec<f64> = parts
         .iter()
-        .map(|p| p.trim().parse::<f64>().map_err(|_| bad(&format!("`{p}` is not a number"))))
+        .map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .map_err(|_| bad(&format!("`{p}` is not a number")))
+        })
         .collect::<CliResult<_>>()?;
     let (a, b, step) = (v[0], v[1], v[2]);
     if !(a.is_finite() && b.is_finite() && step.is_finite()) {
@@ -139,7 +147,9 @@ pub fn parse_pair(flag: &str, s: &str) -> CliResult<(f64, f64)> {
 /// Check a speed given on the command line.
 pub fn check_speed(flag: &str, rpm: f64) -> CliResult<f64> {
     if !rpm.is_finite() || rpm < 0.0 {
-        return Err(CliError::usage(format!("{flag} {rpm}: speed must be a finite, non-negative r/min")));
+        return Err(CliError::usage(format!(
+            "{flag} {rpm}: speed must be a finite, non-negative r/min"
+        )));
     }
     Ok(rpm)
 }

@@ -27,7 +27,10 @@ fn regime(common: &CaseArgs) -> LinearSupport {
 }
 
 fn print_json(v: &serde_json::Value) {
-    println!("{}", serde_json::to_string_pretty(v).expect("JSON of plain data"));
+    println!(
+        "{}",
+        serde_json::to_string_pretty(v).expect("JSON of plain data")
+    );
 }
 
 pub fn modal(a: ModalArgs) -> CliResult<()> {
@@ -47,17 +50,21 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
         })).collect::<Vec<_>>(),
         "overdamped": m.overdamped,
     });
-    if let Some(out) = &out {
+    if let Some(out) = out {
         let mut cols = vec![("x_m".to_string(), model.node_x.clone())];
         for (i, md) in modes.iter().enumerate() {
             for (name, d) in [("y", NodeDof::Y), ("z", NodeDof::Z)] {
                 cols.push((
                     format!("mode{}_{name}_re", i + 1),
-                    (1..=model.n_nodes()).map(|n| md.shape[model.dof(n, d)].re).collect(),
+                    (1..=model.n_nodes())
+                        .map(|n| md.shape[model.dof(n, d)].re)
+                        .collect(),
                 ));
                 cols.push((
                     format!("mode{}_{name}_im", i + 1),
-                    (1..=model.n_nodes()).map(|n| md.shape[model.dof(n, d)].im).collect(),
+                    (1..=model.n_nodes())
+                        .map(|n| md.shape[model.dof(n, d)].im)
+                        .collect(),
                 ));
             }
         }
@@ -68,7 +75,10 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
         print_json(&report);
     } else {
         println!("Damped modes of {} at {speed} r/min", model.name);
-        println!("{:>4} {:>12} {:>10} {:>10} {:>9}", "mode", "freq (Hz)", "xi", "log dec", "whirl");
+        println!(
+            "{:>4} {:>12} {:>10} {:>10} {:>9}",
+            "mode", "freq (Hz)", "xi", "log dec", "whirl"
+        );
         for (i, md) in modes.iter().enumerate() {
             println!(
                 "{:>4} {:>12.4} {:>10.5} {:>10.5} {:>9}",
@@ -89,8 +99,11 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
     let out = OutDir::open(a.common.out.as_deref())?;
     let c = linear::critical_speeds_with(&model, lo, hi, regime(&a.common))?;
     let report = json!({ "critical_speeds_rpm": c });
-    if let Some(out) = &out {
-        out.csv("critical_speeds.csv", &[("critical_speed_rpm".into(), c.clone())])?;
+    if let Some(out) = out {
+        out.csv(
+            "critical_speeds.csv",
+            &[("critical_speed_rpm".into(), c.clone())],
+        )?;
         out.finish(&report)?;
     }
     if a.common.json {
@@ -115,24 +128,41 @@ pub fn campbell(a: CampbellArgs) -> CliResult<()> {
         "whirl": c.whirl,
         "critical_speeds_rpm": c.critical_speeds_rpm,
     });
-    if let Some(out) = &out {
+    if let Some(out) = out {
         let n = c.frequencies_hz.iter().map(|f| f.len()).min().unwrap_or(0);
         let mut cols = vec![("speed_rpm".to_string(), c.speeds_rpm.clone())];
         for j in 0..n {
-            cols.push((format!("mode{}_hz", j + 1), c.frequencies_hz.iter().map(|f| f[j]).collect()));
+            cols.push((
+                format!("mode{}_hz", j + 1),
+                c.frequencies_hz.iter().map(|f| f[j]).collect(),
+            ));
             cols.push((
                 format!("mode{}_forward", j + 1),
-                c.whirl.iter().map(|w| if w[j] == linear::Whirl::Forward { 1.0 } else { 0.0 }).collect(),
+                c.whirl
+                    .iter()
+                    .map(|w| {
+                        if w[j] == linear::Whirl::Forward {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
             ));
         }
         out.csv("campbell.csv", &cols)?;
-        // FIGURE: super::figures::campbell(out, &c)?;
+        super::figures::campbell(&out, &c)?;
         out.finish(&report)?;
     }
     if a.common.json {
         print_json(&report);
     } else {
-        println!("Campbell diagram of {}: {} speeds, {} modes", model.name, speeds.len(), a.modes);
+        println!(
+            "Campbell diagram of {}: {} speeds, {} modes",
+            model.name,
+            speeds.len(),
+            a.modes
+        );
         for n in &c.critical_speeds_rpm {
             println!("  1X crossing (critical speed): {n:.1} r/min");
         }
@@ -142,7 +172,11 @@ pub fn campbell(a: CampbellArgs) -> CliResult<()> {
 
 pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
     let speeds = args::parse_step_range("--speeds", &a.speeds)?;
-    let operating = a.operating.as_deref().map(|s| args::parse_pair("--operating", s)).transpose()?;
+    let operating = a
+        .operating
+        .as_deref()
+        .map(|s| args::parse_pair("--operating", s))
+        .transpose()?;
     let (_, model) = build(&a.common)?;
     if a.node == 0 || a.node > model.n_nodes() {
         return Err(CliError::usage(format!(
@@ -163,24 +197,34 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
         "phase_deg": r.phase_deg,
         "peaks": r.peaks,
     });
-    if let Some(out) = &out {
+    if let Some(out) = out {
         out.csv(
             "unbalance_response.csv",
             &[
                 ("speed_rpm".into(), r.speeds_rpm.clone()),
-                ("amplitude_um".into(), r.amplitude.iter().map(|a| a * 1e6).collect()),
+                (
+                    "amplitude_um".into(),
+                    r.amplitude.iter().map(|a| a * 1e6).collect(),
+                ),
                 ("phase_deg".into(), r.phase_deg.clone()),
             ],
         )?;
-        // FIGURE: super::figures::unbalance(out, &r, &format!("node {} {}", a.node, a.dir), operating)?;
+        super::figures::unbalance(&out, &r, &format!("node {} {}", a.node, a.dir), operating)?;
         out.finish(&report)?;
     }
     if a.common.json {
         print_json(&report);
     } else {
-        println!("Unbalance response of {} at node {} ({})", model.name, a.node, a.dir);
+        println!(
+            "Unbalance response of {} at node {} ({})",
+            model.name, a.node, a.dir
+        );
         for p in &r.peaks {
-            print!("  peak {:.1} r/min: {:.3} um", p.speed_rpm, p.amplitude * 1e6);
+            print!(
+                "  peak {:.1} r/min: {:.3} um",
+                p.speed_rpm,
+                p.amplitude * 1e6
+            );
             if let Some(af) = p.amplification_factor {
                 print!(", AF {af:.2}");
             }

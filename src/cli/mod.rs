@@ -3,8 +3,9 @@
 //! to exit codes: 2 for usage and input errors, 1 for runtime failures.
 
 mod args;
-mod output;
+mod figures;
 mod linear_cmds;
+mod output;
 
 use args::{Cli, Command};
 use clap::Parser;

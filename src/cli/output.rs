@@ -12,8 +12,12 @@ pub struct OutDir {
 impl OutDir {
     /// Open (create) the folder when `--out` was given.
     pub fn open(dir: Option<&Path>) -> CliResult<Option<OutDir>> {
-        dir.map(|d| Ok(OutDir { folder: io::RunFolder::create(d)? }))
-            .transpose()
+        dir.map(|d| {
+            Ok(OutDir {
+                folder: io::RunFolder::create(d)?,
+            })
+        })
+        .transpose()
     }
 
     /// Path of a file in the folder.

@@ -18,7 +18,8 @@ pub struct Campbell {
     pub critical_speeds_rpm: Vec<f64>,
 }
 
-/// Campbell diagram over `speeds_rpm` (ascending) with the lowest `n_modes` modes; speeds are
+/// Campbell diagram over `speeds_rpm` (ascending) with the lowest `n_modes` resonant modes
+/// (`ξ <` [`super::modal::RESONANT_DAMPING_MAX`]); speeds are
 /// computed in parallel (each speed is independent, results are in input order).
 pub fn campbell(
     model: &Model,
@@ -31,7 +32,7 @@ pub fn campbell(
         .par_iter()
         .map(|&n| {
             let m = modal(model, n * std::f64::consts::PI / 30.0, sup)?;
-            let modes = &m.modes[..n_modes.min(m.modes.len())];
+            let modes: Vec<_> = m.resonant().take(n_modes).collect();
             Ok((
                 modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
                 modes.iter().map(|m| m.whirl).collect::<Vec<_>>(),

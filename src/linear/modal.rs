@@ -109,12 +109,26 @@ pub fn modal(model: &Model, omega: f64, sup: LinearSupport) -> Result<Modal> {
     })
 }
 
-/// Forward-whirl damped frequencies (rad/s) at spin `omega`, ascending: the cheap kernel of
-/// critical-speed and Campbell computations.
+/// Modes damped beyond this ratio are not resonances: they are counted in modal results but
+/// left out of critical speeds and Campbell diagrams. (API 617 calls a peak critically damped
+/// below AF = 2.5, i.e. ξ ≳ 0.2; the heavily damped roots that gyroscopic coupling turns complex
+/// at high speed have ξ ≈ 1.)
+pub const RESONANT_DAMPING_MAX: f64 = 0.5;
+
+impl Modal {
+    /// The modes with `ξ < RESONANT_DAMPING_MAX`.
+    pub fn resonant(&self) -> impl Iterator<Item = &Mode> {
+        self.modes
+            .iter()
+            .filter(|m| m.damping_ratio < RESONANT_DAMPING_MAX)
+    }
+}
+
+/// Forward-whirl damped frequencies (rad/s) of the resonant modes at spin `omega`, ascending:
+/// the kernel of critical-speed computations.
 pub fn forward_frequencies(model: &Model, omega: f64, sup: LinearSupport) -> Result<Vec<f64>> {
     Ok(modal(model, omega, sup)?
-        .modes
-        .iter()
+        .resonant()
         .filter(|m| m.whirl == Whirl::Forward)
         .map(|m| m.eigenvalue.im)
         .collect())
