@@ -1,1 +1,10 @@
-//! placeholder
+//! Nonlinear analyses of sampled signals: pure functions, independent of the solver.
+//!
+//! * [`spectrum`]: one-sided amplitude spectrum on an order axis (1X = running speed), peaks,
+//!   cascades for waterfalls.
+
+pub mod spectrum;
+
+pub use spectrum::{
+    amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer, Window,
+};
