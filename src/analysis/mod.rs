@@ -8,3 +8,5 @@ pub mod spectrum;
 pub use spectrum::{
     amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer, Window,
 };
+pub mod zero_one;
+pub use zero_one::{zero_one_test, ZeroOne};

@@ -1,0 +1,133 @@
+//! The 0–1 test: K ≈ 0 for periodic and quasi-periodic sequences, K ≈ 1 for chaotic maps.
+
+use rotorfault::analysis::zero_one::{frequencies, zero_one_test, SplitMix64, MIN_SAMPLES, N_C};
+use std::f64::consts::PI;
+
+fn logistic(r: f64, n: usize) -> Vec<f64> {
+    let mut x = 0.3;
+    for _ in 0..2000 {
+        x = r * x * (1.0 - x);
+    }
+    (0..n)
+        .map(|_| {
+            x = r * x * (1.0 - x);
+            x
+        })
+        .collect()
+}
+
+fn henon(n: usize) -> Vec<[f64; 2]> {
+    let (a, b) = (1.4, 0.3);
+    let (mut x, mut y) = (0.1, 0.1);
+    for _ in 0..1000 {
+        (x, y) = (1.0 - a * x * x + y, b * x);
+    }
+    (0..n)
+        .map(|_| {
+            (x, y) = (1.0 - a * x * x + y, b * x);
+            [x, y]
+        })
+        .collect()
+}
+
+const GOLDEN: f64 = 0.618_033_988_749_894_9;
+
+#[test]
+fn splitmix64_matches_reference_stream() {
+    // Reference values of splitmix64 seeded with 0 (Vigna's C implementation).
+    let mut r = SplitMix64::new(0);
+    assert_eq!(r.next_u64(), 0xe220_a839_7b1d_cdaf);
+    assert_eq!(r.next_u64(), 0x6e78_9e6a_a1b9_65f4);
+    assert_eq!(r.next_u64(), 0x06c4_5d18_8009_454f);
+}
+
+#[test]
+fn frequencies_are_deterministic_and_in_range() {
+    let c = frequencies();
+    assert_eq!(c.len(), N_C);
+    assert_eq!(c, frequencies());
+    assert!(c.iter().all(|&c| c > PI / 5.0 && c < 4.0 * PI / 5.0));
+    // Spread over the interval, not clumped.
+    let lo = c.iter().filter(|&&c| c < PI / 2.0).count();
+    assert!((35..=65).contains(&lo), "{lo}");
+}
+
+#[test]
+fn logistic_chaos_gives_k_near_one() {
+    for r in [3.97, 4.0] {
+        let z = zero_one_test(&logistic(r, 3000)).unwrap();
+        println!(
+            "logistic r = {r}: K = {:.4} quartiles {:?}",
+            z.k, z.k_quartiles
+        );
+        assert!(z.k > 0.9, "r = {r}: K = {}", z.k);
+    }
+}
+
+#[test]
+fn henon_chaos_gives_k_near_one() {
+    let x: Vec<f64> = henon(3000).iter().map(|p| p[0]).collect();
+    let z = zero_one_test(&x).unwrap();
+    println!("Hénon: K = {:.4}", z.k);
+    assert!(z.k > 0.9, "K = {}", z.k);
+}
+
+#[test]
+fn logistic_period_four_gives_k_near_zero() {
+    let x = logistic(3.5, 3000);
+    // It is period 4 indeed.
+    assert!((x[100] - x[104]).abs() < 1e-12 && (x[100] - x[102]).abs() > 0.01);
+    let z = zero_one_test(&x).unwrap();
+    println!("logistic r = 3.5: K = {:.4}", z.k);
+    assert!(z.k < 0.1, "K = {}", z.k);
+}
+
+#[test]
+fn periodic_sequence_gives_k_near_zero() {
+    let x: Vec<f64> = (0..2000)
+        .map(|k| {
+            1.0 + (2.0 * PI * k as f64 / 5.0).cos()
+                + 0.3 * (2.0 * PI * k as f64 * 2.0 / 5.0 + 1.0).sin()
+        })
+        .collect();
+    let z = zero_one_test(&x).unwrap();
+    println!("P5: K = {:.4}", z.k);
+    assert!(z.k < 0.1, "K = {}", z.k);
+}
+
+#[test]
+fn quasi_periodic_sequence_gives_k_near_zero() {
+    // Once-per-revolution samples of a motion with frequencies 1 and the golden ratio: a
+    // rotation by the golden ratio on the circle.
+    let x: Vec<f64> = (0..3000)
+        .map(|k| {
+            let t = 2.0 * PI * GOLDEN * k as f64;
+            0.2 + t.cos() + 0.4 * (2.0 * t + 0.5).sin()
+        })
+        .collect();
+    let z = zero_one_test(&x).unwrap();
+    println!("quasi-periodic: K = {:.4}", z.k);
+    assert!(z.k < 0.1, "K = {}", z.k);
+}
+
+#[test]
+fn short_or_bad_records_are_undetermined() {
+    assert!(zero_one_test(&logistic(4.0, MIN_SAMPLES - 1)).is_none());
+    assert!(zero_one_test(&logistic(4.0, MIN_SAMPLES)).is_some());
+    let mut x = logistic(4.0, 2000);
+    x[7] = f64::NAN;
+    assert!(zero_one_test(&x).is_none());
+}
+
+#[test]
+fn constant_sequence_is_regular() {
+    let z = zero_one_test(&vec![0.37; 1500]).unwrap();
+    assert!(z.constant);
+    assert_eq!(z.k, 0.0);
+}
+
+#[test]
+fn result_is_deterministic() {
+    let x = logistic(3.9, 1500);
+    assert_eq!(zero_one_test(&x), zero_one_test(&x));
+}
