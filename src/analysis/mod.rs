@@ -10,3 +10,5 @@ pub use spectrum::{
 };
 pub mod zero_one;
 pub use zero_one::{zero_one_test, ZeroOne};
+pub mod poincare;
+pub use poincare::{PoincareAnalysis, PoincareOptions};
