@@ -12,3 +12,5 @@ pub mod zero_one;
 pub use zero_one::{zero_one_test, ZeroOne};
 pub mod poincare;
 pub use poincare::{PoincareAnalysis, PoincareOptions};
+pub mod floquet;
+pub use floquet::{classify_multipliers, Bifurcation, FloquetClassification, FloquetOptions};
