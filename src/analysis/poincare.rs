@@ -39,8 +39,13 @@
 //! `centroid_shift = |c_B − c_A| / scale` and `spread_ratio = s_B / s_A`. A stationary motion
 //! (periodic, quasi-periodic, chaotic) has `centroid_shift → 0` (as 1/N or 1/√N) and
 //! `spread_ratio → 1`; a sequence converging to (or diverging from) an orbit has neither.
-//! `drifting` is set when `centroid_shift > DRIFT_TOL` or `spread_ratio` is outside
-//! `[1/SPREAD_RATIO_TOL, SPREAD_RATIO_TOL]`.
+//! A difference between halves is only a drift when it is a **trend**: splitting the record into
+//! quarters `Q1..Q4`, the quarter centroids approach the last one monotonically
+//! (`|c_1 − c_4| > |c_2 − c_4| > |c_3 − c_4|`, `centroid_trend`), or the quarter spreads change
+//! monotonically (`spread_trend`). A short record of a high-period or chaotic motion has
+//! halves that differ by sampling alone, without a trend. `drifting` is set when
+//! (`centroid_shift > DRIFT_TOL` and `centroid_trend`) or (`spread_ratio` outside
+//! `[1/SPREAD_RATIO_TOL, SPREAD_RATIO_TOL]` and `spread_trend`).
 //!
 //! # Closed-curve test (quasi-periodic evidence)
 //! On the first two coordinates, with at least [`MIN_CURVE_POINTS`] distinct points: order the
@@ -163,6 +168,10 @@ pub struct PoincareAnalysis {
     pub centroid_shift: f64,
     /// Spread of the second half over spread of the first.
     pub spread_ratio: f64,
+    /// The quarter centroids approach the last quarter's monotonically.
+    pub centroid_trend: bool,
+    /// The quarter spreads change monotonically.
+    pub spread_trend: bool,
     /// The sequence is still changing (see the module documentation).
     pub drifting: bool,
     /// Closed-curve test (needs `dim ≥ 2` and [`MIN_CURVE_POINTS`] distinct points).
@@ -345,6 +354,20 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
         1.0
     };
 
+    // Quarters: is the change a trend or a fluctuation?
+    let trending = if n >= 8 {
+        let q: Vec<(Vec<f64>, f64)> = (0..4)
+            .map(|i| centroid_spread(&points[i * n / 4..(i + 1) * n / 4], dim))
+            .collect();
+        let d: Vec<f64> = (0..3).map(|i| dist_slice(&q[i].0, &q[3].0)).collect();
+        let centroid_trend = d[0] > d[1] && d[1] > d[2];
+        let s: Vec<f64> = q.iter().map(|x| x.1).collect();
+        let spread_trend = s.windows(2).all(|w| w[1] < w[0]) || s.windows(2).all(|w| w[1] > w[0]);
+        (centroid_trend, spread_trend)
+    } else {
+        (true, true)
+    };
+
     let (period, drifting) = match candidate {
         Some(m) => {
             let drifting = class_drift > opts.rel_tol;
@@ -352,9 +375,9 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
         }
         None => (
             None,
-            centroid_shift > DRIFT_TOL
-                || spread_ratio.is_nan()
-                || spread_ratio.ln().abs() > SPREAD_RATIO_TOL.ln(),
+            (centroid_shift > DRIFT_TOL && trending.0)
+                || ((spread_ratio.is_nan() || spread_ratio.ln().abs() > SPREAD_RATIO_TOL.ln())
+                    && trending.1),
         ),
     };
 
@@ -387,6 +410,8 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
         class_drift,
         centroid_shift,
         spread_ratio,
+        centroid_trend: trending.0,
+        spread_trend: trending.1,
         drifting,
         curve,
         orbit_points,
