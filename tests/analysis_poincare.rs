@@ -241,3 +241,27 @@ proptest! {
         prop_assert_eq!(a.distinct, n);
     }
 }
+
+#[test]
+fn initial_transient_is_excluded_from_the_period() {
+    // 40 revolutions decaying onto a P2 orbit (multiplier 0.6), then 400 settled ones.
+    let pts: Vec<[f64; 2]> = (0..440)
+        .map(|k| {
+            let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let t = 0.6f64.powi(k);
+            [0.5 * side + t, 0.2 - 0.3 * t]
+        })
+        .collect();
+    let a = analyse(
+        &pts,
+        &PoincareOptions {
+            scale: Some(1.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(a.period, Some(2), "{a:?}");
+    assert_eq!(a.distinct, 2);
+    // 0.6^k·(1 − 0.36) ≤ 1e-4 from k = 18 on.
+    assert!((17..=19).contains(&a.settled_from), "{}", a.settled_from);
+}

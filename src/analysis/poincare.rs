@@ -16,20 +16,23 @@
 //!
 //! # Period
 //! The period is the smallest `n ≤ max_period` with at least [`MIN_REPEATS`] repetitions in the
-//! record (`N ≥ MIN_REPEATS · n`) such that
+//! record (`N ≥ MIN_REPEATS · n`) such that, over the last `W = max(N/2, MIN_REPEATS·n)` samples,
 //!
 //! ```text
-//! r_n = max_{0 ≤ k < N−n} |p_{k+n} − p_k| ≤ tol          (recurrence residual)
+//! r_n = max_{N−W ≤ k < N−n} |p_{k+n} − p_k| ≤ tol          (recurrence residual)
 //! ```
 //!
-//! **and** the orbit points do not move between the two halves of the record (slow drift per
-//! revolution below `tol` would pass the first test):
+//! The recurrence is then followed back to where it first holds (`settled_from`): an initial
+//! transient the caller did not discard is excluded; `distinct` counts the window `W` (the
+//! start of the settled part may still be up to `tol/(1−|μ|)` from the orbit).
+//! The period must also pass a drift check: the orbit points must not move between the two
+//! halves of the settled part (a slow drift per revolution below `tol` passes the first test):
 //!
 //! ```text
 //! class drift = max_j |mean_{first half}(p_k : k ≡ j mod n) − mean_{second half}(…)| ≤ tol,
 //! ```
 //!
-//! the halves each holding a whole number of periods. A candidate that recurs but drifts (the
+//! the halves of the settled part each holding a whole number of periods. A candidate that recurs but drifts (the
 //! signature of a slow transient near a bifurcation, e.g. a decaying flip that looks like P2)
 //! is reported as [`PoincareAnalysis::candidate_period`] with `drifting = true`, not as a period.
 //!
@@ -148,7 +151,8 @@ pub struct PoincareAnalysis {
     pub scale: f64,
     /// Relative tolerance used.
     pub rel_tol: f64,
-    /// Distinct points (greedy clusters of radius `tol`); a lower bound if `distinct_capped`.
+    /// Distinct points (greedy clusters of radius `tol`) of the recurrence window (the whole
+    /// record without a candidate period); a lower bound if `distinct_capped`.
     pub distinct: usize,
     /// The count reached [`MAX_DISTINCT`].
     pub distinct_capped: bool,
@@ -156,6 +160,9 @@ pub struct PoincareAnalysis {
     pub period: Option<usize>,
     /// The smallest `n` whose recurrence residual is within tolerance (even if drifting).
     pub candidate_period: Option<usize>,
+    /// First sample of the settled part: from here on `|p_{k+n} − p_k| ≤ tol` for the candidate
+    /// period (0 without a candidate).
+    pub settled_from: usize,
     /// Largest period searched: `min(max_period, n_samples / MIN_REPEATS)`.
     pub max_period_searched: usize,
     /// The `n` of least recurrence residual among those searched (the candidate if any).
@@ -278,26 +285,14 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
     let tol = opts.rel_tol * scale;
     let rel = |x: f64| if scale > 0.0 { x / scale } else { 0.0 };
 
-    // Distinct points: greedy clusters represented by their first member.
-    let mut reps: Vec<usize> = Vec::new();
-    let mut distinct_capped = false;
-    for k in 0..n {
-        if !reps.iter().any(|&r| dist(&points[r], &points[k]) <= tol) {
-            if reps.len() == MAX_DISTINCT {
-                distinct_capped = true;
-                break;
-            }
-            reps.push(k);
-        }
-    }
-
-    // Recurrence residuals.
+    // Recurrence residuals over the last max(N/2, MIN_REPEATS·m) samples.
     let n_max = opts.max_period.min(n / MIN_REPEATS);
     let mut best_n = 1;
     let mut best_r = f64::INFINITY;
     let mut candidate = None;
     for m in 1..=n_max {
-        let r = (0..n - m)
+        let from = n - (n / 2).max(MIN_REPEATS * m);
+        let r = (from..n - m)
             .map(|k| dist(&points[k + m], &points[k]))
             .fold(0.0_f64, f64::max);
         if r < best_r {
@@ -315,22 +310,52 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
         best_r = f64::NAN;
     }
 
-    // Class drift of best_n between two halves holding whole periods.
+    // Where the recurrence starts to hold: the settled part [settled_from, N).
+    let settled_from = match candidate {
+        Some(m) => {
+            let mut s = n - (n / 2).max(MIN_REPEATS * m);
+            while s > 0 && dist(&points[s - 1 + m], &points[s - 1]) <= tol {
+                s -= 1;
+            }
+            s
+        }
+        None => 0,
+    };
+
+    // Distinct points of the recurrence window (the whole record without a candidate): greedy
+    // clusters represented by their first member.
+    let count_from = candidate.map_or(0, |m| n - (n / 2).max(MIN_REPEATS * m));
+    let mut reps: Vec<usize> = Vec::new();
+    let mut distinct_capped = false;
+    for k in count_from..n {
+        if !reps.iter().any(|&r| dist(&points[r], &points[k]) <= tol) {
+            if reps.len() == MAX_DISTINCT {
+                distinct_capped = true;
+                break;
+            }
+            reps.push(k);
+        }
+    }
+
+    // Class drift of best_n between the two halves of the settled part, each holding whole
+    // periods.
     let class_drift = if n_max == 0 {
         f64::NAN
     } else {
         let m = best_n;
-        let h = (n / 2) / m * m;
-        let start_b = (n - h) / m * m;
+        let len = n - settled_from;
+        let h = (len / 2) / m * m;
+        let start_a = settled_from;
+        let start_b = settled_from + (len - h) / m * m;
         let mut worst = 0.0_f64;
         let mut ma = vec![0.0; dim];
         let mut mb = vec![0.0; dim];
+        let reps_per_half = (h / m) as f64;
         for j in 0..m {
             ma.iter_mut().for_each(|x| *x = 0.0);
             mb.iter_mut().for_each(|x| *x = 0.0);
-            let reps_per_half = (h / m) as f64;
             for q in 0..h / m {
-                let pa = points[q * m + j].as_ref();
+                let pa = points[start_a + q * m + j].as_ref();
                 let pb = points[start_b + q * m + j].as_ref();
                 for i in 0..dim {
                     ma[i] += pa[i] / reps_per_half;
@@ -405,6 +430,7 @@ pub fn analyse<P: AsRef<[f64]>>(points: &[P], opts: &PoincareOptions) -> Result<
         period,
         candidate_period: candidate,
         max_period_searched: n_max,
+        settled_from,
         best_n,
         recurrence_residual: rel(best_r),
         class_drift,
