@@ -1,6 +1,8 @@
 //! The 0–1 test: K ≈ 0 for periodic and quasi-periodic sequences, K ≈ 1 for chaotic maps.
 
-use rotorfault::analysis::zero_one::{frequencies, zero_one_test, SplitMix64, MIN_SAMPLES, N_C};
+use rotorfault::analysis::zero_one::{
+    frequencies, mean_square_displacement, zero_one_test, SplitMix64, MIN_SAMPLES, N_C,
+};
 use std::f64::consts::PI;
 
 fn logistic(r: f64, n: usize) -> Vec<f64> {
@@ -130,4 +132,49 @@ fn constant_sequence_is_regular() {
 fn result_is_deterministic() {
     let x = logistic(3.9, 1500);
     assert_eq!(zero_one_test(&x), zero_one_test(&x));
+}
+
+/// The oracle: the direct O(N · n_cut) sum of the mean-square displacement.
+fn msd_naive(phi: &[f64], c: f64, n_cut: usize) -> Vec<f64> {
+    let n = phi.len();
+    let mut p = vec![0.0; n + 1];
+    let mut q = vec![0.0; n + 1];
+    for j in 1..=n {
+        p[j] = p[j - 1] + phi[j - 1] * (j as f64 * c).cos();
+        q[j] = q[j - 1] + phi[j - 1] * (j as f64 * c).sin();
+    }
+    (1..=n_cut)
+        .map(|lag| {
+            (1..=n - lag)
+                .map(|j| (p[j + lag] - p[j]).powi(2) + (q[j + lag] - q[j]).powi(2))
+                .sum::<f64>()
+                / (n - lag) as f64
+        })
+        .collect()
+}
+
+#[test]
+fn fft_mean_square_displacement_matches_direct_sum() {
+    let chaotic = logistic(4.0, 1500);
+    let regular: Vec<f64> = (0..1337).map(|k| 2.0 + (0.7 * k as f64).cos()).collect();
+    for (phi, c) in [
+        (&chaotic, 1.1),
+        (&chaotic, 2.3),
+        (&regular, 0.7),
+        (&regular, 1.9),
+    ] {
+        let n_cut = phi.len() / 10;
+        let fast = mean_square_displacement(phi, c, n_cut);
+        let slow = msd_naive(phi, c, n_cut);
+        let scale = slow.iter().copied().fold(0.0_f64, f64::max);
+        let err = fast
+            .iter()
+            .zip(&slow)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0_f64, f64::max);
+        assert!(
+            err <= 1e-9 * scale,
+            "c = {c}: err {err:e} vs scale {scale:e}"
+        );
+    }
 }

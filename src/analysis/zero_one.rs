@@ -30,8 +30,9 @@
 //! for regular dynamics too; the median removes them.
 //!
 //! Limits: the test **cannot tell periodic from quasi-periodic** motion (both give 0). It needs
-//! long records: below [`MIN_SAMPLES`] samples the result is `None`. The cost is
-//! `O(N_C · N · N/10)`; records longer than [`MAX_SAMPLES`] are cut to their last
+//! long records: below [`MIN_SAMPLES`] samples the result is `None`. The mean-square
+//! displacement is computed by FFT autocorrelation, `O(N_C · N log N)`
+//! ([`mean_square_displacement`]); records longer than [`MAX_SAMPLES`] are cut to their last
 //! [`MAX_SAMPLES`] samples. Oversampled continuous-time data must not be used (the test is meant
 //! for maps; once-per-revolution samples are right).
 //!
@@ -42,15 +43,19 @@
 //!   *SIAM J. Appl. Dyn. Syst.* 8(1) (2009) 129–145.
 
 use rayon::prelude::*;
+use realfft::num_complex::Complex;
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Fewest samples for the test. Gottwald & Melbourne (2009) use N ≥ 1000 and show that shorter
 /// records make the median K unreliable for weakly chaotic and quasi-periodic data.
 pub const MIN_SAMPLES: usize = 1000;
 
-/// Longest record used (its last samples); caps the O(N²) cost at ~10⁸ operations per `c`.
-pub const MAX_SAMPLES: usize = 10_000;
+/// Longest record used (its last samples). Longer records add nothing to a test that is already
+/// decisive at 10⁴ points (K → 0 or 1 as N grows), and the cap bounds the cost of sweeps.
+pub const MAX_SAMPLES: usize = 100_000;
 
 /// Number of random frequencies `c` (Gottwald & Melbourne 2009 use 100).
 pub const N_C: usize = 100;
@@ -133,11 +138,15 @@ pub fn zero_one_test(phi: &[f64]) -> Option<ZeroOne> {
         });
     }
     let cs = frequencies();
+    let plans = Plans::new(n);
     let mut kc: Vec<f64> = cs
         .par_iter()
         .map_init(
-            || (vec![0.0; n + 1], vec![0.0; n + 1], vec![0.0; n_cut]),
-            |(p, q, d), &c| k_of_c(phi, mean, c, n_cut, p, q, d),
+            || (Scratch::new(&plans, n), vec![0.0; n_cut]),
+            |(scratch, m), &c| {
+                mean_square_displacement_into(phi, c, &plans, scratch, m);
+                k_of_msd(m, mean, c)
+            },
         )
         .collect();
     kc.sort_by(f64::total_cmp);
@@ -160,39 +169,131 @@ fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// `K_c` for one frequency, with caller-provided buffers (`p`, `q`: N+1, `d`: n_cut).
-fn k_of_c(
-    phi: &[f64],
-    mean: f64,
-    c: f64,
-    n_cut: usize,
-    p: &mut [f64],
-    q: &mut [f64],
-    d: &mut [f64],
-) -> f64 {
-    let n = phi.len();
-    // p[j], q[j] = sums up to j (p[0] = 0); angles by direct evaluation (no drift of a rotation
-    // recurrence over 10⁴ steps).
-    p[0] = 0.0;
-    q[0] = 0.0;
-    for j in 1..=n {
-        let (s, co) = (j as f64 * c).sin_cos();
-        p[j] = p[j - 1] + phi[j - 1] * co;
-        q[j] = q[j - 1] + phi[j - 1] * s;
-    }
-    let one_minus_cos_c = 1.0 - c.cos();
-    for lag in 1..=n_cut {
-        let mut acc = 0.0;
-        for j in 1..=n - lag {
-            let dp = p[j + lag] - p[j];
-            let dq = q[j + lag] - q[j];
-            acc += dp * dp + dq * dq;
+/// FFT plans for records of `n` samples (correlations zero-padded to a power of two ≥ 2n).
+struct Plans {
+    n: usize,
+    fwd: Arc<dyn RealToComplex<f64>>,
+    inv: Arc<dyn ComplexToReal<f64>>,
+}
+
+impl Plans {
+    fn new(n: usize) -> Self {
+        let len = (2 * n).next_power_of_two();
+        let mut planner = RealFftPlanner::<f64>::new();
+        Self {
+            n,
+            fwd: planner.plan_fft_forward(len),
+            inv: planner.plan_fft_inverse(len),
         }
-        let m = acc / (n - lag) as f64;
-        let v_osc = mean * mean * (1.0 - (lag as f64 * c).cos()) / one_minus_cos_c;
-        d[lag - 1] = m - v_osc;
     }
-    correlation_with_index(d)
+}
+
+/// Per-thread buffers: nothing is allocated per frequency.
+struct Scratch {
+    p: Vec<f64>,
+    q: Vec<f64>,
+    sq: Vec<f64>,
+    pad: Vec<f64>,
+    spec: Vec<Complex<f64>>,
+    corr: Vec<f64>,
+    cross: Vec<f64>,
+    fwd_scratch: Vec<Complex<f64>>,
+    inv_scratch: Vec<Complex<f64>>,
+}
+
+impl Scratch {
+    fn new(plans: &Plans, n: usize) -> Self {
+        Self {
+            p: vec![0.0; n],
+            q: vec![0.0; n],
+            sq: vec![0.0; n + 1],
+            pad: plans.fwd.make_input_vec(),
+            spec: plans.fwd.make_output_vec(),
+            corr: plans.inv.make_output_vec(),
+            cross: vec![0.0; n],
+            fwd_scratch: plans.fwd.make_scratch_vec(),
+            inv_scratch: plans.inv.make_scratch_vec(),
+        }
+    }
+
+    /// Adds the autocorrelation `Σ_j x_j x_{j+lag}` of `x` (for lags 0..out.len()) to `out`.
+    fn add_autocorrelation(&mut self, plans: &Plans, which_q: bool) {
+        let x = if which_q { &self.q } else { &self.p };
+        self.pad[..x.len()].copy_from_slice(x);
+        self.pad[x.len()..].iter_mut().for_each(|v| *v = 0.0);
+        plans
+            .fwd
+            .process_with_scratch(&mut self.pad, &mut self.spec, &mut self.fwd_scratch)
+            .expect("buffer sizes from the plan");
+        for z in self.spec.iter_mut() {
+            *z = Complex::new(z.norm_sqr(), 0.0);
+        }
+        plans
+            .inv
+            .process_with_scratch(&mut self.spec, &mut self.corr, &mut self.inv_scratch)
+            .expect("buffer sizes from the plan");
+        let scale = 1.0 / self.corr.len() as f64;
+        for (o, &r) in self.cross.iter_mut().zip(&self.corr) {
+            *o += r * scale;
+        }
+    }
+}
+
+/// The mean-square displacement `M_c(n)`, `n = 1..=n_cut`, of the translation variables of
+/// `phi` (module documentation), before the regularisation. Computed in O(N log N) from
+/// `Σ_j |z_{j+n} − z_j|² = Σ_{j≥n} |z_j|² + Σ_{j<N−n} |z_j|² − 2 Re Σ_j z̄_j z_{j+n}`
+/// (`z = p + iq`), the last sum by zero-padded FFT autocorrelation; tested against the direct
+/// O(N · n_cut) sum.
+pub fn mean_square_displacement(phi: &[f64], c: f64, n_cut: usize) -> Vec<f64> {
+    let n = phi.len();
+    assert!(n_cut < n, "n_cut must be below the record length");
+    let plans = Plans::new(n);
+    let mut scratch = Scratch::new(&plans, n);
+    let mut out = vec![0.0; n_cut];
+    mean_square_displacement_into(phi, c, &plans, &mut scratch, &mut out);
+    out
+}
+
+fn mean_square_displacement_into(
+    phi: &[f64],
+    c: f64,
+    plans: &Plans,
+    s: &mut Scratch,
+    out: &mut [f64],
+) {
+    let n = plans.n;
+    debug_assert_eq!(phi.len(), n);
+    // p_c(j), q_c(j) for j = 1..N stored at index j − 1; angles by direct evaluation (no drift
+    // of a rotation recurrence over 10⁴ steps).
+    let (mut pa, mut qa) = (0.0, 0.0);
+    s.sq[0] = 0.0;
+    for (j, &x) in phi.iter().enumerate() {
+        let (sn, co) = ((j + 1) as f64 * c).sin_cos();
+        pa += x * co;
+        qa += x * sn;
+        s.p[j] = pa;
+        s.q[j] = qa;
+        s.sq[j + 1] = s.sq[j] + pa * pa + qa * qa;
+    }
+    s.cross.iter_mut().for_each(|v| *v = 0.0);
+    s.add_autocorrelation(plans, false);
+    s.add_autocorrelation(plans, true);
+    let total = s.sq[n];
+    for (i, m) in out.iter_mut().enumerate() {
+        let lag = i + 1;
+        let sum = (total - s.sq[lag]) + s.sq[n - lag] - 2.0 * s.cross[lag];
+        *m = sum.max(0.0) / (n - lag) as f64;
+    }
+}
+
+/// `K_c` from `M_c(1..=n_cut)`: subtract the oscillatory term, correlate with the lag.
+fn k_of_msd(m: &mut [f64], mean: f64, c: f64) -> f64 {
+    let one_minus_cos_c = 1.0 - c.cos();
+    for (i, d) in m.iter_mut().enumerate() {
+        let lag = (i + 1) as f64;
+        *d -= mean * mean * (1.0 - (lag * c).cos()) / one_minus_cos_c;
+    }
+    correlation_with_index(m)
 }
 
 /// Pearson correlation of `d` with `(1, 2, …, len)`; 0 when `d` has no variance.
