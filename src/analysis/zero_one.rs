@@ -53,9 +53,11 @@ use std::sync::Arc;
 /// records make the median K unreliable for weakly chaotic and quasi-periodic data.
 pub const MIN_SAMPLES: usize = 1000;
 
-/// Longest record used (its last samples). Longer records add nothing to a test that is already
-/// decisive at 10⁴ points (K → 0 or 1 as N grows), and the cap bounds the cost of sweeps.
-pub const MAX_SAMPLES: usize = 100_000;
+/// Longest record used (its last samples). The test is already decisive at 10⁴ points (K tends
+/// to 0 or 1 as N grows); 2·10⁴ bounds one run's test to ~0.15 s on two cores (scaled from the
+/// 3000-point benchmark, 20 ms, not measured at 2·10⁴), which bounds the cost per point of a
+/// sweep.
+pub const MAX_SAMPLES: usize = 20_000;
 
 /// Number of random frequencies `c` (Gottwald & Melbourne 2009 use 100).
 pub const N_C: usize = 100;
