@@ -21,5 +21,6 @@ pub mod linear;
 pub mod model;
 pub mod plot;
 pub mod solve;
+pub mod sweep;
 
 pub use error::{Error, Result};
