@@ -1,5 +1,191 @@
 //! Time integration of piecewise-affine systems.
+//!
+//! ```text
+//! M ü + D_r u̇ + K_r u = f_r + Re(f_h e^{iΩt}),   r = regime of s = wᵀu (see [`PiecewiseSystem`])
+//! ```
+//!
+//! * [`Method::Exact`] (default): the event-driven exact propagator ([`exact`]), closed-form
+//!   motion inside each regime in modal coordinates, switches located on the closed form by a
+//!   branch-and-bound search that does not miss grazing double crossings.
+//! * [`Method::Newmark`]: average-acceleration Newmark-β ([`newmark`]) with switch location by
+//!   re-stepping, the reference method of the field.
+//!
+//! Both are *steppers with events*: [`ExactStepper::step`] / [`NewmarkStepper::step`] advance to
+//! the next output instant `t₀ + k·dt` or stop at a switch, returning a [`StepEvent`].
+//! [`simulate`] drives either over a run and records chosen DOFs. Tangent dynamics (Lyapunov
+//! exponent, monodromy matrix) are in [`tangent`]; initial states in [`initial`].
 
+pub mod catalogue;
+pub mod exact;
+pub mod initial;
+pub mod modal;
+pub mod newmark;
 pub mod system;
+pub mod tangent;
 
+pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
+pub use initial::{initial_state, static_equilibrium, Initial};
+pub use newmark::{NewmarkIntegrator, NewmarkStepper};
 pub use system::PiecewiseSystem;
+pub use tangent::{Lyapunov, LyapunovOptions, Monodromy};
+
+use crate::error::{Error, Result};
+
+/// Integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Method {
+    /// Exact event-driven propagator (the default).
+    #[default]
+    Exact,
+    /// Newmark-β, average acceleration, nominal `steps_per_period` steps per forcing period
+    /// (rounded up so that the step divides the output step).
+    Newmark { steps_per_period: usize },
+}
+
+/// Options of one run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Start time (s). Default 0. The harmonic load is `Re(f_h e^{iΩt})` in absolute time.
+    pub t0: f64,
+    /// Stepper options; `step.dt` is the output step (default: forcing period / 256).
+    pub step: StepOptions,
+    /// Number of recorded samples. Default 25 600 (100 periods at the default step).
+    pub n_samples: usize,
+    /// Samples integrated but not recorded before the first recorded one (transient).
+    /// Default 0. The first recorded sample is at `t0 + (discard_samples + 1)·dt`.
+    pub discard_samples: usize,
+    /// DOFs whose displacement and velocity are recorded. Default: none.
+    pub record: Vec<usize>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            t0: 0.0,
+            step: StepOptions::default(),
+            n_samples: 25_600,
+            discard_samples: 0,
+            record: Vec::new(),
+        }
+    }
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    /// Sample instants `t0 + k·dt` (s).
+    pub t: Vec<f64>,
+    /// Recorded DOFs, in the order of [`RunOptions::record`].
+    pub record: Vec<usize>,
+    /// `disp[i][k]`: displacement of `record[i]` at `t[k]` (m or rad).
+    pub disp: Vec<Vec<f64>>,
+    /// `vel[i][k]`: velocity of `record[i]` at `t[k]`.
+    pub vel: Vec<Vec<f64>>,
+    /// Total number of switches (all laws, discarded part included).
+    pub switches: usize,
+    /// Switches within the recorded part.
+    pub switches_recorded: usize,
+    /// Final time (s).
+    pub final_time: f64,
+    /// Final state `[u; v]` (length 2n).
+    pub final_state: Vec<f64>,
+    /// Final regimes, one per law.
+    pub final_regime: Vec<usize>,
+    /// Exact method only: tangencies below time resolution (no switch made); 0 for Newmark.
+    pub unresolved_touches: usize,
+}
+
+/// Run `sys` from `initial` with `method`, recording `opts.record` at `opts.n_samples` instants.
+pub fn simulate(
+    sys: &PiecewiseSystem,
+    method: Method,
+    initial: &Initial,
+    opts: &RunOptions,
+) -> Result<Trajectory> {
+    let n = sys.n();
+    if let Some(&bad) = opts.record.iter().find(|&&d| d >= n) {
+        return Err(Error::input(format!(
+            "recorded DOF {bad} out of range (n = {n})"
+        )));
+    }
+    let x0 = initial_state(sys, initial)?;
+    match method {
+        Method::Exact => {
+            let prop = ExactPropagator::new(sys, &opts.step)?;
+            let mut st = prop.stepper(opts.t0, &x0)?;
+            let mut tr = run_loop(
+                opts,
+                n,
+                |st: &mut ExactStepper| st.step(),
+                &mut st,
+                |s, d| s.dof(d),
+            )?;
+            st.state(&mut tr.final_state);
+            tr.final_time = st.time();
+            tr.final_regime = st.regime().to_vec();
+            tr.unresolved_touches = st.unresolved_touches();
+            Ok(tr)
+        }
+        Method::Newmark { steps_per_period } => {
+            let nm = NewmarkIntegrator::new(sys, steps_per_period, &opts.step)?;
+            let mut st = nm.stepper(opts.t0, &x0)?;
+            let mut tr = run_loop(
+                opts,
+                n,
+                |st: &mut NewmarkStepper| st.step(),
+                &mut st,
+                |s, d| s.dof(d),
+            )?;
+            st.state(&mut tr.final_state);
+            tr.final_time = st.time();
+            tr.final_regime = st.regime().to_vec();
+            Ok(tr)
+        }
+    }
+}
+
+fn run_loop<S>(
+    opts: &RunOptions,
+    n: usize,
+    mut step: impl FnMut(&mut S) -> Result<StepEvent>,
+    st: &mut S,
+    dof: impl Fn(&S, usize) -> (f64, f64),
+) -> Result<Trajectory> {
+    let nrec = opts.record.len();
+    let mut tr = Trajectory {
+        t: Vec::with_capacity(opts.n_samples),
+        record: opts.record.clone(),
+        disp: vec![Vec::with_capacity(opts.n_samples); nrec],
+        vel: vec![Vec::with_capacity(opts.n_samples); nrec],
+        switches: 0,
+        switches_recorded: 0,
+        final_time: opts.t0,
+        final_state: vec![0.0; 2 * n],
+        final_regime: Vec::new(),
+        unresolved_touches: 0,
+    };
+    let total = opts.discard_samples + opts.n_samples;
+    let mut done = 0usize;
+    while done < total {
+        match step(st)? {
+            StepEvent::Sample { t, .. } => {
+                done += 1;
+                if done > opts.discard_samples {
+                    tr.t.push(t);
+                    for (i, &d) in opts.record.iter().enumerate() {
+                        let (u, v) = dof(st, d);
+                        tr.disp[i].push(u);
+                        tr.vel[i].push(v);
+                    }
+                }
+            }
+            StepEvent::Switch { .. } => {
+                tr.switches += 1;
+                if done >= opts.discard_samples {
+                    tr.switches_recorded += 1;
+                }
+            }
+        }
+    }
+    Ok(tr)
+}

@@ -1,0 +1,315 @@
+//! Per-regime first-order form and its modal decomposition.
+//!
+//! For one regime `r` the motion obeys `ẋ = A_r x + b_r + Re(B_h e^{iΩt})`, `x = [u; v]`,
+//!
+//! ```text
+//! A_r = [ 0        I       ]     b_r = [ 0        ]     B_h = [ 0        ]
+//!       [ −M⁻¹K_r  −M⁻¹D_r ]           [ M⁻¹ f_r  ]           [ M⁻¹ f_h  ]
+//! ```
+//!
+//! The harmonic particular solution is `x_h(t) = Re(X_r e^{iΩt})` with `X_r = [U; iΩU]` and
+//! `(K_r − Ω²M + iΩD_r) U = f_h` (second-order form, n×n complex LU). The rest,
+//! `x − x_h(t) = V ζ`, is written in the eigenvector basis of `A_r = V Λ V⁻¹`, where the modal
+//! coordinates obey the decoupled scalar equations
+//!
+//! ```text
+//! ζ̇_j = λ_j ζ_j + β_j,   β = V⁻¹ b_r,
+//! ζ_j(t + h) = e^{λ_j h} ζ_j(t) + h φ₁(λ_j h) β_j,   φ₁(z) = (e^z − 1)/z.
+//! ```
+//!
+//! Using `φ₁` instead of a static particular solution `−A_r⁻¹ b_r` keeps everything finite when
+//! `K_r` is singular (a free pedestal: `λ = 0` modes); a constant load on such a mode then gives
+//! the exact linear drift `ζ_j(t+h) = ζ_j + h β_j` inside the regime rather than a NaN.
+//!
+//! Only one member of each complex-conjugate eigenpair is kept (for a real state the other
+//! modal coordinate is the conjugate), with weight 2; real eigenvalues keep weight 1. The weights
+//! are folded into the stored eigenvector columns, so that `x − x_h = Re(V_w ζ)`.
+//!
+//! Source: the exact (event-driven) integration of piecewise-linear systems, e.g.
+//! Shaw & Holmes, *J. Sound Vib.* 90 (1983); for the modal first-order form, Meirovitch,
+//! *Principles and Techniques of Vibrations* (1997), §7.
+
+use crate::error::{Error, Result};
+use crate::solve::PiecewiseSystem;
+use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::{c64, Mat};
+
+/// Largest accepted condition number `‖V‖_F ‖V⁻¹‖_F` of the (column-normalised) eigenvector
+/// matrix. Above it the modal propagator would lose more than about `1e-7` of relative accuracy
+/// and the construction fails with [`Error::Numerical`] (use `Method::Newmark` then).
+pub const MAX_EIGENVECTOR_CONDITION: f64 = 1e9;
+
+/// What one switching law sees of one regime's modes.
+#[derive(Debug, Clone)]
+pub(crate) struct LawModal {
+    /// `c_j = wᵀ V_w[u-rows, j]`: `s − s_h = Re Σ c_j ζ_j`.
+    pub c: Vec<c64>,
+    /// `|c_j λ_j|`, for the curvature bound `|s̈| ≤ Σ |c_j λ_j| |ζ̇_j| + Ω²|a_h|`.
+    pub clam: Vec<f64>,
+    /// Harmonic amplitude of `s`: `s_h(t) = Re(a_h e^{iΩt})`, `a_h = wᵀU`.
+    pub ah: c64,
+    /// `Ω² |a_h|`.
+    pub qh: f64,
+}
+
+/// The precomputed modal data of one regime.
+#[derive(Debug, Clone)]
+pub(crate) struct RegimeModal {
+    /// The regimes (one per law) this data describes.
+    pub regime: Vec<usize>,
+    /// Kept eigenvalues (one per conjugate pair, and every real one).
+    pub lambda: Vec<c64>,
+    /// Weighted eigenvector columns, 2n × nk.
+    pub vw: Mat<c64>,
+    /// Rows of `V⁻¹` of the kept modes, nk × 2n.
+    pub w: Mat<c64>,
+    /// `β = V⁻¹ b_r` (kept modes).
+    pub beta: Vec<c64>,
+    /// Harmonic particular amplitude `X_r = [U; iΩU]` (2n).
+    pub xh: Vec<c64>,
+    /// Per switching law.
+    pub laws: Vec<LawModal>,
+    /// `‖V‖_F ‖V⁻¹‖_F` of the column-normalised eigenvector matrix.
+    pub condition: f64,
+}
+
+/// `φ₁(z) = (e^z − 1)/z`, accurate for all `z` (Taylor series near 0).
+pub(crate) fn phi1(z: c64) -> c64 {
+    if z.norm() < 0.25 {
+        // Σ z^k/(k+1)!, 16 terms: truncation < 0.25^16/17! ≈ 1e-24.
+        let mut term = c64::new(1.0, 0.0);
+        let mut sum = term;
+        for k in 1..16 {
+            term = term * z / (k as f64 + 1.0);
+            sum += term;
+        }
+        sum
+    } else {
+        (z.exp() - c64::new(1.0, 0.0)) / z
+    }
+}
+
+/// Solve `(K − Ω²M + iΩD) U = f_h` (the steady harmonic response of one linear regime).
+pub(crate) fn harmonic_amplitude(
+    m: &Mat<f64>,
+    d: &Mat<f64>,
+    k: &Mat<f64>,
+    omega: f64,
+    fh: &[c64],
+    what: &str,
+) -> Result<Vec<c64>> {
+    let n = m.nrows();
+    if fh.iter().all(|z| *z == c64::new(0.0, 0.0)) {
+        return Ok(vec![c64::new(0.0, 0.0); n]);
+    }
+    let z = Mat::<c64>::from_fn(n, n, |i, j| {
+        c64::new(k[(i, j)] - omega * omega * m[(i, j)], omega * d[(i, j)])
+    });
+    let rhs = Mat::<c64>::from_fn(n, 1, |i, _| fh[i]);
+    let u = z.full_piv_lu().solve(&rhs);
+    let out: Vec<c64> = (0..n).map(|i| u[(i, 0)]).collect();
+    // Residual check: a singular dynamic stiffness (undamped resonance at Ω) gives garbage.
+    let mut res = 0.0f64;
+    let mut scale = 0.0f64;
+    for i in 0..n {
+        let mut r = -fh[i];
+        for j in 0..n {
+            r += z[(i, j)] * out[j];
+            scale = scale.max((z[(i, j)] * out[j]).norm());
+        }
+        res = res.max(r.norm());
+        scale = scale.max(fh[i].norm());
+    }
+    if !out.iter().all(|z| z.re.is_finite() && z.im.is_finite()) || res > 1e-8 * scale {
+        return Err(Error::numerical(format!(
+            "{what}: the dynamic stiffness K − Ω²M + iΩD is singular at Ω = {omega} rad/s \
+             (an undamped mode at the forcing frequency); no bounded harmonic response"
+        )));
+    }
+    Ok(out)
+}
+
+impl RegimeModal {
+    /// Build the modal data of regime `regime` of `sys` (Ω = `sys.omega`).
+    pub fn new(sys: &PiecewiseSystem, regime: &[usize]) -> Result<Self> {
+        let n = sys.n();
+        let nn = 2 * n;
+        let what = format!("regime {regime:?}");
+        let (d, k, f) = sys.regime_matrices(regime);
+        let f = &f;
+        let mlu = sys.m.partial_piv_lu();
+        let mk = mlu.solve(&k);
+        let md = mlu.solve(&d);
+        let omega = sys.omega;
+        // Ω = 0: the "harmonic" load is constant; fold it into the constant load.
+        let mut fconst = f.clone();
+        if omega == 0.0 {
+            for (fi, h) in fconst.iter_mut().zip(&sys.f_harmonic) {
+                *fi += h.re;
+            }
+        }
+        let fm = mlu.solve(Mat::<f64>::from_fn(n, 1, |i, _| fconst[i]));
+        if !(mk.norm_max().is_finite() && md.norm_max().is_finite() && fm.norm_max().is_finite()) {
+            return Err(Error::numerical(format!(
+                "{what}: the mass matrix is singular"
+            )));
+        }
+        let a = Mat::<f64>::from_fn(nn, nn, |i, j| match (i < n, j < n) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(j - n == i)),
+            (false, true) => -mk[(i - n, j)],
+            (false, false) => -md[(i - n, j - n)],
+        });
+        let eig = a
+            .eigen()
+            .map_err(|e| Error::numerical(format!("{what}: eigendecomposition failed: {e:?}")))?;
+        let s = eig.S().column_vector();
+        let u = eig.U();
+        // Column-normalised V.
+        let mut v = Mat::<c64>::zeros(nn, nn);
+        for j in 0..nn {
+            let norm = (0..nn).map(|i| u[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+            for i in 0..nn {
+                v[(i, j)] = u[(i, j)] / norm;
+            }
+        }
+        let vinv = v.full_piv_lu().inverse();
+        let condition = v.norm_l2() * vinv.norm_l2();
+        // Check the decomposition itself: ‖A V − V Λ‖ relative to ‖A‖, and V⁻¹V = I.
+        let mut res = 0.0f64;
+        for j in 0..nn {
+            for i in 0..nn {
+                let mut r = -v[(i, j)] * s[j];
+                for l in 0..nn {
+                    r += v[(l, j)] * a[(i, l)];
+                }
+                res = res.max(r.norm());
+            }
+        }
+        let anorm = a.norm_max().max(f64::MIN_POSITIVE);
+        if !condition.is_finite()
+            || condition > MAX_EIGENVECTOR_CONDITION
+            || res.is_nan()
+            || res > 1e-9 * anorm * nn as f64
+        {
+            return Err(Error::numerical(format!(
+                "{what}: the state matrix is too close to defective for the modal propagator \
+                 (eigenvector condition {condition:.3e}, residual {:.3e}); use Method::Newmark",
+                res / anorm
+            )));
+        }
+        // Keep one of each conjugate pair.
+        let mut kept = Vec::new();
+        let mut n_pos = 0usize;
+        let mut n_neg = 0usize;
+        for j in 0..nn {
+            let im = s[j].im;
+            if im > 0.0 {
+                n_pos += 1;
+                kept.push((j, 2.0));
+            } else if im < 0.0 {
+                n_neg += 1;
+            } else {
+                kept.push((j, 1.0));
+            }
+        }
+        if n_pos != n_neg {
+            return Err(Error::numerical(format!(
+                "{what}: eigenvalues do not come in conjugate pairs ({n_pos} vs {n_neg})"
+            )));
+        }
+        // For a kept real eigenvalue the eigenvector must be real too.
+        for &(j, wgt) in &kept {
+            if wgt == 1.0 && (0..nn).any(|i| v[(i, j)].im != 0.0) {
+                return Err(Error::numerical(format!(
+                    "{what}: a real eigenvalue has a complex eigenvector"
+                )));
+            }
+        }
+        let nk = kept.len();
+        let lambda: Vec<c64> = kept.iter().map(|&(j, _)| s[j]).collect();
+        let vw = Mat::<c64>::from_fn(nn, nk, |i, c| v[(i, kept[c].0)] * kept[c].1);
+        let w = Mat::<c64>::from_fn(nk, nn, |r, i| vinv[(kept[r].0, i)]);
+        let beta: Vec<c64> = (0..nk)
+            .map(|r| (0..n).map(|i| w[(r, n + i)] * fm[(i, 0)]).sum())
+            .collect();
+        let uh = if omega == 0.0 {
+            vec![c64::new(0.0, 0.0); n]
+        } else {
+            harmonic_amplitude(&sys.m, &d, &k, omega, &sys.f_harmonic, &what)?
+        };
+        let mut xh = uh.clone();
+        xh.extend(uh.iter().map(|z| c64::new(0.0, omega) * z));
+        let laws = sys
+            .laws
+            .iter()
+            .map(|law| {
+                let c: Vec<c64> = (0..nk)
+                    .map(|j| {
+                        law.functional
+                            .terms
+                            .iter()
+                            .map(|&(i, wi)| vw[(i, j)] * wi)
+                            .sum()
+                    })
+                    .collect();
+                let clam = c.iter().zip(&lambda).map(|(c, l)| (c * l).norm()).collect();
+                let ah: c64 = law.functional.terms.iter().map(|&(i, wi)| uh[i] * wi).sum();
+                LawModal {
+                    c,
+                    clam,
+                    ah,
+                    qh: omega * omega * ah.norm(),
+                }
+            })
+            .collect();
+        Ok(RegimeModal {
+            regime: regime.to_vec(),
+            lambda,
+            vw,
+            w,
+            beta,
+            xh,
+            laws,
+            condition,
+        })
+    }
+
+    /// Number of kept modes.
+    pub fn nk(&self) -> usize {
+        self.lambda.len()
+    }
+
+    /// Modal coordinates of the physical state `x` (2n) at time `t`:
+    /// `ζ = V⁻¹ (x − Re(X e^{iΩt}))`.
+    pub fn project(&self, x: &[f64], t: f64, omega: f64, tmp: &mut [f64], zeta: &mut [c64]) {
+        let (sn, cs) = (omega * t).sin_cos();
+        let rot = c64::new(cs, sn);
+        for (i, ti) in tmp.iter_mut().enumerate() {
+            *ti = x[i] - (self.xh[i] * rot).re;
+        }
+        for (r, z) in zeta.iter_mut().enumerate() {
+            let mut acc = c64::new(0.0, 0.0);
+            for (i, ti) in tmp.iter().enumerate() {
+                acc += self.w[(r, i)] * ti;
+            }
+            *z = acc;
+        }
+    }
+
+    /// Physical state `x = Re(V_w ζ) + Re(X e^{iΩt})`.
+    pub fn physical(&self, zeta: &[c64], t: f64, omega: f64, x: &mut [f64]) {
+        let (sn, cs) = (omega * t).sin_cos();
+        let rot = c64::new(cs, sn);
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = (self.xh[i] * rot).re;
+        }
+        for (j, z) in zeta.iter().enumerate() {
+            let col = self.vw.col(j);
+            for (i, xi) in x.iter_mut().enumerate() {
+                let v = col[i];
+                *xi += v.re * z.re - v.im * z.im;
+            }
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Exact tangent dynamics: monodromy matrices and the largest Lyapunov exponent.
+//!
+//! Inside a regime a perturbation obeys `δẋ = A_r δx`, so it is propagated exactly by
+//! `e^{A_r τ} = V e^{Λτ} V⁻¹` (in the modal coordinates of the regime, elementwise). At a switch
+//! on `h(x) = wᵀu − τ = 0` (normal `n = [w; 0]`, state continuous, field discontinuous) the
+//! perturbation jumps by the saltation matrix (Aizerman & Gantmacher 1958; Leine & Nijmeijer,
+//! *Dynamics and Bifurcations of Non-Smooth Mechanical Systems*, 2004, §3.3)
+//!
+//! ```text
+//! S = I + (f⁺ − f⁻) nᵀ / (nᵀ f⁻),   f⁺ − f⁻ = [0; −M⁻¹ w Δ(k s + c ṡ + f0)],   nᵀ f⁻ = ṡ.
+//! ```
+//!
+//! A grazing switch (`ṡ → 0` with a non-zero jump) makes `S` unbounded and is reported as
+//! [`Error::Numerical`].
+
+use super::exact::{ExactPropagator, StepEvent};
+use crate::error::{Error, Result};
+use faer::Mat;
+
+/// The monodromy (state-transition) matrix of a span and the end state.
+#[derive(Debug, Clone)]
+pub struct Monodromy {
+    /// `∂x(t0 + span)/∂x(t0)`, 2n × 2n.
+    pub phi: Mat<f64>,
+    /// `x(t0 + span)`, `[u; v]`.
+    pub final_state: Vec<f64>,
+    /// Switches within the span.
+    pub switches: usize,
+}
+
+/// Options of the Lyapunov-exponent estimate.
+#[derive(Debug, Clone)]
+pub struct LyapunovOptions {
+    /// Output steps between renormalisations of the perturbation vector. Default 256 (one
+    /// forcing period at the default output step).
+    pub renormalise_every: usize,
+    /// Renormalisation intervals run (and discarded) first, letting the perturbation align
+    /// with the most unstable direction. Default 50.
+    pub discard_intervals: usize,
+    /// Renormalisation intervals averaged. Default 200.
+    pub intervals: usize,
+}
+
+impl Default for LyapunovOptions {
+    fn default() -> Self {
+        LyapunovOptions {
+            renormalise_every: 256,
+            discard_intervals: 50,
+            intervals: 200,
+        }
+    }
+}
+
+/// Largest Lyapunov exponent.
+#[derive(Debug, Clone)]
+pub struct Lyapunov {
+    /// Exponent (1/s).
+    pub per_s: f64,
+    /// Exponent per forcing period `2π/Ω` (`per_s · T`; NaN when Ω = 0).
+    pub per_period: f64,
+    /// Running estimate (1/s) after each averaged interval.
+    pub history: Vec<f64>,
+    /// Final state of the trajectory.
+    pub final_state: Vec<f64>,
+}
+
+impl ExactPropagator {
+    /// The monodromy matrix over `steps` output steps from `(t0, x0)`: the product of the
+    /// regime propagators `e^{A_r τ}` and the saltation matrices of the switches in between.
+    pub fn monodromy(&self, t0: f64, x0: &[f64], steps: u64) -> Result<Monodromy> {
+        let nn = 2 * self.n;
+        let mut st = self.stepper(t0, x0)?;
+        st.set_tangent(&Mat::<f64>::identity(nn, nn));
+        let mut switches = 0;
+        while st.sample_index() < steps {
+            if let StepEvent::Switch { .. } = st.step()? {
+                switches += 1;
+            }
+        }
+        let phi = st.tangent().expect("tangent set").clone();
+        let mut final_state = vec![0.0; nn];
+        st.state(&mut final_state);
+        Ok(Monodromy {
+            phi,
+            final_state,
+            switches,
+        })
+    }
+
+    /// Largest Lyapunov exponent along the trajectory from `(t0, x0)`, by renormalised exact
+    /// tangent propagation (Benettin et al. 1980) of one perturbation vector (a fixed
+    /// pseudo-random start, Euclidean norm of `[δu; δv]`).
+    pub fn lyapunov(&self, t0: f64, x0: &[f64], opts: &LyapunovOptions) -> Result<Lyapunov> {
+        if opts.renormalise_every == 0 || opts.intervals == 0 {
+            return Err(Error::input(
+                "Lyapunov: renormalise_every and intervals must be positive",
+            ));
+        }
+        let nn = 2 * self.n;
+        let mut st = self.stepper(t0, x0)?;
+        // Deterministic pseudo-random unit vector (LCG).
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut y0 = Mat::<f64>::zeros(nn, 1);
+        for i in 0..nn {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            y0[(i, 0)] = ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+        }
+        let nrm = (0..nn).map(|i| y0[(i, 0)].powi(2)).sum::<f64>().sqrt();
+        for i in 0..nn {
+            y0[(i, 0)] /= nrm;
+        }
+        st.set_tangent(&y0);
+        let mut sum_log = 0.0;
+        let mut time = 0.0;
+        let mut history = Vec::with_capacity(opts.intervals);
+        let total = opts.discard_intervals + opts.intervals;
+        for interval in 0..total {
+            let t_start = st.time();
+            let target = st.sample_index() + opts.renormalise_every as u64;
+            while st.sample_index() < target {
+                st.step()?;
+            }
+            let y = st.tangent().expect("tangent set");
+            let norm = (0..nn).map(|i| y[(i, 0)].powi(2)).sum::<f64>().sqrt();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(Error::numerical(format!(
+                    "Lyapunov: perturbation norm {norm} at t = {} s",
+                    st.time()
+                )));
+            }
+            st.scale_tangent(1.0 / norm);
+            if interval >= opts.discard_intervals {
+                sum_log += norm.ln();
+                time += st.time() - t_start;
+                history.push(sum_log / time);
+            }
+        }
+        let per_s = sum_log / time;
+        let period = 2.0 * std::f64::consts::PI / self.omega;
+        let mut final_state = vec![0.0; nn];
+        st.state(&mut final_state);
+        Ok(Lyapunov {
+            per_s,
+            per_period: if self.omega > 0.0 {
+                per_s * period
+            } else {
+                f64::NAN
+            },
+            history,
+            final_state,
+        })
+    }
+}

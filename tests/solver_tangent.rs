@@ -1,0 +1,135 @@
+//! Tangent dynamics: Lyapunov exponent and monodromy matrix.
+
+use faer::Mat;
+use rotorfault::fault::Regime;
+use rotorfault::solve::catalogue::ChainSpec;
+use rotorfault::solve::*;
+use std::f64::consts::PI;
+
+fn linear_chain() -> PiecewiseSystem {
+    let mut spec = ChainSpec::three_dof();
+    let r = Regime {
+        k: 5e3,
+        c: 3.0,
+        f0: 0.0,
+    };
+    spec.regimes = vec![r, r];
+    spec.build()
+}
+
+fn state_matrix(sys: &PiecewiseSystem) -> Mat<f64> {
+    use faer::linalg::solvers::DenseSolveCore;
+    let n = sys.n();
+    let (d, k, _) = sys.regime_matrices(&[0]);
+    let minv = sys.m.partial_piv_lu().inverse();
+    let mk = &minv * &k;
+    let md = &minv * &d;
+    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - n == i)),
+        (false, true) => -mk[(i - n, j)],
+        (false, false) => -md[(i - n, j - n)],
+    })
+}
+
+/// Independent matrix exponential: scaling and squaring with a 30-term Taylor series.
+fn expm(a: &Mat<f64>) -> Mat<f64> {
+    let nrm = a.norm_max() * a.nrows() as f64;
+    let s = (nrm.log2().ceil() as i32 + 1).max(0);
+    let b = a * faer::Scale(0.5f64.powi(s));
+    let n = a.nrows();
+    let mut term = Mat::<f64>::identity(n, n);
+    let mut sum = Mat::<f64>::identity(n, n);
+    for k in 1..30 {
+        term = &term * &b * faer::Scale(1.0 / k as f64);
+        sum += &term;
+    }
+    for _ in 0..s {
+        sum = &sum * &sum;
+    }
+    sum
+}
+
+#[test]
+fn lyapunov_of_linear_system_is_largest_real_part() {
+    let sys = linear_chain();
+    let a = state_matrix(&sys);
+    let max_re = a
+        .eigenvalues()
+        .unwrap()
+        .iter()
+        .map(|l| l.re)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let prop = ExactPropagator::new(&sys, &StepOptions::default()).unwrap();
+    let ly = prop
+        .lyapunov(
+            0.0,
+            &[0.0; 6],
+            &LyapunovOptions {
+                renormalise_every: 256,
+                discard_intervals: 200,
+                intervals: 4000,
+            },
+        )
+        .unwrap();
+    let rel = (ly.per_s - max_re).abs() / max_re.abs();
+    println!(
+        "Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
+        ly.per_s, ly.per_period
+    );
+    assert!(rel < 0.03);
+    let period = 2.0 * PI / sys.omega;
+    assert!((ly.per_period - ly.per_s * period).abs() < 1e-12);
+}
+
+#[test]
+fn monodromy_of_linear_system_is_matrix_exponential() {
+    let sys = linear_chain();
+    let period = 2.0 * PI / sys.omega;
+    let prop = ExactPropagator::new(&sys, &StepOptions::default()).unwrap();
+    let x0 = [1e-3, 0.0, -2e-3, 0.1, 0.0, 0.0];
+    let mono = prop.monodromy(0.0, &x0, 512).unwrap();
+    let a = state_matrix(&sys);
+    let reference = expm(&(&a * faer::Scale(2.0 * period)));
+    let diff = (&mono.phi - &reference).norm_max() / reference.norm_max();
+    println!("monodromy vs expm over 2 periods: {diff:.3e}");
+    // (Both regimes are identical here: switches may occur but change nothing.)
+    assert!(diff < 1e-10);
+}
+
+/// With switching, the monodromy (propagators and saltation matrices) equals central finite
+/// differences of the end state.
+#[test]
+fn monodromy_with_switching_matches_finite_differences() {
+    let sys = ChainSpec::three_dof().build();
+    let prop = ExactPropagator::new(&sys, &StepOptions::default()).unwrap();
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    // Start from a point on the running motion.
+    let mut st = prop.stepper(0.0, &x0).unwrap();
+    while st.sample_index() < 256 * 3 {
+        st.step().unwrap();
+    }
+    let mut x = vec![0.0; 6];
+    st.state(&mut x);
+    let t0 = st.time();
+    let mono = prop.monodromy(t0, &x, 256).unwrap();
+    assert!(mono.switches >= 2);
+    let scales = [1e-3, 1e-3, 1e-3, 0.1, 0.1, 0.1];
+    let mut worst = 0.0f64;
+    for j in 0..6 {
+        let eps = 1e-6 * scales[j];
+        let mut xp = x.clone();
+        let mut xm = x.clone();
+        xp[j] += eps;
+        xm[j] -= eps;
+        let fp = prop.monodromy(t0, &xp, 256).unwrap().final_state;
+        let fm = prop.monodromy(t0, &xm, 256).unwrap().final_state;
+        for i in 0..6 {
+            let fd = (fp[i] - fm[i]) / (2.0 * eps);
+            let col_scale = (0..6).map(|r| mono.phi[(r, j)].abs()).fold(0.0, f64::max);
+            worst = worst.max((fd - mono.phi[(i, j)]).abs() / col_scale);
+        }
+    }
+    println!("monodromy vs central differences: {worst:.3e}");
+    assert!(worst < 1e-5);
+}
