@@ -154,34 +154,34 @@ impl RegimeModal {
                 "{what}: the mass matrix is singular"
             )));
         }
-        let a = Mat::<f64>::from_fn(nn, nn, |i, j| match (i < n, j < n) {
-            (true, true) => 0.0,
-            (true, false) => f64::from(u8::from(j - n == i)),
-            (false, true) => -mk[(i - n, j)],
-            (false, false) => -md[(i - n, j - n)],
-        });
+        // Diagonalise in scaled undamped-modal coordinates (see `linalg::ScaledStateSpace`):
+        // x = T ξ with T = diag(Φ S⁻¹, Φ). The raw [[0, I], [−M⁻¹K, −M⁻¹D]] of an FE rotor spans
+        // 1…1e12 and its eigenvector matrix is ill-conditioned by scaling alone.
+        let ss = crate::linalg::ScaledStateSpace::new(&sys.m, &d, &k)
+            .map_err(|e| Error::numerical(format!("{what}: {e}")))?;
+        let a = &ss.a;
         let eig = a
             .eigen()
             .map_err(|e| Error::numerical(format!("{what}: eigendecomposition failed: {e:?}")))?;
         let s = eig.S().column_vector();
         let u = eig.U();
-        // Column-normalised V.
-        let mut v = Mat::<c64>::zeros(nn, nn);
+        // Column-normalised V (scaled coordinates).
+        let mut vs = Mat::<c64>::zeros(nn, nn);
         for j in 0..nn {
             let norm = (0..nn).map(|i| u[(i, j)].norm_sqr()).sum::<f64>().sqrt();
             for i in 0..nn {
-                v[(i, j)] = u[(i, j)] / norm;
+                vs[(i, j)] = u[(i, j)] / norm;
             }
         }
-        let vinv = v.full_piv_lu().inverse();
-        let condition = v.norm_l2() * vinv.norm_l2();
-        // Check the decomposition itself: ‖A V − V Λ‖ relative to ‖A‖, and V⁻¹V = I.
+        let vsinv = vs.full_piv_lu().inverse();
+        let condition = vs.norm_l2() * vsinv.norm_l2();
+        // Check the decomposition itself: ‖A V − V Λ‖ relative to ‖A‖.
         let mut res = 0.0f64;
         for j in 0..nn {
             for i in 0..nn {
-                let mut r = -v[(i, j)] * s[j];
+                let mut r = -vs[(i, j)] * s[j];
                 for l in 0..nn {
-                    r += v[(l, j)] * a[(i, l)];
+                    r += vs[(l, j)] * a[(i, l)];
                 }
                 res = res.max(r.norm());
             }
@@ -198,6 +198,29 @@ impl RegimeModal {
                 res / anorm
             )));
         }
+        // Back to physical coordinates: V = T V_s, V⁻¹ = V_s⁻¹ T⁻¹, T⁻¹ = diag(S ΦᵀM, ΦᵀM).
+        let phi = &ss.phi;
+        let phi_s = Mat::<f64>::from_fn(n, n, |i, j| phi[(i, j)] / ss.s[j]);
+        let ptm = phi.transpose() * &sys.m;
+        let sptm = Mat::<f64>::from_fn(n, n, |i, j| ss.s[i] * ptm[(i, j)]);
+        let to_c = |m: &Mat<f64>| {
+            Mat::<c64>::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
+        };
+        let (phi_s, phi_c, sptm, ptm) = (to_c(&phi_s), to_c(phi), to_c(&sptm), to_c(&ptm));
+        let mut v = Mat::<c64>::zeros(nn, nn);
+        v.as_mut()
+            .submatrix_mut(0, 0, n, nn)
+            .copy_from(&phi_s * vs.as_ref().submatrix(0, 0, n, nn));
+        v.as_mut()
+            .submatrix_mut(n, 0, n, nn)
+            .copy_from(&phi_c * vs.as_ref().submatrix(n, 0, n, nn));
+        let mut vinv = Mat::<c64>::zeros(nn, nn);
+        vinv.as_mut()
+            .submatrix_mut(0, 0, nn, n)
+            .copy_from(vsinv.as_ref().submatrix(0, 0, nn, n) * &sptm);
+        vinv.as_mut()
+            .submatrix_mut(0, n, nn, n)
+            .copy_from(vsinv.as_ref().submatrix(0, n, nn, n) * &ptm);
         // Keep one of each conjugate pair.
         let mut kept = Vec::new();
         let mut n_pos = 0usize;
