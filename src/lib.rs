@@ -15,11 +15,13 @@ pub mod analysis;
 pub mod cli;
 pub mod error;
 pub mod fault;
+pub mod figures;
 pub mod io;
 pub mod linalg;
 pub mod linear;
 pub mod model;
 pub mod plot;
+pub mod run;
 pub mod solve;
 pub mod sweep;
 

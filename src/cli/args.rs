@@ -25,6 +25,8 @@ pub enum Command {
     Campbell(CampbellArgs),
     /// Steady-state unbalance response vs speed, with API 617 margins.
     Unbalance(UnbalanceArgs),
+    /// Nonlinear time response at one speed: orbit, spectrum, Poincaré map, verdict.
+    Simulate(SimulateArgs),
 }
 
 /// Flags every command on a case takes.
@@ -95,6 +97,47 @@ pub struct UnbalanceArgs {
     /// Operating speed range for API 617 separation margins (r/min), `MIN:MAX`.
     #[arg(long, value_name = "MIN:MAX")]
     pub operating: Option<String>,
+}
+
+/// Flags of one nonlinear run (shared by `simulate` and `sweep`).
+#[derive(Args, Debug, Clone)]
+pub struct RunArgs {
+    /// Running speed (r/min); default: the case's `speed_rpm`.
+    #[arg(long, value_name = "RPM")]
+    pub speed: Option<f64>,
+    /// Recorded revolutions (1200: lines of P1–P6, P8, P10, P12, P16 fall on spectrum bins, and
+    /// the 0–1 test has its 1000 samples).
+    #[arg(long, default_value_t = 1200)]
+    pub revs: usize,
+    /// Revolutions discarded before recording.
+    #[arg(long, default_value_t = 500)]
+    pub transient: usize,
+    /// Samples per revolution.
+    #[arg(long = "samples-per-rev", default_value_t = 256)]
+    pub samples_per_rev: usize,
+    /// Node recorded and classified (1-based).
+    #[arg(long, default_value_t = 26)]
+    pub node: usize,
+    /// Integration method.
+    #[arg(long, default_value = "exact", value_parser = ["exact", "newmark"])]
+    pub method: String,
+    /// Newmark steps per revolution (with `--method newmark`).
+    #[arg(long = "newmark-steps", default_value_t = 4096)]
+    pub newmark_steps: usize,
+    /// Initial state.
+    #[arg(long, default_value = "equilibrium", value_parser = ["equilibrium", "zero"])]
+    pub initial: String,
+    /// Skip the Lyapunov exponent (halves the cost; chaos can then not be confirmed).
+    #[arg(long = "no-lyapunov")]
+    pub no_lyapunov: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    #[command(flatten)]
+    pub run: RunArgs,
 }
 
 /// Parse `A:B:STEP` (inclusive of B when it falls on the grid).

@@ -6,6 +6,7 @@ mod args;
 mod figures;
 mod linear_cmds;
 mod output;
+mod simulate;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -53,6 +54,7 @@ pub fn main() -> ExitCode {
         Command::Critical(a) => linear_cmds::critical(a),
         Command::Campbell(a) => linear_cmds::campbell(a),
         Command::Unbalance(a) => linear_cmds::unbalance(a),
+        Command::Simulate(a) => simulate::simulate(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -20,6 +20,11 @@ impl OutDir {
         .transpose()
     }
 
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        self.folder.dir()
+    }
+
     /// Path of a file in the folder.
     pub fn path(&self, name: &str) -> PathBuf {
         self.folder.path(name)

@@ -1,0 +1,247 @@
+//! `simulate`: one nonlinear run.
+
+use super::args::{RunArgs, SimulateArgs};
+use super::linear_cmds::build;
+use super::output::OutDir;
+use super::{CliError, CliResult};
+use crate::io::{self, NpyArray};
+use crate::model::{Case, Model};
+use crate::run::{run_point, RunResult, RunSpec};
+use crate::solve::{Initial, Method};
+use serde_json::{json, Value};
+
+/// Build the run specification from the flags and the case.
+pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
+    let speed = match (a.speed, case.speed_rpm) {
+        (Some(s), _) | (None, Some(s)) => s,
+        (None, None) => {
+            return Err(CliError::usage(
+                "no speed: give --speed RPM or speed_rpm in the case",
+            ))
+        }
+    };
+    if !speed.is_finite() || speed <= 0.0 {
+        return Err(CliError::usage(format!(
+            "--speed {speed}: a nonlinear run needs a positive speed (r/min)"
+        )));
+    }
+    if a.revs == 0 {
+        return Err(CliError::usage(
+            "--revs 0: at least one recorded revolution is needed",
+        ));
+    }
+    if a.samples_per_rev < 4 {
+        return Err(CliError::usage("--samples-per-rev: at least 4"));
+    }
+    if a.node == 0 || a.node > model.n_nodes() {
+        return Err(CliError::usage(format!(
+            "--node {}: out of range 1..={}",
+            a.node,
+            model.n_nodes()
+        )));
+    }
+    let mut spec = RunSpec::new(speed);
+    spec.revs = a.revs;
+    spec.transient = a.transient;
+    spec.samples_per_rev = a.samples_per_rev;
+    spec.node = a.node;
+    spec.method = match a.method.as_str() {
+        "newmark" => {
+            if a.newmark_steps < a.samples_per_rev || a.newmark_steps % a.samples_per_rev != 0 {
+                return Err(CliError::usage(format!(
+                    "--newmark-steps {}: must be a multiple of --samples-per-rev {}",
+                    a.newmark_steps, a.samples_per_rev
+                )));
+            }
+            Method::Newmark {
+                steps_per_period: a.newmark_steps,
+            }
+        }
+        _ => Method::Exact,
+    };
+    spec.initial = match a.initial.as_str() {
+        "zero" => Initial::Zero,
+        _ => Initial::Equilibrium,
+    };
+    spec.lyapunov = !a.no_lyapunov;
+    Ok(spec)
+}
+
+/// The JSON report of a run (DESIGN.md `simulate --json`).
+pub fn report(r: &RunResult) -> Value {
+    let peaks: Vec<Value> = r
+        .spectrum_y
+        .peaks(0.01)
+        .iter()
+        .take(20)
+        .map(|p| json!({"order": p.order, "amplitude_m": p.amplitude, "phase_deg": p.phase.to_degrees()}))
+        .collect();
+    json!({
+        "node": r.spec_node,
+        "speed_rpm": r.speed_rpm,
+        "verdict": r.classification.verdict.to_string(),
+        "period": r.classification.verdict.period(),
+        "reason": r.classification.reason,
+        "lyapunov": r.lyapunov,
+        "zero_one_k": r.evidence.zero_one.as_ref().map(|z| z.k),
+        "distinct_poincare_points": r.evidence.poincare.distinct,
+        "poincare": r.poincare,
+        "peak_to_peak": {"y": r.peak_to_peak[0], "z": r.peak_to_peak[1]},
+        "spectrum_peaks_y": peaks,
+        "switches": r.switches,
+        "wall_s": r.wall_s,
+    })
+}
+
+pub fn simulate(a: SimulateArgs) -> CliResult<()> {
+    let (case, model) = build(&a.common)?;
+    let spec = run_spec(&case, &model, &a.run)?;
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let r = run_point(&model, &spec)?;
+    let rep = report(&r);
+    if let Some(out) = out {
+        write_run_files(&out, &r)?;
+        let title = format!("{} r/min", spec.speed_rpm);
+        crate::figures::run_figures(out.dir(), &r, &title)?;
+        write_index(&out, &r, &title)?;
+        out.finish(&rep)?;
+    }
+    if a.common.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rep).expect("plain JSON")
+        );
+    } else {
+        println!(
+            "{} at {} r/min, node {}: {} — {}",
+            model.name,
+            spec.speed_rpm,
+            spec.node,
+            r.classification.verdict,
+            r.classification.reason
+        );
+        if let Some(l) = r.lyapunov {
+            println!(
+                "  largest Lyapunov exponent {:.4} /s = {:.5} ± {:.5} per rev",
+                l.per_s, l.per_rev, l.uncertainty_per_rev
+            );
+        }
+        println!(
+            "  peak-to-peak y {:.3} um, z {:.3} um; {} switches; {:.2} s",
+            r.peak_to_peak[0] * 1e6,
+            r.peak_to_peak[1] * 1e6,
+            r.switches,
+            r.wall_s
+        );
+    }
+    Ok(())
+}
+
+/// Data files of a run: the whole record as NPZ, the last revolutions as CSV, the Poincaré
+/// points and the spectrum as CSV.
+pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
+    let mut arrays = vec![
+        NpyArray::vector("t_s", r.t.clone()),
+        NpyArray::vector("y_m", r.y.clone()),
+        NpyArray::vector("z_m", r.z.clone()),
+        NpyArray::vector("vy_m_s", r.vy.clone()),
+        NpyArray::vector("vz_m_s", r.vz.clone()),
+    ];
+    if let Some(yp) = &r.yp {
+        arrays.push(NpyArray::vector("yp_m", yp.clone()));
+    }
+    io::write_npz(&out.path("timeseries.npz"), &arrays)?;
+    let spr = r.samples_per_rev;
+    let tail = |v: &[f64]| crate::figures::tail(v, spr, crate::figures::SHOWN_REVS).to_vec();
+    let mut cols = vec![
+        ("t_s".to_string(), tail(&r.t)),
+        ("y_m".into(), tail(&r.y)),
+        ("z_m".into(), tail(&r.z)),
+        ("vy_m_s".into(), tail(&r.vy)),
+        ("vz_m_s".into(), tail(&r.vz)),
+    ];
+    if let Some(yp) = &r.yp {
+        cols.push(("yp_m".into(), tail(yp)));
+    }
+    out.csv("timeseries_tail.csv", &cols)?;
+    out.csv(
+        "poincare.csv",
+        &[
+            (
+                "rev".into(),
+                (1..=r.poincare.len()).map(|i| i as f64).collect(),
+            ),
+            ("y_m".into(), r.poincare.iter().map(|p| p[0]).collect()),
+            ("z_m".into(), r.poincare.iter().map(|p| p[1]).collect()),
+        ],
+    )?;
+    out.csv(
+        "spectrum.csv",
+        &[
+            ("order".into(), r.spectrum_y.orders()),
+            ("amplitude_y_m".into(), r.spectrum_y.amplitude.clone()),
+            ("amplitude_z_m".into(), r.spectrum_z.amplitude.clone()),
+        ],
+    )?;
+    Ok(())
+}
+
+fn write_index(out: &OutDir, r: &RunResult, title: &str) -> CliResult<()> {
+    use crate::io::{FigureRef, FileLink, HtmlTable, IndexPage, Section};
+    let l = r
+        .lyapunov
+        .map(|l| format!("{:.5} ± {:.5} per rev", l.per_rev, l.uncertainty_per_rev))
+        .unwrap_or_else(|| "not computed".into());
+    let page = IndexPage {
+        title: format!("rotorfault simulate — {title}"),
+        intro: Some(format!(
+            "Verdict {}: {}",
+            r.classification.verdict, r.classification.reason
+        )),
+        sections: vec![Section {
+            heading: "Response".into(),
+            text: None,
+            figures: vec![
+                FigureRef::new(
+                    "orbit",
+                    "Orbit of the node (last revolutions), once-per-revolution points marked",
+                ),
+                FigureRef::new(
+                    "spectrum",
+                    "Amplitude spectrum of y in orders of running speed",
+                ),
+                FigureRef::new("poincare", "Poincaré map (once per revolution)"),
+                FigureRef::new("time_history", "Time history of the last revolutions"),
+            ],
+            tables: vec![HtmlTable {
+                caption: Some("Evidence".into()),
+                header: vec!["quantity".into(), "value".into()],
+                rows: vec![
+                    vec!["verdict".into(), r.classification.verdict.to_string()],
+                    vec![
+                        "distinct Poincaré points".into(),
+                        r.evidence.poincare.distinct.to_string(),
+                    ],
+                    vec!["largest Lyapunov exponent".into(), l],
+                    vec![
+                        "0–1 test K".into(),
+                        r.evidence
+                            .zero_one
+                            .as_ref()
+                            .map(|z| format!("{:.3}", z.k))
+                            .unwrap_or("n/a (< 1000 revs)".into()),
+                    ],
+                    vec!["switches (recorded part)".into(), r.switches.to_string()],
+                ],
+            }],
+            files: vec![
+                FileLink::new("timeseries.npz", "whole record (NumPy)"),
+                FileLink::new("timeseries_tail.csv", "last revolutions (CSV)"),
+                FileLink::new("poincare.csv", "Poincaré points"),
+                FileLink::new("spectrum.csv", "spectrum"),
+            ],
+        }],
+    };
+    io::write_index(out.dir(), &page)?;
+    Ok(())
+}
