@@ -21,6 +21,7 @@ pub mod linalg;
 pub mod linear;
 pub mod model;
 pub mod plot;
+pub mod reproduce;
 pub mod run;
 pub mod solve;
 pub mod sweep;

@@ -30,8 +30,10 @@ pub struct RunSpec {
     pub node: usize,
     pub method: Method,
     pub initial: Initial,
-    /// Compute the largest Lyapunov exponent over the recorded revolutions (default true).
+    /// Compute the largest Lyapunov exponent (default true).
     pub lyapunov: bool,
+    /// Revolutions averaged for the Lyapunov exponent, after the run (default 400).
+    pub lyapunov_revs: usize,
 }
 
 impl RunSpec {
@@ -45,6 +47,7 @@ impl RunSpec {
             method: Method::Exact,
             initial: Initial::Equilibrium,
             lyapunov: true,
+            lyapunov_revs: 400,
         }
     }
 }
@@ -209,8 +212,8 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     })
 }
 
-/// Largest Lyapunov exponent over the recorded revolutions, started from the end of the
-/// transient: renormalised once per revolution; the uncertainty is the standard error of the
+/// Largest Lyapunov exponent over `spec.lyapunov_revs` revolutions continuing from the end of
+/// the run (the settled attractor): renormalised once per revolution; the uncertainty is the standard error of the
 /// means of 10 blocks of the per-revolution finite-time exponents.
 fn lyapunov_after(
     sys: &solve::PiecewiseSystem,
@@ -223,8 +226,8 @@ fn lyapunov_after(
     let t0 = tr.final_time;
     let opts = LyapunovOptions {
         renormalise_every: spec.samples_per_rev,
-        discard_intervals: (spec.revs / 10).clamp(10, 100),
-        intervals: spec.revs,
+        discard_intervals: (spec.lyapunov_revs / 10).clamp(10, 50),
+        intervals: spec.lyapunov_revs.max(10),
     };
     let l = prop.lyapunov(t0, &tr.final_state, &opts)?;
     let period = 60.0 / spec.speed_rpm;

@@ -27,6 +27,24 @@ pub enum Command {
     Unbalance(UnbalanceArgs),
     /// Nonlinear time response at one speed: orbit, spectrum, Poincaré map, verdict.
     Simulate(SimulateArgs),
+    /// Reproduce a published study: every figure and table, with the comparison.
+    Reproduce(ReproduceArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// The study: `ma2013` (Ma, Huang, Zhang & Niu 2013).
+    pub paper: String,
+    /// Output folder (default `out/<paper>`).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+    /// Short runs and coarse bifurcation diagrams (for CI).
+    #[arg(long)]
+    pub quick: bool,
+    /// Override applied to every run, e.g. `gravity.enabled=false` or
+    /// `pedestal[0].support.model=full` (a choice the seed leaves open).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Flags every command on a case takes.

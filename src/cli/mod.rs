@@ -6,6 +6,7 @@ mod args;
 mod figures;
 mod linear_cmds;
 mod output;
+mod reproduce;
 mod simulate;
 
 use args::{Cli, Command};
@@ -55,6 +56,7 @@ pub fn main() -> ExitCode {
         Command::Campbell(a) => linear_cmds::campbell(a),
         Command::Unbalance(a) => linear_cmds::unbalance(a),
         Command::Simulate(a) => simulate::simulate(a),
+        Command::Reproduce(a) => reproduce::reproduce(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
