@@ -1,4 +1,5 @@
-//! Time one nonlinear run of the seed rig: `cargo run --release --example seed_run -- [RPM] [REVS] [SET...]`.
+//! Time one nonlinear run of the seed rig (the whole-run benchmark of docs/performance.md):
+//! `cargo run --release --example seed_run -- [RPM] [REVS] [SET...]`; `NEWMARK_STEPS=2048` for Newmark.
 use rotorfault::model::{load_case, Model, NodeDof};
 use rotorfault::solve::{simulate, Initial, Method, RunOptions, StepOptions};
 fn main() {
@@ -32,7 +33,13 @@ fn main() {
         prop.worst_condition()
     );
     let t = std::time::Instant::now();
-    let tr = simulate(&sys, Method::Exact, &Initial::Equilibrium, &opts).unwrap();
+    let method = match std::env::var("NEWMARK_STEPS") {
+        Ok(n) => Method::Newmark {
+            steps_per_period: n.parse().unwrap(),
+        },
+        Err(_) => Method::Exact,
+    };
+    let tr = simulate(&sys, method, &Initial::Equilibrium, &opts).unwrap();
     let w = t.elapsed().as_secs_f64();
     let last = |v: &Vec<f64>| {
         let s = &v[v.len() - 256 * 50..];

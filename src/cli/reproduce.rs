@@ -512,7 +512,11 @@ fn bifurcation(
         .collect();
     let failed = cols.iter().filter(|(_, r)| r.is_err()).count();
     let mut p = BifurcationPlot::new(
-        format!("Bifurcation diagram, {}", study_title(study)),
+        format!(
+            "Bifurcation diagram ({}), condition {}",
+            study.kind.as_str(),
+            study.condition
+        ),
         study.param_label(),
         "y of node 26, once per revolution (µm)",
         columns,

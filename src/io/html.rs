@@ -71,6 +71,13 @@ pub struct IndexPage {
     pub sections: Vec<Section>,
 }
 
+/// Inline script: after `load`, sets `data-images-ok` on `<body>` and logs failures to the console.
+const IMAGE_CHECK: &str = "<script>window.addEventListener('load',function(){var im=document.images,bad=[];\
+for(var i=0;i<im.length;i++){if(!im[i].complete||im[i].naturalWidth===0){bad.push(im[i].getAttribute('src'));}}\
+document.body.setAttribute('data-images',String(im.length));\
+document.body.setAttribute('data-images-ok',bad.length===0?'true':'false');\
+if(bad.length){console.error('images failed to load: '+bad.join(' '));}});</script>\n";
+
 const CSS: &str = "\
 body{font-family:'DejaVu Sans',Verdana,Helvetica,Arial,sans-serif;margin:0 auto;max-width:1300px;\
 padding:1.5em 2em 3em;color:#1a1a1a;background:#fff;line-height:1.45}\
@@ -253,6 +260,8 @@ impl IndexPage {
             }
             h.push_str("</section>\n");
         }
+        // Self-check for headless browsers (CI): after load, mark whether every image decoded.
+        h.push_str(IMAGE_CHECK);
         h.push_str("</body>\n</html>\n");
         Ok(h)
     }

@@ -350,7 +350,7 @@ impl Figure for BifurcationPlot {
             };
             ch.draw_series(
                 list.iter()
-                    .map(move |&(x, y)| Circle::new((x, y), 1.5, color.filled())),
+                    .map(move |&(x, y)| Circle::new((x, y), 2.0, color.filled())),
             )?;
         }
         if let Some(la) = legend_area {
