@@ -5,18 +5,29 @@
 //! * [`poincare`]: distinct points, period, drift and closed-curve tests of a once-per-revolution
 //!   sequence.
 //! * [`zero_one`]: the 0–1 test for chaos (Gottwald & Melbourne).
+//! * [`shooting`]: periodic orbits by Newton shooting on the exact monodromy matrix, with
+//!   their Floquet multipliers.
+//! * [`continuation`]: a branch of periodic orbits over a parameter, its stable and unstable
+//!   parts and located bifurcations.
 //! * [`floquet`]: stability and bifurcation type from Floquet multipliers.
 //! * [`verdict`]: P`n` / quasi-periodic / chaotic / transient / undetermined from all of the
 //!   above, with the reason.
 
+pub mod continuation;
 pub mod floquet;
 pub mod poincare;
+pub mod shooting;
 pub mod spectrum;
 pub mod verdict;
 pub mod zero_one;
 
+pub use continuation::{
+    continue_branch, Branch, BranchBifurcation, BranchPoint, BranchSegment, ContinuationOptions,
+    StopReason,
+};
 pub use floquet::{classify_multipliers, Bifurcation, FloquetClassification, FloquetOptions};
 pub use poincare::{PoincareAnalysis, PoincareOptions};
+pub use shooting::{shoot, Shooter, Shooting, ShootingFailure, ShootingOptions};
 pub use spectrum::{
     amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer, Window,
 };

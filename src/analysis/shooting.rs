@@ -1,0 +1,422 @@
+//! Periodic orbits of the forced piecewise-affine system by shooting with the exact monodromy
+//! matrix, and their Floquet multipliers.
+//!
+//! A P`n` orbit of `ẋ = A_r x + b_r + Re(B e^{iΩt})` is a fixed point of the stroboscopic map over
+//! `P = n · 2π/Ω`:
+//!
+//! ```text
+//! G(x₀) = φ_P(t₀, x₀) − x₀ = 0,      ∂G/∂x₀ = Φ(x₀) − I,
+//! ```
+//!
+//! with `φ_P` the flow from `t₀` to `t₀ + P` and `Φ` its monodromy matrix, which the exact
+//! propagator gives as the product of regime propagators `e^{A_r τ}` and saltation matrices
+//! ([`crate::solve::ExactPropagator::monodromy`]). The forcing fixes the phase (the system is
+//! non-autonomous), so no phase condition is needed and `Φ − I` is regular unless a multiplier is
+//! `+1` (a cyclic fold).
+//!
+//! # Newton iteration
+//! `Δ = −(Φ − I)⁻¹ G(x_k)` (LU with partial pivoting), then a backtracking line search
+//! (Armijo on the residual norm, Dennis & Schnabel 1996, §6.3): `x_{k+1} = x_k + λΔ` with the first
+//! `λ ∈ {1, ½, ¼, …} ≥` [`ShootingOptions::min_damping`] such that
+//! `‖G(x_k + λΔ)‖ ≤ (1 − 10⁻⁴ λ) ‖G(x_k)‖`. A trial point where the propagator fails (grazing,
+//! chattering, divergence) counts as "no decrease" and the step is halved. On a linear system
+//! `G` is affine and one full step solves it to round-off.
+//!
+//! # Norm and tolerance
+//! Displacements and velocities have different units; every norm here is the scaled Euclidean
+//! norm `‖x‖_Ω = (Σ u_i² + Σ (v_i/Ω)²)^{1/2}` (metres). The orbit **size** is
+//! `max_k ‖x(t₀ + k·dt)‖_Ω` over the output instants of the period (the largest state excursion,
+//! static offset included), floored by [`ShootingOptions::abs_scale`]. Converged when
+//!
+//! ```text
+//! ‖G(x₀)‖_Ω ≤ tol · size           (tol = ShootingOptions::tol, default 10⁻¹⁰).
+//! ```
+//!
+//! The exact propagator is accurate to round-off times the eigenvector conditioning and to the
+//! event-time tolerance (10⁻¹² of the period), so 10⁻¹⁰ is reachable and the multipliers are
+//! then accurate to ~10⁻⁸ (see [`crate::analysis::floquet::DEFAULT_CRITICAL_TOL`]).
+//!
+//! # Failure
+//! Non-convergence is a result, not an error: [`Shooting::converged`] is false and
+//! [`Shooting::failure`] says why ([`ShootingFailure`]). In particular the monodromy matrix is
+//! unbounded at a **grazing** switch (`ṡ → 0` with a discontinuous field): the propagator refuses
+//! it and shooting reports [`ShootingFailure::Propagation`] with the solver's message. Near (but not
+//! at) grazing the saltation matrices are large and the multipliers lose accuracy; the smallest
+//! crossing speed `|ṡ|` over the orbit's switches is reported in
+//! [`Shooting::min_crossing_speed`] (relative to `Ω · size`) so that callers can see it.
+//! [`Error::Numerical`] is kept for real numerical failures (a regime that cannot be
+//! diagonalised, an eigenvalue solver failure).
+
+use super::floquet::{classify_multipliers, FloquetClassification, FloquetOptions};
+use super::verdict::FloquetEvidence;
+use crate::error::{Error, Result};
+use crate::solve::{ExactPropagator, PiecewiseSystem, StepEvent, StepOptions};
+use faer::linalg::solvers::Solve;
+use faer::{c64, Mat};
+use std::f64::consts::PI;
+
+/// Options of [`shoot`]. Every field's default is given in its doc.
+#[derive(Debug, Clone)]
+pub struct ShootingOptions {
+    /// Forcing periods in the orbit's period (`n` of P`n`). Default 1.
+    pub periods: usize,
+    /// Start time `t₀` of the orbit (s); the forcing phase at `t₀` fixes which point of the
+    /// orbit is returned. Default 0.
+    pub t0: f64,
+    /// Output steps per forcing period used by the propagator (affects the event search and
+    /// the orbit-size samples, not the accuracy). Default 64.
+    pub steps_per_period: usize,
+    /// Propagator options; `dt` is overridden by `steps_per_period`. Default
+    /// [`StepOptions::default`].
+    pub step: StepOptions,
+    /// Relative residual tolerance (see the module documentation). Default `1e-10`.
+    pub tol: f64,
+    /// Floor of the orbit size (m), so that an orbit at rest at the origin converges.
+    /// Default `1e-12`.
+    pub abs_scale: f64,
+    /// Newton iterations (Jacobian evaluations) allowed. Default 40.
+    pub max_iterations: usize,
+    /// Smallest line-search factor λ before the iteration is declared stuck. Default `2⁻¹⁰`.
+    pub min_damping: f64,
+    /// Classification options of the multipliers. Default [`FloquetOptions::default`].
+    pub floquet: FloquetOptions,
+}
+
+impl Default for ShootingOptions {
+    fn default() -> Self {
+        ShootingOptions {
+            periods: 1,
+            t0: 0.0,
+            steps_per_period: 64,
+            step: StepOptions::default(),
+            tol: 1e-10,
+            abs_scale: 1e-12,
+            max_iterations: 40,
+            min_damping: 1.0 / 1024.0,
+            floquet: FloquetOptions::default(),
+        }
+    }
+}
+
+/// Why shooting did not converge.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShootingFailure {
+    /// [`ShootingOptions::max_iterations`] used without reaching the tolerance.
+    MaxIterations,
+    /// The line search found no decrease down to [`ShootingOptions::min_damping`].
+    LineSearch,
+    /// `Φ − I` is singular to working precision (a multiplier at +1: cyclic fold).
+    SingularJacobian,
+    /// The propagator failed at the current iterate (grazing switch with an unbounded
+    /// saltation matrix, chattering/sliding, divergence); the solver's message.
+    Propagation(String),
+}
+
+impl std::fmt::Display for ShootingFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ShootingFailure::MaxIterations => write!(f, "iteration limit reached"),
+            ShootingFailure::LineSearch => write!(f, "line search found no decrease"),
+            ShootingFailure::SingularJacobian => {
+                write!(f, "Φ − I is singular (a multiplier at +1)")
+            }
+            ShootingFailure::Propagation(m) => write!(f, "propagation failed: {m}"),
+        }
+    }
+}
+
+/// The result of [`shoot`]: the orbit if converged, else the last iterate and the reason.
+#[derive(Debug, Clone)]
+pub struct Shooting {
+    /// Residual within tolerance.
+    pub converged: bool,
+    /// Why not, when not converged.
+    pub failure: Option<ShootingFailure>,
+    /// Orbit start time `t₀` (s).
+    pub t0: f64,
+    /// Orbit period `P = n·2π/Ω` (s).
+    pub period: f64,
+    /// `n` of P`n`.
+    pub periods: usize,
+    /// Forcing frequency Ω (rad/s).
+    pub omega: f64,
+    /// The (last) iterate `x₀ = [u; v]` at `t₀`.
+    pub state: Vec<f64>,
+    /// Floquet multipliers: eigenvalues of `Φ` at `state`, by decreasing modulus. Empty if the
+    /// monodromy could not be evaluated there.
+    pub multipliers: Vec<c64>,
+    /// The monodromy matrix at `state` (2n × 2n; empty if not evaluated).
+    pub monodromy: Mat<f64>,
+    /// Stability and critical multipliers (of `multipliers`).
+    pub classification: FloquetClassification,
+    /// Newton steps taken.
+    pub iterations: usize,
+    /// Flow evaluations (each one monodromy over `P`), line-search trials included.
+    pub evaluations: usize,
+    /// `‖G(state)‖_Ω / size`.
+    pub residual: f64,
+    /// Orbit size (m): `max ‖x(t)‖_Ω` over the period's output instants.
+    pub size: f64,
+    /// Switches along the orbit over one period `P`.
+    pub switches: usize,
+    /// Smallest `|ṡ|` at a switch over `P`, relative to `Ω · size` (∞ without switches). Small
+    /// values (≲ 10⁻⁶) mean a near-grazing orbit whose multipliers are ill-conditioned.
+    pub min_crossing_speed: f64,
+}
+
+impl Shooting {
+    /// The stable / unstable verdict of the multipliers (false if not converged).
+    pub fn stable(&self) -> bool {
+        self.converged && self.classification.stable
+    }
+
+    /// Largest multiplier modulus.
+    pub fn max_modulus(&self) -> f64 {
+        self.classification.max_modulus
+    }
+
+    /// Evidence for the verdict classifier ([`crate::analysis::verdict::classify`]).
+    pub fn evidence(&self) -> FloquetEvidence {
+        FloquetEvidence {
+            period: self.periods,
+            converged: self.converged,
+            multipliers: self.multipliers.iter().map(|m| (m.re, m.im)).collect(),
+        }
+    }
+}
+
+/// One evaluation of the period map.
+struct Eval {
+    end: Vec<f64>,
+    phi: Mat<f64>,
+    size: f64,
+    switches: usize,
+    min_sd: f64,
+}
+
+/// A prepared shooting problem: one propagator for one system, reused across Newton iterations
+/// (and by continuation's bisection).
+pub struct Shooter {
+    prop: ExactPropagator,
+    sys_laws: Vec<Vec<(usize, f64)>>,
+    n: usize,
+    omega: f64,
+    opts: ShootingOptions,
+}
+
+impl Shooter {
+    /// Precompute the propagator of `sys` for `opts`. Errors: [`Error::Input`] for bad options
+    /// (Ω ≤ 0, zero periods or steps); [`Error::Numerical`] from the propagator.
+    pub fn new(sys: &PiecewiseSystem, opts: &ShootingOptions) -> Result<Self> {
+        if !(sys.omega > 0.0 && sys.omega.is_finite()) {
+            return Err(Error::input(format!(
+                "shooting: the forcing frequency Ω = {} must be positive (the period is n·2π/Ω)",
+                sys.omega
+            )));
+        }
+        if opts.periods == 0 || opts.steps_per_period == 0 || opts.max_iterations == 0 {
+            return Err(Error::input(
+                "shooting: periods, steps_per_period and max_iterations must be positive",
+            ));
+        }
+        if !(opts.tol > 0.0 && opts.min_damping > 0.0 && opts.min_damping <= 1.0) {
+            return Err(Error::input(
+                "shooting: tol must be positive and min_damping in (0, 1]",
+            ));
+        }
+        let mut step = opts.step.clone();
+        step.dt = Some(2.0 * PI / sys.omega / opts.steps_per_period as f64);
+        let prop = ExactPropagator::new(sys, &step)?;
+        Ok(Shooter {
+            prop,
+            sys_laws: sys
+                .laws
+                .iter()
+                .map(|l| l.functional.terms.clone())
+                .collect(),
+            n: sys.n(),
+            omega: sys.omega,
+            opts: opts.clone(),
+        })
+    }
+
+    /// Orbit period `P` (s).
+    pub fn period(&self) -> f64 {
+        self.opts.periods as f64 * 2.0 * PI / self.omega
+    }
+
+    /// The scaled norm `‖x‖_Ω` (module documentation).
+    pub fn norm(&self, x: &[f64]) -> f64 {
+        let n = self.n;
+        let w = 1.0 / self.omega;
+        (x[..n].iter().map(|u| u * u).sum::<f64>()
+            + x[n..].iter().map(|v| (v * w) * (v * w)).sum::<f64>())
+        .sqrt()
+    }
+
+    /// Flow and monodromy over `P` from `x0`, with the orbit size and the switch speeds.
+    fn eval(&self, x0: &[f64]) -> Result<Eval> {
+        let nn = 2 * self.n;
+        let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
+        let mut st = self.prop.stepper(self.opts.t0, x0)?;
+        st.set_tangent(&Mat::<f64>::identity(nn, nn));
+        let mut x = vec![0.0; nn];
+        let mut size = self.norm(x0);
+        let mut switches = 0;
+        let mut min_sd = f64::INFINITY;
+        while st.sample_index() < steps {
+            match st.step()? {
+                StepEvent::Switch { law, .. } => {
+                    switches += 1;
+                    st.state(&mut x);
+                    let sd: f64 = self.sys_laws[law]
+                        .iter()
+                        .map(|&(i, c)| c * x[self.n + i])
+                        .sum();
+                    min_sd = min_sd.min(sd.abs());
+                }
+                StepEvent::Sample { .. } => {
+                    st.state(&mut x);
+                    size = size.max(self.norm(&x));
+                }
+            }
+        }
+        let phi = st.tangent().expect("tangent set").clone();
+        st.state(&mut x);
+        if !(x.iter().all(|v| v.is_finite()) && phi.norm_max().is_finite()) {
+            return Err(Error::numerical(
+                "shooting: non-finite state or monodromy matrix",
+            ));
+        }
+        Ok(Eval {
+            end: x,
+            phi,
+            size,
+            switches,
+            min_sd,
+        })
+    }
+
+    /// Solve `G(x₀) = 0` by damped Newton from `x_start` (e.g. the end of a time run, taken at
+    /// a time congruent to [`ShootingOptions::t0`] modulo the forcing period).
+    pub fn solve(&self, x_start: &[f64]) -> Result<Shooting> {
+        let nn = 2 * self.n;
+        if x_start.len() != nn {
+            return Err(Error::input(format!(
+                "shooting: start state has length {}, expected 2n = {nn}",
+                x_start.len()
+            )));
+        }
+        if !x_start.iter().all(|v| v.is_finite()) {
+            return Err(Error::input("shooting: start state is not finite"));
+        }
+        let opts = &self.opts;
+        let mut out = Shooting {
+            converged: false,
+            failure: None,
+            t0: opts.t0,
+            period: self.period(),
+            periods: opts.periods,
+            omega: self.omega,
+            state: x_start.to_vec(),
+            multipliers: Vec::new(),
+            monodromy: Mat::zeros(0, 0),
+            classification: classify_multipliers::<(f64, f64)>(&[], &opts.floquet),
+            iterations: 0,
+            evaluations: 0,
+            residual: f64::INFINITY,
+            size: f64::NAN,
+            switches: 0,
+            min_crossing_speed: f64::INFINITY,
+        };
+        let mut x = x_start.to_vec();
+        out.evaluations += 1;
+        let mut ev = match self.eval(&x) {
+            Ok(e) => e,
+            Err(Error::Numerical(m)) => {
+                out.failure = Some(ShootingFailure::Propagation(m));
+                return Ok(out);
+            }
+            Err(e) => return Err(e),
+        };
+        let mut g: Vec<f64> = (0..nn).map(|i| ev.end[i] - x[i]).collect();
+        let mut gnorm = self.norm(&g);
+        loop {
+            let size = ev.size.max(opts.abs_scale);
+            let converged = gnorm <= opts.tol * size;
+            if converged || out.failure.is_some() || out.iterations >= opts.max_iterations {
+                self.finish(&mut out, &x, ev, gnorm)?;
+                out.converged = converged;
+                if !converged && out.failure.is_none() {
+                    out.failure = Some(ShootingFailure::MaxIterations);
+                }
+                if converged {
+                    out.failure = None;
+                }
+                return Ok(out);
+            }
+            // Newton direction: (Φ − I) Δ = −G.
+            let mut jac = ev.phi.clone();
+            for i in 0..nn {
+                jac[(i, i)] -= 1.0;
+            }
+            let rhs = Mat::<f64>::from_fn(nn, 1, |i, _| -g[i]);
+            let delta = jac.partial_piv_lu().solve(&rhs);
+            let delta: Vec<f64> = (0..nn).map(|i| delta[(i, 0)]).collect();
+            if !delta.iter().all(|d| d.is_finite()) {
+                out.failure = Some(ShootingFailure::SingularJacobian);
+                continue;
+            }
+            out.iterations += 1;
+            // Backtracking line search.
+            let mut lambda = 1.0;
+            let mut accepted = None;
+            while lambda >= opts.min_damping {
+                let xt: Vec<f64> = (0..nn).map(|i| x[i] + lambda * delta[i]).collect();
+                out.evaluations += 1;
+                match self.eval(&xt) {
+                    Ok(et) => {
+                        let gt: Vec<f64> = (0..nn).map(|i| et.end[i] - xt[i]).collect();
+                        let gtn = self.norm(&gt);
+                        if gtn.is_finite() && gtn <= (1.0 - 1e-4 * lambda) * gnorm {
+                            accepted = Some((xt, et, gt, gtn));
+                            break;
+                        }
+                    }
+                    Err(Error::Numerical(_)) => {}
+                    Err(e) => return Err(e),
+                }
+                lambda *= 0.5;
+            }
+            match accepted {
+                Some((xt, et, gt, gtn)) => {
+                    x = xt;
+                    ev = et;
+                    g = gt;
+                    gnorm = gtn;
+                }
+                None => out.failure = Some(ShootingFailure::LineSearch),
+            }
+        }
+    }
+
+    fn finish(&self, out: &mut Shooting, x: &[f64], ev: Eval, gnorm: f64) -> Result<()> {
+        let size = ev.size.max(self.opts.abs_scale);
+        let mut mu = crate::linalg::eigenvalues(&ev.phi)?;
+        mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+        out.classification = classify_multipliers(&mu, &self.opts.floquet);
+        out.multipliers = mu;
+        out.monodromy = ev.phi;
+        out.state = x.to_vec();
+        out.residual = gnorm / size;
+        out.size = size;
+        out.switches = ev.switches;
+        out.min_crossing_speed = ev.min_sd / (self.omega * size);
+        Ok(())
+    }
+}
+
+/// Shoot a P`n` orbit of `sys` from `x_start` (see the module documentation).
+pub fn shoot(sys: &PiecewiseSystem, x_start: &[f64], opts: &ShootingOptions) -> Result<Shooting> {
+    Shooter::new(sys, opts)?.solve(x_start)
+}
