@@ -102,7 +102,7 @@ pub struct BranchPoint {
     pub stable: bool,
     /// Largest `|μ|`.
     pub max_modulus: f64,
-    /// Multipliers with `|μ| > 1`.
+    /// Multipliers with `|μ| ≥ 1` (or not finite).
     pub n_unstable: usize,
     /// Newton steps shooting took.
     pub iterations: usize,
@@ -134,8 +134,13 @@ impl BranchPoint {
     }
 }
 
+/// `|μ| ≥ 1` or not finite.
+fn outside(m: &c64) -> bool {
+    m.norm().partial_cmp(&1.0) != Some(std::cmp::Ordering::Less)
+}
+
 fn n_outside(mu: &[c64]) -> usize {
-    mu.iter().filter(|m| !(m.norm() < 1.0)).count()
+    mu.iter().filter(|m| outside(m)).count()
 }
 
 /// A located loss (or gain) of stability between two branch points.
@@ -282,11 +287,16 @@ pub fn continue_branch<F: Fn(f64) -> PiecewiseSystem>(
     x_start: &[f64],
     opts: &ContinuationOptions,
 ) -> Result<Branch> {
-    let ok = |x: f64| x.is_finite();
-    if !(ok(opts.p_start) && ok(opts.p_end) && opts.p_end != opts.p_start)
-        || !(opts.step > 0.0 && opts.min_step > 0.0 && opts.max_step >= opts.min_step)
-        || !(opts.grow >= 1.0 && opts.locate_tol > 0.0 && opts.max_points > 0)
-    {
+    let valid = opts.p_start.is_finite()
+        && opts.p_end.is_finite()
+        && opts.p_end != opts.p_start
+        && opts.step > 0.0
+        && opts.min_step > 0.0
+        && opts.max_step >= opts.min_step
+        && opts.grow >= 1.0
+        && opts.locate_tol > 0.0
+        && opts.max_points > 0;
+    if !valid {
         return Err(Error::input(
             "continuation: need finite p_start ≠ p_end, 0 < min_step ≤ max_step, step > 0, \
              grow ≥ 1, locate_tol > 0, max_points > 0",
@@ -429,7 +439,7 @@ fn locate<F: Fn(f64) -> PiecewiseSystem>(
         .multipliers
         .iter()
         .copied()
-        .filter(|m| !(m.norm() < 1.0))
+        .filter(outside)
         .min_by(|x, y| x.norm().total_cmp(&y.norm()))
         .unwrap_or(c64::new(f64::NAN, f64::NAN));
     let r = mu.norm();

@@ -20,7 +20,11 @@
 //! `λ ∈ {1, ½, ¼, …} ≥` [`ShootingOptions::min_damping`] such that
 //! `‖G(x_k + λΔ)‖ ≤ (1 − 10⁻⁴ λ) ‖G(x_k)‖`. A trial point where the propagator fails (grazing,
 //! chattering, divergence) counts as "no decrease" and the step is halved. On a linear system
-//! `G` is affine and one full step solves it to round-off.
+//! `G` is affine and one full step solves it to round-off. `G` is only piecewise smooth: far
+//! from the orbit, where the switching sequence differs, Newton's linear model can be wrong and
+//! the line search fail ([`ShootingFailure::LineSearch`]); start near the orbit, e.g. from the
+//! end of a time run (a pure-Newton limitation, seen on the catalogue's 3-DOF chain started at
+//! rest).
 //!
 //! # Norm and tolerance
 //! Displacements and velocities have different units; every norm here is the scaled Euclidean
