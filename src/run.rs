@@ -34,7 +34,13 @@ pub struct RunSpec {
     pub lyapunov: bool,
     /// Revolutions averaged for the Lyapunov exponent, after the run (default 400).
     pub lyapunov_revs: usize,
+    /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the exact
+    /// monodromy matrix and its Floquet multipliers (default true).
+    pub floquet: bool,
 }
+
+/// Largest period confirmed by shooting (the monodromy costs O(n³) per output step).
+pub const MAX_SHOOTING_PERIOD: usize = 16;
 
 impl RunSpec {
     pub fn new(speed_rpm: f64) -> Self {
@@ -48,6 +54,7 @@ impl RunSpec {
             initial: Initial::Equilibrium,
             lyapunov: true,
             lyapunov_revs: 400,
+            floquet: true,
         }
     }
 }
@@ -189,6 +196,22 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         peaks: spectrum_y.peaks(LINE_THRESHOLD),
         resolution: 1.0 / spec.revs as f64,
     });
+    if spec.floquet && matches!(spec.method, Method::Exact) {
+        if let Some(n) = evidence
+            .poincare
+            .period
+            .filter(|&n| n <= MAX_SHOOTING_PERIOD)
+        {
+            let sopts = analysis::ShootingOptions {
+                periods: n,
+                t0: tr.final_time,
+                ..Default::default()
+            };
+            // Start from the end of the run, on the settled orbit; a failure is evidence too.
+            let sh = analysis::shoot(&sys, &tr.final_state, &sopts).map_err(at)?;
+            evidence.floquet = Some(sh.evidence());
+        }
+    }
     let classification = analysis::classify(&evidence);
     Ok(RunResult {
         spec_node: spec.node,
