@@ -142,8 +142,9 @@ pub struct RunArgs {
     /// Newmark steps per revolution (with `--method newmark`).
     #[arg(long = "newmark-steps", default_value_t = 4096)]
     pub newmark_steps: usize,
-    /// Initial state.
-    #[arg(long, default_value = "equilibrium", value_parser = ["equilibrium", "zero"])]
+    /// Initial state: static equilibrium at rest, zero, or the linear steady state of the
+    /// equilibrium's regime at t = 0.
+    #[arg(long, default_value = "equilibrium", value_parser = ["equilibrium", "zero", "linear"])]
     pub initial: String,
     /// Skip the Lyapunov exponent (halves the cost; chaos can then not be confirmed).
     #[arg(long = "no-lyapunov")]

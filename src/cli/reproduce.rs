@@ -28,6 +28,11 @@ fn fidelity(quick: bool) -> Fidelity {
     let mut study = RunSpec::new(ma2013::N1);
     let mut bif = RunSpec::new(ma2013::N1);
     bif.lyapunov = false;
+    bif.floquet = false;
+    // Start from the linear steady state of the equilibrium's regime: without gravity the
+    // equilibrium is the kink y_p = 0 itself, and a start at rest there chatters.
+    study.initial = crate::solve::Initial::LinearSteadyState;
+    bif.initial = crate::solve::Initial::LinearSteadyState;
     if quick {
         study.transient = 200;
         study.revs = 1000;

@@ -61,6 +61,7 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     };
     spec.initial = match a.initial.as_str() {
         "zero" => Initial::Zero,
+        "linear" => Initial::LinearSteadyState,
         _ => Initial::Equilibrium,
     };
     spec.lyapunov = !a.no_lyapunov;

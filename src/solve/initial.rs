@@ -13,6 +13,11 @@ pub enum Initial {
     Equilibrium,
     /// `u = 0`, `v = 0`.
     Zero,
+    /// The steady state at t = 0 of the linear system of the equilibrium's regime: static
+    /// equilibrium plus the harmonic response `Re(U)`, `Re(iΩU)`. Starts the motion already
+    /// moving, which avoids starting at rest exactly on a threshold (gravity off: the pedestal
+    /// equilibrium is the kink `y_p = 0` itself).
+    LinearSteadyState,
     /// Given displacement and velocity (each of length n).
     Given { u: Vec<f64>, v: Vec<f64> },
 }
@@ -70,6 +75,21 @@ pub fn initial_state(sys: &PiecewiseSystem, initial: &Initial) -> Result<Vec<f64
             let (mut u, _) = static_equilibrium(sys)?;
             u.resize(2 * n, 0.0);
             Ok(u)
+        }
+        Initial::LinearSteadyState => {
+            let (u, r) = static_equilibrium(sys)?;
+            let (d, k, _) = sys.regime_matrices(&r);
+            let uh = super::modal::harmonic_amplitude(
+                &sys.m,
+                &d,
+                &k,
+                sys.omega,
+                &sys.f_harmonic,
+                &format!("regime {r:?}"),
+            )?;
+            let mut x: Vec<f64> = u.iter().zip(&uh).map(|(a, h)| a + h.re).collect();
+            x.extend(uh.iter().map(|h| -sys.omega * h.im));
+            Ok(x)
         }
         Initial::Given { u, v } => {
             if u.len() != n || v.len() != n {
