@@ -27,3 +27,12 @@ pub mod solve;
 pub mod sweep;
 
 pub use error::{Error, Result};
+
+/// Make dense linear algebra sequential, so that results are bit-identical whatever the number of
+/// threads: faer otherwise splits products and factorisations over its pool, and the
+/// floating-point sums then depend on the split. rotorfault parallelises over independent runs
+/// (speeds, sweep points) instead. Called by the binary at start; library users who need
+/// reproducible numbers should call it too.
+pub fn deterministic() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}

@@ -61,7 +61,7 @@ impl RunSpec {
 
 /// Largest Lyapunov exponent with its uncertainty (standard error over 10 blocks of the
 /// per-revolution finite-time estimates).
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]
 pub struct LyapunovReport {
     pub per_s: f64,
     pub per_rev: f64,

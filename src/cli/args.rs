@@ -29,6 +29,29 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Reproduce a published study: every figure and table, with the comparison.
     Reproduce(ReproduceArgs),
+    /// Sweep case parameters in parallel: verdict table, bifurcation diagram, cascade, 2-D map.
+    Sweep(SweepArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// `PATH=START:STOP:COUNT[:log]` or `PATH=[v1,v2,..]`; comma-joined specs move in lockstep;
+    /// repeat the flag for a 2-D map. The speed is `speed_rpm`.
+    #[arg(long = "param", value_name = "SPEC", required = true)]
+    pub param: Vec<String>,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Continue a killed sweep in the same folder, skipping finished points.
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace a previous sweep in the folder.
+    #[arg(long)]
+    pub overwrite: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 #[derive(Args, Debug)]
@@ -149,6 +172,9 @@ pub struct RunArgs {
     /// Skip the Lyapunov exponent (halves the cost; chaos can then not be confirmed).
     #[arg(long = "no-lyapunov")]
     pub no_lyapunov: bool,
+    /// Skip the shooting/Floquet confirmation of periodic candidates.
+    #[arg(long = "no-floquet")]
+    pub no_floquet: bool,
 }
 
 #[derive(Args, Debug)]

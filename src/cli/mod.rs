@@ -8,6 +8,7 @@ mod linear_cmds;
 mod output;
 mod reproduce;
 mod simulate;
+mod sweep;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -22,8 +23,11 @@ pub struct CliError {
 
 impl From<crate::Error> for CliError {
     fn from(e: crate::Error) -> Self {
+        // A missing or unreadable file named by the user is bad input, not a runtime failure.
+        let user_file = matches!(&e, crate::Error::Io { source, .. }
+            if matches!(source.kind(), std::io::ErrorKind::NotFound | std::io::ErrorKind::PermissionDenied));
         CliError {
-            code: if e.is_input() { 2 } else { 1 },
+            code: if e.is_input() || user_file { 2 } else { 1 },
             message: e.to_string(),
         }
     }
@@ -42,6 +46,7 @@ pub type CliResult<T> = std::result::Result<T, CliError>;
 
 /// Entry point of the `rotorfault` binary.
 pub fn main() -> ExitCode {
+    crate::deterministic();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -57,6 +62,7 @@ pub fn main() -> ExitCode {
         Command::Unbalance(a) => linear_cmds::unbalance(a),
         Command::Simulate(a) => simulate::simulate(a),
         Command::Reproduce(a) => reproduce::reproduce(a),
+        Command::Sweep(a) => sweep::sweep(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

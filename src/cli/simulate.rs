@@ -65,6 +65,7 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
         _ => Initial::Equilibrium,
     };
     spec.lyapunov = !a.no_lyapunov;
+    spec.floquet = !a.no_floquet;
     Ok(spec)
 }
 

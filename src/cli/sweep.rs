@@ -1,0 +1,293 @@
+//! `sweep`: a case parameter (or two) over a range, every point a nonlinear run, in parallel,
+//! resumable, deterministic.
+
+use super::args::SweepArgs;
+use super::output::OutDir;
+use super::simulate::run_spec;
+use super::{CliError, CliResult};
+use crate::io::{self, FigureRef, FileLink, IndexPage, Section};
+use crate::model::{CaseSource, Model};
+use crate::plot::{
+    self, BifurcationColumn, BifurcationPlot, VerdictMap, WaterfallLine, WaterfallPlot,
+};
+use crate::run::{run_point, LyapunovReport};
+use crate::sweep::report::{write_points_json, write_results_csv, Col};
+use crate::sweep::{self, Manifest, OpenMode, Point, Store, SweepOptions, SweepSpec};
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+
+/// Highest order kept of each point's spectrum (for the cascade).
+const CASCADE_MAX_ORDER: f64 = 4.0;
+
+/// What a sweep keeps of one run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SweepPoint {
+    pub verdict: String,
+    pub period: Option<usize>,
+    pub reason: String,
+    pub lyapunov: Option<LyapunovReport>,
+    pub zero_one_k: Option<f64>,
+    pub distinct_poincare_points: usize,
+    pub peak_to_peak_y: f64,
+    pub peak_to_peak_z: f64,
+    pub switches: usize,
+    /// Once-per-revolution y and z of the node (m).
+    pub poincare_y: Vec<f64>,
+    pub poincare_z: Vec<f64>,
+    /// Amplitude spectrum of y (m) at orders `k / revs`, up to order 4.
+    pub spectrum_y: Vec<f64>,
+}
+
+pub fn sweep(a: SweepArgs) -> CliResult<()> {
+    let start = std::time::Instant::now();
+    let spec = SweepSpec::parse(&a.param)?;
+    if a.run.speed.is_some() && spec.paths().iter().any(|p| p == "speed_rpm") {
+        return Err(CliError::usage(
+            "--speed and --param speed_rpm=..: give the speed one way",
+        ));
+    }
+    let Some(dir) = a.common.out.clone() else {
+        return Err(CliError::usage(
+            "sweep needs --out DIR (it stores every finished point there)",
+        ));
+    };
+    let mut source = CaseSource::from_file(&a.common.case)?;
+    for s in &a.common.set {
+        source.set(s)?;
+    }
+    // Check the first point fully before starting (bad paths or values fail fast, exit 2).
+    let points = spec.points();
+    let prepare = |p: &Point| -> crate::Result<(Model, crate::run::RunSpec)> {
+        let mut src = source.clone();
+        for o in p.overrides() {
+            src.set(&o)?;
+        }
+        let case = src.case()?;
+        let model = Model::from_case(&case)?;
+        let rs = run_spec(&case, &model, &a.run).map_err(|e| crate::Error::input(e.message))?;
+        Ok((model, rs))
+    };
+    if let Some(p) = points.first() {
+        prepare(p)?;
+    }
+    let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {
+        path: a.common.case.clone(),
+        source: e,
+    })?;
+    let options = json!({
+        "set": a.common.set, "revs": a.run.revs, "transient": a.run.transient,
+        "samples_per_rev": a.run.samples_per_rev, "node": a.run.node, "method": a.run.method,
+        "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
+        "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
+    });
+    let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
+    let mode = match (a.resume, a.overwrite) {
+        (true, true) => {
+            return Err(CliError::usage(
+                "--resume and --overwrite exclude each other",
+            ))
+        }
+        (true, false) => OpenMode::Resume,
+        (false, true) => OpenMode::Overwrite,
+        (false, false) => OpenMode::New,
+    };
+    let out = OutDir::open(Some(&dir))?.expect("folder given");
+    let mut store = Store::open(&dir, &manifest, mode)?;
+    let opts = SweepOptions {
+        quiet: a.common.json,
+        ..Default::default()
+    };
+    let work = |p: &Point| -> crate::Result<SweepPoint> {
+        let (model, rs) = prepare(p)?;
+        let r = run_point(&model, &rs)?;
+        let n_keep = (CASCADE_MAX_ORDER * rs.revs as f64) as usize + 1;
+        Ok(SweepPoint {
+            verdict: r.classification.verdict.to_string(),
+            period: r.classification.verdict.period(),
+            reason: r.classification.reason.clone(),
+            lyapunov: r
+                .lyapunov
+                .filter(|l| l.per_s.is_finite() && l.uncertainty_per_rev.is_finite()),
+            zero_one_k: r
+                .evidence
+                .zero_one
+                .as_ref()
+                .map(|z| z.k)
+                .filter(|k| k.is_finite()),
+            distinct_poincare_points: r.evidence.poincare.distinct,
+            peak_to_peak_y: r.peak_to_peak[0],
+            peak_to_peak_z: r.peak_to_peak[1],
+            switches: r.switches,
+            poincare_y: r.poincare.iter().map(|p| p[0]).collect(),
+            poincare_z: r.poincare.iter().map(|p| p[1]).collect(),
+            spectrum_y: r
+                .spectrum_y
+                .amplitude
+                .iter()
+                .take(n_keep)
+                .cloned()
+                .collect(),
+        })
+    };
+    let outcome = match a.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .map_err(|e| CliError::usage(format!("--threads {n}: {e}")))?
+            .install(|| sweep::run_sweep(&points, &mut store, &opts, work))?,
+        None => sweep::run_sweep(&points, &mut store, &opts, work)?,
+    };
+    write_points_json(&out.path("points.json"), &outcome)?;
+    let cols: Vec<Col<SweepPoint>> = vec![
+        Col::str("verdict", |r: &SweepPoint| r.verdict.clone()),
+        Col::f64("period", |r: &SweepPoint| {
+            r.period.map(|p| p as f64).unwrap_or(f64::NAN)
+        }),
+        Col::f64("lyapunov_per_rev", |r: &SweepPoint| {
+            r.lyapunov.map(|l| l.per_rev).unwrap_or(f64::NAN)
+        }),
+        Col::f64("zero_one_k", |r: &SweepPoint| {
+            r.zero_one_k.unwrap_or(f64::NAN)
+        }),
+        Col::f64("distinct_poincare_points", |r: &SweepPoint| {
+            r.distinct_poincare_points as f64
+        }),
+        Col::f64("peak_to_peak_y_m", |r: &SweepPoint| r.peak_to_peak_y),
+        Col::f64("peak_to_peak_z_m", |r: &SweepPoint| r.peak_to_peak_z),
+        Col::f64("switches", |r: &SweepPoint| r.switches as f64),
+    ];
+    write_results_csv(&out.path("points.csv"), &outcome, &cols)?;
+    let figures = sweep_figures(&out, &spec, &outcome, a.run.revs)?;
+    let wall = start.elapsed().as_secs_f64();
+    let page = IndexPage {
+        title: format!("rotorfault sweep — {}", a.param.join(" × ")),
+        intro: Some(format!(
+            "{} points, {} failed, {} resumed; {wall:.1} s.",
+            outcome.points.len() + outcome.failed.len(),
+            outcome.failed.len(),
+            outcome.resumed
+        )),
+        sections: vec![Section {
+            heading: "Results".into(),
+            text: None,
+            figures,
+            tables: vec![],
+            files: vec![
+                FileLink::new("points.json", "every point with its verdict and evidence"),
+                FileLink::new("points.csv", "verdict table"),
+            ],
+        }],
+    };
+    io::write_index(out.dir(), &page)?;
+    let summary = json!({
+        "params": spec.paths(),
+        "points": outcome.points.len(),
+        "failed": outcome.failed.len(),
+        "resumed": outcome.resumed,
+        "wall_s": wall,
+    });
+    if a.common.json {
+        let text = sweep::report::points_json(&outcome, &[("wall_s", json!(wall))])?;
+        println!("{text}");
+    } else {
+        println!(
+            "sweep: {} points ({} failed, {} resumed) in {wall:.1} s; {}",
+            outcome.points.len() + outcome.failed.len(),
+            outcome.failed.len(),
+            outcome.resumed,
+            dir.join("index.html").display()
+        );
+        for f in &outcome.failed {
+            eprintln!("  failed {:?}: {}", f.point.params, f.error);
+        }
+    }
+    out.finish(&summary)?;
+    Ok(())
+}
+
+fn sweep_figures(
+    out: &OutDir,
+    spec: &SweepSpec,
+    o: &sweep::SweepOutcome<SweepPoint>,
+    revs: usize,
+) -> CliResult<Vec<FigureRef>> {
+    let paths = spec.paths();
+    let mut figs = Vec::new();
+    if o.points.is_empty() {
+        return Ok(figs);
+    }
+    let x_of = |p: &Point| p.params[0].1;
+    if spec.axes.len() == 1 {
+        let columns = o
+            .points
+            .iter()
+            .map(|r| BifurcationColumn {
+                param: x_of(&r.point),
+                values: r.value.poincare_y.iter().map(|v| v * 1e6).collect(),
+                verdict: Some(r.value.verdict.clone()),
+            })
+            .collect();
+        let mut b = BifurcationPlot::new(
+            "Bifurcation diagram",
+            paths[0].clone(),
+            "y once per revolution (µm)",
+            columns,
+        );
+        b.color_by_verdict = true;
+        plot::bifurcation(&out.path("bifurcation"), &b)?;
+        figs.push(FigureRef::new(
+            "bifurcation",
+            "Poincaré values of y against the parameter, coloured by verdict",
+        ));
+        // Cascade: at most 40 evenly chosen lines stay legible.
+        let step = o.points.len().div_ceil(40);
+        let lines = o
+            .points
+            .iter()
+            .step_by(step)
+            .map(|r| WaterfallLine {
+                label: format!("{:.4}", x_of(&r.point)),
+                order: (0..r.value.spectrum_y.len())
+                    .map(|k| k as f64 / revs as f64)
+                    .collect(),
+                amplitude: r.value.spectrum_y.iter().map(|a| a * 1e6).collect(),
+            })
+            .collect();
+        let w = WaterfallPlot::new("Spectrum cascade of y", paths[0].clone(), lines);
+        plot::waterfall(&out.path("cascade"), &w)?;
+        figs.push(FigureRef::new(
+            "cascade",
+            "Spectrum cascade (amplitude of y against orders of running speed)",
+        ));
+    } else if spec.axes.len() == 2 {
+        let shape = spec.shape();
+        let xs: Vec<f64> = spec.axes[0].params[0].values.clone();
+        let ys: Vec<f64> = spec.axes[1].params[0].values.clone();
+        let mut grid = vec![vec!["undetermined".to_string(); shape[0]]; shape[1]];
+        for r in &o.points {
+            grid[r.point.grid[1]][r.point.grid[0]] = r.value.verdict.clone();
+        }
+        let mut axes_ok = true;
+        for v in [&xs, &ys] {
+            axes_ok &= v.windows(2).all(|w| w[1] > w[0]) || v.windows(2).all(|w| w[1] < w[0]);
+        }
+        if axes_ok {
+            let m = VerdictMap {
+                title: "Verdict map".into(),
+                x_label: paths[0].clone(),
+                y_label: spec.axes[1].params[0].path.clone(),
+                x: xs,
+                y: ys,
+                verdicts: grid,
+                annotate: true,
+                size: (1200, 900),
+            };
+            plot::verdict_map(&out.path("verdict_map"), &m)?;
+            figs.push(FigureRef::new(
+                "verdict_map",
+                "Motion type over the two parameters",
+            ));
+        }
+    }
+    Ok(figs)
+}
