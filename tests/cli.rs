@@ -232,3 +232,50 @@ fn killed_sweep_resumes_to_the_same_result() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// Every malformed case of `tests/bad_inputs/` through the binary: exit code 2, the expected
+/// fragments on stderr, no panic, no output folder presented as complete.
+#[test]
+fn bad_case_files_exit_2_through_the_binary() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_inputs");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if !name.ends_with(".toml") || name.starts_with("good") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        // Cases that need overrides carry them as `# set: PATH=VALUE` lines.
+        let sets: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("# set: ").map(|s| s.trim().to_string()))
+            .collect();
+        let expects: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("# expect: ").map(|s| s.trim().to_string()))
+            .collect();
+        let out_dir = tmp(&format!("bad-{name}"));
+        let mut cmd = bin();
+        cmd.arg("modal")
+            .arg(&path)
+            .args(["--speed", "1000", "--out"])
+            .arg(&out_dir);
+        for s in &sets {
+            cmd.args(["--set", s]);
+        }
+        let out = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        for e in &expects {
+            assert!(err.contains(e.as_str()), "{name}: expected `{e}` in {err}");
+        }
+        assert!(
+            !out_dir.join("summary.json").exists(),
+            "{name}: summary written"
+        );
+        n += 1;
+    }
+    assert!(n >= 30, "only {n} bad cases");
+}
