@@ -1,6 +1,6 @@
 //! Campbell diagram: damped natural frequencies against spin speed, with the 1X crossings.
 
-use super::critical::critical_speeds_with;
+use super::critical::refine;
 use super::modal::{modal, Whirl};
 use crate::error::Result;
 use crate::model::{LinearSupport, Model};
@@ -40,13 +40,7 @@ pub fn campbell(
             ))
         })
         .collect::<Result<_>>()?;
-    let lo = speeds_rpm.first().copied().unwrap_or(0.0);
-    let hi = speeds_rpm.last().copied().unwrap_or(0.0);
-    let critical_speeds_rpm = if hi > lo {
-        critical_speeds_with(model, lo, hi, sup)?
-    } else {
-        vec![]
-    };
+    let critical_speeds_rpm = crossings(model, speeds_rpm, &per, sup)?;
     let mut c = Campbell {
         speeds_rpm: speeds_rpm.to_vec(),
         frequencies_hz: vec![],
@@ -60,4 +54,30 @@ pub fn campbell(
         c.damping_ratio.push(z);
     }
     Ok(c)
+}
+
+/// Forward 1X crossings bracketed on the Campbell grid itself (a change in the number of listed
+/// forward modes below 1X between neighbouring speeds), then refined like
+/// [`super::critical_speeds`]. Crossings of modes beyond the listed ones are not sought.
+fn crossings(
+    model: &Model,
+    speeds_rpm: &[f64],
+    per: &[(Vec<f64>, Vec<Whirl>, Vec<f64>)],
+    sup: LinearSupport,
+) -> Result<Vec<f64>> {
+    let below = |i: usize| {
+        let (f, w, _) = &per[i];
+        f.iter()
+            .zip(w)
+            .filter(|(f, w)| **w == Whirl::Forward && **f < speeds_rpm[i] / 60.0)
+            .count()
+    };
+    let rad = std::f64::consts::PI / 30.0;
+    let mut out = Vec::new();
+    for i in 1..speeds_rpm.len() {
+        if below(i) > below(i - 1) && speeds_rpm[i - 1] > 0.0 {
+            out.push(refine(model, sup, speeds_rpm[i - 1] * rad, speeds_rpm[i] * rad)? / rad);
+        }
+    }
+    Ok(out)
 }

@@ -87,7 +87,7 @@ fn gap(model: &Model, omega: f64, sup: LinearSupport) -> Result<f64> {
 }
 
 /// Locate the single crossing in `[a, b]` (regula falsi, Illinois variant) to 1e-9 relative.
-fn refine(model: &Model, sup: LinearSupport, mut a: f64, mut b: f64) -> Result<f64> {
+pub(crate) fn refine(model: &Model, sup: LinearSupport, mut a: f64, mut b: f64) -> Result<f64> {
     let mut fa = gap(model, a, sup)?;
     let mut fb = gap(model, b, sup)?;
     if !(fa > 0.0 && fb < 0.0) {
