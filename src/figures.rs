@@ -62,7 +62,7 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str) -> Result<()> {
         format!("Poincaré map of node {node}, {title}"),
         "z (µm)",
         "y (µm)",
-        vec![poincare_panel(r, &r.classification.verdict.to_string())],
+        vec![poincare_panel(r, title)],
     );
     p.equal_aspect = false;
     plot::poincare(&dir.join("poincare"), &p)?;

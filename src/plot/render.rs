@@ -124,12 +124,14 @@ pub(crate) fn min_max<'a>(v: impl IntoIterator<Item = &'a f64>) -> Option<(f64, 
     (lo <= hi).then_some((lo, hi))
 }
 
-/// A displayable range from data limits: padded by `pad` of the span on each side; a
-/// zero-width range (constant data) becomes ±5 % of the value (±1 around zero).
+/// A displayable range from data limits: padded by `pad` of the span on each side; a range
+/// narrower than 1e-6 of the values (constant data, or a periodic Poincaré point repeated with
+/// round-off scatter, which would otherwise be blown up into a line of dots) becomes ±5 % of
+/// the value (±1 around zero).
 pub(crate) fn padded(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
     let span = hi - lo;
     let scale = lo.abs().max(hi.abs());
-    if span <= 1e-12 * scale || span == 0.0 {
+    if span <= 1e-6 * scale || span == 0.0 {
         let h = if scale > 0.0 { 0.05 * scale } else { 1.0 };
         return (lo - h, hi + h);
     }
