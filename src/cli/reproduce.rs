@@ -81,22 +81,35 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
     sections.push(fig4(&out, &variant)?);
     timings.insert("fig4_s".into(), json!(t.elapsed().as_secs_f64()));
 
+    // Every study point and every bifurcation column in one nested parallel pass, so that the
+    // two cores stay busy across studies of few, unequal points.
+    use rayon::prelude::*;
+    let studies = ma2013::studies();
+    let n_points: usize = studies.iter().map(|s| s.points.len()).sum();
+    eprintln!(
+        "reproduce: {} studies, {n_points} points, and a bifurcation diagram each",
+        studies.len()
+    );
+    let t = Instant::now();
+    let results: Vec<(Vec<ma2013::PointOutcome>, BifRuns)> = studies
+        .par_iter()
+        .map(|s| {
+            rayon::join(
+                || ma2013::run_study(s, &variant, &fid.study),
+                || bifurcation_runs(s, &variant, &fid),
+            )
+        })
+        .collect();
+    timings.insert("runs_s".into(), json!(t.elapsed().as_secs_f64()));
+    let t = Instant::now();
     let mut rows: Vec<Table4Row> = Vec::new();
-    for study in ma2013::studies() {
-        let t = Instant::now();
-        eprintln!("reproduce: {} ({} points)", study.id, study.points.len());
-        let outcomes = ma2013::run_study(&study, &variant, &fid.study);
-        let study_rows = ma2013::table4_rows(&study, &outcomes);
-        sections.push(study_section(&out, &study, &outcomes, &study_rows)?);
+    for (study, (outcomes, bif)) in studies.iter().zip(&results) {
+        let study_rows = ma2013::table4_rows(study, outcomes);
+        sections.push(study_section(&out, study, outcomes, &study_rows)?);
         rows.extend(study_rows);
-        timings.insert(format!("{}_s", study.id), json!(t.elapsed().as_secs_f64()));
-        let t = Instant::now();
-        sections.push(bifurcation(&out, &study, &variant, &fid)?);
-        timings.insert(
-            format!("{}_bifurcation_s", study.id),
-            json!(t.elapsed().as_secs_f64()),
-        );
+        sections.push(bifurcation_section(&out, study, &fid, bif)?);
     }
+    timings.insert("figures_s".into(), json!(t.elapsed().as_secs_f64()));
 
     let compared: Vec<&Table4Row> = rows.iter().filter(|r| r.agree.is_some()).collect();
     let agreed = compared.iter().filter(|r| r.agree == Some(true)).count();
@@ -459,12 +472,7 @@ fn write_table4(out: &OutDir, rows: &[Table4Row]) -> CliResult<()> {
 
 /// A finer sweep of the study's parameter (beyond the seed): y of the once-per-revolution
 /// samples against the parameter, the seed's values marked.
-fn bifurcation(
-    out: &OutDir,
-    study: &Study,
-    variant: &Variant,
-    fid: &Fidelity,
-) -> CliResult<Section> {
+fn bifurcation_runs(study: &Study, variant: &Variant, fid: &Fidelity) -> BifRuns {
     use rayon::prelude::*;
     let values: Vec<f64> = match study.kind {
         StudyKind::Gamma => {
@@ -504,6 +512,25 @@ fn bifurcation(
             (v, r)
         })
         .collect();
+    BifRuns { values, cols }
+}
+
+/// The runs of a bifurcation diagram: parameter values and each run's outcome.
+struct BifRuns {
+    values: Vec<f64>,
+    cols: Vec<(
+        f64,
+        std::result::Result<crate::run::RunResult, crate::Error>,
+    )>,
+}
+
+fn bifurcation_section(
+    out: &OutDir,
+    study: &Study,
+    fid: &Fidelity,
+    bif: &BifRuns,
+) -> CliResult<Section> {
+    let (values, cols) = (&bif.values, &bif.cols);
     let stem = format!("bifurcation_{}", study.id);
     let columns: Vec<BifurcationColumn> = cols
         .iter()
