@@ -71,18 +71,6 @@ pub fn solve_complex(a: &Mat<c64>, b: &[c64]) -> Result<Vec<c64>> {
     Ok(out)
 }
 
-/// Solve the real system `A x = b`, checking the result.
-pub fn solve_real(a: &Mat<f64>, b: &[f64]) -> Result<Vec<f64>> {
-    let n = a.nrows();
-    let rhs = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
-    let x = a.partial_piv_lu().solve(&rhs);
-    let out: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
-    if out.iter().any(|v| !v.is_finite()) {
-        return Err(Error::numerical("singular stiffness matrix"));
-    }
-    Ok(out)
-}
-
 /// A well-scaled first-order form of `M ü + D u̇ + K u = 0`.
 ///
 /// The raw state matrix `[[0, I], [−M⁻¹K, −M⁻¹D]]` of an FE rotor has entries from 1 to ω_max²

@@ -2,7 +2,7 @@
 //! frequency-domain steady state, and the Floquet multipliers are `exp(λ_i T)` of the state
 //! matrix's eigenvalues.
 
-use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
@@ -60,18 +60,10 @@ fn frequency_domain(sys: &PiecewiseSystem) -> Vec<f64> {
     out
 }
 
+/// The raw first-order form (independent of the solver's scaled modal coordinates).
 fn state_matrix(sys: &PiecewiseSystem) -> Mat<f64> {
-    let n = sys.n();
     let (d, k, _) = sys.regime_matrices(&[0]);
-    let minv = sys.m.partial_piv_lu().inverse();
-    let mk = &minv * &k;
-    let md = &minv * &d;
-    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - n == i)),
-        (false, true) => -mk[(i - n, j)],
-        (false, false) => -md[(i - n, j - n)],
-    })
+    rotorfault::linalg::state_matrix(&sys.m, &d, &k).unwrap()
 }
 
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {

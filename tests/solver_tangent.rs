@@ -17,19 +17,10 @@ fn linear_chain() -> PiecewiseSystem {
     spec.build()
 }
 
+/// The raw first-order form (independent of the solver's scaled modal coordinates).
 fn state_matrix(sys: &PiecewiseSystem) -> Mat<f64> {
-    use faer::linalg::solvers::DenseSolveCore;
-    let n = sys.n();
     let (d, k, _) = sys.regime_matrices(&[0]);
-    let minv = sys.m.partial_piv_lu().inverse();
-    let mk = &minv * &k;
-    let md = &minv * &d;
-    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - n == i)),
-        (false, true) => -mk[(i - n, j)],
-        (false, false) => -md[(i - n, j - n)],
-    })
+    rotorfault::linalg::state_matrix(&sys.m, &d, &k).unwrap()
 }
 
 /// Independent matrix exponential: scaling and squaring with a 30-term Taylor series.
