@@ -31,6 +31,27 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Sweep case parameters in parallel: verdict table, bifurcation diagram, cascade, 2-D map.
     Sweep(SweepArgs),
+    /// Continue a periodic orbit over one case parameter by shooting: Floquet multipliers,
+    /// stable and unstable parts, located bifurcations.
+    Continue(ContinueArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ContinueArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// `PATH=START:STOP`, e.g. `speed_rpm=1500:1900` or `pedestal[0].support.kb1=2e4:2e3`.
+    #[arg(long = "param", value_name = "PATH=START:STOP")]
+    pub param: String,
+    /// Running speed (r/min) when the parameter is not `speed_rpm`; default: the case's.
+    #[arg(long, value_name = "RPM")]
+    pub speed: Option<f64>,
+    /// Period of the orbit, in revolutions.
+    #[arg(long, default_value_t = 1)]
+    pub periods: usize,
+    /// Revolutions of the time run at START that gives the first orbit guess.
+    #[arg(long, default_value_t = 500)]
+    pub transient: usize,
 }
 
 #[derive(Args, Debug)]
@@ -228,6 +249,18 @@ pub fn parse_pair(flag: &str, s: &str) -> CliResult<(f64, f64)> {
     let b: f64 = parts[1].trim().parse().map_err(|_| bad("not a number"))?;
     if !(a.is_finite() && b.is_finite()) || a < 0.0 || b <= a {
         return Err(bad("need 0 <= MIN < MAX"));
+    }
+    Ok((a, b))
+}
+
+/// Parse `START:STOP` (any order, finite).
+pub fn parse_any_pair(flag: &str, s: &str) -> CliResult<(f64, f64)> {
+    let bad = |why: &str| CliError::usage(format!("{flag} {s}: {why} (expected START:STOP)"));
+    let (a, b) = s.split_once(':').ok_or_else(|| bad("two numbers needed"))?;
+    let a: f64 = a.trim().parse().map_err(|_| bad("not a number"))?;
+    let b: f64 = b.trim().parse().map_err(|_| bad("not a number"))?;
+    if !(a.is_finite() && b.is_finite()) || a == b {
+        return Err(bad("need two different finite values"));
     }
     Ok((a, b))
 }

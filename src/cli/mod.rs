@@ -3,6 +3,7 @@
 //! to exit codes: 2 for usage and input errors, 1 for runtime failures.
 
 mod args;
+mod continuation;
 mod figures;
 mod linear_cmds;
 mod output;
@@ -63,6 +64,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::simulate(a),
         Command::Reproduce(a) => reproduce::reproduce(a),
         Command::Sweep(a) => sweep::sweep(a),
+        Command::Continue(a) => continuation::continuation(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
