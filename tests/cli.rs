@@ -126,6 +126,24 @@ fn usage_and_input_errors_exit_2_with_a_message() {
             vec!["reproduce".into(), "nosuchpaper".into()],
             "unknown study",
         ),
+        (
+            vec![
+                "continue".into(),
+                seed().display().to_string(),
+                "--param".into(),
+                "speed_rpm=5".into(),
+            ],
+            "START:STOP",
+        ),
+        (
+            vec![
+                "continue".into(),
+                seed().display().to_string(),
+                "--param".into(),
+                "pedestal[0].support.kb9=1:2".into(),
+            ],
+            "kb9",
+        ),
     ];
     for (args, fragment) in cases {
         let out = bin().args(&args).output().unwrap();
