@@ -145,7 +145,17 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
         other => other,
     };
-    let tr = solve::simulate(&sys, spec.method, &spec.initial, &opts).map_err(at)?;
+    // One propagator serves the run and its Lyapunov exponent (the per-regime precomputation
+    // is the same).
+    let prop = match spec.method {
+        Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
+        Method::Newmark { .. } => None,
+    };
+    let tr = match &prop {
+        Some(p) => solve::simulate_exact(p, &sys, &spec.initial, &opts),
+        None => solve::simulate(&sys, spec.method, &spec.initial, &opts),
+    }
+    .map_err(at)?;
     let (y, z) = (tr.disp[0].clone(), tr.disp[1].clone());
     let (vy, vz) = (tr.vel[0].clone(), tr.vel[1].clone());
     let yp = tr.disp.get(2).cloned();
@@ -172,10 +182,9 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let spectrum_y = analysis::amplitude_spectrum(&y, spr, analysis::Window::Rectangular)?;
     let spectrum_z = analysis::amplitude_spectrum(&z, spr, analysis::Window::Rectangular)?;
 
-    let lyapunov = if spec.lyapunov && matches!(spec.method, Method::Exact) {
-        Some(lyapunov_after(&sys, &step, &tr, spec).map_err(at)?)
-    } else {
-        None
+    let lyapunov = match &prop {
+        Some(p) if spec.lyapunov => Some(lyapunov_after(p, &tr, spec).map_err(at)?),
+        _ => None,
     };
 
     let popts = PoincareOptions {
@@ -239,12 +248,10 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
 /// the run (the settled attractor): renormalised once per revolution; the uncertainty is the standard error of the
 /// means of 10 blocks of the per-revolution finite-time exponents.
 fn lyapunov_after(
-    sys: &solve::PiecewiseSystem,
-    step: &StepOptions,
+    prop: &ExactPropagator,
     tr: &solve::Trajectory,
     spec: &RunSpec,
 ) -> Result<LyapunovReport> {
-    let prop = ExactPropagator::new(sys, step)?;
     // Restart from the final state: the tangent then explores the attractor the run settled on.
     let t0 = tr.final_time;
     let opts = LyapunovOptions {

@@ -102,30 +102,10 @@ pub fn simulate(
     initial: &Initial,
     opts: &RunOptions,
 ) -> Result<Trajectory> {
-    let n = sys.n();
-    if let Some(&bad) = opts.record.iter().find(|&&d| d >= n) {
-        return Err(Error::input(format!(
-            "recorded DOF {bad} out of range (n = {n})"
-        )));
-    }
+    let n = check_record(sys, opts)?;
     let x0 = initial_state(sys, initial)?;
     match method {
-        Method::Exact => {
-            let prop = ExactPropagator::new(sys, &opts.step)?;
-            let mut st = prop.stepper(opts.t0, &x0)?;
-            let mut tr = run_loop(
-                opts,
-                n,
-                |st: &mut ExactStepper| st.step(),
-                &mut st,
-                |s, d| s.dof(d),
-            )?;
-            st.state(&mut tr.final_state);
-            tr.final_time = st.time();
-            tr.final_regime = st.regime().to_vec();
-            tr.unresolved_touches = st.unresolved_touches();
-            Ok(tr)
-        }
+        Method::Exact => run_exact(&ExactPropagator::new(sys, &opts.step)?, &x0, opts),
         Method::Newmark { steps_per_period } => {
             let nm = NewmarkIntegrator::new(sys, steps_per_period, &opts.step)?;
             let mut st = nm.stepper(opts.t0, &x0)?;
@@ -142,6 +122,46 @@ pub fn simulate(
             Ok(tr)
         }
     }
+}
+
+/// [`simulate`] with the exact method on a propagator the caller already built (from the same
+/// system and `opts.step`), so that its per-regime precomputation can be reused, e.g. for the
+/// Lyapunov exponent of the same run.
+pub fn simulate_exact(
+    prop: &ExactPropagator,
+    sys: &PiecewiseSystem,
+    initial: &Initial,
+    opts: &RunOptions,
+) -> Result<Trajectory> {
+    check_record(sys, opts)?;
+    run_exact(prop, &initial_state(sys, initial)?, opts)
+}
+
+/// The number of DOF, after checking that every recorded DOF exists.
+fn check_record(sys: &PiecewiseSystem, opts: &RunOptions) -> Result<usize> {
+    let n = sys.n();
+    if let Some(&bad) = opts.record.iter().find(|&&d| d >= n) {
+        return Err(Error::input(format!(
+            "recorded DOF {bad} out of range (n = {n})"
+        )));
+    }
+    Ok(n)
+}
+
+fn run_exact(prop: &ExactPropagator, x0: &[f64], opts: &RunOptions) -> Result<Trajectory> {
+    let mut st = prop.stepper(opts.t0, x0)?;
+    let mut tr = run_loop(
+        opts,
+        x0.len() / 2,
+        |st: &mut ExactStepper| st.step(),
+        &mut st,
+        |s, d| s.dof(d),
+    )?;
+    st.state(&mut tr.final_state);
+    tr.final_time = st.time();
+    tr.final_regime = st.regime().to_vec();
+    tr.unresolved_touches = st.unresolved_touches();
+    Ok(tr)
 }
 
 fn run_loop<S>(
