@@ -1,7 +1,7 @@
 //! Linear analyses of the seed rig: modal analysis at one speed (target < 10 ms) and a
 //! 200-speed Campbell diagram (target < 1 s). `cargo bench --bench linear`.
 use criterion::{criterion_group, criterion_main, Criterion};
-use rotorfault::linear::{campbell, modal};
+use rotorfault::linear::{campbell, modal, Extent, ModalBasis};
 use rotorfault::model::{Case, LinearSupport, Model};
 use std::hint::black_box;
 
@@ -14,7 +14,22 @@ fn seed() -> Model {
 
 fn bench(c: &mut Criterion) {
     let model = seed();
-    c.bench_function("modal seed rig 1680 rpm", |b| {
+    // What `rotorfault modal --speed 1680` does: the basis with its certified truncation,
+    // then the lowest 10 resonant modes.
+    c.bench_function("modal seed rig 1680 rpm (10 modes, truncated)", |b| {
+        b.iter(|| {
+            let basis = ModalBasis::truncated_for(
+                black_box(&model),
+                LinearSupport::Contact,
+                Extent::Lowest(10),
+            )
+            .unwrap();
+            basis
+                .modal(1680.0 * std::f64::consts::PI / 30.0, Extent::Lowest(10))
+                .unwrap()
+        })
+    });
+    c.bench_function("modal seed rig 1680 rpm (all modes, full)", |b| {
         b.iter(|| {
             modal(
                 black_box(&model),

@@ -37,7 +37,12 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
     let speed = args::check_speed("--speed", a.speed)?;
     let (_, model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
-    let m = linear::modal(&model, speed * RPM, regime(&a.common))?;
+    let basis = linear::ModalBasis::truncated_for(
+        &model,
+        regime(&a.common),
+        linear::Extent::Lowest(a.modes),
+    )?;
+    let m = basis.modal(speed * RPM, linear::Extent::Lowest(a.modes))?;
     let modes = &m.modes[..a.modes.min(m.modes.len())];
     let report = json!({
         "speed_rpm": speed,
@@ -49,6 +54,7 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
             "whirl": md.whirl,
         })).collect::<Vec<_>>(),
         "overdamped": m.overdamped,
+        "heavily_damped": m.heavily_damped,
     });
     if let Some(out) = out {
         let mut cols = vec![("x_m".to_string(), model.node_x.clone())];
@@ -89,6 +95,12 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
                 format!("{:?}", md.whirl).to_lowercase()
             );
         }
+        println!(
+            "({} heavily damped roots with xi >= {} and {} overdamped pairs not listed)",
+            m.heavily_damped,
+            linear::modal::RESONANT_DAMPING_MAX,
+            m.overdamped
+        );
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! Campbell diagram: damped natural frequencies against spin speed, with the 1X crossings.
 
 use super::critical::refine;
-use super::modal::{modal, Whirl};
+use super::modal::{Extent, ModalBasis, Whirl};
 use crate::error::Result;
 use crate::model::{LinearSupport, Model};
 use serde::Serialize;
@@ -28,10 +28,11 @@ pub fn campbell(
     sup: LinearSupport,
 ) -> Result<Campbell> {
     use rayon::prelude::*;
+    let basis = ModalBasis::truncated_for(model, sup, Extent::Lowest(n_modes))?;
     let per: Vec<_> = speeds_rpm
         .par_iter()
         .map(|&n| {
-            let m = modal(model, n * std::f64::consts::PI / 30.0, sup)?;
+            let m = basis.modal(n * std::f64::consts::PI / 30.0, Extent::Lowest(n_modes))?;
             let modes: Vec<_> = m.resonant().take(n_modes).collect();
             Ok((
                 modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
@@ -40,7 +41,7 @@ pub fn campbell(
             ))
         })
         .collect::<Result<_>>()?;
-    let critical_speeds_rpm = crossings(model, speeds_rpm, &per, sup)?;
+    let critical_speeds_rpm = crossings(&basis, speeds_rpm, &per)?;
     let mut c = Campbell {
         speeds_rpm: speeds_rpm.to_vec(),
         frequencies_hz: vec![],
@@ -60,10 +61,9 @@ pub fn campbell(
 /// forward modes below 1X between neighbouring speeds), then refined like
 /// [`super::critical_speeds`]. Crossings of modes beyond the listed ones are not sought.
 fn crossings(
-    model: &Model,
+    basis: &ModalBasis,
     speeds_rpm: &[f64],
     per: &[(Vec<f64>, Vec<Whirl>, Vec<f64>)],
-    sup: LinearSupport,
 ) -> Result<Vec<f64>> {
     let below = |i: usize| {
         let (f, w, _) = &per[i];
@@ -76,7 +76,7 @@ fn crossings(
     let mut out = Vec::new();
     for i in 1..speeds_rpm.len() {
         if below(i) > below(i - 1) && speeds_rpm[i - 1] > 0.0 {
-            out.push(refine(model, sup, speeds_rpm[i - 1] * rad, speeds_rpm[i] * rad)? / rad);
+            out.push(refine(basis, speeds_rpm[i - 1] * rad, speeds_rpm[i] * rad)? / rad);
         }
     }
     Ok(out)

@@ -1,15 +1,15 @@
 //! Critical speeds: spin speeds at which a forward-whirl damped natural frequency equals the
 //! running speed (the crossings of the Campbell diagram with the 1X line).
 
-use super::modal::forward_frequencies;
+use super::modal::{forward_frequencies, Extent, ModalBasis};
 use crate::error::Result;
 use crate::model::{LinearSupport, Model};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// Number of forward modes whose damped frequency lies below the spin `omega`.
-fn count_below(model: &Model, omega: f64, sup: LinearSupport) -> Result<usize> {
-    Ok(forward_frequencies(model, omega, sup)?
+fn count_below(basis: &ModalBasis, omega: f64) -> Result<usize> {
+    Ok(forward_frequencies(basis, omega)?
         .iter()
         .filter(|&&w| w < omega)
         .count())
@@ -31,6 +31,7 @@ pub fn critical_speeds_with(
     hi_rpm: f64,
     sup: LinearSupport,
 ) -> Result<Vec<f64>> {
+    let basis = ModalBasis::truncated_for(model, sup, Extent::Below(2.0 * hi_rpm * RPM))?;
     let lo = lo_rpm.max(1.0) * RPM;
     let hi = hi_rpm * RPM;
     // Geometric grid: critical speeds spread over decades.
@@ -38,12 +39,12 @@ pub fn critical_speeds_with(
     let ratio = (hi / lo).powf(1.0 / n_grid as f64);
     let mut out = Vec::new();
     let mut a = lo;
-    let mut ca = count_below(model, a, sup)?;
+    let mut ca = count_below(&basis, a)?;
     for _ in 0..n_grid {
         let b = a * ratio;
-        let cb = count_below(model, b, sup)?;
+        let cb = count_below(&basis, b)?;
         if cb > ca {
-            bisect_steps(model, sup, (a, ca), (b, cb), &mut out)?;
+            bisect_steps(&basis, (a, ca), (b, cb), &mut out)?;
         }
         a = b;
         ca = cb;
@@ -52,8 +53,7 @@ pub fn critical_speeds_with(
 }
 
 fn bisect_steps(
-    model: &Model,
-    sup: LinearSupport,
+    basis: &ModalBasis,
     (a, ca): (f64, usize),
     (b, cb): (f64, usize),
     out: &mut Vec<f64>,
@@ -62,7 +62,7 @@ fn bisect_steps(
         return Ok(());
     }
     if cb == ca + 1 {
-        out.push(refine(model, sup, a, b)?);
+        out.push(refine(basis, a, b)?);
         return Ok(());
     }
     if b - a <= 1e-9 * b {
@@ -72,14 +72,14 @@ fn bisect_steps(
         return Ok(());
     }
     let m = 0.5 * (a + b);
-    let cm = count_below(model, m, sup)?;
-    bisect_steps(model, sup, (a, ca), (m, cm), out)?;
-    bisect_steps(model, sup, (m, cm), (b, cb), out)
+    let cm = count_below(basis, m)?;
+    bisect_steps(basis, (a, ca), (m, cm), out)?;
+    bisect_steps(basis, (m, cm), (b, cb), out)
 }
 
 /// `ω_f(Ω) − Ω` for the forward mode nearest the running speed.
-fn gap(model: &Model, omega: f64, sup: LinearSupport) -> Result<f64> {
-    let f = forward_frequencies(model, omega, sup)?;
+fn gap(basis: &ModalBasis, omega: f64) -> Result<f64> {
+    let f = forward_frequencies(basis, omega)?;
     Ok(f.iter()
         .map(|w| w - omega)
         .min_by(|x, y| x.abs().total_cmp(&y.abs()))
@@ -87,16 +87,16 @@ fn gap(model: &Model, omega: f64, sup: LinearSupport) -> Result<f64> {
 }
 
 /// Locate the single crossing in `[a, b]` (regula falsi, Illinois variant) to 1e-9 relative.
-pub(crate) fn refine(model: &Model, sup: LinearSupport, mut a: f64, mut b: f64) -> Result<f64> {
-    let mut fa = gap(model, a, sup)?;
-    let mut fb = gap(model, b, sup)?;
+pub(crate) fn refine(basis: &ModalBasis, mut a: f64, mut b: f64) -> Result<f64> {
+    let mut fa = gap(basis, a)?;
+    let mut fb = gap(basis, b)?;
     if !(fa > 0.0 && fb < 0.0) {
         // Mode veering inside the bracket: fall back to bisection on the count.
         let (mut lo, mut hi) = (a, b);
-        let c0 = count_below(model, lo, sup)?;
+        let c0 = count_below(basis, lo)?;
         while hi - lo > 1e-9 * hi {
             let m = 0.5 * (lo + hi);
-            if count_below(model, m, sup)? > c0 {
+            if count_below(basis, m)? > c0 {
                 hi = m;
             } else {
                 lo = m;
@@ -107,7 +107,7 @@ pub(crate) fn refine(model: &Model, sup: LinearSupport, mut a: f64, mut b: f64) 
     let mut side = 0;
     for _ in 0..60 {
         let c = (a * fb - b * fa) / (fb - fa);
-        let fc = gap(model, c, sup)?;
+        let fc = gap(basis, c)?;
         if fc.abs() <= 1e-10 * c || (b - a) <= 1e-9 * c {
             return Ok(c);
         }

@@ -7,5 +7,5 @@ pub mod unbalance;
 
 pub use campbell::{campbell, Campbell};
 pub use critical::{critical_speeds, critical_speeds_with};
-pub use modal::{modal, Modal, Mode, Whirl};
+pub use modal::{modal, Extent, Modal, ModalBasis, Mode, Whirl};
 pub use unbalance::{response_at, unbalance_response, Peak, UnbalanceResponse};

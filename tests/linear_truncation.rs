@@ -1,0 +1,120 @@
+//! The certified modal truncation (`ModalBasis::truncated_for`) against the full state matrix:
+//! same resonant eigenvalues, whirl and shapes on the seed rig and on a cross-coupled variant,
+//! critical speeds that the full model confirms, and the fallback when the band is too narrow.
+mod common;
+
+use common::*;
+use rotorfault::linear::{critical_speeds, Extent, Modal, ModalBasis, Whirl};
+use rotorfault::model::{Case, LinearSupport, Model};
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+/// Largest relative eigenvalue and shape differences of the lowest `k` resonant modes.
+fn compare(truncated: &Modal, full: &Modal, k: usize, check_whirl: bool) -> (f64, f64) {
+    assert_eq!(truncated.modes.len(), k);
+    assert_eq!(full.modes.len(), k);
+    let (mut de, mut ds): (f64, f64) = (0.0, 0.0);
+    for (a, b) in truncated.modes.iter().zip(&full.modes) {
+        de = de.max((a.eigenvalue - b.eigenvalue).norm() / b.eigenvalue.norm());
+        let d = a.shape.iter().zip(&b.shape).map(|(x, y)| (x - y).norm());
+        ds = ds.max(d.fold(0.0, f64::max));
+        if check_whirl {
+            assert_eq!(a.whirl, b.whirl, "whirl of the {} Hz mode", b.frequency_hz);
+        }
+    }
+    (de, ds)
+}
+
+fn check_case(case: &Case, k: usize, speeds: &[f64]) -> (f64, f64) {
+    let model = Model::from_case(case).unwrap();
+    let sup = LinearSupport::Contact;
+    let truncated = ModalBasis::truncated_for(&model, sup, Extent::Lowest(k)).unwrap();
+    let full = ModalBasis::new(&model, sup).unwrap();
+    assert!(
+        truncated.retained() < model.ndof / 2 + 10,
+        "truncation kept {} of {} coordinates",
+        truncated.retained(),
+        model.ndof
+    );
+    let (mut de, mut ds): (f64, f64) = (0.0, 0.0);
+    for &n in speeds {
+        let t = truncated.modal(n * RPM, Extent::Lowest(k)).unwrap();
+        let f = full.modal(n * RPM, Extent::Lowest(k)).unwrap();
+        // At rest the isotropic pairs are degenerate: their shapes and whirl are a basis choice.
+        let (e, s) = compare(&t, &f, k, n > 0.0);
+        eprintln!("{n} r/min: eigenvalues {e:.1e}, shapes {s:.1e}");
+        de = de.max(e);
+        if n > 0.0 {
+            ds = ds.max(s);
+        }
+    }
+    (de, ds)
+}
+
+#[test]
+fn seed_rig_truncation_matches_the_full_model() {
+    let speeds: Vec<f64> = (0..=40).map(|i| 250.0 * i as f64).collect();
+    let (de, ds) = check_case(&seed_case(), 8, &speeds);
+    // Measured: 9.8e-11 and 3.8e-5 (shapes are first-order in the truncation, eigenvalues
+    // second-order).
+    assert!(de < 1e-8, "eigenvalues differ by {de:e}");
+    assert!(ds < 1e-4, "shapes differ by {ds:e}");
+}
+
+#[test]
+fn cross_coupled_bearings_truncation_matches_the_full_model() {
+    // Oil-film cross-coupling (kyz ≠ kzy, cyz, czy) makes K non-symmetric: the skew part
+    // couples every mode and enters the augmentation.
+    let mut case = seed_case();
+    for b in &mut case.bearing {
+        b.kyz = 4e7;
+        b.kzy = -6e7;
+        b.cyz = 150.0;
+        b.czy = 150.0;
+    }
+    let speeds: Vec<f64> = (1..=20).map(|i| 500.0 * i as f64).collect();
+    let (de, ds) = check_case(&case, 10, &speeds);
+    // Measured: the worst are the bearing-dominated modes near 1210 Hz (ξ = 0.39).
+    assert!(de < 1e-8, "eigenvalues differ by {de:e}");
+    assert!(ds < 1e-3, "shapes differ by {ds:e}");
+}
+
+#[test]
+fn critical_speeds_from_the_truncation_are_crossings_of_the_full_model() {
+    let model = Model::from_case(&seed_case()).unwrap();
+    let full = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+    let crit = critical_speeds(&model, 100.0, 20000.0).unwrap();
+    assert!(crit.len() >= 2);
+    for c in crit {
+        let w = c * RPM;
+        let m = full.modal(w, Extent::Below(2.0 * w)).unwrap();
+        let gap = m
+            .modes
+            .iter()
+            .filter(|m| m.whirl == Whirl::Forward)
+            .map(|m| (m.eigenvalue.im - w).abs() / w)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            gap < 1e-7,
+            "{c} r/min: nearest forward mode off 1X by {gap:e}"
+        );
+    }
+}
+
+#[test]
+fn a_band_too_narrow_falls_back_to_the_full_model() {
+    // Keeping 8 modes cannot hold the lowest 30 resonant ones: the full model answers, and the
+    // answer is the full model's.
+    let model = Model::from_case(&seed_case()).unwrap();
+    let mut narrow = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+    narrow.truncated_to(8).unwrap();
+    assert!(narrow.retained() < model.ndof);
+    let full = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+    let w = 3000.0 * RPM;
+    let a = narrow.modal(w, Extent::Lowest(30)).unwrap();
+    let b = full.modal(w, Extent::Lowest(30)).unwrap();
+    assert_eq!(a.modes.len(), b.modes.len());
+    for (x, y) in a.modes.iter().zip(&b.modes) {
+        assert_eq!(x.eigenvalue, y.eigenvalue);
+    }
+}
