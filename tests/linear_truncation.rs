@@ -118,3 +118,19 @@ fn a_band_too_narrow_falls_back_to_the_full_model() {
         assert_eq!(x.eigenvalue, y.eigenvalue);
     }
 }
+
+#[test]
+fn campbell_from_rest_labels_the_planar_modes_by_continuity() {
+    // The seed bearings are anisotropic (kyy ≠ kzz): at rest the modes are planar and their
+    // whirl sense is round-off. Every column must hold four forward and four backward modes.
+    let model = Model::from_case(&seed_case()).unwrap();
+    let speeds: Vec<f64> = (0..=40).map(|i| 50.0 * i as f64).collect();
+    let c = rotorfault::linear::campbell(&model, &speeds, 8, LinearSupport::Contact).unwrap();
+    assert_eq!(c.whirl[0], c.whirl[1]);
+    for (n, w) in speeds.iter().zip(&c.whirl) {
+        let forward = w.iter().filter(|&&w| w == Whirl::Forward).count();
+        assert_eq!(forward, 4, "{n} r/min: {w:?}");
+    }
+    assert_eq!(c.critical_speeds_rpm.len(), 1);
+    assert!((c.critical_speeds_rpm[0] - 1679.18).abs() < 0.01);
+}

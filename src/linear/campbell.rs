@@ -41,6 +41,8 @@ pub fn campbell(
             ))
         })
         .collect::<Result<_>>()?;
+    let mut per = per;
+    label_rest_by_continuity(speeds_rpm, &mut per);
     let critical_speeds_rpm = crossings(&basis, speeds_rpm, &per)?;
     let mut c = Campbell {
         speeds_rpm: speeds_rpm.to_vec(),
@@ -55,6 +57,15 @@ pub fn campbell(
         c.damping_ratio.push(z);
     }
     Ok(c)
+}
+
+/// At rest a rotor on anisotropic supports has planar modes, whose whirl sense is the sign of
+/// round-off. A speed-0 column takes the whirl labels of the next speed's modes in the same
+/// frequency order (the limit Ω → 0⁺ of the curves).
+fn label_rest_by_continuity(speeds_rpm: &[f64], per: &mut [(Vec<f64>, Vec<Whirl>, Vec<f64>)]) {
+    if speeds_rpm.len() > 1 && speeds_rpm[0] == 0.0 && per[0].1.len() == per[1].1.len() {
+        per[0].1 = per[1].1.clone();
+    }
 }
 
 /// Forward 1X crossings bracketed on the Campbell grid itself (a change in the number of listed
