@@ -32,7 +32,8 @@ pub struct RunSpec {
     pub initial: Initial,
     /// Compute the largest Lyapunov exponent (default true).
     pub lyapunov: bool,
-    /// Revolutions averaged for the Lyapunov exponent, after the run (default 400).
+    /// Revolutions averaged for the Lyapunov exponent: the last ones of the recorded run, after
+    /// 10 % more (10 to 50) that align the perturbation (default 400).
     pub lyapunov_revs: usize,
     /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the exact
     /// monodromy matrix and its Floquet multipliers (default true).
@@ -151,11 +152,27 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
         Method::Newmark { .. } => None,
     };
-    let tr = match &prop {
-        Some(p) => solve::simulate_exact(p, &sys, &spec.initial, &opts),
-        None => solve::simulate(&sys, spec.method, &spec.initial, &opts),
-    }
-    .map_err(at)?;
+    let lopts = LyapunovOptions {
+        renormalise_every: spr,
+        discard_intervals: (spec.lyapunov_revs / 10).clamp(10, 50),
+        intervals: spec.lyapunov_revs.max(10),
+    };
+    let (tr, lyap) = match &prop {
+        Some(p) if spec.lyapunov => {
+            let (tr, l) =
+                solve::simulate_exact_with_lyapunov(p, &sys, &spec.initial, &opts, &lopts)
+                    .map_err(at)?;
+            (tr, Some(l))
+        }
+        Some(p) => (
+            solve::simulate_exact(p, &sys, &spec.initial, &opts).map_err(at)?,
+            None,
+        ),
+        None => (
+            solve::simulate(&sys, spec.method, &spec.initial, &opts).map_err(at)?,
+            None,
+        ),
+    };
     let (y, z) = (tr.disp[0].clone(), tr.disp[1].clone());
     let (vy, vz) = (tr.vel[0].clone(), tr.vel[1].clone());
     let yp = tr.disp.get(2).cloned();
@@ -182,10 +199,10 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let spectrum_y = analysis::amplitude_spectrum(&y, spr, analysis::Window::Rectangular)?;
     let spectrum_z = analysis::amplitude_spectrum(&z, spr, analysis::Window::Rectangular)?;
 
-    let lyapunov = match &prop {
-        Some(p) if spec.lyapunov => Some(lyapunov_after(p, &tr, spec).map_err(at)?),
-        _ => None,
-    };
+    let lyapunov = lyap
+        .map(|l| lyapunov_report(&l, spec))
+        .transpose()
+        .map_err(at)?;
 
     let popts = PoincareOptions {
         scale: Some(
@@ -244,22 +261,9 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     })
 }
 
-/// Largest Lyapunov exponent over `spec.lyapunov_revs` revolutions continuing from the end of
-/// the run (the settled attractor): renormalised once per revolution; the uncertainty is the standard error of the
-/// means of 10 blocks of the per-revolution finite-time exponents.
-fn lyapunov_after(
-    prop: &ExactPropagator,
-    tr: &solve::Trajectory,
-    spec: &RunSpec,
-) -> Result<LyapunovReport> {
-    // Restart from the final state: the tangent then explores the attractor the run settled on.
-    let t0 = tr.final_time;
-    let opts = LyapunovOptions {
-        renormalise_every: spec.samples_per_rev,
-        discard_intervals: (spec.lyapunov_revs / 10).clamp(10, 50),
-        intervals: spec.lyapunov_revs.max(10),
-    };
-    let l = prop.lyapunov(t0, &tr.final_state, &opts)?;
+/// The report of a Lyapunov estimate; the uncertainty is the standard error of the means of 10
+/// blocks of the per-revolution finite-time exponents.
+fn lyapunov_report(l: &solve::Lyapunov, spec: &RunSpec) -> Result<LyapunovReport> {
     let period = 60.0 / spec.speed_rpm;
     // Per-interval exponents from the running averages.
     let h = &l.history;

@@ -124,3 +124,57 @@ fn monodromy_with_switching_matches_finite_differences() {
     println!("monodromy vs central differences: {worst:.3e}");
     assert!(worst < 1e-5);
 }
+
+#[test]
+fn one_pass_lyapunov_equals_a_separate_run_over_the_same_segment() {
+    // The switching chain: the trajectory must be untouched by the carried perturbation, and
+    // the exponent equal to a separate estimate started where the one-pass one started.
+    let sys = ChainSpec::three_dof().build();
+    let spr = 128;
+    let step = StepOptions {
+        dt: Some(2.0 * PI / sys.omega / spr as f64),
+        ..Default::default()
+    };
+    let prop = ExactPropagator::new(&sys, &step).unwrap();
+    let opts = RunOptions {
+        t0: 0.0,
+        step: step.clone(),
+        n_samples: 300 * spr,
+        discard_samples: 100 * spr,
+        record: vec![0, 2],
+    };
+    let lopts = LyapunovOptions {
+        renormalise_every: spr,
+        discard_intervals: 20,
+        intervals: 200,
+    };
+    let initial = Initial::Zero;
+    let plain = simulate_exact(&prop, &sys, &initial, &opts).unwrap();
+    let (tr, one) = simulate_exact_with_lyapunov(&prop, &sys, &initial, &opts, &lopts).unwrap();
+    assert!(
+        tr.switches > 1000,
+        "the chain must switch ({} switches)",
+        tr.switches
+    );
+    assert_eq!(tr.disp, plain.disp);
+    assert_eq!(tr.vel, plain.vel);
+    // The perturbation was carried over the last 220 revolutions: start a separate estimate at
+    // the state 400 − 220 = 180 revolutions in.
+    let head = RunOptions {
+        n_samples: 1,
+        discard_samples: 180 * spr - 1,
+        ..opts.clone()
+    };
+    let start = simulate_exact(&prop, &sys, &initial, &head).unwrap();
+    let separate = prop
+        .lyapunov(start.final_time, &start.final_state, &lopts)
+        .unwrap();
+    assert_eq!(one.history.len(), 200);
+    let rel = (one.per_s - separate.per_s).abs() / separate.per_s.abs();
+    assert!(
+        rel < 1e-6,
+        "one pass {} vs separate {} 1/s",
+        one.per_s,
+        separate.per_s
+    );
+}

@@ -190,7 +190,8 @@ pub struct RunArgs {
     /// equilibrium's regime at t = 0.
     #[arg(long, default_value = "equilibrium", value_parser = ["equilibrium", "zero", "linear"])]
     pub initial: String,
-    /// Skip the Lyapunov exponent (halves the cost; chaos can then not be confirmed).
+    /// Skip the Lyapunov exponent (about 40 % of a default run; chaos can then not be
+    /// confirmed).
     #[arg(long = "no-lyapunov")]
     pub no_lyapunov: bool,
     /// Skip the shooting/Floquet confirmation of periodic candidates.

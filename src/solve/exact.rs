@@ -504,6 +504,10 @@ impl<'p> ExactStepper<'p> {
     pub fn sample_index(&self) -> u64 {
         self.k
     }
+    /// Length of the state `[u; v]` (2n).
+    pub fn state_len(&self) -> usize {
+        2 * self.prop.n
+    }
     /// Current regimes, one per law.
     pub fn regime(&self) -> &[usize] {
         &self.prop.regimes[self.reg].regime

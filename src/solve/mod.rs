@@ -148,6 +148,46 @@ fn check_record(sys: &PiecewiseSystem, opts: &RunOptions) -> Result<usize> {
     Ok(n)
 }
 
+/// [`simulate_exact`] with the largest Lyapunov exponent of the same trajectory, in one pass:
+/// the perturbation is carried over the last `lyap.discard_intervals + lyap.intervals`
+/// renormalisation intervals of the run (from the start when the run is shorter), so the
+/// exponent belongs to the very segment the samples describe and costs no extra revolutions.
+pub fn simulate_exact_with_lyapunov(
+    prop: &ExactPropagator,
+    sys: &PiecewiseSystem,
+    initial: &Initial,
+    opts: &RunOptions,
+    lyap: &LyapunovOptions,
+) -> Result<(Trajectory, Lyapunov)> {
+    check_record(sys, opts)?;
+    let x0 = initial_state(sys, initial)?;
+    let total = (opts.discard_samples + opts.n_samples) as u64;
+    let span = ((lyap.discard_intervals + lyap.intervals) * lyap.renormalise_every) as u64;
+    let begin = total.saturating_sub(span);
+    let mut st = prop.stepper(opts.t0, &x0)?;
+    let mut ben: Option<tangent::Benettin> = None;
+    let mut tr = run_loop(
+        opts,
+        x0.len() / 2,
+        |st: &mut ExactStepper| {
+            if ben.is_none() && st.sample_index() >= begin {
+                ben = Some(tangent::Benettin::start(st, lyap)?);
+            }
+            let ev = st.step()?;
+            if let Some(b) = ben.as_mut() {
+                b.after_step(st)?;
+            }
+            Ok(ev)
+        },
+        &mut st,
+        |s, d| s.dof(d),
+    )?;
+    finish_exact(&st, &mut tr);
+    let ben = ben.ok_or_else(|| Error::input("Lyapunov: the run has no samples"))?;
+    let l = ben.finish(&st, prop.omega)?;
+    Ok((tr, l))
+}
+
 fn run_exact(prop: &ExactPropagator, x0: &[f64], opts: &RunOptions) -> Result<Trajectory> {
     let mut st = prop.stepper(opts.t0, x0)?;
     let mut tr = run_loop(
@@ -157,11 +197,16 @@ fn run_exact(prop: &ExactPropagator, x0: &[f64], opts: &RunOptions) -> Result<Tr
         &mut st,
         |s, d| s.dof(d),
     )?;
+    finish_exact(&st, &mut tr);
+    Ok(tr)
+}
+
+/// Final state, time, regimes and unresolved touches of an exact run.
+fn finish_exact(st: &ExactStepper, tr: &mut Trajectory) {
     st.state(&mut tr.final_state);
     tr.final_time = st.time();
     tr.final_regime = st.regime().to_vec();
     tr.unresolved_touches = st.unresolved_touches();
-    Ok(tr)
 }
 
 fn run_loop<S>(

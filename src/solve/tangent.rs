@@ -13,7 +13,7 @@
 //! A grazing switch (`ṡ → 0` with a non-zero jump) makes `S` unbounded and is reported as
 //! [`Error::Numerical`].
 
-use super::exact::{ExactPropagator, StepEvent};
+use super::exact::{ExactPropagator, ExactStepper, StepEvent};
 use crate::error::{Error, Result};
 use faer::Mat;
 
@@ -91,13 +91,41 @@ impl ExactPropagator {
     /// tangent propagation (Benettin et al. 1980) of one perturbation vector (a fixed
     /// pseudo-random start, Euclidean norm of `[δu; δv]`).
     pub fn lyapunov(&self, t0: f64, x0: &[f64], opts: &LyapunovOptions) -> Result<Lyapunov> {
+        let mut st = self.stepper(t0, x0)?;
+        let mut b = Benettin::start(&mut st, opts)?;
+        while !b.finished() {
+            st.step()?;
+            b.after_step(&mut st)?;
+        }
+        b.finish(&st, self.omega)
+    }
+}
+
+/// The running Benettin estimate carried by a stepper: one perturbation vector, renormalised
+/// every `renormalise_every` output steps; the first `discard_intervals` intervals align it
+/// with the most unstable direction, the next `intervals` are averaged. Shared by
+/// [`ExactPropagator::lyapunov`] and the one-pass run of [`super::simulate_exact`].
+pub(crate) struct Benettin {
+    every: u64,
+    discard: usize,
+    intervals: usize,
+    done: usize,
+    next: u64,
+    t_start: f64,
+    sum_log: f64,
+    time: f64,
+    history: Vec<f64>,
+}
+
+impl Benettin {
+    /// Start carrying a fixed pseudo-random unit perturbation on `st` from now.
+    pub(crate) fn start(st: &mut ExactStepper, opts: &LyapunovOptions) -> Result<Self> {
         if opts.renormalise_every == 0 || opts.intervals == 0 {
             return Err(Error::input(
                 "Lyapunov: renormalise_every and intervals must be positive",
             ));
         }
-        let nn = 2 * self.n;
-        let mut st = self.stepper(t0, x0)?;
+        let nn = st.state_len();
         // Deterministic pseudo-random unit vector (LCG).
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut y0 = Mat::<f64>::zeros(nn, 1);
@@ -112,43 +140,72 @@ impl ExactPropagator {
             y0[(i, 0)] /= nrm;
         }
         st.set_tangent(&y0);
-        let mut sum_log = 0.0;
-        let mut time = 0.0;
-        let mut history = Vec::with_capacity(opts.intervals);
-        let total = opts.discard_intervals + opts.intervals;
-        for interval in 0..total {
-            let t_start = st.time();
-            let target = st.sample_index() + opts.renormalise_every as u64;
-            while st.sample_index() < target {
-                st.step()?;
-            }
-            let y = st.tangent().expect("tangent set");
-            let norm = (0..nn).map(|i| y[(i, 0)].powi(2)).sum::<f64>().sqrt();
-            if !(norm.is_finite() && norm > 0.0) {
-                return Err(Error::numerical(format!(
-                    "Lyapunov: perturbation norm {norm} at t = {} s",
-                    st.time()
-                )));
-            }
-            st.scale_tangent(1.0 / norm);
-            if interval >= opts.discard_intervals {
-                sum_log += norm.ln();
-                time += st.time() - t_start;
-                history.push(sum_log / time);
-            }
+        Ok(Benettin {
+            every: opts.renormalise_every as u64,
+            discard: opts.discard_intervals,
+            intervals: opts.intervals,
+            done: 0,
+            next: st.sample_index() + opts.renormalise_every as u64,
+            t_start: st.time(),
+            sum_log: 0.0,
+            time: 0.0,
+            history: Vec::with_capacity(opts.intervals),
+        })
+    }
+
+    /// Every interval has been run.
+    pub(crate) fn finished(&self) -> bool {
+        self.done >= self.discard + self.intervals
+    }
+
+    /// Call after every step: renormalises at the end of each interval.
+    pub(crate) fn after_step(&mut self, st: &mut ExactStepper) -> Result<()> {
+        if self.finished() || st.sample_index() < self.next {
+            return Ok(());
         }
-        let per_s = sum_log / time;
-        let period = 2.0 * std::f64::consts::PI / self.omega;
-        let mut final_state = vec![0.0; nn];
+        let y = st.tangent().expect("tangent set");
+        let norm = (0..y.nrows())
+            .map(|i| y[(i, 0)].powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(Error::numerical(format!(
+                "Lyapunov: perturbation norm {norm} at t = {} s",
+                st.time()
+            )));
+        }
+        st.scale_tangent(1.0 / norm);
+        if self.done >= self.discard {
+            self.sum_log += norm.ln();
+            self.time += st.time() - self.t_start;
+            self.history.push(self.sum_log / self.time);
+        }
+        self.done += 1;
+        self.next += self.every;
+        self.t_start = st.time();
+        Ok(())
+    }
+
+    /// The estimate over the averaged intervals run so far (at least one).
+    pub(crate) fn finish(self, st: &ExactStepper, omega: f64) -> Result<Lyapunov> {
+        if self.history.is_empty() {
+            return Err(Error::input(format!(
+                "Lyapunov: the run ended before the first averaged interval ({} of {} \
+                 alignment intervals done)",
+                self.done, self.discard
+            )));
+        }
+        let per_s = self.sum_log / self.time;
+        let mut final_state = vec![0.0; st.state_len()];
         st.state(&mut final_state);
         Ok(Lyapunov {
             per_s,
-            per_period: if self.omega > 0.0 {
-                per_s * period
+            per_period: if omega > 0.0 {
+                per_s * 2.0 * std::f64::consts::PI / omega
             } else {
                 f64::NAN
             },
-            history,
+            history: self.history,
             final_state,
         })
     }
