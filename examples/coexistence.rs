@@ -50,7 +50,9 @@ fn main() {
             let (s, phi) = (scales[i], phases[j].to_radians());
             let (c, sn) = (phi.cos(), phi.sin());
             // U e^{iφ}: re = ur c − ui sn, im = ur sn + ui c; Re(iΩ U e^{iφ}) = −Ω im.
-            let u = (0..n).map(|k| eq[k] + s * (ur[k] * c - ui[k] * sn)).collect();
+            let u = (0..n)
+                .map(|k| eq[k] + s * (ur[k] * c - ui[k] * sn))
+                .collect();
             let v = (0..n)
                 .map(|k| -s * omega * (ur[k] * sn + ui[k] * c))
                 .collect();
