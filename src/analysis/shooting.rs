@@ -161,6 +161,9 @@ pub struct Shooting {
     pub residual: f64,
     /// Orbit size (m): `max ‖x(t)‖_Ω` over the period's output instants.
     pub size: f64,
+    /// Orbit amplitude (m): `max_k ‖x(t_k) − x̄‖_Ω` over the period's output instants `t_k`,
+    /// `x̄` their mean (the vibration without the static offset; `A` for `u = A cos Ωt`).
+    pub amplitude: f64,
     /// Switches along the orbit over one period `P`.
     pub switches: usize,
     /// Smallest `|ṡ|` at a switch over `P`, relative to `Ω · size` (∞ without switches). Small
@@ -189,13 +192,18 @@ impl Shooting {
     }
 }
 
-/// One evaluation of the period map.
-struct Eval {
-    end: Vec<f64>,
-    phi: Mat<f64>,
-    size: f64,
-    switches: usize,
-    min_sd: f64,
+/// One evaluation of the period map (used by continuation's corrector too).
+pub(crate) struct Eval {
+    /// `φ_P(t₀, x₀)`.
+    pub end: Vec<f64>,
+    /// Monodromy matrix `Φ`.
+    pub phi: Mat<f64>,
+    /// `max ‖x(t_k)‖_Ω` over the output instants (and `x₀`).
+    pub size: f64,
+    /// `max ‖x(t_k) − x̄‖_Ω`.
+    pub amplitude: f64,
+    pub switches: usize,
+    pub min_sd: f64,
 }
 
 /// A prepared shooting problem: one propagator for one system, reused across Newton iterations
@@ -259,7 +267,7 @@ impl Shooter {
     }
 
     /// Flow and monodromy over `P` from `x0`, with the orbit size and the switch speeds.
-    fn eval(&self, x0: &[f64]) -> Result<Eval> {
+    pub(crate) fn eval(&self, x0: &[f64]) -> Result<Eval> {
         let nn = 2 * self.n;
         let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
         let mut st = self.prop.stepper(self.opts.t0, x0)?;
@@ -268,6 +276,7 @@ impl Shooter {
         let mut size = self.norm(x0);
         let mut switches = 0;
         let mut min_sd = f64::INFINITY;
+        let mut samples: Vec<f64> = Vec::with_capacity(nn * steps as usize);
         while st.sample_index() < steps {
             match st.step()? {
                 StepEvent::Switch { law, .. } => {
@@ -282,6 +291,7 @@ impl Shooter {
                 StepEvent::Sample { .. } => {
                     st.state(&mut x);
                     size = size.max(self.norm(&x));
+                    samples.extend_from_slice(&x);
                 }
             }
         }
@@ -292,13 +302,99 @@ impl Shooter {
                 "shooting: non-finite state or monodromy matrix",
             ));
         }
+        let k = (samples.len() / nn).max(1) as f64;
+        let mean: Vec<f64> = (0..nn)
+            .map(|i| samples.iter().skip(i).step_by(nn).sum::<f64>() / k)
+            .collect();
+        let mut d = vec![0.0; nn];
+        let amplitude = samples
+            .chunks(nn)
+            .map(|xk| {
+                for i in 0..nn {
+                    d[i] = xk[i] - mean[i];
+                }
+                self.norm(&d)
+            })
+            .fold(0.0, f64::max);
         Ok(Eval {
             end: x,
             phi,
             size,
+            amplitude,
             switches,
             min_sd,
         })
+    }
+
+    /// The end state `φ_P(t₀, x₀)` alone, without the monodromy matrix (a finite difference
+    /// of the map in a parameter needs only this).
+    pub(crate) fn flow(&self, x0: &[f64]) -> Result<Vec<f64>> {
+        let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
+        let mut st = self.prop.stepper(self.opts.t0, x0)?;
+        while st.sample_index() < steps {
+            st.step()?;
+        }
+        let mut x = vec![0.0; 2 * self.n];
+        st.state(&mut x);
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::numerical("shooting: non-finite state"));
+        }
+        Ok(x)
+    }
+
+    /// Forcing frequency Ω (rad/s) of the system.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Options the shooter was built with.
+    pub fn options(&self) -> &ShootingOptions {
+        &self.opts
+    }
+
+    /// The [`Shooting`] report of the orbit `x` whose map evaluation is `ev` (residual norm
+    /// `gnorm`), after `iterations` Newton steps and `evaluations` map evaluations elsewhere.
+    pub(crate) fn report(
+        &self,
+        x: &[f64],
+        ev: Eval,
+        gnorm: f64,
+        iterations: usize,
+        evaluations: usize,
+    ) -> Result<Shooting> {
+        let mut out = self.blank(x);
+        out.iterations = iterations;
+        out.evaluations = evaluations;
+        let size = ev.size.max(self.opts.abs_scale);
+        out.converged = gnorm <= self.opts.tol * size;
+        if !out.converged {
+            out.failure = Some(ShootingFailure::MaxIterations);
+        }
+        self.finish(&mut out, x, ev, gnorm)?;
+        Ok(out)
+    }
+
+    fn blank(&self, x_start: &[f64]) -> Shooting {
+        let opts = &self.opts;
+        Shooting {
+            converged: false,
+            failure: None,
+            t0: opts.t0,
+            period: self.period(),
+            periods: opts.periods,
+            omega: self.omega,
+            state: x_start.to_vec(),
+            multipliers: Vec::new(),
+            monodromy: Mat::zeros(0, 0),
+            classification: classify_multipliers::<(f64, f64)>(&[], &opts.floquet),
+            iterations: 0,
+            evaluations: 0,
+            residual: f64::INFINITY,
+            size: f64::NAN,
+            amplitude: f64::NAN,
+            switches: 0,
+            min_crossing_speed: f64::INFINITY,
+        }
     }
 
     /// Solve `G(x₀) = 0` by damped Newton from `x_start` (e.g. the end of a time run, taken at
@@ -315,24 +411,7 @@ impl Shooter {
             return Err(Error::input("shooting: start state is not finite"));
         }
         let opts = &self.opts;
-        let mut out = Shooting {
-            converged: false,
-            failure: None,
-            t0: opts.t0,
-            period: self.period(),
-            periods: opts.periods,
-            omega: self.omega,
-            state: x_start.to_vec(),
-            multipliers: Vec::new(),
-            monodromy: Mat::zeros(0, 0),
-            classification: classify_multipliers::<(f64, f64)>(&[], &opts.floquet),
-            iterations: 0,
-            evaluations: 0,
-            residual: f64::INFINITY,
-            size: f64::NAN,
-            switches: 0,
-            min_crossing_speed: f64::INFINITY,
-        };
+        let mut out = self.blank(x_start);
         let mut x = x_start.to_vec();
         out.evaluations += 1;
         let mut ev = match self.eval(&x) {
@@ -414,6 +493,7 @@ impl Shooter {
         out.state = x.to_vec();
         out.residual = gnorm / size;
         out.size = size;
+        out.amplitude = ev.amplitude;
         out.switches = ev.switches;
         out.min_crossing_speed = ev.min_sd / (self.omega * size);
         Ok(())
