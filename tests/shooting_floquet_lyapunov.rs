@@ -5,7 +5,9 @@
 //! `ExactPropagator::lyapunov` (renormalised tangent propagation, a different code path from
 //! the monodromy matrix) must agree within a few percent.
 
-use rotorfault::analysis::continuation::{continue_branch, ContinuationOptions, StopReason};
+use rotorfault::analysis::continuation::{
+    continue_branch, ContinuationMethod, ContinuationOptions, StopReason,
+};
 use rotorfault::analysis::shooting::{shoot, Shooter, ShootingFailure, ShootingOptions};
 use rotorfault::fault::Regime;
 use rotorfault::solve::catalogue::{oscillator, ChainSpec};
@@ -232,7 +234,10 @@ fn continuation_failure_paths() {
         },
     )
     .unwrap();
-    let opts = ContinuationOptions::new(omega, 0.6);
+    let opts = ContinuationOptions {
+        method: ContinuationMethod::Natural,
+        ..ContinuationOptions::new(omega, 0.6)
+    };
     let br = continue_branch(bilinear, &tr.final_state, &opts).unwrap();
     let last = br.points.last().unwrap();
     println!(
@@ -252,6 +257,35 @@ fn continuation_failure_paths() {
         s => panic!("expected a stop before the fold, got {s:?}"),
     }
     assert!(last.multipliers[0].re > 0.9);
+    // Pseudo-arclength continuation (the default) turns there instead.
+    let arc = continue_branch(
+        bilinear,
+        &tr.final_state,
+        &ContinuationOptions::new(omega, 0.6),
+    )
+    .unwrap();
+    println!(
+        "arclength: {} points, stop {:?}",
+        arc.points.len(),
+        arc.stop
+    );
+    for b in &arc.bifurcations {
+        println!(
+            "  {:?} turning {} at Ω = {:.6}, μ = {:.6}",
+            b.kind, b.turning_point, b.p, b.multiplier
+        );
+    }
+    // The superharmonic branch folds back below its start: one located fold just past the
+    // natural method's last point, then the branch leaves [0.51, 0.6] through 0.51.
+    assert!(matches!(arc.stop, StopReason::LeftRange { p_last } if p_last < omega));
+    let folds: Vec<_> = arc
+        .bifurcations
+        .iter()
+        .filter(|b| b.turning_point)
+        .collect();
+    assert_eq!(folds.len(), 1);
+    assert!(folds[0].located && (folds[0].multiplier.re - 1.0).abs() < 1e-4);
+    assert!(folds[0].p >= last.p && folds[0].p - last.p < 1e-5);
     // Bad options are an input error.
     let mut bad = ContinuationOptions::new(2.0, 2.5);
     bad.min_step = 0.0;

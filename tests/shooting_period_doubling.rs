@@ -17,7 +17,9 @@
 //! `Ω ≈ 2ω_b` the P1 orbit loses stability through μ = −1 and a stable P2 orbit (1/2
 //! subharmonic) is born: found by this continuation at Ω* ≈ 2.34913.
 
-use rotorfault::analysis::continuation::{continue_branch, ContinuationOptions};
+use rotorfault::analysis::continuation::{
+    continue_branch, ContinuationMethod, ContinuationOptions,
+};
 use rotorfault::analysis::floquet::Bifurcation;
 use rotorfault::analysis::poincare::{self, PoincareOptions};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
@@ -94,13 +96,14 @@ fn distinct(points: &[[f64; 2]], tol: f64) -> Vec<[f64; 2]> {
     reps
 }
 
-fn locate_pd() -> (f64, (f64, f64)) {
+fn locate_pd(method: ContinuationMethod) -> (f64, (f64, f64)) {
     // Start from the end of a time run at the first parameter.
     let p0 = 1.8;
     let (_, x0) = poincare_points(p0, Method::Exact, 500, 1);
     let opts = ContinuationOptions {
         max_step: 0.02,
         locate_tol: 1e-7,
+        method,
         ..ContinuationOptions::new(p0, 3.0)
     };
     let br = continue_branch(bilinear, &x0, &opts).unwrap();
@@ -147,8 +150,15 @@ fn locate_pd() -> (f64, (f64, f64)) {
 
 #[test]
 fn period_doubling_located_and_confirmed_by_time_runs() {
-    let (pstar, _) = locate_pd();
+    // Pseudo-arclength (the default; bisection on arclength) and natural-parameter
+    // continuation (bisection on Ω) locate the same crossing.
+    let (pstar, _) = locate_pd(ContinuationMethod::PseudoArclength);
+    let (pnat, _) = locate_pd(ContinuationMethod::Natural);
     assert!((pstar - 2.34913).abs() < 1e-4, "Ω* = {pstar}");
+    assert!(
+        (pstar - pnat).abs() < 2e-7,
+        "arclength {pstar} vs natural {pnat}"
+    );
     // Time runs from rest: 4000 periods of transient, then 400 Poincaré points.
     for (d, expect) in [
         (-0.05, 1),

@@ -7,8 +7,9 @@
 //! * [`zero_one`]: the 0–1 test for chaos (Gottwald & Melbourne).
 //! * [`shooting`]: periodic orbits by Newton shooting on the exact monodromy matrix, with
 //!   their Floquet multipliers.
-//! * [`continuation`]: a branch of periodic orbits over a parameter, its stable and unstable
-//!   parts and located bifurcations.
+//! * [`continuation`]: a branch of periodic orbits over a parameter by pseudo-arclength (through
+//!   folds) or natural-parameter continuation, its stable and unstable parts and located
+//!   bifurcations.
 //! * [`floquet`]: stability and bifurcation type from Floquet multipliers.
 //! * [`verdict`]: P`n` / quasi-periodic / chaotic / transient / undetermined from all of the
 //!   above, with the reason.
@@ -22,8 +23,8 @@ pub mod verdict;
 pub mod zero_one;
 
 pub use continuation::{
-    continue_branch, Branch, BranchBifurcation, BranchPoint, BranchSegment, ContinuationOptions,
-    StopReason,
+    continue_branch, continue_branch_with, Branch, BranchBifurcation, BranchPiece, BranchPoint,
+    BranchSegment, ContinuationMethod, ContinuationOptions, StopReason,
 };
 pub use floquet::{classify_multipliers, Bifurcation, FloquetClassification, FloquetOptions};
 pub use poincare::{PoincareAnalysis, PoincareOptions};
