@@ -188,6 +188,26 @@ fn pen_offsets(width: u32) -> Vec<(i32, i32)> {
     }
 }
 
+/// Split a pixel path so that no horizontal segment runs right to left: plotters-bitmap
+/// (0.3.7) fills a one-pixel-wide horizontal line as the rectangle from its first pixel to one
+/// past its last, which is empty for a one-pixel step to the left, so a curve drawn leftwards
+/// with about one point per pixel vanished. Such segments become two-point paths of their own,
+/// reversed.
+pub(crate) fn left_to_right(ip: &[(i32, i32)]) -> Vec<Vec<(i32, i32)>> {
+    let mut paths: Vec<Vec<(i32, i32)>> = vec![ip[..1].to_vec()];
+    for w in ip.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if a.1 == b.1 && a.0 > b.0 {
+            paths.push(vec![b, a]);
+            paths.push(vec![b]);
+        } else {
+            paths.last_mut().expect("non-empty").push(b);
+        }
+    }
+    paths.retain(|p| p.len() > 1);
+    paths
+}
+
 /// Stroke `pts` (pixels relative to `area`) clipped to `clip`, solid or dashed (`(on, off)`
 /// in pixels).
 pub(crate) fn stroke<DB: DrawingBackend>(
@@ -221,10 +241,12 @@ pub(crate) fn stroke<DB: DrawingBackend>(
                     area.draw(&PathElement::new(ip, color.stroke_width(width)))?;
                 }
                 Target::Png => {
-                    for (dx, dy) in pen_offsets(width) {
-                        let shifted: Vec<(i32, i32)> =
-                            ip.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
-                        area.draw(&PathElement::new(shifted, color.stroke_width(1)))?;
+                    for path in left_to_right(&ip) {
+                        for (dx, dy) in pen_offsets(width) {
+                            let shifted: Vec<(i32, i32)> =
+                                path.iter().map(|&(x, y)| (x + dx, y + dy)).collect();
+                            area.draw(&PathElement::new(shifted, color.stroke_width(1)))?;
+                        }
                     }
                 }
             }
@@ -251,4 +273,43 @@ where
     let (px, clip) = chart_pixels(ch, pts);
     let area = ch.plotting_area().strip_coord_spec();
     stroke(&area, &px, &clip, color, width, dash, tgt)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A horizontal curve drawn right to left with one point per pixel covers its whole row
+    /// in a bitmap (it vanished before `left_to_right`).
+    #[test]
+    fn leftward_one_pixel_steps_are_drawn() {
+        let (w, h) = (64u32, 16u32);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            let pts: Vec<(f64, f64)> = (0..50).rev().map(|x| (x as f64 + 5.0, 8.0)).collect();
+            let clip = Clip {
+                x0: 0.0,
+                y0: 0.0,
+                x1: w as f64 - 1.0,
+                y1: h as f64 - 1.0,
+            };
+            stroke(&root, &pts, &clip, RGBColor(0, 0, 0), 1, None, Target::Png).unwrap();
+            root.present().unwrap();
+        }
+        let dark = (5..55)
+            .filter(|&x| buf[((8 * w + x) * 3) as usize] == 0)
+            .count();
+        assert_eq!(dark, 50);
+        // The split keeps every segment, horizontal ones turned left to right.
+        let ip = [(3, 1), (2, 1), (1, 1), (1, 2), (0, 2), (4, 3)];
+        let paths = left_to_right(&ip);
+        let segs: usize = paths.iter().map(|p| p.len() - 1).sum();
+        assert_eq!(segs, ip.len() - 1);
+        for p in &paths {
+            for s in p.windows(2) {
+                assert!(s[0].1 != s[1].1 || s[0].0 <= s[1].0, "{p:?}");
+            }
+        }
+    }
 }
