@@ -70,9 +70,23 @@
 //! the correction `‖y − y⁽⁰⁾‖ = O(h²)`, so that Newton converges linearly at that rate instead of
 //! quadratically (3 iterations to 10⁻¹⁰ on the tests' oscillators). The constraint is linear, so
 //! every iterate satisfies it and the backtracking line search acts on `‖F‖_Ω` alone (as in
-//! shooting). Converged when `‖F‖_Ω ≤ tol · size` ([`ShootingOptions::tol`]). Per accepted point
-//! this costs one propagator set-up and one map evaluation (with `Φ`) per Newton iteration, and
-//! two set-ups and flows without `Φ` for the differences at the predictor and at the point.
+//! shooting).
+//!
+//! **Noise floor and polish.** Every iterate has its own `p`, hence its own propagator (new
+//! modal decompositions of the regimes), and the map differs from a smooth function of `p` by
+//! round-off amplified by the eigenvector conditioning: on the seed rig (105 DOF), at one `x`,
+//! `‖φ(x; p(1 + ε)) − φ(x; p)‖_Ω` is 4·10⁻¹⁰ – 1.1·10⁻⁹ of the orbit size for ε = 10⁻¹²…10⁻¹⁰,
+//! where the smooth change is 3·10⁻¹²…10⁻¹⁰ (measured) — above the shooting tolerance 10⁻¹⁰, so
+//! the bordered Newton stalls there (natural shooting does not: at fixed `p` it converges to
+//! the fixed point of one propagator). The corrector therefore stops at
+//! `‖F‖_Ω ≤ corrector_tol · size` ([`ContinuationOptions::corrector_tol`], 10⁻⁸), and the orbit
+//! is polished at that `p` by natural shooting on the last iterate's propagator to the shooting
+//! tolerance. The polish is kept if it moved the state by at most 10⁻⁶ in `z` (it slides along
+//! the branch only next to a fold, where `Φ − I` is nearly singular); otherwise the point keeps
+//! the corrector's residual (≤ `corrector_tol`). Per accepted point this costs one propagator
+//! set-up and one map evaluation (with `Φ`) per Newton iteration, one or two evaluations for the
+//! polish, and two set-ups and flows without `Φ` for the differences at the predictor and at
+//! the point.
 //!
 //! # Natural-parameter continuation ([`ContinuationMethod::Natural`])
 //! From a converged orbit at `p_j`, the next parameter is `p_{j+1} = p_j + h` and the orbit there
@@ -102,14 +116,15 @@
 //!
 //! # Bifurcations
 //! Between consecutive accepted points the method looks for two things.
-//! * **A turning point** (arclength only): `dp/ds` changes sign. The fold is bisected on the
+//! * **A turning point** (arclength only): `dp/ds` changes sign. The fold is bracketed on the
 //!   arclength `σ = P·t_jᵀ D⁻¹ (y − y_j)` of the step (a probe at `σ` is the corrector on the
-//!   hyperplane at `σ`, from the chord between the bracket ends, with its own tangent) until the
+//!   hyperplane at `σ`, from the chord between the bracket ends, with its own tangent) by the
+//!   Illinois variant of regula falsi on `dp/ds(σ)` (smooth through a smooth fold) until the
 //!   bracket is shorter than [`ContinuationOptions::locate_tol`]. It is reported as a
 //!   [`Bifurcation::CyclicFold`] with `turning_point = true`; its multiplier is the real one
 //!   nearest +1 on the unstable end (at a smooth fold one multiplier crosses +1 there).
 //! * **A change of the number of multipliers outside the unit circle** (`|μ| > 1`). The crossing
-//!   is bracketed and bisected — on `σ` (arclength) or on `p` (natural) — to `locate_tol`, outside
+//!   is bisected — on `σ` (arclength) or on `p` (natural) — to `locate_tol`, outside
 //!   a fold bracket already found in the same step (a smooth fold's own +1 crossing is inside its
 //!   bracket and is not reported twice). The crossing multiplier is the one outside the circle on
 //!   the unstable end of the final bracket with modulus nearest 1; its type comes from
@@ -123,6 +138,10 @@ use crate::error::{Error, Result};
 use crate::solve::PiecewiseSystem;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
+
+/// Largest move (in `z`) of the natural-shooting polish of a corrected point: farther, the
+/// polish slid along the branch (next to a fold) and the corrector's point is kept.
+const POLISH_MOVE: f64 = 1e-6;
 
 /// How the branch is parametrised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -151,7 +170,8 @@ pub struct ContinuationOptions {
     pub max_step: f64,
     /// Step growth factor after an easy point. Default 1.5.
     pub grow: f64,
-    /// Newton steps at most for a point to count as easy. Default 3.
+    /// Newton steps at most for a point to count as easy (arclength: bordered steps, the polish
+    /// not counted). Default 3.
     pub easy_iterations: usize,
     /// Largest corrector move: `‖z − z_pred‖` (arclength) or `‖x − x_pred‖_Ω / size`
     /// (natural). Default 0.25.
@@ -160,8 +180,11 @@ pub struct ContinuationOptions {
     /// Default π/6.
     pub max_turn: f64,
     /// Relative step of the finite difference of the map in `p`:
-    /// `δ = fd_step · max(|p|, |p_end − p_start|)` (arclength only). Default 10⁻⁶.
+    /// `δ = fd_step · max(|p|, |p_end − p_start|)` (arclength only). Default 10⁻⁵.
     pub fd_step: f64,
+    /// Relative residual at which the arclength corrector stops and hands over to the polish by
+    /// natural shooting (module documentation). Default 10⁻⁸.
+    pub corrector_tol: f64,
     /// Natural parameter: use the secant predictor (else the previous orbit). Default true.
     pub secant: bool,
     /// Most branch points. Default 1000.
@@ -188,7 +211,8 @@ impl ContinuationOptions {
             easy_iterations: 3,
             max_correction: 0.25,
             max_turn: std::f64::consts::PI / 6.0,
-            fd_step: 1e-6,
+            fd_step: 1e-5,
+            corrector_tol: 1e-8,
             secant: true,
             max_points: 1000,
             locate_tol: range * 1e-6,
@@ -230,6 +254,8 @@ pub struct BranchPoint {
     pub size: f64,
     /// Orbit amplitude (m), [`Shooting::amplitude`].
     pub amplitude: f64,
+    /// Half peak-to-peak of every displacement DOF, [`Shooting::dof_amplitude`].
+    pub dof_amplitude: Vec<f64>,
     /// Switches per period.
     pub switches: usize,
     /// Smallest relative crossing speed at a switch ([`Shooting::min_crossing_speed`]).
@@ -252,6 +278,7 @@ impl BranchPoint {
             residual: s.residual,
             size: s.size,
             amplitude: s.amplitude,
+            dof_amplitude: s.dof_amplitude.clone(),
             switches: s.switches,
             min_crossing_speed: s.min_crossing_speed,
         }
@@ -570,11 +597,13 @@ struct Tangent {
     dp_ds: f64,
 }
 
-/// A converged corrector: the orbit, its parameter and the map `φ_P` there.
+/// A converged corrector: the orbit, its parameter, the map `φ_P` there and the bordered
+/// Newton steps it took (the polish not counted).
 struct Corrected {
     s: Shooting,
     p: f64,
     end: Vec<f64>,
+    newton: usize,
 }
 
 /// One map evaluation inside the corrector.
@@ -774,11 +803,32 @@ impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
         let fp = &fp[..];
         let mut evaluations = 1;
         let mut iterations = 0;
+        let ctol = self.opts.corrector_tol.max(so.tol);
         loop {
-            if gnorm <= so.tol * ev.size.max(so.abs_scale) {
+            if gnorm <= ctol * ev.size.max(so.abs_scale) {
+                // Polish at this p with its one propagator (module documentation).
+                let x = &y[..nn];
+                let polished = sh.solve_from(x, ev.clone())?;
+                if polished.converged && norm(&scale.z(&sub(&polished.state, x))) <= POLISH_MOVE {
+                    let mut s = polished;
+                    s.iterations += iterations;
+                    s.evaluations += evaluations;
+                    let end = s.state.clone();
+                    return Ok(Ok(Corrected {
+                        s,
+                        p: y[nn],
+                        end,
+                        newton: iterations,
+                    }));
+                }
                 let end = ev.end.clone();
-                let s = sh.report(&y[..nn], ev, gnorm, iterations, evaluations)?;
-                return Ok(Ok(Corrected { s, p: y[nn], end }));
+                let s = sh.report(x, ev, gnorm, iterations, evaluations)?;
+                return Ok(Ok(Corrected {
+                    s,
+                    p: y[nn],
+                    end,
+                    newton: iterations,
+                }));
             }
             if iterations >= so.max_iterations {
                 return Ok(Err(ShootingFailure::MaxIterations.to_string()));
@@ -858,11 +908,13 @@ pub fn continue_branch_with<F: Fn(f64) -> Result<PiecewiseSystem>>(
         && opts.max_points > 0
         && opts.max_turn > 0.0
         && opts.max_turn <= std::f64::consts::PI
-        && opts.fd_step > 0.0;
+        && opts.fd_step > 0.0
+        && opts.corrector_tol > 0.0;
     if !valid {
         return Err(Error::input(
             "continuation: need finite p_start ≠ p_end, 0 < min_step ≤ max_step, step > 0, \
-             grow ≥ 1, locate_tol > 0, max_points > 0, 0 < max_turn ≤ π, fd_step > 0",
+             grow ≥ 1, locate_tol > 0, max_points > 0, 0 < max_turn ≤ π, fd_step > 0, \
+             corrector_tol > 0",
         ));
     }
     let ctx = Ctx {
@@ -1135,14 +1187,15 @@ fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
             .zip(scale.y(&ta))
             .map(|(a, d)| a + d * hh / ctx.p_scale)
             .collect();
-        let Corrected { s, p, end } = match ctx.correct(&y_pred, &ta, &scale, &last.fp, true)? {
-            Ok(v) => v,
-            Err(reason) => {
-                last_reason = reason;
-                h *= 0.5;
-                continue;
-            }
-        };
+        let Corrected { s, p, end, newton } =
+            match ctx.correct(&y_pred, &ta, &scale, &last.fp, true)? {
+                Ok(v) => v,
+                Err(reason) => {
+                    last_reason = reason;
+                    h *= 0.5;
+                    continue;
+                }
+            };
         let mut pt = BranchPoint::from_shooting(p, &s);
         let yb = pt.y();
         let corr = norm(&scale.z(&sub(&yb, &y_pred)));
@@ -1208,7 +1261,7 @@ fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
         for b in locate_arc(ctx, &last, &node)? {
             branch.bifurcations.push(b);
         }
-        let easy = s.iterations <= opts.easy_iterations;
+        let easy = newton <= opts.easy_iterations;
         branch.points.push(node.pt.clone());
         if ended {
             branch.stop = StopReason::End;
@@ -1251,7 +1304,7 @@ fn locate_arc<F: Fn(f64) -> Result<PiecewiseSystem>>(
         let w = (sg - lo.sigma) / (hi.sigma - lo.sigma);
         let (yl, yh) = (lo.pt.y(), hi.pt.y());
         let pred: Vec<f64> = yl.iter().zip(&yh).map(|(l, h)| l + w * (h - l)).collect();
-        let Corrected { s, p, end } = attempt!(ctx.correct(&pred, &ta, &scale, &a.fp, false));
+        let Corrected { s, p, end, .. } = attempt!(ctx.correct(&pred, &ta, &scale, &a.fp, false));
         let mut pt = BranchPoint::from_shooting(p, &s);
         pt.s = chord.to(&pt);
         if fold {
@@ -1259,10 +1312,27 @@ fn locate_arc<F: Fn(f64) -> Result<PiecewiseSystem>>(
         }
         Ok(Ok(Probe { pt, sigma: sg }))
     };
+    // Bracket the crossing to `locate_tol`: bisection on the unstable count; on `dp/ds`, which
+    // is smooth through a smooth fold, the Illinois variant of regula falsi (Dahlquist & Björck,
+    // *Numerical Methods*, 1974, §6.2.2) with its probes kept `locate_tol/2` inside the
+    // bracket, so that a converged estimate closes the bracket from both sides.
     let bisect = |mut lo: Probe, mut hi: Probe, fold: bool| -> Result<(Probe, Probe, bool)> {
+        let tol = ctx.opts.locate_tol;
+        let (mut fl, mut fh) = (lo.pt.dp_ds, hi.pt.dp_ds);
+        let mut last_side = 0i8;
         let mut located = true;
-        while hi.sigma - lo.sigma > ctx.opts.locate_tol {
-            let sg = 0.5 * (lo.sigma + hi.sigma);
+        while hi.sigma - lo.sigma > tol {
+            let mid = 0.5 * (lo.sigma + hi.sigma);
+            let sg = if fold {
+                let r = (lo.sigma * fh - hi.sigma * fl) / (fh - fl);
+                if r.is_finite() {
+                    r.clamp(lo.sigma + 0.5 * tol, hi.sigma - 0.5 * tol)
+                } else {
+                    mid
+                }
+            } else {
+                mid
+            };
             match probe(&lo, &hi, sg, fold)? {
                 Ok(m) => {
                     let same = if fold {
@@ -1271,9 +1341,19 @@ fn locate_arc<F: Fn(f64) -> Result<PiecewiseSystem>>(
                         m.pt.n_unstable == lo.pt.n_unstable
                     };
                     if same {
+                        fl = m.pt.dp_ds;
                         lo = m;
+                        if last_side == -1 {
+                            fh *= 0.5;
+                        }
+                        last_side = -1;
                     } else {
+                        fh = m.pt.dp_ds;
                         hi = m;
+                        if last_side == 1 {
+                            fl *= 0.5;
+                        }
+                        last_side = 1;
                     }
                 }
                 Err(_) => {

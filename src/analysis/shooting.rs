@@ -164,6 +164,9 @@ pub struct Shooting {
     /// Orbit amplitude (m): `max_k ‖x(t_k) − x̄‖_Ω` over the period's output instants `t_k`,
     /// `x̄` their mean (the vibration without the static offset; `A` for `u = A cos Ωt`).
     pub amplitude: f64,
+    /// Half the peak-to-peak excursion `(max_k u_i − min_k u_i)/2` of every displacement DOF
+    /// `i` over the same instants (length n; empty if not evaluated).
+    pub dof_amplitude: Vec<f64>,
     /// Switches along the orbit over one period `P`.
     pub switches: usize,
     /// Smallest `|ṡ|` at a switch over `P`, relative to `Ω · size` (∞ without switches). Small
@@ -193,6 +196,7 @@ impl Shooting {
 }
 
 /// One evaluation of the period map (used by continuation's corrector too).
+#[derive(Clone)]
 pub(crate) struct Eval {
     /// `φ_P(t₀, x₀)`.
     pub end: Vec<f64>,
@@ -202,6 +206,8 @@ pub(crate) struct Eval {
     pub size: f64,
     /// `max ‖x(t_k) − x̄‖_Ω`.
     pub amplitude: f64,
+    /// Half peak-to-peak of every displacement.
+    pub dof_amplitude: Vec<f64>,
     pub switches: usize,
     pub min_sd: f64,
 }
@@ -316,11 +322,24 @@ impl Shooter {
                 self.norm(&d)
             })
             .fold(0.0, f64::max);
+        let dof_amplitude = (0..self.n)
+            .map(|i| {
+                let (lo, hi) = samples
+                    .iter()
+                    .skip(i)
+                    .step_by(nn)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| {
+                        (a.min(u), b.max(u))
+                    });
+                0.5 * (hi - lo).max(0.0)
+            })
+            .collect();
         Ok(Eval {
             end: x,
             phi,
             size,
             amplitude,
+            dof_amplitude,
             switches,
             min_sd,
         })
@@ -353,7 +372,8 @@ impl Shooter {
     }
 
     /// The [`Shooting`] report of the orbit `x` whose map evaluation is `ev` (residual norm
-    /// `gnorm`), after `iterations` Newton steps and `evaluations` map evaluations elsewhere.
+    /// `gnorm`), converged by the caller's own criterion after `iterations` Newton steps and
+    /// `evaluations` map evaluations elsewhere.
     pub(crate) fn report(
         &self,
         x: &[f64],
@@ -365,11 +385,7 @@ impl Shooter {
         let mut out = self.blank(x);
         out.iterations = iterations;
         out.evaluations = evaluations;
-        let size = ev.size.max(self.opts.abs_scale);
-        out.converged = gnorm <= self.opts.tol * size;
-        if !out.converged {
-            out.failure = Some(ShootingFailure::MaxIterations);
-        }
+        out.converged = true;
         self.finish(&mut out, x, ev, gnorm)?;
         Ok(out)
     }
@@ -392,6 +408,7 @@ impl Shooter {
             residual: f64::INFINITY,
             size: f64::NAN,
             amplitude: f64::NAN,
+            dof_amplitude: Vec::new(),
             switches: 0,
             min_crossing_speed: f64::INFINITY,
         }
@@ -410,11 +427,9 @@ impl Shooter {
         if !x_start.iter().all(|v| v.is_finite()) {
             return Err(Error::input("shooting: start state is not finite"));
         }
-        let opts = &self.opts;
         let mut out = self.blank(x_start);
-        let mut x = x_start.to_vec();
         out.evaluations += 1;
-        let mut ev = match self.eval(&x) {
+        let ev = match self.eval(x_start) {
             Ok(e) => e,
             Err(Error::Numerical(m)) => {
                 out.failure = Some(ShootingFailure::Propagation(m));
@@ -422,6 +437,21 @@ impl Shooter {
             }
             Err(e) => return Err(e),
         };
+        self.newton(out, x_start, ev)
+    }
+
+    /// [`Shooter::solve`] from `x_start` whose map evaluation `ev` is already known.
+    pub(crate) fn solve_from(&self, x_start: &[f64], ev: Eval) -> Result<Shooting> {
+        let mut out = self.blank(x_start);
+        out.evaluations += 1;
+        self.newton(out, x_start, ev)
+    }
+
+    fn newton(&self, mut out: Shooting, x_start: &[f64], ev: Eval) -> Result<Shooting> {
+        let nn = 2 * self.n;
+        let opts = &self.opts;
+        let mut x = x_start.to_vec();
+        let mut ev = ev;
         let mut g: Vec<f64> = (0..nn).map(|i| ev.end[i] - x[i]).collect();
         let mut gnorm = self.norm(&g);
         loop {
@@ -494,6 +524,7 @@ impl Shooter {
         out.residual = gnorm / size;
         out.size = size;
         out.amplitude = ev.amplitude;
+        out.dof_amplitude = ev.dof_amplitude;
         out.switches = ev.switches;
         out.min_crossing_speed = ev.min_sd / (self.omega * size);
         Ok(())
