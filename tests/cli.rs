@@ -297,3 +297,146 @@ fn bad_case_files_exit_2_through_the_binary() {
     }
     assert!(n >= 30, "only {n} bad cases");
 }
+
+/// The small rotor of `tests/cases/jeffcott_loose.toml` (4 shaft elements, one disc, the
+/// right pedestal loose; 21 DOF): `continue` over the loosened stiffness k_b1 at 2670 r/min
+/// (its first critical speed), through the binary.
+fn small_rotor() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml")
+}
+
+fn continue_run(extra: &[&str], out: Option<&Path>) -> serde_json::Value {
+    let mut cmd = bin();
+    cmd.arg("continue")
+        .arg(small_rotor())
+        .args([
+            "--param",
+            "pedestal[0].support.kb1=2e5:1.25e5",
+            "--speed",
+            "2670",
+            "--node",
+            "3",
+            "--json",
+        ])
+        .args(extra);
+    if let Some(d) = out {
+        cmd.arg("--out").arg(d);
+    }
+    let t = std::time::Instant::now();
+    let out = cmd.output().unwrap();
+    println!("continue {extra:?}: {:.2} s", t.elapsed().as_secs_f64());
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn verdict(kb1: f64) -> String {
+    let out = bin()
+        .arg("simulate")
+        .arg(small_rotor())
+        .args(["--speed", "2670", "--node", "3", "--no-lyapunov", "--json"])
+        .arg("--set")
+        .arg(format!("pedestal[0].support.kb1={kb1}"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    println!(
+        "simulate k_b1 = {kb1:.0}: {} ({})",
+        v["verdict"], v["reason"]
+    );
+    v["verdict"].as_str().unwrap().to_string()
+}
+
+/// From k_b1 = 2e5 down: an unstable P1 orbit (a P2 is the motion) restabilises through a
+/// period doubling near 1.74e5; the branch then folds twice near 1.30e5 (an S of 300 N/m) and
+/// loses stability through a second period doubling. Checked: the files, the order of the
+/// branch, the four bifurcations, the first period doubling against `simulate` runs on either
+/// side (P2 above, P1 below) and against `--method natural`.
+#[test]
+fn continue_on_a_small_rotor_through_folds_and_period_doublings() {
+    let dir = tmp("continue");
+    let v = continue_run(&[], Some(&dir));
+    // Files.
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["points"], v["points"]);
+    assert_eq!(summary["bifurcations"], v["bifurcations"]);
+    let pts = v["points"].as_array().unwrap();
+    let csv = std::fs::read_to_string(dir.join("branch.csv")).unwrap();
+    assert_eq!(csv.lines().count(), pts.len() + 1);
+    assert!(csv.lines().next().unwrap().contains("dp_ds"));
+    for f in ["branch.svg", "branch.png"] {
+        let bytes = std::fs::read(dir.join(f)).unwrap();
+        assert!(bytes.len() > 10_000, "{f}: {} bytes", bytes.len());
+    }
+    assert_eq!(
+        &std::fs::read(dir.join("branch.png")).unwrap()[..8],
+        b"\x89PNG\r\n\x1a\n"
+    );
+    // The branch: from START to STOP exactly, ordered by arclength, converged.
+    assert_eq!(v["method"], "arclength");
+    assert_eq!(v["stop"], "End");
+    let f = |p: &serde_json::Value, k: &str| p[k].as_f64().unwrap();
+    assert_eq!(f(&pts[0], "p"), 2e5);
+    assert_eq!(f(pts.last().unwrap(), "p"), 1.25e5);
+    assert!(pts.windows(2).all(|w| f(&w[1], "s") > f(&w[0], "s")));
+    assert!(pts.iter().all(|p| f(p, "residual") <= 1e-8));
+    // p turns back twice (dp/ds changes sign), between the two folds.
+    let turns = pts
+        .windows(2)
+        .filter(|w| f(&w[0], "dp_ds") * f(&w[1], "dp_ds") < 0.0)
+        .count();
+    assert_eq!(turns, 2);
+    // The bifurcations, in order.
+    let bifs = v["bifurcations"].as_array().unwrap();
+    let kinds: Vec<&str> = bifs.iter().map(|b| b["kind"].as_str().unwrap()).collect();
+    assert_eq!(
+        kinds,
+        [
+            "period-doubling",
+            "cyclic-fold",
+            "cyclic-fold",
+            "period-doubling"
+        ]
+    );
+    for b in bifs {
+        assert_eq!(b["located"], true);
+        let mu = b["multiplier"][0].as_f64().unwrap();
+        let fold = b["kind"] == "cyclic-fold";
+        assert_eq!(b["turning_point"], fold);
+        assert!((mu - if fold { 1.0 } else { -1.0 }).abs() < 1e-3, "{b}");
+        assert_ne!(b["stable_before"], b["stable_after"]);
+    }
+    let (pd1, fold1, fold2) = (f(&bifs[0], "p"), f(&bifs[1], "p"), f(&bifs[2], "p"));
+    assert!(pd1 > 1.6e5 && pd1 < 1.9e5, "{pd1}");
+    assert_eq!(bifs[0]["stable_after"], true);
+    assert!(fold1 > 1.29e5 && fold1 < fold2 && fold2 < 1.31e5);
+    let stab: Vec<bool> = v["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["stable"].as_bool().unwrap())
+        .collect();
+    assert_eq!(stab, [false, true, false, true, false]);
+    // Independent: the motion by time integration either side of the period doubling.
+    assert_eq!(verdict(pd1 * 1.035), "P2");
+    assert_eq!(verdict(pd1 * 0.965), "P1");
+    // Natural-parameter continuation (bisection on k_b1 instead of on the arclength) locates
+    // the same period doubling, to the tolerance of both (range · 10⁻⁶ = 0.075 N/m). (It then
+    // steps over the narrow S onto its lower part, so it is no check of the folds.)
+    let nat = continue_run(&["--method", "natural"], None);
+    assert_eq!(nat["method"], "natural");
+    let b = &nat["bifurcations"][0];
+    assert_eq!(b["kind"], "period-doubling");
+    println!("period doubling: arclength {pd1}, natural {}", f(b, "p"));
+    assert!((f(b, "p") - pd1).abs() < 0.15);
+}

@@ -52,6 +52,13 @@ pub struct ContinueArgs {
     /// Revolutions of the time run at START that gives the first orbit guess.
     #[arg(long, default_value_t = 500)]
     pub transient: usize,
+    /// Node (1-based) whose vertical amplitude is reported and drawn; default: the last node.
+    #[arg(long)]
+    pub node: Option<usize>,
+    /// Continuation method: `arclength` (pseudo-arclength, follows the branch through folds
+    /// where it turns back) or `natural` (steps in the parameter, stops at a fold).
+    #[arg(long, default_value = "arclength", value_parser = ["arclength", "natural"])]
+    pub method: String,
 }
 
 #[derive(Args, Debug)]

@@ -4,9 +4,12 @@
 use super::args::ContinueArgs;
 use super::output::OutDir;
 use super::{CliError, CliResult};
-use crate::analysis::{continue_branch, ContinuationOptions, ShootingOptions};
-use crate::model::{CaseSource, Model};
-use crate::plot::{self, LinePlot, Series, VMarker};
+use crate::analysis::{
+    continue_branch_with, Bifurcation, Branch, BranchBifurcation, BranchPoint, ContinuationMethod,
+    ContinuationOptions, ShootingOptions, StopReason,
+};
+use crate::model::{CaseSource, Model, NodeDof};
+use crate::plot::{self, LinePlot, Panel, Series, VMarker};
 use crate::solve::{self, Initial, Method, RunOptions, StepOptions};
 use serde_json::json;
 
@@ -44,6 +47,14 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     // Bad paths or values fail here, before any work (exit 2).
     let (model0, speed0) = build(p0)?;
     build(p1)?;
+    let node = a.node.unwrap_or(model0.n_nodes());
+    if node == 0 || node > model0.n_nodes() {
+        return Err(CliError::usage(format!(
+            "--node {node}: out of range 1..={}",
+            model0.n_nodes()
+        )));
+    }
+    let dof = model0.dof(node, NodeDof::Y);
     let out = OutDir::open(a.common.out.as_deref())?;
     let omega0 = speed0 * std::f64::consts::PI / 30.0;
     let sys0 = model0.system(omega0);
@@ -59,74 +70,86 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         ..Default::default()
     };
     let tr = solve::simulate(&sys0, Method::Exact, &Initial::LinearSteadyState, &opts)?;
-    let family = |p: f64| {
-        let (m, s) = build(p).expect("checked at both ends; values in between are valid");
-        m.system(s * std::f64::consts::PI / 30.0)
+    let family = |p: f64| -> crate::Result<_> {
+        let (m, s) = build(p)?;
+        Ok(m.system(s * std::f64::consts::PI / 30.0))
     };
     let mut copts = ContinuationOptions::new(p0, p1);
+    copts.method = match a.method.as_str() {
+        "natural" => ContinuationMethod::Natural,
+        _ => ContinuationMethod::PseudoArclength,
+    };
     copts.shooting = ShootingOptions {
         periods: a.periods,
         ..Default::default()
     };
-    let branch = continue_branch(family, &tr.final_state, &copts)?;
+    let branch = continue_branch_with(family, &tr.final_state, &copts)?;
+    if let StopReason::StartFailed(f) = &branch.stop {
+        return Err(CliError {
+            code: 1,
+            message: format!(
+                "continue: no P{} orbit found at {path} = {p0}: shooting from the end of the \
+                 {}-revolution time run failed ({f}); the motion there may not be P{} \
+                 (try another --periods, START or --transient)",
+                a.periods, a.transient, a.periods
+            ),
+        });
+    }
     let pts: Vec<serde_json::Value> = branch
         .points
         .iter()
-        .map(|b| json!({"p": b.p, "stable": b.stable, "max_modulus": b.max_modulus, "n_unstable": b.n_unstable}))
+        .map(|b| {
+            json!({"p": b.p, "s": b.s, "dp_ds": b.dp_ds, "stable": b.stable,
+                   "max_modulus": b.max_modulus, "n_unstable": b.n_unstable,
+                   "amplitude_y": b.dof_amplitude[dof], "amplitude": b.amplitude,
+                   "size": b.size, "switches": b.switches,
+                   "residual": b.residual,
+                   "multipliers": b.multipliers.iter().take(4).map(|m| [m.re, m.im])
+                       .collect::<Vec<_>>()})
+        })
         .collect();
     let bifs: Vec<serde_json::Value> = branch
         .bifurcations
         .iter()
         .map(|b| {
-            json!({"p": b.p, "bracket": [b.bracket.0, b.bracket.1], "located": b.located,
-                        "kind": b.kind, "multiplier": [b.multiplier.re, b.multiplier.im],
-                        "stable_before": b.stable_before, "stable_after": b.stable_after})
+            json!({"p": b.p, "s": b.s, "bracket": [b.bracket.0, b.bracket.1],
+                   "s_bracket": [b.s_bracket.0, b.s_bracket.1], "located": b.located,
+                   "kind": b.kind, "turning_point": b.turning_point,
+                   "multiplier": [b.multiplier.re, b.multiplier.im],
+                   "stable_before": b.stable_before, "stable_after": b.stable_after})
         })
         .collect();
-    let report = json!({"param": path, "periods": a.periods, "points": pts, "bifurcations": bifs,
+    let segs: Vec<serde_json::Value> = branch
+        .segments()
+        .iter()
+        .map(|s| {
+            json!({"p_from": s.p_from, "p_to": s.p_to, "s_from": s.s_from, "s_to": s.s_to,
+                   "stable": s.stable})
+        })
+        .collect();
+    let report = json!({"param": path, "periods": a.periods, "method": a.method, "node": node,
+                        "points": pts, "bifurcations": bifs, "segments": segs,
                         "stop": format!("{:?}", branch.stop)});
     if let Some(out) = out {
-        let xs: Vec<f64> = branch.points.iter().map(|b| b.p).collect();
+        let col = |f: &dyn Fn(&BranchPoint) -> f64| branch.points.iter().map(f).collect();
         out.csv(
             "branch.csv",
             &[
-                (path.to_string(), xs.clone()),
+                (path.to_string(), col(&|b| b.p)),
+                ("s".into(), col(&|b| b.s)),
+                ("dp_ds".into(), col(&|b| b.dp_ds)),
                 (
-                    "max_modulus".into(),
-                    branch.points.iter().map(|b| b.max_modulus).collect(),
+                    format!("amplitude_y_node{node}"),
+                    col(&|b| b.dof_amplitude[dof]),
                 ),
-                (
-                    "stable".into(),
-                    branch
-                        .points
-                        .iter()
-                        .map(|b| if b.stable { 1.0 } else { 0.0 })
-                        .collect(),
-                ),
+                ("max_modulus".into(), col(&|b| b.max_modulus)),
+                ("stable".into(), col(&|b| if b.stable { 1.0 } else { 0.0 })),
             ],
         )?;
-        let mut lp = LinePlot::new(
-            format!("Floquet multipliers along the P{} branch", a.periods),
-            path,
-            "largest |μ|",
-            vec![
-                Series::new(
-                    "largest |μ|",
-                    xs.clone(),
-                    branch.points.iter().map(|b| b.max_modulus).collect(),
-                ),
-                Series::new("|μ| = 1", vec![xs[0], *xs.last().unwrap()], vec![1.0, 1.0]).dashed(),
-            ],
-        );
-        lp.markers = branch
-            .bifurcations
-            .iter()
-            .map(|b| VMarker {
-                x: b.p,
-                label: format!("{:?}", b.kind),
-            })
-            .collect();
-        plot::line_plot(&out.path("branch"), &lp)?;
+        plot::line_plot(
+            &out.path("branch"),
+            &branch_figure(&branch, path, a.periods, node, dof),
+        )?;
         out.finish(&report)?;
     }
     if a.common.json {
@@ -136,25 +159,117 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         );
     } else {
         println!(
-            "P{} branch over {path}: {} points, stop {:?}",
+            "P{} branch over {path} ({}): {} points, stop {:?}",
             a.periods,
+            a.method,
             branch.points.len(),
             branch.stop
         );
         for s in branch.segments() {
             println!(
-                "  {} .. {}: {}",
+                "  {} .. {} (arclength {:.4e} .. {:.4e}): {}",
                 s.p_from,
                 s.p_to,
+                s.s_from,
+                s.s_to,
                 if s.stable { "stable" } else { "unstable" }
             );
         }
         for b in &branch.bifurcations {
             println!(
-                "  {:?} at {} (multiplier {:.4}{:+.4}i)",
-                b.kind, b.p, b.multiplier.re, b.multiplier.im
+                "  {:?}{} at {} (multiplier {:.4}{:+.4}i)",
+                b.kind,
+                if b.turning_point {
+                    " (turning point)"
+                } else {
+                    ""
+                },
+                b.p,
+                b.multiplier.re,
+                b.multiplier.im
             );
         }
     }
     Ok(())
+}
+
+/// Short marker label of a bifurcation.
+fn label(b: &BranchBifurcation) -> &'static str {
+    match b.kind {
+        Bifurcation::CyclicFold => "fold",
+        Bifurcation::PeriodDoubling => "PD",
+        Bifurcation::NeimarkSacker => "NS",
+    }
+}
+
+/// The vertical amplitude at `node` (DOF `dof`) and the largest |μ| (log axis) against the
+/// parameter, stable parts solid and unstable parts dashed, one series per piece (a branch that
+/// turns back at a fold draws back over itself), bifurcations as vertical markers.
+fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: usize) -> LinePlot {
+    let mut amp = Vec::new();
+    let mut modulus = Vec::new();
+    let (mut seen_stable, mut seen_unstable) = (false, false);
+    for piece in branch.pieces() {
+        let (name, color, seen) = if piece.stable {
+            ("stable", 0, &mut seen_stable)
+        } else {
+            ("unstable", 1, &mut seen_unstable)
+        };
+        let name = if *seen { "" } else { name };
+        *seen = true;
+        let style = |s: Series| {
+            let s = s.color(color);
+            if piece.stable {
+                s
+            } else {
+                s.dashed()
+            }
+        };
+        let x: Vec<f64> = piece.points.iter().map(|b| b.p).collect();
+        let y: Vec<f64> = piece
+            .points
+            .iter()
+            .map(|b| b.dof_amplitude[dof] * 1e6)
+            .collect();
+        amp.push(style(Series::new(name, x, y)));
+        // |μ| on a log axis: positive, finite values only.
+        let (x, y): (Vec<f64>, Vec<f64>) = piece
+            .points
+            .iter()
+            .filter(|b| b.max_modulus.is_finite() && b.max_modulus > 0.0)
+            .map(|b| (b.p, b.max_modulus))
+            .unzip();
+        if !x.is_empty() {
+            modulus.push(style(Series::new(name, x, y)));
+        }
+    }
+    let (lo, hi) = branch
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.p), b.max(q.p))
+        });
+    modulus.push(
+        Series::new("", vec![lo, hi], vec![1.0, 1.0])
+            .color(6)
+            .dashed(),
+    );
+    let mut lp = LinePlot::new(
+        format!("P{periods} branch over {path}: stable (solid) and unstable (dashed) orbits"),
+        path,
+        format!("y amplitude, node {node} (µm)"),
+        amp,
+    );
+    let mut mp = Panel::new("largest |μ|", modulus);
+    mp.log_y = true;
+    lp.panels.push(mp);
+    lp.markers = branch
+        .bifurcations
+        .iter()
+        .map(|b| VMarker {
+            x: b.p,
+            label: label(b).into(),
+        })
+        .collect();
+    lp
 }

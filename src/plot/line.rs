@@ -23,6 +23,9 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Dashed instead of solid.
     pub dashed: bool,
+    /// Palette index of the colour (default: the series' own index), so that several series
+    /// can share one style (the pieces of a branch). An empty label adds no legend entry.
+    pub color: Option<usize>,
 }
 
 impl Series {
@@ -32,10 +35,16 @@ impl Series {
             x,
             y,
             dashed: false,
+            color: None,
         }
     }
     pub fn dashed(mut self) -> Self {
         self.dashed = true;
+        self
+    }
+    /// Draw in palette colour `i`.
+    pub fn color(mut self, i: usize) -> Self {
+        self.color = Some(i);
         self
     }
 }
@@ -525,7 +534,7 @@ impl LinePlot {
         let (pw, _) = ch.plotting_area().dim_in_pixel();
         let mut norm_pts = Vec::new();
         for (si, sr) in p.series.iter().enumerate() {
-            let color = series_color(si);
+            let color = series_color(sr.color.unwrap_or(si));
             let pts = decimate(&sr.x, &sr.y, pw as usize);
             let norm: Vec<(f64, f64)> = pts
                 .iter()
@@ -539,7 +548,7 @@ impl LinePlot {
                 })
                 .collect();
             norm_pts.extend(densify(&norm));
-            let dashed = sr.dashed || si >= SERIES.len();
+            let dashed = sr.dashed || (sr.color.is_none() && si >= SERIES.len());
             let width = if pts.len() > pw as usize { 2 } else { 3 };
             if pts.len() == 1 {
                 ch.draw_series(std::iter::once(Circle::new(pts[0], 5, color.filled())))?;
