@@ -161,6 +161,12 @@ pub struct Shooting {
     pub residual: f64,
     /// Orbit size (m): `max ‖x(t)‖_Ω` over the period's output instants.
     pub size: f64,
+    /// Orbit amplitude (m): `max_k ‖x(t_k) − x̄‖_Ω` over the period's output instants `t_k`,
+    /// `x̄` their mean (the vibration without the static offset; `A` for `u = A cos Ωt`).
+    pub amplitude: f64,
+    /// Half the peak-to-peak excursion `(max_k u_i − min_k u_i)/2` of every displacement DOF
+    /// `i` over the same instants (length n; empty if not evaluated).
+    pub dof_amplitude: Vec<f64>,
     /// Switches along the orbit over one period `P`.
     pub switches: usize,
     /// Smallest `|ṡ|` at a switch over `P`, relative to `Ω · size` (∞ without switches). Small
@@ -189,13 +195,21 @@ impl Shooting {
     }
 }
 
-/// One evaluation of the period map.
-struct Eval {
-    end: Vec<f64>,
-    phi: Mat<f64>,
-    size: f64,
-    switches: usize,
-    min_sd: f64,
+/// One evaluation of the period map (used by continuation's corrector too).
+#[derive(Clone)]
+pub(crate) struct Eval {
+    /// `φ_P(t₀, x₀)`.
+    pub end: Vec<f64>,
+    /// Monodromy matrix `Φ`.
+    pub phi: Mat<f64>,
+    /// `max ‖x(t_k)‖_Ω` over the output instants (and `x₀`).
+    pub size: f64,
+    /// `max ‖x(t_k) − x̄‖_Ω`.
+    pub amplitude: f64,
+    /// Half peak-to-peak of every displacement.
+    pub dof_amplitude: Vec<f64>,
+    pub switches: usize,
+    pub min_sd: f64,
 }
 
 /// A prepared shooting problem: one propagator for one system, reused across Newton iterations
@@ -259,7 +273,7 @@ impl Shooter {
     }
 
     /// Flow and monodromy over `P` from `x0`, with the orbit size and the switch speeds.
-    fn eval(&self, x0: &[f64]) -> Result<Eval> {
+    pub(crate) fn eval(&self, x0: &[f64]) -> Result<Eval> {
         let nn = 2 * self.n;
         let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
         let mut st = self.prop.stepper(self.opts.t0, x0)?;
@@ -268,6 +282,7 @@ impl Shooter {
         let mut size = self.norm(x0);
         let mut switches = 0;
         let mut min_sd = f64::INFINITY;
+        let mut samples: Vec<f64> = Vec::with_capacity(nn * steps as usize);
         while st.sample_index() < steps {
             match st.step()? {
                 StepEvent::Switch { law, .. } => {
@@ -282,6 +297,7 @@ impl Shooter {
                 StepEvent::Sample { .. } => {
                     st.state(&mut x);
                     size = size.max(self.norm(&x));
+                    samples.extend_from_slice(&x);
                 }
             }
         }
@@ -292,13 +308,110 @@ impl Shooter {
                 "shooting: non-finite state or monodromy matrix",
             ));
         }
+        let k = (samples.len() / nn).max(1) as f64;
+        let mean: Vec<f64> = (0..nn)
+            .map(|i| samples.iter().skip(i).step_by(nn).sum::<f64>() / k)
+            .collect();
+        let mut d = vec![0.0; nn];
+        let amplitude = samples
+            .chunks(nn)
+            .map(|xk| {
+                for i in 0..nn {
+                    d[i] = xk[i] - mean[i];
+                }
+                self.norm(&d)
+            })
+            .fold(0.0, f64::max);
+        let dof_amplitude = (0..self.n)
+            .map(|i| {
+                let (lo, hi) = samples
+                    .iter()
+                    .skip(i)
+                    .step_by(nn)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| {
+                        (a.min(u), b.max(u))
+                    });
+                0.5 * (hi - lo).max(0.0)
+            })
+            .collect();
         Ok(Eval {
             end: x,
             phi,
             size,
+            amplitude,
+            dof_amplitude,
             switches,
             min_sd,
         })
+    }
+
+    /// The end state `φ_P(t₀, x₀)` alone, without the monodromy matrix (a finite difference
+    /// of the map in a parameter needs only this).
+    pub(crate) fn flow(&self, x0: &[f64]) -> Result<Vec<f64>> {
+        let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
+        let mut st = self.prop.stepper(self.opts.t0, x0)?;
+        while st.sample_index() < steps {
+            st.step()?;
+        }
+        let mut x = vec![0.0; 2 * self.n];
+        st.state(&mut x);
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::numerical("shooting: non-finite state"));
+        }
+        Ok(x)
+    }
+
+    /// Forcing frequency Ω (rad/s) of the system.
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Options the shooter was built with.
+    pub fn options(&self) -> &ShootingOptions {
+        &self.opts
+    }
+
+    /// The [`Shooting`] report of the orbit `x` whose map evaluation is `ev` (residual norm
+    /// `gnorm`), converged by the caller's own criterion after `iterations` Newton steps and
+    /// `evaluations` map evaluations elsewhere.
+    pub(crate) fn report(
+        &self,
+        x: &[f64],
+        ev: Eval,
+        gnorm: f64,
+        iterations: usize,
+        evaluations: usize,
+    ) -> Result<Shooting> {
+        let mut out = self.blank(x);
+        out.iterations = iterations;
+        out.evaluations = evaluations;
+        out.converged = true;
+        self.finish(&mut out, x, ev, gnorm)?;
+        Ok(out)
+    }
+
+    fn blank(&self, x_start: &[f64]) -> Shooting {
+        let opts = &self.opts;
+        Shooting {
+            converged: false,
+            failure: None,
+            t0: opts.t0,
+            period: self.period(),
+            periods: opts.periods,
+            omega: self.omega,
+            state: x_start.to_vec(),
+            multipliers: Vec::new(),
+            monodromy: Mat::zeros(0, 0),
+            classification: classify_multipliers::<(f64, f64)>(&[], &opts.floquet),
+            iterations: 0,
+            evaluations: 0,
+            residual: f64::INFINITY,
+            size: f64::NAN,
+            amplitude: f64::NAN,
+            dof_amplitude: Vec::new(),
+            switches: 0,
+            min_crossing_speed: f64::INFINITY,
+        }
     }
 
     /// Solve `G(x₀) = 0` by damped Newton from `x_start` (e.g. the end of a time run, taken at
@@ -314,28 +427,9 @@ impl Shooter {
         if !x_start.iter().all(|v| v.is_finite()) {
             return Err(Error::input("shooting: start state is not finite"));
         }
-        let opts = &self.opts;
-        let mut out = Shooting {
-            converged: false,
-            failure: None,
-            t0: opts.t0,
-            period: self.period(),
-            periods: opts.periods,
-            omega: self.omega,
-            state: x_start.to_vec(),
-            multipliers: Vec::new(),
-            monodromy: Mat::zeros(0, 0),
-            classification: classify_multipliers::<(f64, f64)>(&[], &opts.floquet),
-            iterations: 0,
-            evaluations: 0,
-            residual: f64::INFINITY,
-            size: f64::NAN,
-            switches: 0,
-            min_crossing_speed: f64::INFINITY,
-        };
-        let mut x = x_start.to_vec();
+        let mut out = self.blank(x_start);
         out.evaluations += 1;
-        let mut ev = match self.eval(&x) {
+        let ev = match self.eval(x_start) {
             Ok(e) => e,
             Err(Error::Numerical(m)) => {
                 out.failure = Some(ShootingFailure::Propagation(m));
@@ -343,6 +437,21 @@ impl Shooter {
             }
             Err(e) => return Err(e),
         };
+        self.newton(out, x_start, ev)
+    }
+
+    /// [`Shooter::solve`] from `x_start` whose map evaluation `ev` is already known.
+    pub(crate) fn solve_from(&self, x_start: &[f64], ev: Eval) -> Result<Shooting> {
+        let mut out = self.blank(x_start);
+        out.evaluations += 1;
+        self.newton(out, x_start, ev)
+    }
+
+    fn newton(&self, mut out: Shooting, x_start: &[f64], ev: Eval) -> Result<Shooting> {
+        let nn = 2 * self.n;
+        let opts = &self.opts;
+        let mut x = x_start.to_vec();
+        let mut ev = ev;
         let mut g: Vec<f64> = (0..nn).map(|i| ev.end[i] - x[i]).collect();
         let mut gnorm = self.norm(&g);
         loop {
@@ -414,6 +523,8 @@ impl Shooter {
         out.state = x.to_vec();
         out.residual = gnorm / size;
         out.size = size;
+        out.amplitude = ev.amplitude;
+        out.dof_amplitude = ev.dof_amplitude;
         out.switches = ev.switches;
         out.min_crossing_speed = ev.min_sd / (self.omega * size);
         Ok(())
