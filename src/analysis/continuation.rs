@@ -46,15 +46,18 @@
 //! map at fixed `x` (the map is defined on both sides of a fold, the orbit need not be):
 //!
 //! ```text
-//! F_p ≈ (φ_P(x; p + δ) − φ_P(x; p)) / δ,     δ = fd_step · max(|p|, P),   fd_step = 10⁻⁶,
+//! F_p ≈ (φ_P(x; p + δ) − φ_P(x; p)) / δ,     δ = fd_step · max(|p|, P),   fd_step = 10⁻⁷,
 //! ```
 //!
 //! forward from the map value the corrector has just computed (backward where the family fails
 //! at `p + δ`; central, `(φ(p + δ) − φ(p − δ))/2δ`, at the first and last points, where no map
-//! value is at hand). Its error, `O(δ)` ≈ 10⁻⁶ relative plus the map's own error (event times to
-//! 10⁻¹² of the period, round-off times the eigenvector conditioning) over `δ`, is immaterial
-//! where it matters most: `dp/ds = 0` exactly where `Φ − I` is singular, whatever `F_p`, so the
-//! fold's location does not depend on it; elsewhere `F_p` only tilts the predictor and slows the
+//! value is at hand). The step balances the map's noise (below) against the truncation error:
+//! on the seed rig the relative change of the map over `δ` is ≈ 3·10⁻⁷ against a noise of
+//! ≲ 10⁻⁹ (error ≈ 3·10⁻³), and `δ` ≈ 0.02 N/m is small beside the 35 N/m over which the
+//! branch folds near k_b1 = 1.652·10⁵ (with `fd_step = 10⁻⁵` the corrector crawled there,
+//! converging linearly at a rate ≈ 0.2). Its accuracy is in any case immaterial where it
+//! matters most: `dp/ds = 0` exactly where `Φ − I` is singular, whatever `F_p`, so the fold's
+//! location does not depend on it; elsewhere `F_p` only tilts the predictor and slows the
 //! corrector.
 //!
 //! **Predictor–corrector.** From `y_j` with a step `h` (parameter units), the predictor is
@@ -68,7 +71,8 @@
 //! iterate, `F_p` the difference at the predictor `y⁽⁰⁾` (that at `y_j` if the map fails
 //! there), kept through the corrector: a chord in that one column, whose error is of the order of
 //! the correction `‖y − y⁽⁰⁾‖ = O(h²)`, so that Newton converges linearly at that rate instead of
-//! quadratically (3 iterations to 10⁻¹⁰ on the tests' oscillators). The constraint is linear, so
+//! quadratically (3 iterations to 10⁻¹⁰ on the tests' oscillators). After a step that needed
+//! damping or reduced `‖F‖` by less than 4×, `F_p` is differenced again at the new iterate. The constraint is linear, so
 //! every iterate satisfies it and the backtracking line search acts on `‖F‖_Ω` alone (as in
 //! shooting).
 //!
@@ -180,7 +184,7 @@ pub struct ContinuationOptions {
     /// Default π/6.
     pub max_turn: f64,
     /// Relative step of the finite difference of the map in `p`:
-    /// `δ = fd_step · max(|p|, |p_end − p_start|)` (arclength only). Default 10⁻⁵.
+    /// `δ = fd_step · max(|p|, |p_end − p_start|)` (arclength only). Default 10⁻⁷.
     pub fd_step: f64,
     /// Relative residual at which the arclength corrector stops and hands over to the polish by
     /// natural shooting (module documentation). Default 10⁻⁸.
@@ -211,7 +215,7 @@ impl ContinuationOptions {
             easy_iterations: 3,
             max_correction: 0.25,
             max_turn: std::f64::consts::PI / 6.0,
-            fd_step: 1e-5,
+            fd_step: 1e-7,
             corrector_tol: 1e-8,
             secant: true,
             max_points: 1000,
@@ -800,7 +804,7 @@ impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
             },
             false => fp.to_vec(),
         };
-        let fp = &fp[..];
+        let mut fp = fp;
         let mut evaluations = 1;
         let mut iterations = 0;
         let ctol = self.opts.corrector_tol.max(so.tol);
@@ -833,7 +837,7 @@ impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
             if iterations >= so.max_iterations {
                 return Ok(Err(ShootingFailure::MaxIterations.to_string()));
             }
-            let j = Self::bordered(&ev.phi, fp, scale, normal);
+            let j = Self::bordered(&ev.phi, &fp, scale, normal);
             let off = dot(normal, &scale.z(&sub(&y, y_pred)));
             let rhs =
                 Mat::<f64>::from_fn(
@@ -869,8 +873,15 @@ impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
             }
             match accepted {
                 Some((yt, t)) => {
+                    // A poor contraction means a stale F_p column: refresh it here.
+                    let slow = lambda < 1.0 || t.gnorm > 0.25 * gnorm;
                     y = yt;
                     Trial { sh, ev, g, gnorm } = t;
+                    if slow && gnorm > ctol * ev.size.max(so.abs_scale) {
+                        if let Ok(f) = self.fp(&y[..nn], y[nn], Some(&ev.end))? {
+                            fp = f;
+                        }
+                    }
                 }
                 None => return Ok(Err(ShootingFailure::LineSearch.to_string())),
             }
