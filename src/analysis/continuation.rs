@@ -98,7 +98,11 @@
 //! secant `x_j + (x_j − x_{j−1})(p_{j+1} − p_j)/(p_j − p_{j−1})` (Seydel 2010, §4.4). It cannot pass
 //! a **cyclic fold** (the branch turns back in `p`, `Φ − I` becomes singular): it stops just before
 //! it, with the leading multiplier approaching +1, reported as [`StopReason::Failed`] with
-//! `near_fold = true`.
+//! `near_fold = true` — or, where another orbit is near, steps onto it without noticing (within
+//! the corrector guard), and the bisection between orbits of two branches then converges onto
+//! the last point as a spurious bifurcation. It did so on the seed rig at k_b1 = 198 200 N/m and
+//! on the small rotor of `tests/cases/jeffcott_loose.toml` across a fold pair 300 N/m wide
+//! (`docs/validation.md`).
 //!
 //! # Step control
 //! A step is accepted when the corrector converges and moved the point by at most

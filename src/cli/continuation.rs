@@ -103,6 +103,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
                    "max_modulus": b.max_modulus, "n_unstable": b.n_unstable,
                    "amplitude_y": b.dof_amplitude[dof], "amplitude": b.amplitude,
                    "size": b.size, "switches": b.switches,
+                   "min_crossing_speed": b.min_crossing_speed,
                    "residual": b.residual,
                    "multipliers": b.multipliers.iter().take(4).map(|m| [m.re, m.im])
                        .collect::<Vec<_>>()})
