@@ -13,6 +13,8 @@ fn seed() -> Model {
 }
 
 fn bench(c: &mut Criterion) {
+    // As the binary runs: faer's kernels sequential (parallelism comes from whole speeds).
+    rotorfault::deterministic();
     let model = seed();
     // What `rotorfault modal --speed 1680` does: the basis with its certified truncation,
     // then the lowest 10 resonant modes.
