@@ -118,17 +118,6 @@ impl ScaledStateSpace {
         }
         Ok(ScaledStateSpace { phi, s, a })
     }
-
-    /// Physical displacements `u = Φ S⁻¹ x₁` of the eigenvector columns `cols` of `vecs`
-    /// (one n×len(cols) complex matrix, formed with two real products).
-    pub fn displacements(&self, vecs: &Mat<c64>, cols: &[usize]) -> Mat<c64> {
-        let n = self.phi.nrows();
-        let re = Mat::<f64>::from_fn(n, cols.len(), |k, j| vecs[(k, cols[j])].re / self.s[k]);
-        let im = Mat::<f64>::from_fn(n, cols.len(), |k, j| vecs[(k, cols[j])].im / self.s[k]);
-        let ur = &self.phi * &re;
-        let ui = &self.phi * &im;
-        Mat::<c64>::from_fn(n, cols.len(), |i, j| c64::new(ur[(i, j)], ui[(i, j)]))
-    }
 }
 
 /// Mass-normalised modes of the symmetric part of K: `(Φ, λ)` with `ΦᵀMΦ = I`,
