@@ -31,6 +31,9 @@ pub enum Command {
     Reproduce(ReproduceArgs),
     /// Sweep case parameters in parallel: verdict table, bifurcation diagram, cascade, 2-D map.
     Sweep(SweepArgs),
+    /// Merge the shards of a sweep (`sweep --shard I/N`) into the files the unsharded sweep
+    /// writes, after checking that every point is present exactly once.
+    SweepMerge(SweepMergeArgs),
     /// Continue a periodic orbit over one case parameter by shooting: Floquet multipliers,
     /// stable and unstable parts, located bifurcations.
     Continue(ContinueArgs),
@@ -80,6 +83,38 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only shard I of N (0-based, like SLURM_ARRAY_TASK_ID) of an interleaved split of
+    /// the points (point k belongs to shard k mod N), storing it in DIR/shards/ of the shared
+    /// --out; `auto` reads SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT. Merge the shards
+    /// with `rotorfault sweep-merge DIR`.
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<String>,
+    /// Instead of running, write DIR/sweep.sbatch (a Slurm array job of N tasks, one shard and
+    /// one CPU each) and DIR/merge.sbatch (the merge, after all tasks succeed), and print the
+    /// sbatch commands.
+    #[arg(long, value_name = "N", conflicts_with = "shard")]
+    pub sbatch: Option<usize>,
+    /// sbatch options for both scripts, e.g. "--partition=short --time=2:00:00" (repeatable).
+    #[arg(
+        long = "sbatch-opt",
+        value_name = "OPTS",
+        allow_hyphen_values = true,
+        requires = "sbatch"
+    )]
+    pub sbatch_opt: Vec<String>,
+    /// With --sbatch: submit the array job and the merge job (afterok) with sbatch.
+    #[arg(long, requires = "sbatch")]
+    pub submit: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SweepMergeArgs {
+    /// The sweep's folder: the --out of its shards.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Print the merged points as one JSON object on stdout (as `sweep --json` does).
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]

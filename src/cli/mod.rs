@@ -10,6 +10,8 @@ mod output;
 mod reproduce;
 mod simulate;
 mod sweep;
+mod sweep_merge;
+mod sweep_slurm;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -64,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Simulate(a) => simulate::simulate(a),
         Command::Reproduce(a) => reproduce::reproduce(a),
         Command::Sweep(a) => sweep::sweep(a),
+        Command::SweepMerge(a) => sweep_merge::sweep_merge(a),
         Command::Continue(a) => continuation::continuation(a),
     };
     match result {

@@ -12,7 +12,7 @@ use crate::plot::{
 };
 use crate::run::{run_point, LyapunovReport};
 use crate::sweep::report::{write_points_json, write_results_csv, Col};
-use crate::sweep::{self, Manifest, OpenMode, Point, Store, SweepOptions, SweepSpec};
+use crate::sweep::{self, Manifest, OpenMode, Point, Shard, Store, SweepOptions, SweepSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
@@ -81,6 +81,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
     });
     let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
+    if let Some(n) = a.sbatch {
+        return super::sweep_slurm::write_scripts(&a, &dir, &manifest, n);
+    }
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
     let mode = match (a.resume, a.overwrite) {
         (true, true) => {
             return Err(CliError::usage(
@@ -91,10 +95,16 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         (false, true) => OpenMode::Overwrite,
         (false, false) => OpenMode::New,
     };
-    let out = OutDir::open(Some(&dir))?.expect("folder given");
-    let mut store = Store::open(&dir, &manifest, mode)?;
+    // A shard stores its points in DIR/shards/ and leaves the folder's result files alone.
+    let out = match shard {
+        Some(_) => None,
+        None => Some(OutDir::open(Some(&dir))?.expect("folder given")),
+    };
+    let files = shard.map(|s| s.files()).unwrap_or_default();
+    let mut store = Store::open_files(&dir, &files, &manifest, mode)?;
     let opts = SweepOptions {
         quiet: a.common.json,
+        shard,
         ..Default::default()
     };
     let work = |p: &Point| -> crate::Result<SweepPoint> {
@@ -137,8 +147,56 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             .install(|| sweep::run_sweep(&points, &mut store, &opts, work))?,
         None => sweep::run_sweep(&points, &mut store, &opts, work)?,
     };
-    write_points_json(&out.path("points.json"), &outcome)?;
-    let cols: Vec<Col<SweepPoint>> = vec![
+    match (out, shard) {
+        (Some(out), _) => publish(
+            out,
+            &spec,
+            &outcome,
+            &a.param.join(" × "),
+            a.run.revs,
+            start,
+            a.common.json,
+        ),
+        (None, Some(s)) => shard_summary(&dir, s, &outcome, start, a.common.json),
+        (None, None) => unreachable!("an unsharded sweep has its output folder"),
+    }
+}
+
+/// What a shard prints: its counts, and how to merge.
+fn shard_summary(
+    dir: &std::path::Path,
+    s: Shard,
+    outcome: &sweep::SweepOutcome<SweepPoint>,
+    start: std::time::Instant,
+    json_out: bool,
+) -> CliResult<()> {
+    let wall = start.elapsed().as_secs_f64();
+    let n = outcome.points.len() + outcome.failed.len();
+    if json_out {
+        let summary = json!({
+            "shard": s.to_string(), "points": n, "failed": outcome.failed.len(),
+            "resumed": outcome.resumed, "wall_s": wall,
+        });
+        println!("{summary}");
+    } else {
+        println!(
+            "sweep {}: {n} points ({} failed, {} resumed) in {wall:.1} s; when every shard is \
+             done: rotorfault sweep-merge {}",
+            s.name(),
+            outcome.failed.len(),
+            outcome.resumed,
+            dir.display()
+        );
+        for f in &outcome.failed {
+            eprintln!("  failed {:?}: {}", f.point.params, f.error);
+        }
+    }
+    Ok(())
+}
+
+/// The CSV columns of a sweep's table.
+fn csv_columns() -> Vec<Col<'static, SweepPoint>> {
+    vec![
         Col::str("verdict", |r: &SweepPoint| r.verdict.clone()),
         Col::f64("period", |r: &SweepPoint| {
             r.period.map(|p| p as f64).unwrap_or(f64::NAN)
@@ -155,12 +213,27 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         Col::f64("peak_to_peak_y_m", |r: &SweepPoint| r.peak_to_peak_y),
         Col::f64("peak_to_peak_z_m", |r: &SweepPoint| r.peak_to_peak_z),
         Col::f64("switches", |r: &SweepPoint| r.switches as f64),
-    ];
-    write_results_csv(&out.path("points.csv"), &outcome, &cols)?;
-    let figures = sweep_figures(&out, &spec, &outcome, a.run.revs)?;
+    ]
+}
+
+/// Writes the results of a whole sweep (run here or merged from shards) into `out`:
+/// `points.json`, `points.csv`, the figures, `index.html`, then `summary.json`; and prints the
+/// summary line (or, with `json_out`, the points as JSON). `params` titles the page.
+pub(super) fn publish(
+    out: OutDir,
+    spec: &SweepSpec,
+    outcome: &sweep::SweepOutcome<SweepPoint>,
+    params: &str,
+    revs: usize,
+    start: std::time::Instant,
+    json_out: bool,
+) -> CliResult<()> {
+    write_points_json(&out.path("points.json"), outcome)?;
+    write_results_csv(&out.path("points.csv"), outcome, &csv_columns())?;
+    let figures = sweep_figures(&out, spec, outcome, revs)?;
     let wall = start.elapsed().as_secs_f64();
     let page = IndexPage {
-        title: format!("rotorfault sweep — {}", a.param.join(" × ")),
+        title: format!("rotorfault sweep — {params}"),
         intro: Some(format!(
             "{} points, {} failed, {} resumed; {wall:.1} s.",
             outcome.points.len() + outcome.failed.len(),
@@ -186,8 +259,8 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "resumed": outcome.resumed,
         "wall_s": wall,
     });
-    if a.common.json {
-        let text = sweep::report::points_json(&outcome, &[("wall_s", json!(wall))])?;
+    if json_out {
+        let text = sweep::report::points_json(outcome, &[("wall_s", json!(wall))])?;
         println!("{text}");
     } else {
         println!(
@@ -195,7 +268,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             outcome.points.len() + outcome.failed.len(),
             outcome.failed.len(),
             outcome.resumed,
-            dir.join("index.html").display()
+            out.dir().join("index.html").display()
         );
         for f in &outcome.failed {
             eprintln!("  failed {:?}: {}", f.point.params, f.error);

@@ -30,6 +30,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::sweep::shard::Shard;
 use crate::sweep::spec::Point;
 use crate::sweep::store::{log_line, Record, Store};
 
@@ -46,6 +47,9 @@ pub struct SweepOptions {
     /// points in flight finish and are logged; then [`run_sweep`] returns the cancellation
     /// error ([`is_cancelled`]) unless every point had finished anyway.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Run only the points of this shard ([`Shard::owns`]); the outcome then holds those alone.
+    /// Default `None` (every point). The store must hold no point of another shard.
+    pub shard: Option<Shard>,
 }
 
 /// A point that succeeded.
@@ -85,7 +89,7 @@ pub fn is_cancelled(e: &Error) -> bool {
 }
 
 /// A finished point, as the engine holds it before sorting.
-enum Done<T> {
+pub(crate) enum Done<T> {
     Ok(T),
     Failed(String),
 }
@@ -118,9 +122,20 @@ where
         )));
     }
 
+    let owned = |index: usize| opts.shard.is_none_or(|s| s.owns(index));
     // What the store already holds (last line wins).
     let mut done: Vec<Option<Done<T>>> = (0..points.len()).map(|_| None).collect();
     for r in store.loaded() {
+        if !owned(r.index) {
+            let s = opts.shard.expect("only a shard owns fewer than all points");
+            return Err(Error::input(format!(
+                "{dir}: the log of {} holds point {}, which belongs to {}; the store is not \
+                 this shard's",
+                s.name(),
+                r.index,
+                Shard::new(s.owner(r.index), s.count)?.name()
+            )));
+        }
         let p = points.get(r.index).ok_or_else(|| {
             Error::input(format!(
                 "{dir}: the store holds point {} but the sweep has {} points",
@@ -145,9 +160,13 @@ where
         }
     }
     let resumed = done.iter().filter(|d| d.is_some()).count();
-    let todo: Vec<&Point> = points.iter().filter(|p| done[p.index].is_none()).collect();
+    let todo: Vec<&Point> = points
+        .iter()
+        .filter(|p| owned(p.index) && done[p.index].is_none())
+        .collect();
+    let total = points.iter().filter(|p| owned(p.index)).count();
 
-    let bar = progress_bar(points.len(), resumed, opts.quiet);
+    let bar = progress_bar(total, resumed, opts.quiet);
     let failed_count = std::sync::atomic::AtomicUsize::new(
         done.iter()
             .filter(|d| matches!(d, Some(Done::Failed(_))))
@@ -211,7 +230,11 @@ where
     for (index, d) in fresh.into_iter().flatten() {
         done[index] = Some(d);
     }
-    let missing = done.iter().filter(|d| d.is_none()).count();
+    let missing = done
+        .iter()
+        .enumerate()
+        .filter(|(k, d)| owned(*k) && d.is_none())
+        .count();
     if missing > 0 {
         bar.abandon();
         return Err(Error::Io {
@@ -220,8 +243,8 @@ where
                 std::io::ErrorKind::Interrupted,
                 format!(
                     "{CANCELLED}: {} of {} points are stored; resume to finish the other {missing}",
-                    points.len() - missing,
-                    points.len()
+                    total - missing,
+                    total
                 ),
             ),
         });
@@ -233,7 +256,7 @@ where
         failed: Vec::new(),
         resumed,
     };
-    for (p, d) in points.iter().zip(done) {
+    for (p, d) in points.iter().zip(done).filter(|(p, _)| owned(p.index)) {
         match d.expect("every point is done") {
             Done::Ok(value) => out.points.push(PointResult {
                 point: p.clone(),
@@ -270,7 +293,7 @@ fn encode<T: Serialize + DeserializeOwned>(t: &T) -> std::result::Result<(String
 
 /// A logged record as a finished point; `None` (run it again) if its result no longer decodes
 /// into `T` (the result type changed since it was logged).
-fn decode_record<T: DeserializeOwned>(r: &Record) -> Option<Done<T>> {
+pub(crate) fn decode_record<T: DeserializeOwned>(r: &Record) -> Option<Done<T>> {
     match (&r.ok, &r.error) {
         (Some(v), _) => serde_json::from_value::<T>(v.clone()).ok().map(Done::Ok),
         (None, Some(e)) => Some(Done::Failed(e.clone())),
@@ -278,7 +301,7 @@ fn decode_record<T: DeserializeOwned>(r: &Record) -> Option<Done<T>> {
     }
 }
 
-fn same_params(point: &[(String, f64)], recorded: &[(String, f64)]) -> bool {
+pub(crate) fn same_params(point: &[(String, f64)], recorded: &[(String, f64)]) -> bool {
     point.len() == recorded.len()
         && point.iter().all(|(k, v)| {
             recorded

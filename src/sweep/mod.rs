@@ -4,6 +4,8 @@
 //! engine ([`engine::run_sweep`]) computes the unfinished points in parallel with a caller's
 //! closure, logging each one to a [`Store`] ([`store`]) as soon as it finishes, and returns
 //! the results sorted by point index. [`report`] writes `points.json` and the CSV table.
+//! [`shard`] splits a sweep into N interleaved shards run apart (a Slurm array job, scripts
+//! from [`slurm`]) and merges their stores into the outcome of the unsharded sweep.
 //! Nothing here knows about rotors.
 //!
 //! ```no_run
@@ -35,11 +37,14 @@
 pub mod engine;
 pub mod json;
 pub mod report;
+pub mod shard;
+pub mod slurm;
 pub mod spec;
 pub mod store;
 
 pub use engine::{
     is_cancelled, run_sweep, FailedPoint, PointResult, SweepOptions, SweepOutcome, CANCELLED,
 };
+pub use shard::{merge, Shard};
 pub use spec::{Axis, ParamSpec, Point, SweepSpec, Values};
-pub use store::{Manifest, OpenMode, Store, MANIFEST_FILE, POINTS_LOG};
+pub use store::{Manifest, OpenMode, Store, StoreFiles, MANIFEST_FILE, POINTS_LOG};

@@ -81,7 +81,7 @@ impl Manifest {
     }
 
     /// What differs between `self` (the store's) and `now`, one phrase per field.
-    fn differences(&self, now: &Manifest) -> Vec<String> {
+    pub fn differences(&self, now: &Manifest) -> Vec<String> {
         let mut d = Vec::new();
         if self.format != now.format {
             d.push(format!(
@@ -123,6 +123,26 @@ pub fn hash_text(text: &str) -> String {
     format!("{h:016x}")
 }
 
+/// The two file names of a store, relative to its folder: [`MANIFEST_FILE`] and [`POINTS_LOG`]
+/// by default, `shards/shard-I-of-N.json` and `.jsonl` for a shard
+/// ([`crate::sweep::shard::Shard::files`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct StoreFiles {
+    /// The manifest's file.
+    pub manifest: PathBuf,
+    /// The point log's file.
+    pub log: PathBuf,
+}
+
+impl Default for StoreFiles {
+    fn default() -> Self {
+        StoreFiles {
+            manifest: PathBuf::from(MANIFEST_FILE),
+            log: PathBuf::from(POINTS_LOG),
+        }
+    }
+}
+
 /// How [`Store::open`] treats an existing store.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OpenMode {
@@ -152,6 +172,7 @@ pub struct Record {
 #[derive(Debug)]
 pub struct Store {
     dir: PathBuf,
+    log_path: PathBuf,
     manifest: Manifest,
     log: Mutex<File>,
     loaded: Vec<Record>,
@@ -168,9 +189,22 @@ fn io_err(path: &Path, source: std::io::Error) -> Error {
 impl Store {
     /// Opens (or creates) the store in `dir` for the sweep described by `manifest`.
     pub fn open(dir: &Path, manifest: &Manifest, mode: OpenMode) -> Result<Store> {
-        std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-        let mpath = dir.join(MANIFEST_FILE);
-        let lpath = dir.join(POINTS_LOG);
+        Store::open_files(dir, &StoreFiles::default(), manifest, mode)
+    }
+
+    /// [`Store::open`] with other file names (a shard's store; see [`StoreFiles`]). Stores
+    /// with different file names in one folder never touch each other's files.
+    pub fn open_files(
+        dir: &Path,
+        files: &StoreFiles,
+        manifest: &Manifest,
+        mode: OpenMode,
+    ) -> Result<Store> {
+        let mpath = dir.join(&files.manifest);
+        let lpath = dir.join(&files.log);
+        for d in [mpath.parent(), lpath.parent()].into_iter().flatten() {
+            std::fs::create_dir_all(d).map_err(|e| io_err(d, e))?;
+        }
         let log_len = match std::fs::metadata(&lpath) {
             Ok(m) => m.len(),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => 0,
@@ -258,11 +292,12 @@ impl Store {
             .open(&lpath)
             .map_err(|e| io_err(&lpath, e))?;
         #[cfg(unix)]
-        if let Ok(d) = File::open(dir) {
+        if let Some(Ok(d)) = lpath.parent().map(File::open) {
             let _ = d.sync_all();
         }
         Ok(Store {
             dir: dir.to_path_buf(),
+            log_path: lpath,
             manifest: manifest.clone(),
             log: Mutex::new(log),
             loaded,
@@ -294,14 +329,14 @@ impl Store {
     /// [`log_line`]). Written with one call, then `fdatasync`ed; safe to call from many threads.
     pub fn append_line(&self, line: &str) -> Result<()> {
         debug_assert!(!line.contains('\n'));
-        let path = self.dir.join(POINTS_LOG);
+        let path = &self.log_path;
         let mut buf = String::with_capacity(line.len() + 1);
         buf.push_str(line);
         buf.push('\n');
         let mut f = self.log.lock().unwrap_or_else(|e| e.into_inner());
         f.write_all(buf.as_bytes())
             .and_then(|()| f.sync_data())
-            .map_err(|e| io_err(&path, e))
+            .map_err(|e| io_err(path, e))
     }
 }
 
@@ -322,7 +357,8 @@ pub fn log_line(
     )
 }
 
-fn read_manifest(path: &Path) -> Result<Manifest> {
+/// Reads a manifest file (exact numbers; a file that is not a manifest is an input error).
+pub fn read_manifest(path: &Path) -> Result<Manifest> {
     let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
     let v = parse_exact(&text)
         .map_err(|e| Error::input(format!("{}: not a sweep manifest: {e}", path.display())))?;
@@ -330,8 +366,10 @@ fn read_manifest(path: &Path) -> Result<Manifest> {
         .map_err(|e| Error::input(format!("{}: not a sweep manifest: {e}", path.display())))
 }
 
-/// Reads the log: the records, the length of the good prefix, and whether a tail was dropped.
-fn read_log(path: &Path) -> Result<(Vec<Record>, u64, bool)> {
+/// Reads a point log without changing it: the records in file order, the length of the good
+/// prefix, and whether a truncated or damaged last line was left out. A missing file is an
+/// empty log; a damaged line before the last is an error naming the line.
+pub fn read_log(path: &Path) -> Result<(Vec<Record>, u64, bool)> {
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((Vec::new(), 0, false)),
