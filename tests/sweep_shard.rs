@@ -73,7 +73,7 @@ fn whole() -> &'static Path {
     static WHOLE: OnceLock<PathBuf> = OnceLock::new();
     WHOLE.get_or_init(|| {
         let d = tmp("whole");
-        run(&mut bin().args(sweep_args(&d)));
+        run(bin().args(sweep_args(&d)));
         d
     })
 }
@@ -343,7 +343,7 @@ fn a_sharded_2d_map_merges_to_the_same_verdict_map() {
         v
     };
     let (one, split) = (tmp("map-one"), tmp("map-split"));
-    run(&mut bin().args(args(&one)));
+    run(bin().args(args(&one)));
     for i in 0..4 {
         run(bin()
             .args(args(&split))
