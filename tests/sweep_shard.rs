@@ -362,3 +362,57 @@ fn a_sharded_2d_map_merges_to_the_same_verdict_map() {
         );
     }
 }
+
+/// The library path without the binary: shards run by `run_sweep` with `SweepOptions::shard`,
+/// merged by `sweep::merge`, give the engine's unsharded outcome, failed points included.
+#[test]
+fn library_shards_merge_to_the_engine_outcome_with_failed_points() {
+    use rotorfault::sweep::report::points_json;
+    use rotorfault::sweep::{
+        merge, run_sweep, Manifest, OpenMode, Point, Shard, Store, SweepOptions, SweepSpec,
+    };
+
+    #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+    struct R {
+        y: f64,
+        label: String,
+    }
+    fn f(p: &Point) -> rotorfault::Result<R> {
+        let a = p.get("a").unwrap();
+        if p.index == 4 {
+            return Err(rotorfault::Error::numerical(format!("no orbit at a = {a}")));
+        }
+        Ok(R {
+            y: a.sin() / 3.0 * p.get("b").unwrap(),
+            label: format!("P{}", p.index % 3 + 1),
+        })
+    }
+    let spec = SweepSpec::parse(&["a=0.1:3.3:11", "b=[1,2]"]).unwrap();
+    let points = spec.points();
+    let m = Manifest::new("x.toml", "case text", &spec, serde_json::json!({"revs": 1}));
+    let mut store = Store::open(&tmp("lib-whole"), &m, OpenMode::New).unwrap();
+    let whole = run_sweep(&points, &mut store, &SweepOptions::default(), f).unwrap();
+    assert_eq!(whole.failed.len(), 1);
+    for n in [1, 4, 30] {
+        let dir = tmp(&format!("lib-{n}"));
+        for i in 0..n {
+            let s = Shard::new(i, n).unwrap();
+            let mut st = Store::open_files(&dir, &s.files(), &m, OpenMode::New).unwrap();
+            let opts = SweepOptions {
+                shard: Some(s),
+                ..Default::default()
+            };
+            let o = run_sweep(&points, &mut st, &opts, f).unwrap();
+            let idx = o.points.iter().map(|p| p.point.index);
+            assert!(idx
+                .chain(o.failed.iter().map(|p| p.point.index))
+                .all(|k| s.owns(k)));
+        }
+        let merged = merge::<R>(&dir).unwrap();
+        assert_eq!(
+            points_json(&merged.outcome, &[]).unwrap(),
+            points_json(&whole, &[]).unwrap(),
+            "N = {n}"
+        );
+    }
+}
