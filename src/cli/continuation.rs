@@ -26,6 +26,11 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     for s in &a.common.set {
         source.set(s)?;
     }
+    if let Ok(text) = std::fs::read_to_string(&a.common.case) {
+        let case = source.case()?;
+        super::provenance::case(&a.common.case, &text, case.name.as_deref(), &a.common.set);
+        super::linear_cmds::warn_implausible(&case);
+    }
     let is_speed = path == "speed_rpm";
     let speed_of = |case: &crate::model::Case| -> crate::Result<f64> {
         let s = if is_speed {

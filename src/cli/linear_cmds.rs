@@ -12,11 +12,22 @@ const RPM: f64 = std::f64::consts::PI / 30.0;
 /// Load, override and build the model of a command's case.
 pub fn build(common: &CaseArgs) -> CliResult<(Case, Model)> {
     let case = load_case(&common.case, &common.set)?;
+    if let Ok(text) = std::fs::read_to_string(&common.case) {
+        super::provenance::case(&common.case, &text, case.name.as_deref(), &common.set);
+    }
+    warn_implausible(&case);
     let model = Model::from_case(&case).map_err(|e| match e {
         crate::Error::Input(m) => CliError::usage(format!("{}: {m}", common.case.display())),
         other => other.into(),
     })?;
     Ok((case, model))
+}
+
+/// Print the case's plausibility warnings on stderr (they never block a run).
+pub fn warn_implausible(case: &Case) {
+    for w in crate::model::plausibility::warnings(case) {
+        eprintln!("rotorfault: warning: {w}");
+    }
 }
 
 fn regime(common: &CaseArgs) -> LinearSupport {
@@ -35,6 +46,9 @@ fn print_json(v: &serde_json::Value) {
 
 pub fn modal(a: ModalArgs) -> CliResult<()> {
     let speed = args::check_speed("--speed", a.speed)?;
+    if a.modes == 0 {
+        return Err(CliError::usage("--modes 0: ask for at least one mode"));
+    }
     let (_, model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let basis = linear::ModalBasis::truncated_for(
@@ -131,6 +145,9 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
 
 pub fn campbell(a: CampbellArgs) -> CliResult<()> {
     let speeds = args::parse_step_range("--speeds", &a.speeds)?;
+    if a.modes == 0 {
+        return Err(CliError::usage("--modes 0: ask for at least one mode"));
+    }
     let (_, model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let c = linear::campbell(&model, &speeds, a.modes, regime(&a.common))?;
@@ -233,7 +250,7 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
         );
         for p in &r.peaks {
             print!(
-                "  peak {:.1} r/min: {:.3} um",
+                "  peak {:.1} r/min: {:.3} µm",
                 p.speed_rpm,
                 p.amplitude * 1e6
             );

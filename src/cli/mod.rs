@@ -7,6 +7,7 @@ mod continuation;
 mod figures;
 mod linear_cmds;
 mod output;
+mod provenance;
 mod reproduce;
 mod simulate;
 mod sweep;
@@ -26,7 +27,9 @@ impl From<crate::Error> for CliError {
     fn from(e: crate::Error) -> Self {
         // A missing or unreadable file named by the user is bad input, not a runtime failure.
         let user_file = matches!(&e, crate::Error::Io { source, .. }
-            if matches!(source.kind(), std::io::ErrorKind::NotFound | std::io::ErrorKind::PermissionDenied));
+            if matches!(source.kind(), std::io::ErrorKind::NotFound
+                | std::io::ErrorKind::PermissionDenied
+                | std::io::ErrorKind::IsADirectory));
         CliError {
             code: if e.is_input() || user_file { 2 } else { 1 },
             message: e.to_string(),
@@ -45,9 +48,32 @@ impl CliError {
 
 pub type CliResult<T> = std::result::Result<T, CliError>;
 
+/// Let a closed stdout end the process quietly, as it ends `cat` or `grep`.
+///
+/// Rust ignores SIGPIPE, so `rotorfault … --json | head` made `println!` panic with a backtrace.
+/// Restoring the default disposition makes the kernel end the process when the reader has gone,
+/// which is what a pipeline expects (exit status 128 + 13 in the shell).
+fn quiet_broken_pipe() {
+    #[cfg(unix)]
+    {
+        extern "C" {
+            fn signal(signum: i32, handler: usize) -> usize;
+        }
+        const SIGPIPE: i32 = 13;
+        const SIG_DFL: usize = 0;
+        // SAFETY: `signal` from the C library the binary already links; SIG_DFL installs no
+        // handler of ours, so no Rust code runs in signal context.
+        unsafe {
+            signal(SIGPIPE, SIG_DFL);
+        }
+    }
+}
+
 /// Entry point of the `rotorfault` binary.
 pub fn main() -> ExitCode {
     crate::deterministic();
+    quiet_broken_pipe();
+    provenance::start();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

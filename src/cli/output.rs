@@ -40,9 +40,14 @@ impl OutDir {
         Ok(())
     }
 
-    /// Write `summary.json` (complete) last.
+    /// Write `summary.json` (complete) last, with the run's provenance (command line, version,
+    /// threads, case file and its hash, overrides).
     pub fn finish(self, summary: &serde_json::Value) -> CliResult<()> {
-        self.folder.finish(summary)?;
+        let mut summary = summary.clone();
+        if let (Some(obj), Some(p)) = (summary.as_object_mut(), super::provenance::to_json()) {
+            obj.insert("provenance".into(), p);
+        }
+        self.folder.finish(&summary)?;
         Ok(())
     }
 }

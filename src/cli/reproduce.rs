@@ -74,6 +74,12 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
     let variant = Variant {
         sets: a.set.clone(),
     };
+    super::provenance::case(
+        "cases/ma2013.toml (built in)".as_ref(),
+        ma2013::CASE_TEXT,
+        Some("ma2013"),
+        &a.set,
+    );
     let mut timings = serde_json::Map::new();
     let mut sections = Vec::new();
 

@@ -12,8 +12,9 @@ use serde_json::{json, Value};
 
 /// Build the run specification from the flags and the case.
 pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
-    let speed = match (a.speed, case.speed_rpm) {
-        (Some(s), _) | (None, Some(s)) => s,
+    let (speed, from) = match (a.speed, case.speed_rpm) {
+        (Some(s), _) => (s, format!("--speed {s}")),
+        (None, Some(s)) => (s, format!("speed_rpm = {s} (the case's default speed)")),
         (None, None) => {
             return Err(CliError::usage(
                 "no speed: give --speed RPM or speed_rpm in the case",
@@ -22,7 +23,7 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     };
     if !speed.is_finite() || speed <= 0.0 {
         return Err(CliError::usage(format!(
-            "--speed {speed}: a nonlinear run needs a positive speed (r/min)"
+            "{from}: a nonlinear run needs a positive speed (r/min)"
         )));
     }
     if a.revs == 0 {
@@ -129,7 +130,7 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
             );
         }
         println!(
-            "  peak-to-peak y {:.3} um, z {:.3} um; {} switches; {:.2} s",
+            "  peak-to-peak y {:.3} µm, z {:.3} µm; {} switches; {:.2} s",
             r.peak_to_peak[0] * 1e6,
             r.peak_to_peak[1] * 1e6,
             r.switches,

@@ -60,7 +60,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     let prepare = |p: &Point| -> crate::Result<(Model, crate::run::RunSpec)> {
         let mut src = source.clone();
         for o in p.overrides() {
-            src.set(&o)?;
+            src.set_from("--param", &o)?;
         }
         let case = src.case()?;
         let model = Model::from_case(&case)?;
@@ -70,10 +70,17 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     if let Some(p) = points.first() {
         prepare(p)?;
     }
+    super::linear_cmds::warn_implausible(&source.case()?);
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {
         path: a.common.case.clone(),
         source: e,
     })?;
+    super::provenance::case(
+        &a.common.case,
+        &text,
+        source.case()?.name.as_deref(),
+        &a.common.set,
+    );
     let options = json!({
         "set": a.common.set, "revs": a.run.revs, "transient": a.run.transient,
         "samples_per_rev": a.run.samples_per_rev, "node": a.run.node, "method": a.run.method,
@@ -129,6 +136,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
                 .collect(),
         })
     };
+    super::provenance::threads(
+        a.threads
+            .map_or_else(rayon::current_num_threads, |n| n.max(1)),
+    );
     let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n.max(1))
@@ -198,7 +209,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             dir.join("index.html").display()
         );
         for f in &outcome.failed {
-            eprintln!("  failed {:?}: {}", f.point.params, f.error);
+            eprintln!("  failed at {}: {}", f.point.label(), f.error);
         }
     }
     out.finish(&summary)?;

@@ -24,7 +24,7 @@ use toml_edit::{DocumentMut, Item, TableLike, Value};
 
 use crate::error::{Error, Result};
 use crate::model::case::Case;
-use crate::model::overrides::{apply_override_path, case_value, KeyPath};
+use crate::model::overrides::{apply_override_path, case_value, unit_suffix, KeyPath};
 use crate::model::validate::{check_case, check_structure, Issue, CASE_SCHEMA};
 
 /// At most this many problems are listed in one error; the rest are counted.
@@ -72,7 +72,7 @@ pub struct CaseSource {
     text: Arc<str>,
     doc: DocumentMut,
     index: Arc<PositionIndex>,
-    /// Paths set by overrides, with the override text, in order.
+    /// Paths set by overrides, with the flag and override text (`--set PATH=VALUE`), in order.
     overrides: Vec<(KeyPath, String)>,
 }
 
@@ -98,8 +98,12 @@ impl CaseSource {
                     format!(":{l}:{c}")
                 })
                 .unwrap_or_default();
+            let hint = e
+                .span()
+                .and_then(|s| unit_hint(text, s.start))
+                .unwrap_or_default();
             Error::input(format!(
-                "{name}{at}: TOML syntax error: {}",
+                "{name}{at}: TOML syntax error: {}{hint}",
                 one_line(e.message())
             ))
         })?;
@@ -116,8 +120,21 @@ impl CaseSource {
 
     /// Applies one `--set PATH=VALUE` override (see [`crate::model::overrides`]).
     pub fn set(&mut self, spec: &str) -> Result<()> {
-        let path = apply_override_path(&mut self.doc, spec)?;
-        self.overrides.push((path, spec.trim().to_string()));
+        self.set_from("--set", spec)
+    }
+
+    /// As [`Self::set`], for a value that came from command-line flag `flag` (e.g. a sweep's
+    /// `--param`): messages about it then name that flag, so the user looks in the right place.
+    pub fn set_from(&mut self, flag: &str, spec: &str) -> Result<()> {
+        let path = apply_override_path(&mut self.doc, spec).map_err(|e| match e {
+            Error::Input(m) if flag != "--set" => Error::Input(match m.strip_prefix("--set ") {
+                Some(rest) => format!("{flag} {rest}"),
+                None => m,
+            }),
+            other => other,
+        })?;
+        self.overrides
+            .push((path, format!("{flag} {}", spec.trim())));
         Ok(())
     }
 
@@ -170,7 +187,7 @@ impl CaseSource {
                 let (l, c) = lines.line_col(&self.text, span.start);
                 Error::input(format!("{}:{l}:{c}: {msg}", self.name))
             }
-            _ => Error::input(format!("{} (with --set overrides): {msg}", self.name)),
+            _ => Error::input(format!("{} (with overrides): {msg}", self.name)),
         }
     }
 
@@ -198,10 +215,30 @@ impl CaseSource {
             format!("key `{}`: ", issue.path)
         };
         match self.locate(&issue.path) {
-            Origin::File(l, c) => format!("{}:{l}:{c}: {key}{}", self.name, issue.message),
-            Origin::Override(spec) => format!("--set {spec}: {key}{}", issue.message),
+            Origin::File(l, c) => match self.sibling_override(&issue.path) {
+                // The file's key may be fine alone: name the override that met it.
+                Some(spec) => format!(
+                    "{}:{l}:{c}: {key}{} (with {spec} in the same table)",
+                    self.name, issue.message
+                ),
+                None => format!("{}:{l}:{c}: {key}{}", self.name, issue.message),
+            },
+            Origin::Override(spec) => format!("{spec}: {key}{}", issue.message),
             Origin::Nowhere => format!("{}: {key}{}", self.name, issue.message),
         }
+    }
+
+    /// The last override that set another key of the table holding `path`, if any.
+    fn sibling_override(&self, path: &KeyPath) -> Option<&str> {
+        if path.0.len() < 2 {
+            return None;
+        }
+        let table = path.truncated(path.0.len() - 1);
+        self.overrides
+            .iter()
+            .rev()
+            .find(|(o, _)| table.is_prefix_of(o) && o != path)
+            .map(|(_, spec)| spec.as_str())
     }
 
     /// Where a path's value came from: an override that set it (or one of its parents), an
@@ -244,6 +281,19 @@ enum Origin<'a> {
     File(usize, usize),
     Override(&'a str),
     Nowhere,
+}
+
+/// A hint for a syntax error on a line such as `kb1 = 2e4N`: a number written with a unit.
+fn unit_hint(text: &str, at: usize) -> Option<String> {
+    let start = text[..at.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next()?;
+    let value = line.split_once('=')?.1;
+    let value = value.split('#').next()?.trim();
+    let num = unit_suffix(value)?;
+    Some(format!(
+        "; numbers carry no units here: the case is in SI units (m, kg, N/m, N·s/m, Pa·s, \
+         r/min for speeds): write `{num}`"
+    ))
 }
 
 fn one_line(s: &str) -> String {

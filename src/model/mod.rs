@@ -6,6 +6,7 @@ pub mod case;
 pub mod element;
 pub mod load;
 pub mod overrides;
+pub mod plausibility;
 pub mod validate;
 
 pub use assembly::{

@@ -161,12 +161,34 @@ fn parse_value(raw: &str, kind: Kind, path: &KeyPath) -> std::result::Result<Val
             Ok(v)
         }
         Err(_) if matches!(kind, Kind::Text | Kind::Choice(_)) => Ok(Value::from(raw)),
+        Err(_) if unit_suffix(raw).is_some() => Err(format!(
+            "key `{path}`: `{raw}`: numbers carry no units here; the case is in SI units \
+             (m, kg, N/m, N·s/m, Pa·s, r/min for speeds): write `{}`",
+            unit_suffix(raw).unwrap_or_default()
+        )),
         Err(e) => Err(format!(
             "key `{path}`: `{raw}` is not a TOML value (a number such as 2e4 or inf, \
              true/false, a \"string\"): {}",
             e.message().trim()
         )),
     }
+}
+
+/// The number of a value written with a unit after it (`2e4N`, `12 mm`, `0.5kg`), if `raw` is
+/// one: its longest numeric prefix, when what follows is letters (a unit), not more digits.
+pub(crate) fn unit_suffix(raw: &str) -> Option<&str> {
+    let raw = raw.trim();
+    let split = (1..=raw.len())
+        .rev()
+        .filter(|&i| raw.is_char_boundary(i))
+        .find(|&i| raw[..i].trim_end().parse::<f64>().is_ok())?;
+    let (num, rest) = raw.split_at(split);
+    let rest = rest.trim_start();
+    let starts_with_unit = rest
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_alphabetic() || c == 'µ' || c == '/' || c == '%');
+    (starts_with_unit && !rest.is_empty()).then_some(num.trim_end())
 }
 
 /// Applies one `PATH=VALUE` override to `doc`, checking the path against the schema.
@@ -431,5 +453,12 @@ mod tests {
         assert!(e("disc[0].mass", &mut doc).contains("PATH=VALUE"));
         assert!(e("disc[0].mass=", &mut doc).contains("missing value"));
         assert!(e("disc[0].mass=abc", &mut doc).contains("not a TOML value"));
+        let m = e("disc[0].mass=2e4N", &mut doc);
+        assert!(
+            m.contains("numbers carry no units") && m.contains("write `2e4`"),
+            "{m}"
+        );
+        let m = e("disc[0].mass=12 kg", &mut doc);
+        assert!(m.contains("write `12`"), "{m}");
     }
 }

@@ -205,8 +205,25 @@ fn distance(a: &str, b: &str) -> usize {
 }
 
 /// The candidate closest to `word` (edit distance, ignoring case first and using case to break
-/// ties), if it is close enough to be a plausible typo.
+/// ties), if it is close enough to be a plausible typo; else a candidate that is `word` with its
+/// unit or qualifier left off (`speed` → `speed_rpm`, `phase` → `phase_deg`).
 pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let candidates: Vec<&'a str> = candidates.into_iter().collect();
+    typo(word, candidates.iter().copied()).or_else(|| {
+        let stem = format!("{}_", word.to_lowercase());
+        let mut longer = candidates
+            .iter()
+            .copied()
+            .filter(|c| word.len() >= 2 && c.to_lowercase().starts_with(&stem));
+        // Only an unambiguous completion is a suggestion.
+        match (longer.next(), longer.next()) {
+            (Some(c), None) => Some(c),
+            _ => None,
+        }
+    })
+}
+
+fn typo<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lw = word.to_lowercase();
     let len = lw.chars().count();
     let limit = match len {
@@ -929,6 +946,15 @@ mod tests {
         assert_eq!(suggest("matrial", keys), Some("material"));
         assert_eq!(suggest("stiffness", keys), None);
         assert_eq!(suggest("x", keys), None);
+        // A key with its unit left off.
+        let top = ["name", "speed_rpm", "material", "shaft", "disc"];
+        assert_eq!(suggest("speed", top), Some("speed_rpm"));
+        assert_eq!(
+            suggest("phase", ["node", "mr", "phase_deg"]),
+            Some("phase_deg")
+        );
+        // Ambiguous completions are no suggestion.
+        assert_eq!(suggest("k", ["k_a", "k_b"]), None);
     }
 
     #[test]

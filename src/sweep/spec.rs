@@ -125,6 +125,15 @@ impl Point {
             .map(|(p, v)| format!("{p}={}", toml_number(*v)))
             .collect()
     }
+
+    /// The point for people: `speed_rpm=5040, pedestal[0].support.kb1=2e4`.
+    pub fn label(&self) -> String {
+        self.params
+            .iter()
+            .map(|(p, v)| format!("{p}={v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// TOML text for a finite `f64` that parses back to the same value.

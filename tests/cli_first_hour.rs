@@ -1,0 +1,187 @@
+//! The first hour of a new user (issue 19): each typical mistake gets a message that names its
+//! real source and teaches the fix, with exit code 2; pipes close quietly; every summary.json
+//! says what it was made from.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+}
+
+fn seed() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ma2013.toml")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rotorfault-1h-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// Run with `args` after the seed case; return the output.
+fn on_seed(cmd: &str, args: &[&str]) -> Output {
+    bin().arg(cmd).arg(seed()).args(args).output().unwrap()
+}
+
+/// Exit code 2 and the single stderr message, which must contain every one of `needles`.
+fn input_error(out: &Output, needles: &[&str]) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for n in needles {
+        assert!(err.contains(n), "`{n}` missing from: {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn a_file_speed_of_zero_is_blamed_on_the_file_not_on_a_flag() {
+    let out = on_seed("simulate", &["--set", "speed_rpm=0", "--revs", "4"]);
+    let err = input_error(&out, &["speed_rpm = 0", "positive speed"]);
+    assert!(!err.contains("--speed 0"), "{err}");
+}
+
+#[test]
+fn a_bad_sweep_param_is_blamed_on_param() {
+    let dir = tmp("param");
+    let out = on_seed(
+        "sweep",
+        &["--param", "foo=1:2:3", "--out", dir.to_str().unwrap()],
+    );
+    let err = input_error(&out, &["--param foo=1", "unknown key"]);
+    assert!(!err.contains("--set"), "{err}");
+}
+
+#[test]
+fn keys_without_their_unit_suffix_get_a_suggestion() {
+    let out = on_seed("critical", &["--set", "speed=1000"]);
+    input_error(&out, &["did you mean `speed_rpm`"]);
+    let out = on_seed("critical", &["--set", "unbalance[0].phase=90"]);
+    input_error(&out, &["did you mean `phase_deg`"]);
+}
+
+#[test]
+fn numbers_with_units_are_explained() {
+    let out = on_seed("critical", &["--set", "pedestal[0].support.kb1=2e4N"]);
+    input_error(&out, &["numbers carry no units", "SI units", "write `2e4`"]);
+    // The same mistake in the file itself.
+    let text = std::fs::read_to_string(seed()).unwrap();
+    let bad = text.replacen("od = 0.075", "od = 75mm", 1);
+    assert_ne!(bad, text);
+    let dir = tmp("units");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("mm.toml");
+    std::fs::write(&file, bad).unwrap();
+    let out = bin().arg("critical").arg(&file).output().unwrap();
+    input_error(&out, &["mm.toml:", "numbers carry no units", "write `75`"]);
+}
+
+#[test]
+fn an_override_that_conflicts_with_the_file_is_named() {
+    let out = on_seed("critical", &["--set", "disc[0].mass=1"]);
+    input_error(&out, &["disc[0].od", "not both", "--set disc[0].mass=1"]);
+}
+
+#[test]
+fn a_directory_or_a_missing_file_is_an_input_error() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let out = bin().arg("critical").arg(&dir).output().unwrap();
+    input_error(&out, &["cases"]);
+    let out = bin()
+        .arg("critical")
+        .arg(dir.join("no-such-case.toml"))
+        .output()
+        .unwrap();
+    input_error(&out, &["no-such-case.toml"]);
+}
+
+#[test]
+fn zero_modes_is_an_error_not_an_empty_table() {
+    let out = on_seed("modal", &["--speed", "1000", "--modes", "0"]);
+    input_error(&out, &["--modes 0"]);
+    let out = on_seed("campbell", &["--speeds", "0:1000:500", "--modes", "0"]);
+    input_error(&out, &["--modes 0"]);
+}
+
+#[test]
+fn millimetres_typed_as_metres_warn_but_run() {
+    let sets = ["shaft[0].od=10", "shaft[1].od=10", "shaft[2].od=10"];
+    let mut cmd = bin();
+    cmd.arg("critical")
+        .arg(seed())
+        .args(["--range", "1:100000"]);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let out = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("warning: shaft outer diameter 10 m"), "{err}");
+    assert!(err.contains("were millimetres typed?"), "{err}");
+    // The seed case itself is plausible.
+    let out = on_seed("critical", &[]);
+    assert!(out.status.success());
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+}
+
+#[test]
+fn a_closed_pipe_ends_the_run_quietly() {
+    let mut child = bin()
+        .arg("campbell")
+        .arg(seed())
+        .args(["--speeds", "0:10000:20", "--json"]) // ~190 kB, three pipe buffers
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read one byte, then hang up, as `| head -c 1` does.
+    let mut stdout = child.stdout.take().unwrap();
+    let mut one = [0u8; 1];
+    stdout.read_exact(&mut one).unwrap();
+    drop(stdout);
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+#[test]
+fn summary_records_its_provenance() {
+    let dir = tmp("prov");
+    let out = on_seed(
+        "critical",
+        &[
+            "--set",
+            "gravity.enabled=false",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert!(out.status.success());
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let p = &s["provenance"];
+    assert_eq!(p["case"]["name"], "ma2013");
+    assert_eq!(p["case"]["overrides"][0], "gravity.enabled=false");
+    assert!(p["case"]["path"].as_str().unwrap().ends_with("ma2013.toml"));
+    // FNV-1a of the file's text, as the sweep store computes it.
+    let text = std::fs::read_to_string(seed()).unwrap();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in text.as_bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    assert_eq!(p["case"]["fnv1a64"], format!("{h:016x}"));
+    assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
+    assert!(p["threads"].as_u64().unwrap() >= 1);
+    let cl: Vec<&str> = p["command_line"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(cl[1], "critical");
+    assert!(cl.contains(&"gravity.enabled=false"));
+}
