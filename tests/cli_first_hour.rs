@@ -185,3 +185,35 @@ fn summary_records_its_provenance() {
     assert_eq!(cl[1], "critical");
     assert!(cl.contains(&"gravity.enabled=false"));
 }
+
+#[test]
+fn modal_out_draws_the_mode_shapes() {
+    let dir = tmp("modal");
+    let out = on_seed(
+        "modal",
+        &[
+            "--speed",
+            "1680",
+            "--modes",
+            "4",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(dir.join("mode_shapes.svg")).unwrap();
+    for label in [
+        "Mode 1 (backward",
+        "Mode 4 (forward",
+        "disc (node 8)",
+        "bearing (node 26)",
+    ] {
+        assert!(svg.contains(label), "`{label}` not in the figure");
+    }
+    let png = std::fs::read(dir.join("mode_shapes.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}

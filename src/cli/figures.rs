@@ -99,3 +99,66 @@ pub fn unbalance(
     plot::line_plot(&out.path("unbalance_response"), &p)?;
     Ok(())
 }
+
+/// Mode shapes along the shaft: each complex shape is turned so that its largest translation
+/// is real, and the real part of that direction (y or z, whichever moves more) is drawn — the
+/// shaft's deflection at the instant of largest amplitude. Bearings and discs are marked.
+pub fn mode_shapes(
+    out: &OutDir,
+    model: &crate::model::Model,
+    modes: &[crate::linear::modal::Mode],
+    speed_rpm: f64,
+) -> CliResult<()> {
+    use crate::model::NodeDof;
+    let nodes = 1..=model.n_nodes();
+    let shapes = modes
+        .iter()
+        .enumerate()
+        .map(|(i, md)| {
+            let along = |d: NodeDof| -> Vec<faer::c64> {
+                nodes.clone().map(|n| md.shape[model.dof(n, d)]).collect()
+            };
+            let (y, z) = (along(NodeDof::Y), along(NodeDof::Z));
+            let peak = |v: &[faer::c64]| v.iter().map(|c| c.norm()).fold(0.0, f64::max);
+            let (dir, v) = if peak(&y) >= peak(&z) {
+                ("y", y)
+            } else {
+                ("z", z)
+            };
+            let big = v
+                .iter()
+                .copied()
+                .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                .unwrap_or(faer::c64::new(1.0, 0.0));
+            let turn = big.conj() / big.norm().max(f64::MIN_POSITIVE);
+            plot::ModeShapeData {
+                label: format!(
+                    "Mode {} ({}, {dir})",
+                    i + 1,
+                    format!("{:?}", md.whirl).to_lowercase()
+                ),
+                frequency_hz: md.frequency_hz,
+                x_m: model.node_x.clone(),
+                amplitude: v.iter().map(|c| (c * turn).re).collect(),
+            }
+        })
+        .collect();
+    let mut p = plot::ModeShapePlot::new(
+        format!("Mode shapes of {} at {speed_rpm} r/min", model.name),
+        shapes,
+    );
+    for &n in &model.bearing_nodes {
+        p.markers.push(VMarker {
+            x: model.node_x[n - 1],
+            label: format!("bearing (node {n})"),
+        });
+    }
+    for (n, _) in &model.discs {
+        p.markers.push(VMarker {
+            x: model.node_x[*n - 1],
+            label: format!("disc (node {n})"),
+        });
+    }
+    plot::mode_shape(&out.path("mode_shapes"), &p)?;
+    Ok(())
+}

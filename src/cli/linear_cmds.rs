@@ -89,6 +89,7 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
             }
         }
         out.csv("mode_shapes.csv", &cols)?;
+        super::figures::mode_shapes(&out, &model, modes, speed)?;
         out.finish(&report)?;
     }
     if a.common.json {
