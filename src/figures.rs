@@ -2,7 +2,9 @@
 //! spectrum cascade. Glue between [`crate::run`] and [`crate::plot`] (which takes plain data).
 
 use crate::error::Result;
-use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, PoincarePanel, PoincarePlot, Series};
+use crate::plot::{
+    self, LinePlot, OrbitData, OrbitPlot, Panel, PoincarePanel, PoincarePlot, Series,
+};
 use crate::run::RunResult;
 use std::path::Path;
 
@@ -42,8 +44,29 @@ pub fn poincare_panel(r: &RunResult, label: &str) -> PoincarePanel {
     }
 }
 
-/// The four figures of one run: orbit, spectrum (y), Poincaré map, time history.
-pub fn run_figures(dir: &Path, r: &RunResult, title: &str) -> Result<()> {
+/// Smallest order drawn by default: the harmonics a looseness fault always shows.
+const MIN_SHOWN_ORDER: f64 = 4.5;
+/// Components above this fraction of the largest one decide how far the spectrum is drawn.
+const SHOWN_FRACTION: f64 = 0.01;
+
+/// How far (in orders) a spectrum is drawn by default: half an order past the highest
+/// component above 1 % of the largest, and never less than 4.5, so that 1X–4X and every
+/// harmonic that impacts add are whole on the axis.
+pub fn content_max_order(orders: &[f64], amp: &[f64]) -> f64 {
+    let peak = amp.iter().copied().fold(0.0, f64::max);
+    let highest = orders
+        .iter()
+        .zip(amp)
+        .filter(|&(o, a)| *o > 0.0 && *a >= SHOWN_FRACTION * peak && peak > 0.0)
+        .map(|(o, _)| *o)
+        .fold(0.0, f64::max);
+    let top = orders.last().copied().unwrap_or(MIN_SHOWN_ORDER);
+    (highest.round() + 0.5).max(MIN_SHOWN_ORDER).min(top)
+}
+
+/// The four figures of one run: orbit, spectrum (y), Poincaré map, time history. The spectrum
+/// runs to `max_order` (default: from its content, [`content_max_order`]).
+pub fn run_figures(dir: &Path, r: &RunResult, title: &str, max_order: Option<f64>) -> Result<()> {
     let node = r.spec_node;
     let o = OrbitPlot::new(
         format!("Orbit of node {node}, {title} (last {SHOWN_REVS} rev, • once per rev)"),
@@ -53,9 +76,10 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str) -> Result<()> {
 
     let orders = r.spectrum_y.orders();
     let amp: Vec<f64> = r.spectrum_y.amplitude.iter().map(|a| a * UM).collect();
+    let shown = max_order.unwrap_or_else(|| content_max_order(&orders, &amp));
     let mut s =
         plot::SpectrumPlot::new(format!("Spectrum of y, node {node}, {title}"), orders, amp);
-    s.max_order = Some(4.0);
+    s.max_order = Some(shown);
     plot::spectrum(&dir.join("spectrum"), &s)?;
 
     let mut p = PoincarePlot::new(
@@ -74,34 +98,46 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str) -> Result<()> {
         .iter()
         .map(|t| (t - t0) * 1e3)
         .collect();
-    let mut series = vec![
+    let y = tail(&r.y, spr, revs);
+    let series = vec![
         Series::new(
-            "y (node)",
+            format!("y (node {node})"),
             t.clone(),
-            tail(&r.y, spr, revs).iter().map(|v| v * UM).collect(),
+            y.iter().map(|v| v * UM).collect(),
         ),
         Series::new(
-            "z (node)",
+            format!("z (node {node})"),
             t.clone(),
             tail(&r.z, spr, revs).iter().map(|v| v * UM).collect(),
         ),
     ];
-    if let Some(yp) = &r.yp {
-        series.push(
-            Series::new(
-                "y_p (pedestal)",
-                t.clone(),
-                tail(yp, spr, revs).iter().map(|v| v * UM).collect(),
-            )
-            .dashed(),
-        );
-    }
-    let h = LinePlot::new(
-        format!("Time history, {title} (last {revs} rev)"),
+    let mut h = LinePlot::new(
+        format!("Time history of node {node}, {title} (last {revs} rev)"),
         "Time (ms)",
         "Displacement (µm)",
         series,
     );
+    if let Some(yp) = &r.yp {
+        // A second panel: on a stiff bearing the node's y and the pedestal's y_p coincide, so
+        // one panel would hide one under the other. Their difference is what the bearing sees.
+        let yp = tail(yp, spr, revs);
+        h.panels.push(Panel::new(
+            "Pedestal (µm)",
+            vec![
+                Series::new(
+                    "y_p (pedestal)",
+                    t.clone(),
+                    yp.iter().map(|v| v * UM).collect(),
+                ),
+                Series::new(
+                    format!("y − y_p (node {node} relative)"),
+                    t.clone(),
+                    y.iter().zip(yp).map(|(a, b)| (a - b) * UM).collect(),
+                )
+                .dashed(),
+            ],
+        ));
+    }
     plot::line_plot(&dir.join("time_history"), &h)?;
     Ok(())
 }

@@ -217,3 +217,40 @@ fn modal_out_draws_the_mode_shapes() {
     let png = std::fs::read(dir.join("mode_shapes.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
 }
+
+#[test]
+fn the_spectrum_is_drawn_as_far_as_its_content() {
+    use rotorfault::figures::content_max_order;
+    let orders: Vec<f64> = (0..=400).map(|i| i as f64 * 0.05).collect();
+    let line = |at: f64, a: f64| move |o: f64| if (o - at).abs() < 1e-9 { a } else { 0.0 };
+    // 1X and 2X only: the default floor 4.5 keeps 1X..4X whole on the axis.
+    let amp: Vec<f64> = orders
+        .iter()
+        .map(|&o| line(1.0, 1.0)(o) + line(2.0, 0.3)(o))
+        .collect();
+    assert_eq!(content_max_order(&orders, &amp), 4.5);
+    // An impact harmonic at 9X above 1 % of the peak extends the axis past it.
+    let amp: Vec<f64> = orders
+        .iter()
+        .map(|&o| line(1.0, 1.0)(o) + line(9.0, 0.02)(o))
+        .collect();
+    assert_eq!(content_max_order(&orders, &amp), 9.5);
+    // Below 1 % it does not.
+    let amp: Vec<f64> = orders
+        .iter()
+        .map(|&o| line(1.0, 1.0)(o) + line(9.0, 0.005)(o))
+        .collect();
+    assert_eq!(content_max_order(&orders, &amp), 4.5);
+    // Never past the spectrum's own end.
+    let amp: Vec<f64> = orders
+        .iter()
+        .map(|&o| line(1.0, 1.0)(o) + line(20.0, 0.5)(o))
+        .collect();
+    assert_eq!(content_max_order(&orders, &amp), 20.0);
+}
+
+#[test]
+fn simulate_rejects_a_bad_max_order() {
+    let out = on_seed("simulate", &["--revs", "4", "--max-order", "0"]);
+    input_error(&out, &["--max-order 0"]);
+}

@@ -212,6 +212,9 @@ pub struct SimulateArgs {
     pub common: CaseArgs,
     #[command(flatten)]
     pub run: RunArgs,
+    /// Highest order drawn in spectrum.png (default: from the content, at least 4.5).
+    #[arg(long = "max-order", value_name = "ORDER")]
+    pub max_order: Option<f64>,
 }
 
 /// Parse `A:B:STEP` (inclusive of B when it falls on the grid).

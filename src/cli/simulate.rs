@@ -99,13 +99,20 @@ pub fn report(r: &RunResult) -> Value {
 pub fn simulate(a: SimulateArgs) -> CliResult<()> {
     let (case, model) = build(&a.common)?;
     let spec = run_spec(&case, &model, &a.run)?;
+    if let Some(o) = a.max_order {
+        if !(o.is_finite() && o > 0.0) {
+            return Err(CliError::usage(format!(
+                "--max-order {o}: must be a positive order of the running speed"
+            )));
+        }
+    }
     let out = OutDir::open(a.common.out.as_deref())?;
     let r = run_point(&model, &spec)?;
     let rep = report(&r);
     if let Some(out) = out {
         write_run_files(&out, &r)?;
         let title = format!("{} r/min", spec.speed_rpm);
-        crate::figures::run_figures(out.dir(), &r, &title)?;
+        crate::figures::run_figures(out.dir(), &r, &title, a.max_order)?;
         write_index(&out, &r, &title)?;
         out.finish(&rep)?;
     }
