@@ -254,3 +254,29 @@ fn simulate_rejects_a_bad_max_order() {
     let out = on_seed("simulate", &["--revs", "4", "--max-order", "0"]);
     input_error(&out, &["--max-order 0"]);
 }
+
+#[test]
+fn a_flat_orbit_gets_a_stretched_panel_and_a_round_one_does_not() {
+    use rotorfault::plot::{orbit, OrbitData, OrbitPlot};
+    let dir = tmp("orbit");
+    std::fs::create_dir_all(&dir).unwrap();
+    let th: Vec<f64> = (0..200).map(|i| i as f64 * 0.0314159).collect();
+    let ellipse = |ry: f64, rz: f64| {
+        OrbitData::new(
+            "o",
+            th.iter().map(|t| ry * t.cos()).collect(),
+            th.iter().map(|t| rz * t.sin()).collect(),
+        )
+    };
+    let svg = |name: &str, o: OrbitData| {
+        orbit(&dir.join(name), &OrbitPlot::new("t", vec![o])).unwrap();
+        std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap()
+    };
+    let flat = svg("flat", ellipse(400.0, 0.6));
+    assert!(flat.contains("z stretched ×667"), "no stretched panel");
+    let round = svg("round", ellipse(400.0, 300.0));
+    assert!(!round.contains("stretched"));
+    // Just above the threshold ratio (1.5 % > 1 %) the equal-scale panel is enough.
+    let edge = svg("edge", ellipse(100.0, 1.5));
+    assert!(!edge.contains("stretched"));
+}

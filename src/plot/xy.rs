@@ -124,7 +124,7 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
         check_finite(f, &format!("{what} marks"), &o.mark_y)?;
         check_finite(f, &format!("{what} marks"), &o.mark_z)?;
     }
-    let panels: Vec<XyPanel> = plot
+    let mut panels: Vec<XyPanel> = plot
         .orbits
         .iter()
         .map(|o| XyPanel {
@@ -134,8 +134,19 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
             line: true,
             mark_x: o.mark_z.clone(),
             mark_y: o.mark_y.clone(),
+            free_scale: false,
         })
         .collect();
+    // At equal scales an orbit much flatter than it is tall (a vertical looseness motion) is a
+    // line; a lone orbit then gets a second panel, stretched to show its shape, saying so.
+    if let [o] = plot.orbits.as_slice() {
+        if let Some(title) = stretched_title(o) {
+            let mut p = panels[0].clone();
+            p.title = title;
+            p.free_scale = true;
+            panels.push(p);
+        }
+    }
     let g = XyGrid {
         title: plot.title.clone(),
         x_label: format!("z ({})", plot.unit),
@@ -171,6 +182,7 @@ pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
             x: p.x.clone(),
             y: p.y.clone(),
             line: false,
+            free_scale: false,
             mark_x: vec![],
             mark_y: vec![],
         })
@@ -190,6 +202,7 @@ pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
     render(stem, &g)
 }
 
+#[derive(Clone)]
 pub(crate) struct XyPanel {
     title: String,
     x: Vec<f64>,
@@ -197,6 +210,37 @@ pub(crate) struct XyPanel {
     line: bool,
     mark_x: Vec<f64>,
     mark_y: Vec<f64>,
+    /// Each axis fills the panel even when the grid draws at equal scales.
+    free_scale: bool,
+}
+
+/// Ratio of the spans below which an equal-scale orbit reads as a line.
+const FLAT_ORBIT: f64 = 0.01;
+
+/// Title of the stretched companion panel of orbit `o`, if its spans differ by more than
+/// 1/[`FLAT_ORBIT`] (and neither is zero: a straight line has no shape to show).
+fn stretched_title(o: &OrbitData) -> Option<String> {
+    let span = |v: &[f64]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
+        hi - lo
+    };
+    let (sy, sz) = (span(&o.y), span(&o.z));
+    if !(sy > 0.0 && sz > 0.0) || sy.min(sz) >= FLAT_ORBIT * sy.max(sz) {
+        return None;
+    }
+    let (axis, k) = if sz < sy {
+        ("z", sy / sz)
+    } else {
+        ("y", sz / sy)
+    };
+    Some(format!(
+        "{} — {axis} stretched ×{k:.0} (unequal scales)",
+        o.label
+    ))
 }
 
 pub(crate) struct XyGrid {
@@ -295,7 +339,7 @@ impl Figure for XyGrid {
                 .plotting_area()
                 .dim_in_pixel();
             let (pw, ph) = (pw.max(1) as f64, ph.max(1) as f64);
-            let (hx, hy) = if self.equal {
+            let (hx, hy) = if self.equal && !p.free_scale {
                 // Units per pixel equal on both axes.
                 let half = if self.shared_scale {
                     shared_half
