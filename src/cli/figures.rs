@@ -9,7 +9,7 @@ use crate::plot::{
 
 /// Campbell diagram: forward and backward modes sorted separately at each speed, so that a
 /// forward curve crossing a backward one does not swap labels.
-pub fn campbell(out: &OutDir, c: &Campbell) -> CliResult<()> {
+pub fn campbell(out: &OutDir, c: &Campbell, case_name: &str) -> CliResult<()> {
     let mut curves = Vec::new();
     for (sense, tag, style) in [
         (Whirl::Forward, "F", plot::Whirl::Forward),
@@ -37,7 +37,7 @@ pub fn campbell(out: &OutDir, c: &Campbell) -> CliResult<()> {
             });
         }
     }
-    let mut p = CampbellPlot::new("Campbell diagram", curves);
+    let mut p = CampbellPlot::new(format!("Campbell diagram of {case_name}"), curves);
     p.crossings = Some(
         c.critical_speeds_rpm
             .iter()

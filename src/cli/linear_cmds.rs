@@ -181,7 +181,7 @@ pub fn campbell(a: CampbellArgs) -> CliResult<()> {
             ));
         }
         out.csv("campbell.csv", &cols)?;
-        super::figures::campbell(&out, &c)?;
+        super::figures::campbell(&out, &c, &model.name)?;
         out.finish(&report)?;
     }
     if a.common.json {
@@ -239,7 +239,12 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
                 ("phase_deg".into(), r.phase_deg.clone()),
             ],
         )?;
-        super::figures::unbalance(&out, &r, &format!("node {} {}", a.node, a.dir), operating)?;
+        super::figures::unbalance(
+            &out,
+            &r,
+            &format!("{}, node {} {}", model.name, a.node, a.dir),
+            operating,
+        )?;
         out.finish(&report)?;
     }
     if a.common.json {

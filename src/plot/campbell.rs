@@ -124,6 +124,33 @@ pub fn campbell(stem: &Path, plot: &CampbellPlot) -> Result<FigureFiles> {
     render(stem, plot)
 }
 
+/// Fraction of the axes' width and height the legend box takes.
+const LEGEND_W: f64 = 0.36;
+const LEGEND_H: f64 = 0.32;
+
+/// True when some corner of the axes `n_lo..n_hi × f_lo..f_hi` is free of curves and of the
+/// excitation lines, room for the legend.
+fn legend_corner_is_free(plot: &CampbellPlot, n_lo: f64, n_hi: f64, f_lo: f64, f_hi: f64) -> bool {
+    let nrm = |x: f64, y: f64| ((x - n_lo) / (n_hi - n_lo), (y - f_lo) / (f_hi - f_lo));
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for c in &plot.curves {
+        let line: Vec<(f64, f64)> = c
+            .speed_rpm
+            .iter()
+            .zip(&c.freq_hz)
+            .map(|(&n, &f)| nrm(n, f))
+            .collect();
+        pts.extend(crate::plot::line::densify(&line));
+    }
+    for &o in plot.orders.iter().filter(|o| **o > 0.0) {
+        let n0 = n_lo.max(0.0);
+        let line = [nrm(n0, o * n0 / 60.0), nrm(n_hi, o * n_hi / 60.0)];
+        pts.extend(crate::plot::line::densify(&line));
+    }
+    let corner = crate::plot::line::best_corner(&pts, LEGEND_W, LEGEND_H);
+    crate::plot::line::corner_count(&pts, corner, LEGEND_W, LEGEND_H) == 0
+}
+
 fn whirl_style(w: Whirl) -> (RGBColor, bool, &'static str) {
     match w {
         Whirl::Forward => (BLUE, false, "Forward whirl"),
@@ -150,16 +177,25 @@ impl Figure for CampbellPlot {
         let f_max_data = min_max(self.curves.iter().flat_map(|c| c.freq_hz.iter()))
             .map(|(_, b)| b)
             .unwrap_or(1.0);
-        let f_hi = self.max_freq_hz.unwrap_or(if f_max_data > 0.0 {
-            1.05 * f_max_data
-        } else {
-            1.0
-        });
         let f_lo = 0.0f64.min(
             min_max(self.curves.iter().flat_map(|c| c.freq_hz.iter()))
                 .map(|(a, _)| a)
                 .unwrap_or(0.0),
         );
+        let f_hi = self.max_freq_hz.unwrap_or_else(|| {
+            let f_hi = if f_max_data > 0.0 {
+                1.05 * f_max_data
+            } else {
+                1.0
+            };
+            // Curves that fill every corner would lie under the legend: raise the top so the
+            // curves stay in the lower part and the legend has a free upper corner.
+            if legend_corner_is_free(self, n_lo, n_hi, f_lo, f_hi) {
+                f_hi
+            } else {
+                f_lo + (f_max_data - f_lo) / (1.0 - LEGEND_H - 0.04)
+            }
+        });
         let xdec = tick_decimals(n_hi - n_lo);
         let ydec = tick_decimals(f_hi - f_lo);
         let right_labels = self.curves.iter().any(|c| !c.label.is_empty());
@@ -331,7 +367,8 @@ impl Figure for CampbellPlot {
                 )))?;
             }
         }
-        let corner = crate::plot::line::best_corner(&crate::plot::line::densify(&norm), 0.36, 0.32);
+        let corner =
+            crate::plot::line::best_corner(&crate::plot::line::densify(&norm), LEGEND_W, LEGEND_H);
         ch.configure_series_labels()
             .position(corner.pos())
             .margin(12)

@@ -163,22 +163,28 @@ pub(crate) fn densify(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
 /// The corner whose box (`fw` × `fh` of the plot, in normalised units) holds the fewest
 /// points; `pts` are normalised to 0..1 (y up).
 pub(crate) fn best_corner(pts: &[(f64, f64)], fw: f64, fh: f64) -> Corner {
-    let count = |x0: f64, y0: f64| {
-        pts.iter()
-            .filter(|(x, y)| *x >= x0 && *x <= x0 + fw && *y >= y0 && *y <= y0 + fh)
-            .count()
+    [
+        Corner::UpperRight,
+        Corner::UpperLeft,
+        Corner::LowerRight,
+        Corner::LowerLeft,
+    ]
+    .into_iter()
+    .min_by_key(|&c| corner_count(pts, c, fw, fh))
+    .unwrap_or(Corner::UpperRight)
+}
+
+/// How many of the normalised points `pts` fall in the `fw × fh` box at `corner`.
+pub(crate) fn corner_count(pts: &[(f64, f64)], corner: Corner, fw: f64, fh: f64) -> usize {
+    let (x0, y0) = match corner {
+        Corner::UpperRight => (1.0 - fw, 1.0 - fh),
+        Corner::UpperLeft => (0.0, 1.0 - fh),
+        Corner::LowerRight => (1.0 - fw, 0.0),
+        Corner::LowerLeft => (0.0, 0.0),
     };
-    let cands = [
-        (Corner::UpperRight, count(1.0 - fw, 1.0 - fh)),
-        (Corner::UpperLeft, count(0.0, 1.0 - fh)),
-        (Corner::LowerRight, count(1.0 - fw, 0.0)),
-        (Corner::LowerLeft, count(0.0, 0.0)),
-    ];
-    cands
-        .iter()
-        .min_by_key(|(_, n)| *n)
-        .map(|(c, _)| *c)
-        .unwrap_or(Corner::UpperRight)
+    pts.iter()
+        .filter(|(x, y)| *x >= x0 && *x <= x0 + fw && *y >= y0 && *y <= y0 + fh)
+        .count()
 }
 
 /// Draw `plot` into `<stem>.svg` and `<stem>.png`.
