@@ -280,3 +280,38 @@ fn a_flat_orbit_gets_a_stretched_panel_and_a_round_one_does_not() {
     let edge = svg("edge", ellipse(100.0, 1.5));
     assert!(!edge.contains("stretched"));
 }
+
+#[test]
+fn a_refused_resume_names_the_option_that_differs() {
+    let dir = tmp("resume");
+    let run = |revs: &str| {
+        on_seed(
+            "sweep",
+            &[
+                "--param",
+                "speed_rpm=1000:1100:2",
+                "--revs",
+                revs,
+                "--transient",
+                "5",
+                "--no-lyapunov",
+                "--no-floquet",
+                "--json",
+                "--resume",
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+        )
+    };
+    let first = run("8");
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let err = input_error(&run("9"), &["option `revs`: 8 vs now 9"]);
+    assert!(
+        !err.contains("\"transient\""),
+        "the unchanged options are not dumped: {err}"
+    );
+}

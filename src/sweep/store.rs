@@ -106,10 +106,28 @@ impl Manifest {
             d.push(format!("{} points vs now {}", self.points, now.points));
         }
         if self.options != now.options {
-            d.push(format!("options {} vs now {}", self.options, now.options));
+            d.extend(option_differences(&self.options, &now.options));
         }
         d
     }
+}
+
+/// The options that differ, one phrase each (`option `revs`: 200 vs now 300`), so that a
+/// refused resume names the flag to fix instead of printing two JSON objects.
+fn option_differences(old: &Value, now: &Value) -> Vec<String> {
+    let (Some(a), Some(b)) = (old.as_object(), now.as_object()) else {
+        return vec![format!("options {old} vs now {now}")];
+    };
+    let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+    keys.sort();
+    keys.dedup();
+    keys.into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            let show = |v: Option<&Value>| v.map_or("(absent)".to_string(), |v| v.to_string());
+            format!("option `{k}`: {} vs now {}", show(a.get(k)), show(b.get(k)))
+        })
+        .collect()
 }
 
 /// FNV-1a 64-bit hash of `text`, as 16 lowercase hex digits (not cryptographic; it detects a
