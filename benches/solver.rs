@@ -9,7 +9,10 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::c64;
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::ChainSpec;
+#[path = "../tests/common/catalogue.rs"]
+#[allow(dead_code)]
+mod catalogue;
+use catalogue::ChainSpec;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 use std::time::Instant;

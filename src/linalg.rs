@@ -98,26 +98,41 @@ pub struct ScaledStateSpace {
 impl ScaledStateSpace {
     /// Build the scaled form. `M` must be symmetric positive definite.
     pub fn new(m: &Mat<f64>, d: &Mat<f64>, k: &Mat<f64>) -> Result<Self> {
-        let n = m.nrows();
         let (phi, lam) = mass_normalised_modes(m, k)?;
-        let lmax = lam.iter().cloned().fold(0.0, f64::max).max(1.0);
-        let s_min = 1e-6 * lmax.sqrt();
-        let s: Vec<f64> = lam.iter().map(|&l| l.max(0.0).sqrt().max(s_min)).collect();
+        let s = state_scaling(&lam);
         let kt = phi.transpose() * k * &phi;
         let dt = phi.transpose() * d * &phi;
-        let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = s[i];
-            for j in 0..n {
-                a[(n + i, j)] = -kt[(i, j)] / s[j];
-                a[(n + i, n + j)] = -dt[(i, j)];
-            }
-        }
-        if !all_finite(&a) {
-            return Err(Error::numerical("non-finite scaled state matrix"));
-        }
+        let a = scaled_state_matrix(&s, &kt, &dt)?;
         Ok(ScaledStateSpace { phi, s, a })
     }
+}
+
+/// The state scaling of [`ScaledStateSpace`] for the modal stiffnesses `λ_i = ω_i²`:
+/// `s_i = max(√max(λ_i, 0), s_min)`, `s_min = 10⁻⁶ √max(λ_max, 1)` (rigid-body and free modes
+/// get a small positive scale instead of 0).
+pub fn state_scaling(lam: &[f64]) -> Vec<f64> {
+    let lmax = lam.iter().cloned().fold(0.0, f64::max).max(1.0);
+    let s_min = 1e-6 * lmax.sqrt();
+    lam.iter().map(|&l| l.max(0.0).sqrt().max(s_min)).collect()
+}
+
+/// The scaled state matrix `A = [[0, S], [−K̃ S⁻¹, −D̃]]` of [`ScaledStateSpace`] from the
+/// projected stiffness `K̃` and damping `D̃` (the first `s.len()` rows and columns are used);
+/// a numerical error when an entry is not finite.
+pub fn scaled_state_matrix(s: &[f64], kt: &Mat<f64>, dt: &Mat<f64>) -> Result<Mat<f64>> {
+    let n = s.len();
+    let mut a = Mat::<f64>::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        a[(i, n + i)] = s[i];
+        for j in 0..n {
+            a[(n + i, j)] = -kt[(i, j)] / s[j];
+            a[(n + i, n + j)] = -dt[(i, j)];
+        }
+    }
+    if !all_finite(&a) {
+        return Err(Error::numerical("non-finite scaled state matrix"));
+    }
+    Ok(a)
 }
 
 /// Mass-normalised modes of the symmetric part of K: `(Φ, λ)` with `ΦᵀMΦ = I`,

@@ -95,6 +95,11 @@ pub struct RunResult {
     pub switches: usize,
     pub peak_to_peak: [f64; 2],
     pub wall_s: f64,
+    /// What was asked for and not delivered, or delivered short, one sentence each (a Lyapunov
+    /// exponent or Floquet check the method cannot give, a shortened Lyapunov average, a
+    /// skipped 0–1 test, …): printed on stderr by the CLI and reported as `"warnings"` in
+    /// the JSON. The one list of a run: solvers and analyses push theirs here.
+    pub warnings: Vec<String>,
 }
 
 /// Relative spectral line threshold for the verdict evidence (lines below 1 % of the largest
@@ -173,6 +178,35 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             None,
         ),
     };
+    let mut warnings = Vec::new();
+    if !matches!(spec.method, Method::Exact) {
+        if spec.lyapunov {
+            warnings.push(
+                "no Lyapunov exponent: the Newmark integrator has no tangent dynamics (use \
+                 --method exact)"
+                    .to_string(),
+            );
+        }
+        if spec.floquet {
+            warnings.push(
+                "no Floquet check: shooting needs the exact propagator's monodromy (use \
+                 --method exact)"
+                    .to_string(),
+            );
+        }
+    }
+    if let Some(l) = &lyap {
+        if l.history.len() < lopts.intervals {
+            warnings.push(format!(
+                "Lyapunov exponent averaged over {} revolutions instead of {} (the recorded \
+                 run is shorter than the {} alignment + {} averaged revolutions: raise --revs)",
+                l.history.len(),
+                lopts.intervals,
+                lopts.discard_intervals,
+                lopts.intervals
+            ));
+        }
+    }
     let (y, z) = (tr.disp[0].clone(), tr.disp[1].clone());
     let (vy, vz) = (tr.vel[0].clone(), tr.vel[1].clone());
     let yp = tr.disp.get(2).cloned();
@@ -238,6 +272,13 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             evidence.floquet = Some(sh.evidence());
         }
     }
+    if evidence.zero_one.is_none() {
+        warnings.push(format!(
+            "0–1 test skipped: {} Poincaré samples (it needs at least {}: raise --revs)",
+            poincare.len(),
+            analysis::zero_one::MIN_SAMPLES
+        ));
+    }
     let classification = analysis::classify(&evidence);
     Ok(RunResult {
         spec_node: spec.node,
@@ -258,6 +299,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         switches: tr.switches_recorded,
         peak_to_peak,
         wall_s: start.elapsed().as_secs_f64(),
+        warnings,
     })
 }
 

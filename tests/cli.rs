@@ -28,8 +28,9 @@ fn critical_json_has_the_seed_speeds() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let c = v["critical_speeds_rpm"].as_array().unwrap();
-    assert!((c[0].as_f64().unwrap() / 1680.0 - 1.0).abs() < 0.01);
-    assert!((c[1].as_f64().unwrap() / 6450.0 - 1.0).abs() < 0.01);
+    // The calibrated values (tests/seed_rig.rs measures −5.0e-4 and −7.0e-4); 3x.
+    assert!((c[0].as_f64().unwrap() / 1680.0 - 1.0).abs() < 1.5e-3, "{c:?}");
+    assert!((c[1].as_f64().unwrap() / 6450.0 - 1.0).abs() < 2.1e-3, "{c:?}");
 }
 
 #[test]

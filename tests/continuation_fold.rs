@@ -25,13 +25,15 @@
 //! in `solver_exact.rs`): quasi-static sweeps up and down, the fate of runs started just either
 //! side of each fold, and the middle orbit as the separatrix between the two stable ones.
 
+mod common;
+
 use rotorfault::analysis::continuation::{
     continue_branch, Branch, ContinuationMethod, ContinuationOptions, StopReason,
 };
 use rotorfault::analysis::floquet::Bifurcation;
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::oscillator;
+use common::catalogue::oscillator;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

@@ -681,7 +681,11 @@ fn campbell_crossings_interpolate_the_1x_line() {
 #[test]
 fn verdict_categories_parse() {
     assert_eq!(Category::parse("P1").unwrap(), Category::P1);
-    assert_eq!(Category::parse("p4").unwrap(), Category::P4);
+    assert_eq!(Category::parse("P4").unwrap(), Category::P4);
+    // One parser with the analyses' `Verdict`: what `--json` writes, nothing else.
+    assert!(Category::parse("p4").is_err());
+    assert!(Category::parse("qp").is_err());
+    assert_eq!(Category::parse("").unwrap(), Category::Undetermined);
     assert_eq!(Category::parse("P16").unwrap(), Category::P5Plus);
     assert_eq!(
         Category::parse("quasi-periodic").unwrap(),

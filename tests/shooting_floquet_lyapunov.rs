@@ -5,12 +5,14 @@
 //! `ExactPropagator::lyapunov` (renormalised tangent propagation, a different code path from
 //! the monodromy matrix) must agree within a few percent.
 
+mod common;
+
 use rotorfault::analysis::continuation::{
     continue_branch, ContinuationMethod, ContinuationOptions, StopReason,
 };
 use rotorfault::analysis::shooting::{shoot, Shooter, ShootingFailure, ShootingOptions};
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::{oscillator, ChainSpec};
+use common::catalogue::{oscillator, ChainSpec};
 use rotorfault::solve::*;
 use rotorfault::Error;
 use std::f64::consts::PI;

@@ -2,11 +2,13 @@
 //! frequency-domain steady state, and the Floquet multipliers are `exp(λ_i T)` of the state
 //! matrix's eigenvalues.
 
+mod common;
+
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::ChainSpec;
+use common::catalogue::ChainSpec;
 use rotorfault::solve::PiecewiseSystem;
 use std::f64::consts::PI;
 

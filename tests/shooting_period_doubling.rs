@@ -17,6 +17,8 @@
 //! `Ω ≈ 2ω_b` the P1 orbit loses stability through μ = −1 and a stable P2 orbit (1/2
 //! subharmonic) is born: found by this continuation at Ω* ≈ 2.34913.
 
+mod common;
+
 use rotorfault::analysis::continuation::{
     continue_branch, ContinuationMethod, ContinuationOptions,
 };
@@ -24,7 +26,7 @@ use rotorfault::analysis::floquet::Bifurcation;
 use rotorfault::analysis::poincare::{self, PoincareOptions};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::{oscillator, rk4_reference};
+use common::catalogue::{oscillator, rk4_reference};
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

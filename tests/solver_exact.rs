@@ -1,8 +1,10 @@
 //! Exact propagator against independent references.
 
+mod common;
+
 use faer::{c64, Mat};
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::{oscillator, rk4_reference, ChainSpec};
+use common::catalogue::{oscillator, rk4_reference, ChainSpec};
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 
@@ -61,7 +63,49 @@ fn single_dof_bilinear_matches_rk4() {
     println!("switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
     assert_eq!(sw, sw_rk);
     assert!(sw > 20, "the test must switch ({sw})");
-    assert!(err < 1e-8, "exact vs RK4: {err:.3e}");
+    // Measured 1.6e-10 (2026-12-15); 3x.
+    assert!(err < 5e-10, "exact vs RK4: {err:.3e}");
+}
+
+/// A gap law with offsets: soft in `−δ ≤ u < δ`, stiff on both sides, the restoring force
+/// continuous (`f0 = ±(k_soft − k_stiff)·δ`), and a constant load that puts the mean off
+/// centre, so that the sign of every offset and the regime picked at each threshold matter.
+/// Against the RK4 oracle, which evaluates the law's force from its definition.
+#[test]
+fn gap_law_with_offsets_matches_rk4() {
+    let (delta, soft, stiff) = (5e-4, 1.0e3, 4.0e4);
+    let f0 = (soft - stiff) * delta;
+    let sys = oscillator(
+        1.0,
+        vec![-delta, delta],
+        vec![
+            reg(stiff, 40.0, -f0),
+            reg(soft, 8.0, 0.0),
+            reg(stiff, 40.0, f0),
+        ],
+        60.0,
+        25.0,
+        3.0,
+    );
+    let dt = 2.0 * PI / sys.omega / 64.0;
+    let prop = ExactPropagator::new(
+        &sys,
+        &StepOptions {
+            dt: Some(dt),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let x0 = [2e-4, 0.0];
+    let (ex, sw) = states(&prop, &x0, 64 * 20);
+    let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, dt, 200, 64 * 20);
+    let err = max_rel(&ex, &rk);
+    println!("gap law: switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
+    assert_eq!(sw, sw_rk);
+    assert!(sw > 40, "the test must cross both thresholds often ({sw})");
+    // Measured 1.7e-10 (2026-12-15; the oracle itself moves by 2.7e-9 from 200 to 800
+    // substeps, round-off of its 2.6e5 steps); 3x.
+    assert!(err < 5e-10, "exact vs RK4: {err:.3e}");
 }
 
 /// All regimes identical: the steady state is the frequency-domain solution.
@@ -72,7 +116,11 @@ fn no_switching_equals_frequency_domain() {
     spec.thresholds = vec![0.0];
     let sys = spec.build();
     let n = sys.n();
-    let (d, k, f) = sys.regime_matrices(&[0]);
+    // The law's (identical) regime added by hand from its definition, not by the library's
+    // regime assembly: `k w wᵀ`, `c w wᵀ` with `w = e_switch_dof`.
+    let (mut d, mut k, f) = (sys.d.clone(), sys.k.clone(), sys.f_const.clone());
+    d[(spec.switch_dof, spec.switch_dof)] += 3.0;
+    k[(spec.switch_dof, spec.switch_dof)] += 5e3;
     // Frequency domain, independently: dense complex solve via faer.
     let om = sys.omega;
     let z = Mat::<c64>::from_fn(n, n, |i, j| {
@@ -107,7 +155,8 @@ fn no_switching_equals_frequency_domain() {
         }
     }
     println!("max relative deviation from the frequency-domain solution: {err:.3e}");
-    assert!(err < 1e-9, "{err:.3e}");
+    // Measured 7.1e-16 (2026-12-15); 4x (round-off).
+    assert!(err < 3e-15, "{err:.3e}");
 }
 
 /// Output at common instants is independent of the output step.
@@ -144,7 +193,8 @@ fn output_step_independence() {
     for r in &results[1..] {
         let e = max_rel(r, &results[0]);
         println!("max rel diff vs T/256: {e:.3e}");
-        assert!(e < 1e-10, "{e:.3e}");
+        // Measured 2.0e-13 and 2.3e-13 (2026-12-15); 3x.
+        assert!(e < 7e-13, "{e:.3e}");
     }
 }
 
@@ -207,7 +257,8 @@ fn grazing_double_crossing_within_one_step() {
         "the test must produce grazing pairs inside a step"
     );
     assert_eq!(st.switches(), sw_rk);
-    assert!(err < 1e-7, "{err:.3e}");
+    // Measured 2.2e-8 (2026-12-15); 3x.
+    assert!(err < 7e-8, "{err:.3e}");
 }
 
 /// Energy balance over one period of the steady periodic response: input work equals the
@@ -249,7 +300,8 @@ fn energy_balance_over_a_steady_period() {
         "periodic orbit: closure {gap:.3e}, {} switches",
         mono.switches
     );
-    assert!(gap < 1e-12);
+    // Measured 2.6e-14 (2026-12-15); 3x.
+    assert!(gap < 8e-14, "{gap:.3e}");
     assert!(mono.switches >= 2);
     // One period, finely sampled; integrate the powers with the end-corrected trapezoid rule
     // (Hermite, O(h⁴)) on each smooth piece between events.
@@ -323,7 +375,8 @@ fn energy_balance_over_a_steady_period() {
     }
     let rel = (w_in - w_d).abs() / w_d.abs();
     println!("input work {w_in:.12e} J, dissipated {w_d:.12e} J, relative gap {rel:.3e}");
-    assert!(rel < 1e-8, "{rel:.3e}");
+    // Measured 1.8e-11 (2026-12-15); 3x.
+    assert!(rel < 6e-11, "{rel:.3e}");
 }
 
 /// A regime with zero stiffness (free DOF): runs without NaN and matches RK4.
@@ -350,7 +403,8 @@ fn free_dof_regime_runs_and_matches_rk4() {
     println!("chain kb1 = 0: switches {sw}/{sw_rk}, max rel diff {err:.3e}");
     assert!(ex.iter().flatten().all(|v| v.is_finite()));
     assert_eq!(sw, sw_rk);
-    assert!(err < 1e-8);
+    // Measured 2.4e-10 (2026-12-15); 3x.
+    assert!(err < 8e-10, "{err:.3e}");
 
     // A truly free single mass above the threshold (k = 0, c > 0) under gravity: a singular
     // K_r, linear drift inside that regime; the mass falls back onto the stiff base.
@@ -379,7 +433,8 @@ fn free_dof_regime_runs_and_matches_rk4() {
     assert!(ex.iter().flatten().all(|v| v.is_finite()));
     assert!(sw >= 2);
     assert_eq!(sw, sw_rk);
-    assert!(err < 1e-8);
+    // Measured 1.7e-11 (2026-12-15); 3x.
+    assert!(err < 5e-11, "{err:.3e}");
 }
 
 /// A free mass with neither stiffness nor damping is a defective (Jordan) regime: a clear

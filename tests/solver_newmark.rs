@@ -1,6 +1,8 @@
 //! Newmark-β against the exact propagator.
 
-use rotorfault::solve::catalogue::ChainSpec;
+mod common;
+
+use common::catalogue::ChainSpec;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

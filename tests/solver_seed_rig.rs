@@ -40,16 +40,29 @@ fn no_switching_steady_state_equals_linear_unbalance_response() {
     };
     let tr = simulate(&sys, Method::Exact, &Initial::Equilibrium, &opts).unwrap();
     let u = response_at(&model, omega, LinearSupport::Contact).unwrap()[node];
-    // Static sag from the equilibrium: the mean of the record.
-    let mean = tr.disp[0].iter().sum::<f64>() / 64.0;
+    // Static sag, independently of the trajectory and of the solver's equilibrium: the
+    // linear model's `K u_s = f_gravity` with the pedestal on its contact stiffness.
+    let (_, k_lin) = model.linear_matrices(omega, LinearSupport::Contact);
+    let g = model.gravity_force();
+    let n = g.len();
+    use faer::linalg::solvers::Solve;
+    let sag = k_lin
+        .partial_piv_lu()
+        .solve(faer::Mat::<f64>::from_fn(n, 1, |i, _| g[i]))[(node, 0)];
+    assert!(sag < 0.0, "gravity must pull the journal down ({sag:e})");
     let mut err: f64 = 0.0;
     for (k, &t) in tr.t.iter().enumerate() {
-        let lin = mean + (u * faer::c64::new((omega * t).cos(), (omega * t).sin())).re;
+        let lin = sag + (u * faer::c64::new((omega * t).cos(), (omega * t).sin())).re;
         err = err.max((tr.disp[0][k] - lin).abs());
     }
-    eprintln!("linear limit: max deviation {:e} relative", err / u.norm());
+    eprintln!(
+        "linear limit: max deviation {:e} relative (sag {sag:e} m, amplitude {:e} m)",
+        err / u.norm(),
+        u.norm()
+    );
+    // Measured 7.3e-12 (2026-12-15); 3x.
     assert!(
-        err < 1e-9 * u.norm(),
+        err < 2.2e-11 * u.norm(),
         "max deviation {err:e} vs amplitude {:e}",
         u.norm()
     );
@@ -106,6 +119,7 @@ fn newmark_converges_to_exact_at_second_order_on_the_seed_rig() {
         exact.switches
     );
     let o2 = (errs[1] / errs[2]).log2();
+    // Measured 6.03e-4 at 8192 steps per revolution (orders 1.92, 1.98; 2026-12-15).
     assert!(errs[2] < 1e-3, "{errs:?}");
     assert!(
         o1 > 1.7 && o2 > 1.7,
@@ -138,7 +152,12 @@ fn exact_result_independent_of_output_step_on_the_seed_rig() {
     };
     let (a, b) = (run(256), run(37));
     let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for (x, y) in a.iter().zip(&b) {
-        assert!((x - y).abs() < 1e-9 * scale, "{x} vs {y}");
-    }
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale;
+    eprintln!("seed rig, T/256 vs T/37: max rel diff {worst:e}");
+    // Measured 1.7e-11 (2026-12-15); 3x.
+    assert!(worst < 5e-11, "{worst:e}");
 }

@@ -1,8 +1,10 @@
 //! Tangent dynamics: Lyapunov exponent and monodromy matrix.
 
+mod common;
+
 use faer::Mat;
 use rotorfault::fault::Regime;
-use rotorfault::solve::catalogue::ChainSpec;
+use common::catalogue::ChainSpec;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

@@ -35,4 +35,4 @@ pub use spectrum::{
 pub use verdict::{
     classify, Classification, Evidence, FloquetEvidence, Lyapunov, SpectralEvidence, Verdict,
 };
-pub use zero_one::{zero_one_test, ZeroOne};
+pub use zero_one::{zero_one_test, zero_one_test_scaled, ZeroOne};

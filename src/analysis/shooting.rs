@@ -23,7 +23,7 @@
 //! `G` is affine and one full step solves it to round-off. `G` is only piecewise smooth: far
 //! from the orbit, where the switching sequence differs, Newton's linear model can be wrong and
 //! the line search fail ([`ShootingFailure::LineSearch`]); start near the orbit, e.g. from the
-//! end of a time run (a pure-Newton limitation, seen on the catalogue's 3-DOF chain started at
+//! end of a time run (a pure-Newton limitation, seen on the 3-DOF chain of the tests' catalogue started at
 //! rest).
 //!
 //! # Norm and tolerance

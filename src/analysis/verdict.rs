@@ -23,7 +23,7 @@
 use super::floquet::{classify_multipliers, FloquetClassification, FloquetOptions};
 use super::poincare::{self, PoincareAnalysis, PoincareOptions};
 use super::spectrum::Peak;
-use super::zero_one::{zero_one_test, ZeroOne};
+use super::zero_one::{zero_one_test_scaled, ZeroOne};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
@@ -238,10 +238,12 @@ impl Evidence {
             )));
         }
         let phi: Vec<f64> = points.iter().map(|p| p.as_ref()[observable]).collect();
+        let zero_one = zero_one_test_scaled(&phi, poincare.scale);
         Ok(Self {
             poincare,
             lyapunov: None,
-            zero_one: zero_one_test(&phi),
+            // "Constant" relative to the orbit (the Poincaré analysis's scale), not to |mean|.
+            zero_one,
             spectrum: None,
             floquet: None,
         })

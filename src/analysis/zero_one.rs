@@ -66,9 +66,12 @@ pub const N_C: usize = 100;
 pub const SEED: u64 = 0x0123_4567_89ab_cdef;
 
 /// Relative spread below which the observable is taken as constant (a P1 section seen through
-/// one coordinate): `max |φ − Eφ| ≤ CONSTANT_TOL · max(|Eφ|, min positive)`. Then `D_c ≡ 0` up to
-/// round-off, its correlation with `n` is meaningless, and `K = 0` is returned.
-pub const CONSTANT_TOL: f64 = 1e-12;
+/// one coordinate): `max |φ − Eφ| ≤ CONSTANT_TOL · scale`, `scale` the size of the orbit the
+/// samples come from ([`zero_one_test_scaled`]; [`zero_one_test`] uses `max |φ|`). Then `D_c`
+/// is round-off, its correlation with `n` is meaningless (on the seed rig's P1 orbit at
+/// 1680 r/min the spread is 5·10⁻¹² of the orbit and gave K = −0.54), and `K = 0` is returned.
+/// 10⁻⁹ is the noise floor of the exact propagator's period map (`docs/validation.md`).
+pub const CONSTANT_TOL: f64 = 1e-9;
 
 /// The splitmix64 generator (Steele, Lea & Flood 2014): tiny, fast, and good enough to pick
 /// test frequencies deterministically.
@@ -119,10 +122,20 @@ pub fn frequencies() -> Vec<f64> {
         .collect()
 }
 
-/// Run the 0–1 test on `phi`. `None` when there are fewer than [`MIN_SAMPLES`] samples or a
-/// sample is not finite.
+/// Run the 0–1 test on `phi`, judging "constant" against `max |φ|` (use
+/// [`zero_one_test_scaled`] with the orbit size when the samples are one coordinate of an
+/// orbit: a coordinate near 0 makes `max |φ|` meaningless). `None` when there are fewer than
+/// [`MIN_SAMPLES`] samples or a sample is not finite.
 pub fn zero_one_test(phi: &[f64]) -> Option<ZeroOne> {
-    if phi.len() < MIN_SAMPLES || phi.iter().any(|x| !x.is_finite()) {
+    let scale = phi.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    zero_one_test_scaled(phi, scale)
+}
+
+/// [`zero_one_test`] with the observable taken as constant when its spread is at most
+/// [`CONSTANT_TOL`]` · scale` (`scale`: the size of the orbit, e.g. the peak-to-peak amplitude
+/// of the motion the samples come from).
+pub fn zero_one_test_scaled(phi: &[f64], scale: f64) -> Option<ZeroOne> {
+    if phi.len() < MIN_SAMPLES || phi.iter().any(|x| !x.is_finite()) || !scale.is_finite() {
         return None;
     }
     let phi = &phi[phi.len().saturating_sub(MAX_SAMPLES)..];
@@ -130,7 +143,7 @@ pub fn zero_one_test(phi: &[f64]) -> Option<ZeroOne> {
     let n_cut = n / 10;
     let mean = phi.iter().sum::<f64>() / n as f64;
     let dev = phi.iter().map(|x| (x - mean).abs()).fold(0.0_f64, f64::max);
-    if dev <= CONSTANT_TOL * mean.abs().max(f64::MIN_POSITIVE) {
+    if dev <= CONSTANT_TOL * scale.abs().max(f64::MIN_POSITIVE) {
         return Some(ZeroOne {
             k: 0.0,
             k_quartiles: (0.0, 0.0),

@@ -91,8 +91,24 @@ pub fn report(r: &RunResult) -> Value {
         "peak_to_peak": {"y": r.peak_to_peak[0], "z": r.peak_to_peak[1]},
         "spectrum_peaks_y": peaks,
         "switches": r.switches,
+        "floquet": floquet_json(r),
+        "warnings": r.warnings,
         "wall_s": r.wall_s,
     })
+}
+
+/// The shooting check of the run: period, convergence and every Floquet multiplier
+/// (`null` when no P`n` candidate was shot).
+fn floquet_json(r: &RunResult) -> Value {
+    match &r.evidence.floquet {
+        Some(f) => json!({
+            "period": f.period,
+            "converged": f.converged,
+            "max_modulus": f.multipliers.iter().map(|m| m.0.hypot(m.1)).fold(f64::NAN, f64::max),
+            "multipliers": f.multipliers.iter().map(|m| json!({"re": m.0, "im": m.1, "abs": m.0.hypot(m.1)})).collect::<Vec<_>>(),
+        }),
+        None => Value::Null,
+    }
 }
 
 pub fn simulate(a: SimulateArgs) -> CliResult<()> {
@@ -100,6 +116,9 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
     let spec = run_spec(&case, &model, &a.run)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let r = run_point(&model, &spec)?;
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
     let rep = report(&r);
     if let Some(out) = out {
         write_run_files(&out, &r)?;

@@ -36,6 +36,9 @@ pub struct SweepPoint {
     pub poincare_z: Vec<f64>,
     /// Amplitude spectrum of y (m) at orders `k / revs`, up to order 4.
     pub spectrum_y: Vec<f64>,
+    /// The run's warnings ([`crate::run::RunResult::warnings`]).
+    #[serde(default)]
+    pub warnings: Vec<String>,
 }
 
 pub fn sweep(a: SweepArgs) -> CliResult<()> {
@@ -127,6 +130,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
                 .take(n_keep)
                 .cloned()
                 .collect(),
+            warnings: r.warnings.clone(),
         })
     };
     let outcome = match a.threads {

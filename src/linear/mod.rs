@@ -1,5 +1,6 @@
 //! Linear rotordynamics: modal analysis, critical speeds, Campbell diagram, unbalance response.
 
+mod calibration;
 mod campbell;
 mod critical;
 pub mod modal;

@@ -159,9 +159,7 @@ impl<'a> ModalBasis<'a> {
     pub fn new(model: &'a Model, sup: LinearSupport) -> Result<Self> {
         let (c, k) = model.linear_matrices(0.0, sup);
         let (phi, lam) = linalg::mass_normalised_modes(&model.m, &k)?;
-        let lmax = lam.iter().cloned().fold(0.0, f64::max).max(1.0);
-        let s_min = 1e-6 * lmax.sqrt();
-        let s = lam.iter().map(|&l| l.max(0.0).sqrt().max(s_min)).collect();
+        let s = linalg::state_scaling(&lam);
         let kt = phi.transpose() * &k * &phi;
         let ct = phi.transpose() * &c * &phi;
         let gt = phi.transpose() * &model.g * &phi;
@@ -225,14 +223,28 @@ impl<'a> ModalBasis<'a> {
     /// truncated coordinates are used when their result is certified, the full ones otherwise.
     pub fn modal(&self, omega: f64, extent: Extent) -> Result<Modal> {
         if let (Some(c), false) = (&self.reduced, extent == Extent::All) {
-            if let Some(modal) = solve(self.model, c, omega, extent)? {
+            if let Some((modal, _)) = solve(self.model, c, omega, extent, true)? {
                 return Ok(modal);
             }
         }
-        Ok(
-            solve(self.model, &self.full, omega, extent)?
-                .expect("full coordinates hold every mode"),
-        )
+        Ok(solve(self.model, &self.full, omega, extent, false)?
+            .expect("full coordinates hold every mode")
+            .0)
+    }
+
+    /// The truncated coordinates' modes at `omega` with the estimated eigenvalue shift `|δλ|`
+    /// (rad/s) of each, whatever the certificate says: what [`ModalBasis::modal`] decides
+    /// on, for checking the estimate against the full model. `None` without a truncation or
+    /// when its band cannot hold `extent`.
+    pub fn truncated_with_estimates(
+        &self,
+        omega: f64,
+        extent: Extent,
+    ) -> Result<Option<(Modal, Vec<f64>)>> {
+        match &self.reduced {
+            Some(c) => solve(self.model, c, omega, extent, false),
+            None => Ok(None),
+        }
     }
 }
 
@@ -362,20 +374,20 @@ fn choose(vals: &[c64], band: f64, extent: Extent) -> Option<Chosen> {
 
 /// Modal analysis at spin `omega` in the retained coordinates of `c`. `None` when the
 /// coordinates are truncated and cannot certify what `extent` asks for.
-fn solve(model: &Model, c: &Coords, omega: f64, extent: Extent) -> Result<Option<Modal>> {
+/// With `certify`, `None` also when a listed mode's estimated shift exceeds
+/// [`TRUNCATION_TOL`]; the estimated shifts `|δλ|` of the listed modes come with the modes (empty
+/// in full coordinates).
+fn solve(
+    model: &Model,
+    c: &Coords,
+    omega: f64,
+    extent: Extent,
+    certify: bool,
+) -> Result<Option<(Modal, Vec<f64>)>> {
     let m = c.retained;
-    let s = &c.s;
-    let mut a = Mat::<f64>::zeros(2 * m, 2 * m);
-    for i in 0..m {
-        a[(i, m + i)] = s[i];
-        for j in 0..m {
-            a[(m + i, j)] = -c.kt[(i, j)] / s[j];
-            a[(m + i, m + j)] = -(c.ct[(i, j)] + omega * c.gt[(i, j)]);
-        }
-    }
-    if !linalg::all_finite(&a) {
-        return Err(Error::numerical("non-finite scaled state matrix"));
-    }
+    let s = &c.s[..m];
+    let dt = Mat::<f64>::from_fn(m, m, |i, j| c.ct[(i, j)] + omega * c.gt[(i, j)]);
+    let a = linalg::scaled_state_matrix(s, &c.kt, &dt)?;
     let (vals, vecs) = linalg::eigen(&a)?;
     let Some(chosen) = choose(&vals, c.band, extent) else {
         return Ok(None);
@@ -383,15 +395,18 @@ fn solve(model: &Model, c: &Coords, omega: f64, extent: Extent) -> Result<Option
     let cols: Vec<usize> = chosen.list.iter().map(|&(j, _)| j).collect();
     let left = left_eigenvectors(c, &vecs, &cols)?;
     let mut modes = Vec::with_capacity(cols.len());
+    let mut shifts = Vec::new();
     for (k, &(j, lam)) in chosen.list.iter().enumerate() {
         let q: Vec<c64> = (0..m).map(|i| vecs[(i, j)] / s[i]).collect();
         let qt = match &left {
             Some(y) => {
                 let p: Vec<c64> = (0..m).map(|i| y[(m + i, k)]).collect();
                 let (shift, qt) = dropped_coordinates(c, omega, lam, &q, &p)?;
-                if shift > TRUNCATION_TOL * lam.norm() {
+                // Written so that a NaN estimate (0/0) fails the certificate.
+                if certify && (shift.is_nan() || shift > TRUNCATION_TOL * lam.norm()) {
                     return Ok(None);
                 }
+                shifts.push(shift);
                 qt
             }
             None => vec![],
@@ -399,12 +414,15 @@ fn solve(model: &Model, c: &Coords, omega: f64, extent: Extent) -> Result<Option
         modes.push(mode(model, c, lam, &q, &qt));
     }
     split_degenerate_pairs(model, &mut modes);
-    Ok(Some(Modal {
-        speed_rpm: omega * 30.0 / std::f64::consts::PI,
-        modes,
-        overdamped: chosen.overdamped,
-        heavily_damped: chosen.heavily_damped,
-    }))
+    Ok(Some((
+        Modal {
+            speed_rpm: omega * 30.0 / std::f64::consts::PI,
+            modes,
+            overdamped: chosen.overdamped,
+            heavily_damped: chosen.heavily_damped,
+        },
+        shifts,
+    )))
 }
 
 /// Left eigenvectors `y_j` (`y_jᴴ A = λ_j y_jᴴ`, rows of `V⁻¹`) of the state matrix for the
@@ -560,7 +578,8 @@ fn split_degenerate_pairs(model: &Model, modes: &mut [Mode]) {
     let mut i = 0;
     while i + 1 < modes.len() {
         let (l1, l2) = (modes[i].eigenvalue, modes[i + 1].eigenvalue);
-        if (l1 - l2).norm() > DEGENERATE_TOL * l1.norm() {
+        let gap = (l1 - l2).norm();
+        if gap.is_nan() || gap > DEGENERATE_TOL * l1.norm() {
             i += 1;
             continue;
         }

@@ -135,11 +135,13 @@ impl Model {
         }
     }
 
-    /// Build a model from a case. The case should have been validated
-    /// ([`crate::model::load`]); this still refuses what it cannot build, without panicking.
-    pub fn from_case(case: &Case) -> Result<Model> {
+    /// The model of a case with the Rayleigh damping `rayleigh` (`C1 = α M_rotor + β K_shaft`).
+    /// The case should have been validated ([`crate::model::load`]); this still refuses what it
+    /// cannot build, without panicking. [`Model::from_case`] (in [`crate::linear`], since it may
+    /// need the model's critical speeds) resolves the case's `[damping]` and calls this.
+    pub fn with_rayleigh(case: &Case, rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>) -> Result<Model> {
         let mut model = assemble(case)?;
-        model.rayleigh = resolve_rayleigh(case, &model)?;
+        model.rayleigh = rayleigh(&model)?;
         model.c_rayleigh = rayleigh_matrix(&model, model.rayleigh.alpha, model.rayleigh.beta);
         Ok(model)
     }
@@ -472,57 +474,4 @@ pub fn rayleigh_coefficients(n1: f64, n2: f64, xi1: f64, xi2: f64) -> (f64, f64)
     let alpha = PI / 15.0 * n1 * n2 * (xi1 * n2 - xi2 * n1) / den;
     let beta = 60.0 / PI * (xi2 * n2 - xi1 * n1) / den;
     (alpha, beta)
-}
-
-fn resolve_rayleigh(case: &Case, model: &Model) -> Result<Rayleigh> {
-    let Some(d) = &case.damping else {
-        return Ok(model.rayleigh);
-    };
-    if let Some(r) = &d.rayleigh {
-        let (n1, n2) = match (r.n1_rpm, r.n2_rpm) {
-            (Some(a), Some(b)) => (a, b),
-            _ => {
-                let crit = crate::linear::critical_speeds(model, 0.0, 1.0e5)?;
-                if crit.len() < 2 {
-                    return Err(Error::input(
-                        "damping.rayleigh: the model has fewer than two critical speeds below \
-                         100000 r/min; give n1_rpm and n2_rpm",
-                    ));
-                }
-                (r.n1_rpm.unwrap_or(crit[0]), r.n2_rpm.unwrap_or(crit[1]))
-            }
-        };
-        if !(n2 > n1 && n1 > 0.0) {
-            return Err(Error::input(format!(
-                "damping.rayleigh: need 0 < n1 < n2, got {n1} and {n2} r/min"
-            )));
-        }
-        let (alpha, beta) = rayleigh_coefficients(n1, n2, r.xi1, r.xi2);
-        return Ok(Rayleigh {
-            alpha,
-            beta,
-            fitted: Some([n1, n2, r.xi1, r.xi2]),
-        });
-    }
-    Ok(Rayleigh {
-        alpha: d.alpha.unwrap_or(0.0),
-        beta: d.beta.unwrap_or(0.0),
-        fitted: None,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn eq7_corrected_matches_rad_per_s_form() {
-        let (n1, n2, x1, x2) = (1680.0, 6450.0, 0.04, 0.03);
-        let (a, b) = rayleigh_coefficients(n1, n2, x1, x2);
-        let w1 = n1 * std::f64::consts::PI / 30.0;
-        let w2 = n2 * std::f64::consts::PI / 30.0;
-        // The fitted ratios are reproduced at both speeds: ξ = α/(2ω) + βω/2.
-        assert!((a / (2.0 * w1) + b * w1 / 2.0 - x1).abs() < 1e-14);
-        assert!((a / (2.0 * w2) + b * w2 / 2.0 - x2).abs() < 1e-14);
-    }
 }

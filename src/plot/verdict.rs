@@ -1,6 +1,7 @@
 //! `bifurcation` (Poincaré values vs a parameter) and `verdict_map` (verdict categories over
 //! two parameters), sharing the verdict categories and their colours.
 
+use crate::analysis::Verdict;
 use crate::error::{Error, Result};
 use crate::plot::line::VMarker;
 #[allow(unused_imports)]
@@ -43,31 +44,30 @@ impl Category {
         Category::Undetermined,
     ];
 
-    /// Parse a verdict as the analyses and `--json` write it: `"P1"`, `"P7"`,
-    /// `"quasi-periodic"`, `"chaotic"`, `"transient"`, `"undetermined"` (case-insensitive).
+    /// Parse a verdict as the analyses and `--json` write it (`"P1"`, `"P7"`,
+    /// `"quasi-periodic"`, `"chaotic"`, `"transient"`, `"undetermined"`), with the one parser
+    /// of [`Verdict`]'s `FromStr`; an empty cell (no point there) is undetermined.
     pub fn parse(s: &str) -> Result<Category> {
-        let t = s.trim().to_ascii_lowercase();
-        let c = match t.as_str() {
-            "quasi-periodic" | "quasiperiodic" | "qp" => Category::QuasiPeriodic,
-            "chaotic" | "chaos" => Category::Chaotic,
-            "transient" => Category::Transient,
-            "undetermined" | "" => Category::Undetermined,
-            _ => {
-                let n: u32 = t
-                    .strip_prefix('p')
-                    .and_then(|d| d.parse().ok())
-                    .filter(|&n| n >= 1)
-                    .ok_or_else(|| Error::input(format!("unknown verdict `{s}`")))?;
-                match n {
-                    1 => Category::P1,
-                    2 => Category::P2,
-                    3 => Category::P3,
-                    4 => Category::P4,
-                    _ => Category::P5Plus,
-                }
-            }
-        };
-        Ok(c)
+        let t = s.trim();
+        if t.is_empty() {
+            return Ok(Category::Undetermined);
+        }
+        Ok(Category::of(t.parse::<Verdict>()?))
+    }
+
+    /// The category of a verdict.
+    pub fn of(v: Verdict) -> Category {
+        match v {
+            Verdict::P(1) => Category::P1,
+            Verdict::P(2) => Category::P2,
+            Verdict::P(3) => Category::P3,
+            Verdict::P(4) => Category::P4,
+            Verdict::P(_) => Category::P5Plus,
+            Verdict::QuasiPeriodic => Category::QuasiPeriodic,
+            Verdict::Chaotic => Category::Chaotic,
+            Verdict::Transient => Category::Transient,
+            Verdict::Undetermined => Category::Undetermined,
+        }
     }
 
     /// Legend text.

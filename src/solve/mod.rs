@@ -15,7 +15,6 @@
 //! [`simulate`] drives either over a run and records chosen DOFs. Tangent dynamics (Lyapunov
 //! exponent, monodromy matrix) are in [`tangent`]; initial states in [`initial`].
 
-pub mod catalogue;
 pub mod exact;
 pub mod initial;
 pub mod modal;

@@ -1,6 +1,8 @@
 //! Shared builders of reference cases for the integration tests.
 #![allow(dead_code)]
 
+pub mod catalogue;
+
 use rotorfault::model::case::*;
 
 pub fn steel(rho: f64) -> MaterialSpec {

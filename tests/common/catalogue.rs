@@ -1,8 +1,10 @@
-//! Small reference systems shared by tests, benches and examples (independent of the FE model).
+//! Small reference systems shared by the tests and the solver benchmark (independent of the FE
+//! model), and the slow RK4 oracle of the propagators. Test code, outside the library's API:
+//! the benchmark includes this file by path.
 
-use super::PiecewiseSystem;
-use crate::fault::{Functional, Regime, SwitchingLaw};
 use faer::{c64, Mat};
+use rotorfault::fault::{Functional, Regime, SwitchingLaw};
+use rotorfault::solve::PiecewiseSystem;
 
 /// A chain of masses `m_i` linked by springs `k_i` (spring 0 ties mass 0 to ground), with
 /// Rayleigh damping `αM + βK`, a skew-symmetric "gyroscopic" damping `g` between consecutive
@@ -124,9 +126,23 @@ pub fn oscillator(
     }
 }
 
+/// The regime of one law at `(s, ṡ)`, found here without the library's `regime_at`: the
+/// number of thresholds below `s` (binary search), plus one for a threshold `s` sits exactly
+/// on while moving up (`ṡ ≥ 0`), the convention of `fault/law.rs`.
+fn oracle_regime(thresholds: &[f64], s: f64, sd: f64) -> usize {
+    let below = thresholds.partition_point(|&tau| tau < s);
+    let on = thresholds.get(below).is_some_and(|&tau| tau == s && sd >= 0.0);
+    below + usize::from(on)
+}
+
 /// Slow oracle: classical RK4 on the first-order form with fixed step `dt/substeps`, and event
 /// location by bisection on re-steps of the step fraction (to `1e-15` of the step). Returns the
-/// states `[u; v]` at `t0 + k·dt`, `k = 1..=n_samples`, and the number of switches. For tests.
+/// states `[u; v]` at `t0 + k·dt`, `k = 1..=n_samples`, and the number of switches.
+///
+/// It shares no code with the propagators: the right-hand side is written from the definition
+/// of a law (`fault/law.rs`: the connection exerts `f = −w (k_r s + c_r ṡ + f0_r)`), evaluated
+/// directly from `s = wᵀu` and `ṡ = wᵀv` at every stage (no regime matrices are assembled), and
+/// the regimes are picked by [`oracle_regime`] and tracked by the sign of the crossing.
 pub fn rk4_reference(
     sys: &PiecewiseSystem,
     x0: &[f64],
@@ -136,27 +152,45 @@ pub fn rk4_reference(
     n_samples: usize,
 ) -> (Vec<Vec<f64>>, usize) {
     use faer::linalg::solvers::DenseSolveCore;
-    let n = sys.n();
+    let n = sys.m.nrows();
     let minv = sys.m.partial_piv_lu().inverse();
-    let combos = sys.regime_combinations();
-    let mats: Vec<_> = combos.iter().map(|r| sys.regime_matrices(r)).collect();
-    let index = |r: &[usize]| combos.iter().position(|c| c == r).unwrap();
-    let field = |reg: usize, t: f64, x: &[f64], out: &mut [f64]| {
-        let (d, k, f) = &mats[reg];
+    let weights: Vec<Vec<f64>> = sys
+        .laws
+        .iter()
+        .map(|law| {
+            let mut w = vec![0.0; n];
+            for &(i, c) in &law.functional.terms {
+                w[i] += c;
+            }
+            w
+        })
+        .collect();
+    let dotw = |w: &[f64], u: &[f64]| -> f64 { w.iter().zip(u).map(|(a, b)| a * b).sum() };
+    let field = |regime: &[usize], t: f64, x: &[f64], out: &mut [f64]| {
+        let (u, v) = x.split_at(n);
         let (sn, cs) = (sys.omega * t).sin_cos();
-        let mut g = vec![0.0; n];
-        for i in 0..n {
-            g[i] = f[i] + sys.f_harmonic[i].re * cs - sys.f_harmonic[i].im * sn;
-            for j in 0..n {
-                g[i] -= k[(i, j)] * x[j] + d[(i, j)] * x[n + j];
+        let mut g: Vec<f64> = (0..n)
+            .map(|i| {
+                let mut gi = sys.f_const[i] + sys.f_harmonic[i].re * cs - sys.f_harmonic[i].im * sn;
+                for j in 0..n {
+                    gi -= sys.k[(i, j)] * u[j] + sys.d[(i, j)] * v[j];
+                }
+                gi
+            })
+            .collect();
+        for ((law, w), &r) in sys.laws.iter().zip(&weights).zip(regime) {
+            let reg = &law.regimes[r];
+            let force = reg.k * dotw(w, u) + reg.c * dotw(w, v) + reg.f0;
+            for (gi, wi) in g.iter_mut().zip(w) {
+                *gi -= wi * force;
             }
         }
         for i in 0..n {
-            out[i] = x[n + i];
+            out[i] = v[i];
             out[n + i] = (0..n).map(|j| minv[(i, j)] * g[j]).sum();
         }
     };
-    let rk4 = |reg: usize, t: f64, x: &[f64], h: f64| -> Vec<f64> {
+    let rk4 = |reg: &[usize], t: f64, x: &[f64], h: f64| -> Vec<f64> {
         let m = x.len();
         let (mut k1, mut k2, mut k3, mut k4) =
             (vec![0.0; m], vec![0.0; m], vec![0.0; m], vec![0.0; m]);
@@ -173,8 +207,8 @@ pub fn rk4_reference(
     };
     // Which law leaves its band (first one found) and in which direction.
     let leaves = |reg: &[usize], x: &[f64]| -> Option<(usize, bool)> {
-        for (l, law) in sys.laws.iter().enumerate() {
-            let s = law.functional.eval(&x[..n]);
+        for (l, (law, w)) in sys.laws.iter().zip(&weights).enumerate() {
+            let s = dotw(w, &x[..n]);
             let r = reg[l];
             if r > 0 && s < law.thresholds[r - 1] {
                 return Some((l, false));
@@ -185,7 +219,12 @@ pub fn rk4_reference(
         }
         None
     };
-    let mut regime = sys.regime_at(&x0[..n], &x0[n..]);
+    let mut regime: Vec<usize> = sys
+        .laws
+        .iter()
+        .zip(&weights)
+        .map(|(law, w)| oracle_regime(&law.thresholds, dotw(w, &x0[..n]), dotw(w, &x0[n..])))
+        .collect();
     let mut x = x0.to_vec();
     let mut t = t0;
     let mut out = Vec::with_capacity(n_samples);
@@ -195,19 +234,18 @@ pub fn rk4_reference(
         let t_end = t0 + k as f64 * dt;
         while t_end - t > 1e-14 * dt {
             let hs = h.min(t_end - t);
-            let reg = index(&regime);
-            let y = rk4(reg, t, &x, hs);
+            let y = rk4(&regime, t, &x, hs);
             if let Some((l, up)) = leaves(&regime, &y) {
                 let (mut lo, mut hi) = (0.0, hs);
                 while hi - lo > 1e-15 * hs.max(1e-300) && hi - lo > 1e-18 {
                     let mid = 0.5 * (lo + hi);
-                    if leaves(&regime, &rk4(reg, t, &x, mid)).is_some() {
+                    if leaves(&regime, &rk4(&regime, t, &x, mid)).is_some() {
                         hi = mid;
                     } else {
                         lo = mid;
                     }
                 }
-                x = rk4(reg, t, &x, hi);
+                x = rk4(&regime, t, &x, hi);
                 t += hi;
                 if up {
                     regime[l] += 1;
