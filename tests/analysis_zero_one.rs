@@ -1,7 +1,8 @@
 //! The 0–1 test: K ≈ 0 for periodic and quasi-periodic sequences, K ≈ 1 for chaotic maps.
 
 use rotorfault::analysis::zero_one::{
-    frequencies, mean_square_displacement, zero_one_test, SplitMix64, MIN_SAMPLES, N_C,
+    frequencies, mean_square_displacement, zero_one_test, zero_one_test_scaled, SplitMix64,
+    MIN_SAMPLES, N_C, SEED,
 };
 use std::f64::consts::PI;
 
@@ -47,7 +48,20 @@ fn splitmix64_matches_reference_stream() {
 fn frequencies_are_deterministic_and_in_range() {
     let c = frequencies();
     assert_eq!(c.len(), N_C);
-    assert_eq!(c, frequencies());
+    // Independently: splitmix64 (Vigna's reference algorithm, written out here) seeded with
+    // SEED, 53-bit uniforms mapped to (π/5, 4π/5).
+    let mut state = SEED;
+    let mut next = || {
+        state = state.wrapping_add(0x9e3779b97f4a7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
+        z ^ (z >> 31)
+    };
+    for (k, &ck) in c.iter().enumerate() {
+        let u = (next() >> 11) as f64 / 9_007_199_254_740_992.0;
+        assert_eq!(ck, PI / 5.0 + 0.6 * PI * u, "c[{k}]");
+    }
     assert!(c.iter().all(|&c| c > PI / 5.0 && c < 4.0 * PI / 5.0));
     // Spread over the interval, not clumped.
     let lo = c.iter().filter(|&&c| c < PI / 2.0).count();
@@ -62,7 +76,8 @@ fn logistic_chaos_gives_k_near_one() {
             "logistic r = {r}: K = {:.4} quartiles {:?}",
             z.k, z.k_quartiles
         );
-        assert!(z.k > 0.9, "r = {r}: K = {}", z.k);
+        // Measured 0.998 and 0.997 (docs/validation.md); 1 − 3x the shortfall.
+        assert!(z.k > 0.99, "r = {r}: K = {}", z.k);
     }
 }
 
@@ -71,7 +86,8 @@ fn henon_chaos_gives_k_near_one() {
     let x: Vec<f64> = henon(3000).iter().map(|p| p[0]).collect();
     let z = zero_one_test(&x).unwrap();
     println!("Hénon: K = {:.4}", z.k);
-    assert!(z.k > 0.9, "K = {}", z.k);
+    // Measured 0.997; 1 − 3x the shortfall.
+    assert!(z.k > 0.99, "K = {}", z.k);
 }
 
 #[test]
@@ -81,7 +97,8 @@ fn logistic_period_four_gives_k_near_zero() {
     assert!((x[100] - x[104]).abs() < 1e-12 && (x[100] - x[102]).abs() > 0.01);
     let z = zero_one_test(&x).unwrap();
     println!("logistic r = 3.5: K = {:.4}", z.k);
-    assert!(z.k < 0.1, "K = {}", z.k);
+    // Regular sequences measured |K| ≤ 0.011 (docs/validation.md); 3x.
+    assert!(z.k.abs() < 0.035, "K = {}", z.k);
 }
 
 #[test]
@@ -94,7 +111,8 @@ fn periodic_sequence_gives_k_near_zero() {
         .collect();
     let z = zero_one_test(&x).unwrap();
     println!("P5: K = {:.4}", z.k);
-    assert!(z.k < 0.1, "K = {}", z.k);
+    // Regular sequences measured |K| ≤ 0.011 (docs/validation.md); 3x.
+    assert!(z.k.abs() < 0.035, "K = {}", z.k);
 }
 
 #[test]
@@ -109,7 +127,8 @@ fn quasi_periodic_sequence_gives_k_near_zero() {
         .collect();
     let z = zero_one_test(&x).unwrap();
     println!("quasi-periodic: K = {:.4}", z.k);
-    assert!(z.k < 0.1, "K = {}", z.k);
+    // Regular sequences measured |K| ≤ 0.011 (docs/validation.md); 3x.
+    assert!(z.k.abs() < 0.035, "K = {}", z.k);
 }
 
 #[test]
@@ -128,10 +147,39 @@ fn constant_sequence_is_regular() {
     assert_eq!(z.k, 0.0);
 }
 
+/// The frequencies are evaluated in parallel: one thread and two give the same bits.
 #[test]
-fn result_is_deterministic() {
+fn result_does_not_depend_on_the_thread_count() {
     let x = logistic(3.9, 1500);
-    assert_eq!(zero_one_test(&x), zero_one_test(&x));
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| zero_one_test(&x))
+    };
+    let (a, b) = (on(1), on(2));
+    assert!(a.is_some());
+    assert_eq!(a, b);
+}
+
+/// A P1 section seen through a coordinate whose mean is near zero: the spread is round-off of
+/// the orbit (1e-11 of its size), far below the orbit but not below |mean|. Judged against the
+/// orbit size it is constant (K = 0); judged against the samples themselves it is not.
+#[test]
+fn constant_is_judged_against_the_orbit_size() {
+    let size = 1e-5;
+    let mut rng = SplitMix64::new(7);
+    let phi: Vec<f64> = (0..1200)
+        .map(|_| 3e-9 + 1e-16 * (rng.next_f64() - 0.5))
+        .collect();
+    let z = zero_one_test_scaled(&phi, size).unwrap();
+    assert!(z.constant && z.k == 0.0, "{z:?}");
+    let raw = zero_one_test(&phi).unwrap();
+    assert!(!raw.constant, "{raw:?}");
+    // A real motion of the same observable, 1e-3 of the orbit, is not constant.
+    let moving: Vec<f64> = (0..1200).map(|k| 1e-8 * (0.9 * k as f64).cos()).collect();
+    assert!(!zero_one_test_scaled(&moving, size).unwrap().constant);
 }
 
 /// The oracle: the direct O(N · n_cut) sum of the mean-square displacement.

@@ -29,8 +29,14 @@ fn critical_json_has_the_seed_speeds() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let c = v["critical_speeds_rpm"].as_array().unwrap();
     // The calibrated values (tests/seed_rig.rs measures −5.0e-4 and −7.0e-4); 3x.
-    assert!((c[0].as_f64().unwrap() / 1680.0 - 1.0).abs() < 1.5e-3, "{c:?}");
-    assert!((c[1].as_f64().unwrap() / 6450.0 - 1.0).abs() < 2.1e-3, "{c:?}");
+    assert!(
+        (c[0].as_f64().unwrap() / 1680.0 - 1.0).abs() < 1.5e-3,
+        "{c:?}"
+    );
+    assert!(
+        (c[1].as_f64().unwrap() / 6450.0 - 1.0).abs() < 2.1e-3,
+        "{c:?}"
+    );
 }
 
 #[test]
@@ -386,6 +392,7 @@ fn continue_on_a_small_rotor_through_folds_and_period_doublings() {
     // The branch: from START to STOP exactly, ordered by arclength, converged.
     assert_eq!(v["method"], "arclength");
     assert_eq!(v["stop"], "End");
+    assert_eq!(v["failed"], false);
     let f = |p: &serde_json::Value, k: &str| p[k].as_f64().unwrap();
     assert_eq!(f(&pts[0], "p"), 2e5);
     assert_eq!(f(pts.last().unwrap(), "p"), 1.25e5);
@@ -411,6 +418,9 @@ fn continue_on_a_small_rotor_through_folds_and_period_doublings() {
     );
     for b in bifs {
         assert_eq!(b["located"], true);
+        // Smooth crossings (μ = ±1.0000), told apart from border collisions.
+        assert_eq!(b["border_collision"], false, "{b}");
+        assert!(!b["description"].as_str().unwrap().contains("NOT LOCATED"));
         let mu = b["multiplier"][0].as_f64().unwrap();
         let fold = b["kind"] == "cyclic-fold";
         assert_eq!(b["turning_point"], fold);
@@ -439,5 +449,7 @@ fn continue_on_a_small_rotor_through_folds_and_period_doublings() {
     let b = &nat["bifurcations"][0];
     assert_eq!(b["kind"], "period-doubling");
     println!("period doubling: arclength {pd1}, natural {}", f(b, "p"));
+    // Measured 0.01 N/m apart (174 082.16 and 174 082.17); 3x the sum of the two bracket
+    // tolerances (range · 10⁻⁶ = 0.075 N/m each) would be 0.45: the bracket bounds it.
     assert!((f(b, "p") - pd1).abs() < 0.15);
 }

@@ -27,13 +27,13 @@
 
 mod common;
 
+use common::catalogue::oscillator;
 use rotorfault::analysis::continuation::{
     continue_branch, Branch, ContinuationMethod, ContinuationOptions, StopReason,
 };
 use rotorfault::analysis::floquet::Bifurcation;
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use common::catalogue::oscillator;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

@@ -9,6 +9,9 @@ use rotorfault::model::{Case, LinearSupport, Model};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
+/// Campbell's 1X crossing against bisection on the full model (r/min).
+const CAMPBELL_TOL: f64 = 3.5e-8;
+
 /// Largest relative eigenvalue and shape differences of the lowest `k` resonant modes.
 fn compare(truncated: &Modal, full: &Modal, k: usize, check_whirl: bool) -> (f64, f64) {
     assert_eq!(truncated.modes.len(), k);
@@ -132,5 +135,92 @@ fn campbell_from_rest_labels_the_planar_modes_by_continuity() {
         assert_eq!(forward, 4, "{n} r/min: {w:?}");
     }
     assert_eq!(c.critical_speeds_rpm.len(), 1);
-    assert!((c.critical_speeds_rpm[0] - 1679.18).abs() < 0.01);
+    // Independently of the Campbell tracking: bisection on the full model's lowest forward
+    // mode for ω_forward(Ω) = Ω.
+    let full = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+    let gap = |n: f64| {
+        let w = n * RPM;
+        let m = full.modal(w, Extent::Lowest(8)).unwrap();
+        let f = m.modes.iter().find(|m| m.whirl == Whirl::Forward).unwrap();
+        f.eigenvalue.im - w
+    };
+    let (mut lo, mut hi) = (1500.0, 1900.0);
+    assert!(gap(lo) > 0.0 && gap(hi) < 0.0);
+    while hi - lo > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        if gap(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let crossing = 0.5 * (lo + hi);
+    let d = c.critical_speeds_rpm[0] - crossing;
+    eprintln!(
+        "Campbell 1X crossing {} r/min, bisection {crossing}: {d:e}",
+        c.critical_speeds_rpm[0]
+    );
+    // Measured 1.1e-8 r/min (2026-12-15); 3x.
+    assert!(d.abs() < CAMPBELL_TOL, "{d:e}");
+}
+
+/// The truncation's certificate against the truth: for truncations keeping 3 to 8 modes, at
+/// rest and at speed, the estimated eigenvalue shift `|δλ|` of each listed mode (what
+/// `ModalBasis::modal` accepts or refuses on) against its actual distance from the full
+/// model's eigenvalue.
+///
+/// Measured (2026-12-15): below ~1e-10 |λ| the "error" is the two eigensolvers' round-off
+/// (1e-9 to 6e-9 rad/s at 28 Hz whatever is kept) and the estimate cannot see it; above, the
+/// estimate is low by a factor 1.7–2.2 (m = 3, 4 at 6450 r/min). Checked: (a) above the floor
+/// the error is within 3x that factor of the estimate; (b) every mode the certificate would
+/// accept (`|δλ| ≤ 1e-9 |λ|`) is within the documented 1e-8 |λ| of the full model (worst
+/// measured 1.8e-10).
+#[test]
+fn truncation_certificate_bounds_the_true_error() {
+    let model = Model::from_case(&seed_case()).unwrap();
+    let full = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+    let (mut worst_ratio, mut worst_accepted): (f64, f64) = (0.0, 0.0);
+    let mut above_floor = 0;
+    for m in [3, 4, 5, 6, 8] {
+        let mut b = ModalBasis::new(&model, LinearSupport::Contact).unwrap();
+        b.truncated_to(m).unwrap();
+        for n in [0.0, 1680.0, 6450.0] {
+            let w = n * RPM;
+            let (t, est) = b
+                .truncated_with_estimates(w, Extent::Lowest(2))
+                .unwrap()
+                .expect("a truncation that holds the lowest two modes");
+            let f = full.modal(w, Extent::Lowest(2)).unwrap();
+            for ((a, &e), r) in t.modes.iter().zip(&est).zip(&f.modes) {
+                let lam = r.eigenvalue.norm();
+                let err = (a.eigenvalue - r.eigenvalue).norm();
+                eprintln!(
+                    "m = {m}, {n} r/min, {:.1} Hz: error {:.2e}, estimate {:.2e} (relative)",
+                    r.frequency_hz,
+                    err / lam,
+                    e / lam
+                );
+                assert!(e.is_finite() && e >= 0.0);
+                if err > 1e-10 * lam {
+                    worst_ratio = worst_ratio.max(err / e);
+                    above_floor += 1;
+                }
+                if e <= 1e-9 * lam {
+                    worst_accepted = worst_accepted.max(err / lam);
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{above_floor} modes above the floor, worst error / estimate {worst_ratio:.3}; worst \
+         accepted error {worst_accepted:.2e}"
+    );
+    assert!(above_floor >= 4, "{above_floor}");
+    // (a) Measured 2.17; 3x.
+    assert!(worst_ratio <= 6.5, "worst error / estimate {worst_ratio}");
+    // (b) The guarantee of TRUNCATION_TOL's doc (src/linear/modal.rs).
+    assert!(
+        worst_accepted <= 1e-8,
+        "worst accepted error {worst_accepted:e}"
+    );
 }

@@ -56,11 +56,7 @@ fn assembled_modes_have_the_rayleigh_damping_ratio_of_eq7() {
     });
     let damped = pair_frequencies(&Model::from_case(&case).unwrap());
     let xi3 = 0.04 * (w1 * w2 / w3 + w3) / (w1 + w2);
-    let e = [
-        damped[0].1 - 0.04,
-        damped[1].1 - 0.04,
-        damped[2].1 - xi3,
-    ];
+    let e = [damped[0].1 - 0.04, damped[1].1 - 0.04, damped[2].1 - xi3];
     eprintln!(
         "ξ of the first three pairs {:?} (ξ3 expected {xi3}); errors {e:?}",
         &damped[..3]

@@ -7,12 +7,12 @@
 
 mod common;
 
+use common::catalogue::{oscillator, ChainSpec};
 use rotorfault::analysis::continuation::{
     continue_branch, ContinuationMethod, ContinuationOptions, StopReason,
 };
 use rotorfault::analysis::shooting::{shoot, Shooter, ShootingFailure, ShootingOptions};
 use rotorfault::fault::Regime;
-use common::catalogue::{oscillator, ChainSpec};
 use rotorfault::solve::*;
 use rotorfault::Error;
 use std::f64::consts::PI;
@@ -79,7 +79,8 @@ fn lyapunov_equals_log_floquet_over_period() {
     // doubling, and the 3-DOF chain of the catalogue with its bilinear contact.
     let sys = bilinear(2.0);
     let (f, l) = compare(&sys, 1, &[-0.3, 0.0]);
-    assert!((l - f).abs() < 0.03 * f.abs());
+    // Measured 1.5e-3 relative (2026-12-15); 3x.
+    assert!((l - f).abs() < 4.5e-3 * f.abs(), "{l} vs {f}");
 
     let omega = 2.36;
     let sys = bilinear(omega);
@@ -99,7 +100,8 @@ fn lyapunov_equals_log_floquet_over_period() {
     )
     .unwrap();
     let (f, l) = compare(&sys, 2, &tr.final_state);
-    assert!((l - f).abs() < 0.03 * f.abs());
+    // Measured 1.9e-4 relative (2026-12-15); 3x.
+    assert!((l - f).abs() < 6e-4 * f.abs(), "{l} vs {f}");
 
     // The chain from the end of a 300-period time run (Newton from rest stalls on it: the
     // switching sequence differs far from the orbit).
@@ -119,7 +121,8 @@ fn lyapunov_equals_log_floquet_over_period() {
     )
     .unwrap();
     let (f, l) = compare(&sys, 1, &tr.final_state);
-    assert!((l - f).abs() < 0.03 * f.abs());
+    // Measured 2.7e-3 relative (2026-12-15); 3x.
+    assert!((l - f).abs() < 8e-3 * f.abs(), "{l} vs {f}");
 }
 
 #[test]

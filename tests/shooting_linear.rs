@@ -4,11 +4,11 @@
 
 mod common;
 
+use common::catalogue::ChainSpec;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use common::catalogue::ChainSpec;
 use rotorfault::solve::PiecewiseSystem;
 use std::f64::consts::PI;
 

@@ -19,6 +19,7 @@
 
 mod common;
 
+use common::catalogue::{oscillator, rk4_reference};
 use rotorfault::analysis::continuation::{
     continue_branch, ContinuationMethod, ContinuationOptions,
 };
@@ -26,7 +27,6 @@ use rotorfault::analysis::floquet::Bifurcation;
 use rotorfault::analysis::poincare::{self, PoincareOptions};
 use rotorfault::analysis::shooting::{shoot, ShootingOptions};
 use rotorfault::fault::Regime;
-use common::catalogue::{oscillator, rk4_reference};
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

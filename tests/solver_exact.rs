@@ -2,9 +2,9 @@
 
 mod common;
 
+use common::catalogue::{oscillator, rk4_reference, ChainSpec};
 use faer::{c64, Mat};
 use rotorfault::fault::Regime;
-use common::catalogue::{oscillator, rk4_reference, ChainSpec};
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 

@@ -2,9 +2,9 @@
 
 mod common;
 
+use common::catalogue::ChainSpec;
 use faer::Mat;
 use rotorfault::fault::Regime;
-use common::catalogue::ChainSpec;
 use rotorfault::solve::*;
 use std::f64::consts::PI;
 
@@ -70,7 +70,8 @@ fn lyapunov_of_linear_system_is_largest_real_part() {
         "Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
         ly.per_s, ly.per_period
     );
-    assert!(rel < 0.03);
+    // Measured 1.6e-3 (2026-12-15); 3x.
+    assert!(rel < 5e-3, "{rel:e}");
     let period = 2.0 * PI / sys.omega;
     assert!((ly.per_period - ly.per_s * period).abs() < 1e-12);
 }
@@ -87,7 +88,8 @@ fn monodromy_of_linear_system_is_matrix_exponential() {
     let diff = (&mono.phi - &reference).norm_max() / reference.norm_max();
     println!("monodromy vs expm over 2 periods: {diff:.3e}");
     // (Both regimes are identical here: switches may occur but change nothing.)
-    assert!(diff < 1e-10);
+    // Measured 4.7e-11 (docs/validation.md, 2026-12-15); 3x.
+    assert!(diff < 1.5e-10, "{diff:e}");
 }
 
 /// With switching, the monodromy (propagators and saltation matrices) equals central finite
@@ -124,7 +126,8 @@ fn monodromy_with_switching_matches_finite_differences() {
         }
     }
     println!("monodromy vs central differences: {worst:.3e}");
-    assert!(worst < 1e-5);
+    // Measured 7e-8 (the O(ε²) truncation and round-off of the differences; 2026-12-15); 3x.
+    assert!(worst < 2.1e-7, "{worst:e}");
 }
 
 #[test]

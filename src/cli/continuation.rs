@@ -115,6 +115,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         .map(|b| {
             json!({"p": b.p, "s": b.s, "bracket": [b.bracket.0, b.bracket.1],
                    "s_bracket": [b.s_bracket.0, b.s_bracket.1], "located": b.located,
+                   "border_collision": b.border_collision, "description": b.describe(),
                    "kind": b.kind, "turning_point": b.turning_point,
                    "multiplier": [b.multiplier.re, b.multiplier.im],
                    "stable_before": b.stable_before, "stable_after": b.stable_after})
@@ -130,7 +131,8 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         .collect();
     let report = json!({"param": path, "periods": a.periods, "method": a.method, "node": node,
                         "points": pts, "bifurcations": bifs, "segments": segs,
-                        "stop": format!("{:?}", branch.stop)});
+                        "stop": branch.stop.name(), "stop_reason": branch.stop.describe(),
+                        "failed": branch.stop.is_failure()});
     if let Some(out) = out {
         let col = |f: &dyn Fn(&BranchPoint) -> f64| branch.points.iter().map(f).collect();
         out.csv(
@@ -160,11 +162,11 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         );
     } else {
         println!(
-            "P{} branch over {path} ({}): {} points, stop {:?}",
+            "P{} branch over {path} ({}): {} points; {}",
             a.periods,
             a.method,
             branch.points.len(),
-            branch.stop
+            branch.stop.describe()
         );
         for s in branch.segments() {
             println!(
@@ -177,30 +179,34 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             );
         }
         for b in &branch.bifurcations {
-            println!(
-                "  {:?}{} at {} (multiplier {:.4}{:+.4}i)",
-                b.kind,
-                if b.turning_point {
-                    " (turning point)"
-                } else {
-                    ""
-                },
-                b.p,
-                b.multiplier.re,
-                b.multiplier.im
-            );
+            println!("  {}", b.describe());
         }
+    }
+    if branch.stop.is_failure() {
+        // The branch so far is written and printed; the run itself did not finish.
+        return Err(CliError {
+            code: 1,
+            message: format!(
+                "continue: the P{} branch over {path} did not reach {p1}: {}",
+                a.periods,
+                branch.stop.describe()
+            ),
+        });
     }
     Ok(())
 }
 
-/// Short marker label of a bifurcation.
-fn label(b: &BranchBifurcation) -> &'static str {
-    match b.kind {
+/// Short marker label of a bifurcation: `fold`, `PD`, `NS`; `BC→PD` for a border collision
+/// landing as a period doubling; a trailing `?` when it is only bracketed, not located.
+fn label(b: &BranchBifurcation) -> String {
+    let kind = match b.kind {
         Bifurcation::CyclicFold => "fold",
         Bifurcation::PeriodDoubling => "PD",
         Bifurcation::NeimarkSacker => "NS",
-    }
+    };
+    let bc = if b.border_collision { "BC→" } else { "" };
+    let q = if b.located { "" } else { "?" };
+    format!("{bc}{kind}{q}")
 }
 
 /// The vertical amplitude at `node` (DOF `dof`) and the largest |μ| (log axis) against the
@@ -269,7 +275,7 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
         .iter()
         .map(|b| VMarker {
             x: b.p,
-            label: label(b).into(),
+            label: label(b),
         })
         .collect();
     lp

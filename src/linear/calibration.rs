@@ -53,4 +53,3 @@ fn resolve_rayleigh(case: &Case, model: &Model) -> Result<Rayleigh> {
         fitted: None,
     })
 }
-

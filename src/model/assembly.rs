@@ -139,7 +139,10 @@ impl Model {
     /// The case should have been validated ([`crate::model::load`]); this still refuses what it
     /// cannot build, without panicking. [`Model::from_case`] (in [`crate::linear`], since it may
     /// need the model's critical speeds) resolves the case's `[damping]` and calls this.
-    pub fn with_rayleigh(case: &Case, rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>) -> Result<Model> {
+    pub fn with_rayleigh(
+        case: &Case,
+        rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>,
+    ) -> Result<Model> {
         let mut model = assemble(case)?;
         model.rayleigh = rayleigh(&model)?;
         model.c_rayleigh = rayleigh_matrix(&model, model.rayleigh.alpha, model.rayleigh.beta);

@@ -131,7 +131,9 @@ pub fn oscillator(
 /// on while moving up (`ṡ ≥ 0`), the convention of `fault/law.rs`.
 fn oracle_regime(thresholds: &[f64], s: f64, sd: f64) -> usize {
     let below = thresholds.partition_point(|&tau| tau < s);
-    let on = thresholds.get(below).is_some_and(|&tau| tau == s && sd >= 0.0);
+    let on = thresholds
+        .get(below)
+        .is_some_and(|&tau| tau == s && sd >= 0.0);
     below + usize::from(on)
 }
 

@@ -140,16 +140,29 @@
 //!   cyclic fold (without a turn in `p`: a branch point or a non-smooth jump), `−1` period
 //!   doubling, complex pair Neimark–Sacker.
 
-use super::floquet::{classify_multipliers, Bifurcation, FloquetOptions};
-use super::shooting::{Eval, Shooter, Shooting, ShootingFailure, ShootingOptions};
+/// `Ok(v)` → `v`; a failed attempt returns it from the enclosing function (`Ok(Err(m))`).
+macro_rules! attempt {
+    ($e:expr) => {
+        match $e? {
+            Ok(v) => v,
+            Err(m) => return Ok(Err(m)),
+        }
+    };
+}
+
+mod corrector;
+mod locate;
+mod output;
+
+pub use output::{BranchPiece, BranchSegment};
+
+use super::floquet::Bifurcation;
+use super::shooting::{Shooter, Shooting, ShootingFailure, ShootingOptions};
 use crate::error::{Error, Result};
 use crate::solve::PiecewiseSystem;
-use faer::linalg::solvers::Solve;
-use faer::{c64, Mat};
-
-/// Largest move (in `z`) of the natural-shooting polish of a corrected point: farther, the
-/// polish slid along the branch (next to a fold) and the corrector's point is kept.
-const POLISH_MOVE: f64 = 1e-6;
+use corrector::{dot, norm, sub, Chord, Corrected, Ctx, Node, Tangent};
+use faer::c64;
+use locate::{locate_arc, locate_natural};
 
 /// How the branch is parametrised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -324,6 +337,12 @@ pub struct BranchBifurcation {
     /// The bracket is narrower than [`ContinuationOptions::locate_tol`] (false if shooting
     /// failed during the bisection; the bracket is then the last one reached).
     pub located: bool,
+    /// A non-smooth (border-collision) bifurcation: in a located bracket the crossing
+    /// multiplier stays farther than 0.05 from the unit circle (from +1 at a turning point),
+    /// or the orbits at the two ends switch a different number of times per period — the
+    /// multipliers jumped across the circle as a switch appeared or vanished, so `kind` only
+    /// says where the jump landed. False for a smooth crossing and for an unlocated bracket.
+    pub border_collision: bool,
     /// Type of the crossing.
     pub kind: Bifurcation,
     /// `p` turns back here (`dp/ds` changes sign): a fold found by the tangent.
@@ -336,6 +355,97 @@ pub struct BranchBifurcation {
     pub stable_after: bool,
     /// The orbit at the bracket end nearest the critical point on the unstable side.
     pub orbit: BranchPoint,
+}
+
+impl BranchBifurcation {
+    /// The name of its type: "cyclic fold", "period doubling", "Neimark–Sacker".
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            Bifurcation::CyclicFold => "cyclic fold",
+            Bifurcation::PeriodDoubling => "period doubling",
+            Bifurcation::NeimarkSacker => "Neimark–Sacker",
+        }
+    }
+
+    /// One line for people: its type, smooth or border collision, located or only bracketed,
+    /// where, and the crossing multiplier.
+    pub fn describe(&self) -> String {
+        let what = match (self.turning_point, self.border_collision) {
+            (true, false) => format!("{} (turning point)", self.kind_name()),
+            (true, true) => format!(
+                "non-smooth {} (turning point at a corner)",
+                self.kind_name()
+            ),
+            (false, false) => self.kind_name().to_string(),
+            (false, true) => format!(
+                "border collision (multipliers jump across the unit circle, landing as a {})",
+                self.kind_name()
+            ),
+        };
+        let place = if self.located {
+            format!("at {}", self.p)
+        } else {
+            format!(
+                "NOT LOCATED: somewhere in [{}, {}] (shooting failed while bisecting)",
+                self.bracket.0, self.bracket.1
+            )
+        };
+        format!(
+            "{what} {place}, multiplier {:.4}{:+.4}i (|μ| = {:.4})",
+            self.multiplier.re,
+            self.multiplier.im,
+            self.multiplier.norm()
+        )
+    }
+}
+
+impl StopReason {
+    /// The run did not end as asked (a failed step or start).
+    pub fn is_failure(&self) -> bool {
+        matches!(self, StopReason::Failed { .. } | StopReason::StartFailed(_))
+    }
+
+    /// The variant's name: `End`, `MaxPoints`, `Failed`, `LeftRange`, `StartFailed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StopReason::End => "End",
+            StopReason::MaxPoints => "MaxPoints",
+            StopReason::Failed { .. } => "Failed",
+            StopReason::LeftRange { .. } => "LeftRange",
+            StopReason::StartFailed(_) => "StartFailed",
+        }
+    }
+
+    /// One sentence for people.
+    pub fn describe(&self) -> String {
+        match self {
+            StopReason::End => "reached the end of the range".into(),
+            StopReason::MaxPoints => "stopped after the maximum number of points".into(),
+            StopReason::Failed {
+                p_last,
+                reason,
+                near_fold,
+            } => format!(
+                "FAILED after p = {p_last}: the step fell below its minimum ({}){}",
+                if reason.is_empty() {
+                    "no reason recorded"
+                } else {
+                    reason
+                },
+                if *near_fold {
+                    "; the leading multiplier is near +1, a cyclic fold: try --method arclength"
+                } else {
+                    ""
+                }
+            ),
+            StopReason::LeftRange { p_last } => {
+                format!("the branch turned back and left the range at p = {p_last}")
+            }
+            StopReason::StartFailed(f) => {
+                format!("FAILED at the start: shooting did not converge ({f})")
+            }
+        }
+    }
 }
 
 /// Why the continuation stopped.
@@ -374,523 +484,6 @@ pub struct Branch {
     pub bifurcations: Vec<BranchBifurcation>,
     /// Why it stopped.
     pub stop: StopReason,
-}
-
-/// A stretch of the branch with one stability.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BranchSegment {
-    /// Parameter at its ends (not the extent: past a fold `p` runs back inside a segment).
-    pub p_from: f64,
-    pub p_to: f64,
-    /// Arclength at its ends.
-    pub s_from: f64,
-    pub s_to: f64,
-    pub stable: bool,
-}
-
-/// The points of one [`BranchSegment`], for drawing.
-#[derive(Debug, Clone)]
-pub struct BranchPiece {
-    pub stable: bool,
-    /// The segment's points in order, each end closed by the orbit of the bifurcation there.
-    pub points: Vec<BranchPoint>,
-}
-
-impl Branch {
-    /// Stable and unstable parts, split at the located bifurcations where stability changes
-    /// (matched by arclength; at a point's own arclength where stability changed without a
-    /// located bifurcation).
-    pub fn segments(&self) -> Vec<BranchSegment> {
-        let mut out: Vec<BranchSegment> = Vec::new();
-        let mut split = self.splits().into_iter().peekable();
-        for (i, w) in self.points.windows(2).enumerate() {
-            let (a, b) = (&w[0], &w[1]);
-            if out.is_empty() {
-                out.push(BranchSegment {
-                    p_from: a.p,
-                    p_to: a.p,
-                    s_from: a.s,
-                    s_to: a.s,
-                    stable: a.stable,
-                });
-            }
-            if a.stable != b.stable {
-                let found = match split.peek() {
-                    Some(&(k, bb)) if k == i => {
-                        split.next();
-                        bb
-                    }
-                    _ => None,
-                };
-                let (pc, sc) = found.map_or((b.p, b.s), |bb| (bb.p, bb.s));
-                let last = out.last_mut().expect("non-empty");
-                last.p_to = pc;
-                last.s_to = sc;
-                out.push(BranchSegment {
-                    p_from: pc,
-                    p_to: b.p,
-                    s_from: sc,
-                    s_to: b.s,
-                    stable: b.stable,
-                });
-            } else {
-                let last = out.last_mut().expect("non-empty");
-                last.p_to = b.p;
-                last.s_to = b.s;
-            }
-        }
-        if out.is_empty() {
-            if let Some(a) = self.points.first() {
-                out.push(BranchSegment {
-                    p_from: a.p,
-                    p_to: a.p,
-                    s_from: a.s,
-                    s_to: a.s,
-                    stable: a.stable,
-                });
-            }
-        }
-        out
-    }
-
-    /// The points of each segment ([`Branch::segments`]), the bifurcation orbit closing each
-    /// split so that consecutive pieces meet.
-    pub fn pieces(&self) -> Vec<BranchPiece> {
-        let mut out: Vec<BranchPiece> = Vec::new();
-        let splits = self.splits();
-        let mut split = splits.iter().peekable();
-        for (i, p) in self.points.iter().enumerate() {
-            match out.last_mut() {
-                Some(last) if last.stable == p.stable => last.points.push(p.clone()),
-                Some(last) => {
-                    let found = match split.peek() {
-                        Some(&&(k, bb)) if k + 1 == i => {
-                            split.next();
-                            bb
-                        }
-                        _ => None,
-                    };
-                    let joint = found.map_or_else(|| p.clone(), |bb| bb.orbit.clone());
-                    last.points.push(joint.clone());
-                    let mut pts = vec![joint];
-                    if pts[0].s != p.s {
-                        pts.push(p.clone());
-                    }
-                    out.push(BranchPiece {
-                        stable: p.stable,
-                        points: pts,
-                    });
-                }
-                None => out.push(BranchPiece {
-                    stable: p.stable,
-                    points: vec![p.clone()],
-                }),
-            }
-        }
-        out
-    }
-
-    /// For every window `(i, i+1)` with a change of stability, the located bifurcation with the
-    /// same stability change inside it (by arclength), if any.
-    fn splits(&self) -> Vec<(usize, Option<&BranchBifurcation>)> {
-        let mut out = Vec::new();
-        for (i, w) in self.points.windows(2).enumerate() {
-            let (a, b) = (&w[0], &w[1]);
-            if a.stable != b.stable {
-                let bb = self.bifurcations.iter().find(|bb| {
-                    bb.stable_before == a.stable
-                        && bb.stable_after == b.stable
-                        && bb.s >= a.s
-                        && bb.s <= b.s
-                });
-                out.push((i, bb));
-            }
-        }
-        out
-    }
-}
-
-impl BranchPoint {
-    /// The branch runs towards `p_end` here: `dp/ds` has the sign of `p_end − p_start`
-    /// (`dir`). Always true for the natural-parameter method.
-    pub fn runs_forward(&self, dir: f64) -> bool {
-        self.dp_ds.is_nan() || self.dp_ds * dir > 0.0
-    }
-}
-
-/// Outcome of a numerical attempt that may fail without being an error (no convergence, a
-/// family value out of its range): the reason.
-type Attempt<T> = std::result::Result<T, String>;
-
-/// Input and numerical errors become a failed attempt; I/O errors stay errors.
-fn soft<T>(r: Result<T>) -> Result<Attempt<T>> {
-    match r {
-        Ok(v) => Ok(Ok(v)),
-        Err(Error::Input(m)) | Err(Error::Numerical(m)) => Ok(Err(m)),
-        Err(e) => Err(e),
-    }
-}
-
-macro_rules! attempt {
-    ($e:expr) => {
-        match $e? {
-            Ok(v) => v,
-            Err(m) => return Ok(Err(m)),
-        }
-    };
-}
-
-/// The diagonal scaling `D` of `y = (x, p)` at one orbit (module documentation).
-#[derive(Debug, Clone)]
-struct Scale {
-    d: Vec<f64>,
-}
-
-impl Scale {
-    fn at(pt: &BranchPoint, abs_scale: f64, p_scale: f64) -> Self {
-        let n = pt.state.len() / 2;
-        let x = pt.amplitude.max(1e-3 * pt.size).max(abs_scale);
-        let mut d = vec![x; 2 * n + 1];
-        for di in &mut d[n..2 * n] {
-            *di = pt.omega * x;
-        }
-        d[2 * n] = p_scale;
-        Scale { d }
-    }
-
-    fn z(&self, y: &[f64]) -> Vec<f64> {
-        y.iter().zip(&self.d).map(|(a, d)| a / d).collect()
-    }
-
-    fn y(&self, z: &[f64]) -> Vec<f64> {
-        z.iter().zip(&self.d).map(|(a, d)| a * d).collect()
-    }
-
-    /// `D⁻¹ v / ‖D⁻¹ v‖`.
-    fn unit(&self, v: &[f64]) -> Vec<f64> {
-        let z = self.z(v);
-        let n = norm(&z);
-        z.iter().map(|a| a / n).collect()
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
-}
-
-fn sub(a: &[f64], b: &[f64]) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x - y).collect()
-}
-
-/// An accepted point with what the next step needs.
-#[derive(Debug, Clone)]
-struct Node {
-    pt: BranchPoint,
-    /// `∂F/∂p` at the point (empty: natural parameter).
-    fp: Vec<f64>,
-    /// Unit tangent, in `y` coordinates (`D t_z`; empty: natural parameter).
-    t: Vec<f64>,
-}
-
-/// `F_p` and the unit tangent at a point.
-struct Tangent {
-    fp: Vec<f64>,
-    /// In `y` coordinates.
-    t: Vec<f64>,
-    /// Its `p` component in `z`.
-    dp_ds: f64,
-}
-
-/// A converged corrector: the orbit, its parameter, the map `φ_P` there and the bordered
-/// Newton steps it took (the polish not counted).
-struct Corrected {
-    s: Shooting,
-    p: f64,
-    end: Vec<f64>,
-    newton: usize,
-}
-
-/// One map evaluation inside the corrector.
-struct Trial {
-    sh: Shooter,
-    ev: Eval,
-    g: Vec<f64>,
-    gnorm: f64,
-}
-
-/// Arclength by the scaled chord from a point `a`: `s_a + P‖D_a⁻¹(y − y_a)‖`.
-struct Chord {
-    s: f64,
-    y: Vec<f64>,
-    scale: Scale,
-    p_scale: f64,
-}
-
-impl Chord {
-    fn new<F: Fn(f64) -> Result<PiecewiseSystem>>(ctx: &Ctx<'_, F>, a: &BranchPoint) -> Self {
-        Chord {
-            s: a.s,
-            y: a.y(),
-            scale: ctx.scale(a),
-            p_scale: ctx.p_scale,
-        }
-    }
-
-    fn to(&self, q: &BranchPoint) -> f64 {
-        self.s + self.p_scale * norm(&self.scale.z(&sub(&q.y(), &self.y)))
-    }
-}
-
-/// A point inside a step, at arclength `sigma` of the step.
-#[derive(Debug, Clone)]
-struct Probe {
-    pt: BranchPoint,
-    sigma: f64,
-}
-
-struct Ctx<'a, F> {
-    family: &'a F,
-    opts: &'a ContinuationOptions,
-    /// `P`.
-    p_scale: f64,
-    dir: f64,
-}
-
-impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
-    fn scale(&self, pt: &BranchPoint) -> Scale {
-        Scale::at(pt, self.opts.shooting.abs_scale, self.p_scale)
-    }
-
-    fn shooter(&self, p: f64) -> Result<Attempt<Shooter>> {
-        let sys = attempt!(soft((self.family)(p)));
-        soft(Shooter::new(&sys, &self.opts.shooting))
-    }
-
-    /// Natural-parameter shooting at `p` from `x_pred`.
-    fn shoot(&self, p: f64, x_pred: &[f64]) -> Result<Attempt<Shooting>> {
-        let sh = attempt!(self.shooter(p));
-        let s = attempt!(soft(sh.solve(x_pred)));
-        if s.converged {
-            Ok(Ok(s))
-        } else {
-            Ok(Err(s
-                .failure
-                .map(|f| f.to_string())
-                .unwrap_or_else(|| "not converged".into())))
-        }
-    }
-
-    /// The bordered scaled Jacobian `[D_x⁻¹(Φ − I)D_x, D_x⁻¹F_p P; rᵀ]`.
-    fn bordered(phi: &Mat<f64>, fp: &[f64], scale: &Scale, r: &[f64]) -> Mat<f64> {
-        let nn = fp.len();
-        let d = &scale.d;
-        Mat::<f64>::from_fn(nn + 1, nn + 1, |i, j| {
-            if i == nn {
-                r[j]
-            } else if j == nn {
-                fp[i] * d[nn] / d[i]
-            } else {
-                let e = phi[(i, j)] - if i == j { 1.0 } else { 0.0 };
-                e * d[j] / d[i]
-            }
-        })
-    }
-
-    /// `F_p` at `(x, p)` (module documentation): the forward difference from the centre value
-    /// `centre = φ_P(x; p)` (backward where the family fails at `p + δ`), or without it the
-    /// central difference (one-sided where the family fails on one side).
-    fn fp(&self, x: &[f64], p: f64, centre: Option<&[f64]>) -> Result<Attempt<Vec<f64>>> {
-        let delta = self.opts.fd_step * p.abs().max(self.p_scale);
-        let side = |q: f64| -> Result<Attempt<Vec<f64>>> {
-            let sh = attempt!(self.shooter(q));
-            soft(sh.flow(x))
-        };
-        let diff = |a: &[f64], b: &[f64], d: f64| -> Vec<f64> {
-            a.iter().zip(b).map(|(u, v)| (u - v) / d).collect()
-        };
-        let fp = match centre {
-            Some(c) => match side(p + delta)? {
-                Ok(a) => diff(&a, c, delta),
-                Err(_) => {
-                    let b = attempt!(side(p - delta));
-                    diff(c, &b, delta)
-                }
-            },
-            None => match (side(p + delta)?, side(p - delta)?) {
-                (Ok(a), Ok(b)) => diff(&a, &b, 2.0 * delta),
-                (Ok(a), Err(_)) => diff(&a, &attempt!(side(p)), delta),
-                (Err(_), Ok(b)) => diff(&attempt!(side(p)), &b, delta),
-                (Err(m), Err(_)) => return Ok(Err(format!("∂F/∂p: the map fails at p ± δ: {m}"))),
-            },
-        };
-        if fp.iter().all(|v| v.is_finite()) {
-            Ok(Ok(fp))
-        } else {
-            Ok(Err("∂F/∂p is not finite".into()))
-        }
-    }
-
-    /// `F_p` and the unit tangent (in `y`, and its `dp/ds`) at the converged orbit `sh` at `p`
-    /// (`centre`: the map there, if known), bordered with `reference` (a direction in `y`;
-    /// `None`: the direction of continuation).
-    fn tangent(
-        &self,
-        sh: &Shooting,
-        p: f64,
-        pt: &BranchPoint,
-        centre: Option<&[f64]>,
-        reference: Option<&[f64]>,
-    ) -> Result<Attempt<Tangent>> {
-        let nn = sh.state.len();
-        let fp = attempt!(self.fp(&sh.state, p, centre));
-        let scale = self.scale(pt);
-        let r = match reference {
-            Some(t) => scale.unit(t),
-            None => {
-                let mut r = vec![0.0; nn + 1];
-                r[nn] = self.dir;
-                r
-            }
-        };
-        let j = Self::bordered(&sh.monodromy, &fp, &scale, &r);
-        let rhs = Mat::<f64>::from_fn(nn + 1, 1, |i, _| if i == nn { 1.0 } else { 0.0 });
-        let t = j.partial_piv_lu().solve(&rhs);
-        let t: Vec<f64> = (0..=nn).map(|i| t[(i, 0)]).collect();
-        let n = norm(&t);
-        if !(n.is_finite() && n > 0.0) {
-            return Ok(Err(
-                "the bordered Jacobian is singular (a branch point?)".into()
-            ));
-        }
-        let tz: Vec<f64> = t.iter().map(|v| v / n).collect();
-        Ok(Ok(Tangent {
-            fp,
-            t: scale.y(&tz),
-            dp_ds: tz[nn],
-        }))
-    }
-
-    /// The pseudo-arclength corrector from `y_pred` on the hyperplane through it normal to
-    /// `normal` (unit, in `scale`'s `z`), with `F_p` held at its forward difference at the
-    /// predictor (`fresh`; `fp` where that fails) or at `fp`.
-    fn correct(
-        &self,
-        y_pred: &[f64],
-        normal: &[f64],
-        scale: &Scale,
-        fp: &[f64],
-        fresh: bool,
-    ) -> Result<Attempt<Corrected>> {
-        let so = &self.opts.shooting;
-        let nn = y_pred.len() - 1;
-        let eval = |y: &[f64]| -> Result<Attempt<Trial>> {
-            let sh = attempt!(self.shooter(y[nn]));
-            let ev = attempt!(soft(sh.eval(&y[..nn])));
-            let g: Vec<f64> = (0..nn).map(|i| ev.end[i] - y[i]).collect();
-            let gnorm = sh.norm(&g);
-            Ok(Ok(Trial { sh, ev, g, gnorm }))
-        };
-        let mut y = y_pred.to_vec();
-        let Trial {
-            mut sh,
-            mut ev,
-            mut g,
-            mut gnorm,
-        } = attempt!(eval(&y));
-        let fp = match fresh {
-            true => match self.fp(&y[..nn], y[nn], Some(&ev.end))? {
-                Ok(f) => f,
-                Err(_) => fp.to_vec(),
-            },
-            false => fp.to_vec(),
-        };
-        let mut fp = fp;
-        let mut evaluations = 1;
-        let mut iterations = 0;
-        let ctol = self.opts.corrector_tol.max(so.tol);
-        loop {
-            if gnorm <= ctol * ev.size.max(so.abs_scale) {
-                // Polish at this p with its one propagator (module documentation).
-                let x = &y[..nn];
-                let polished = sh.solve_from(x, ev.clone())?;
-                if polished.converged && norm(&scale.z(&sub(&polished.state, x))) <= POLISH_MOVE {
-                    let mut s = polished;
-                    s.iterations += iterations;
-                    s.evaluations += evaluations;
-                    let end = s.state.clone();
-                    return Ok(Ok(Corrected {
-                        s,
-                        p: y[nn],
-                        end,
-                        newton: iterations,
-                    }));
-                }
-                let end = ev.end.clone();
-                let s = sh.report(x, ev, gnorm, iterations, evaluations)?;
-                return Ok(Ok(Corrected {
-                    s,
-                    p: y[nn],
-                    end,
-                    newton: iterations,
-                }));
-            }
-            if iterations >= so.max_iterations {
-                return Ok(Err(ShootingFailure::MaxIterations.to_string()));
-            }
-            let j = Self::bordered(&ev.phi, &fp, scale, normal);
-            let off = dot(normal, &scale.z(&sub(&y, y_pred)));
-            let rhs =
-                Mat::<f64>::from_fn(
-                    nn + 1,
-                    1,
-                    |i, _| {
-                        if i == nn {
-                            -off
-                        } else {
-                            -g[i] / scale.d[i]
-                        }
-                    },
-                );
-            let dz = j.partial_piv_lu().solve(&rhs);
-            let dz: Vec<f64> = (0..=nn).map(|i| dz[(i, 0)]).collect();
-            if !dz.iter().all(|v| v.is_finite()) {
-                return Ok(Err("the bordered Jacobian is singular".into()));
-            }
-            let dy = scale.y(&dz);
-            iterations += 1;
-            let mut lambda = 1.0;
-            let mut accepted = None;
-            while lambda >= so.min_damping {
-                let yt: Vec<f64> = y.iter().zip(&dy).map(|(a, d)| a + lambda * d).collect();
-                evaluations += 1;
-                if let Ok(t) = eval(&yt)? {
-                    if t.gnorm.is_finite() && t.gnorm <= (1.0 - 1e-4 * lambda) * gnorm {
-                        accepted = Some((yt, t));
-                        break;
-                    }
-                }
-                lambda *= 0.5;
-            }
-            match accepted {
-                Some((yt, t)) => {
-                    // A poor contraction means a stale F_p column: refresh it here.
-                    let slow = lambda < 1.0 || t.gnorm > 0.25 * gnorm;
-                    y = yt;
-                    Trial { sh, ev, g, gnorm } = t;
-                    if slow && gnorm > ctol * ev.size.max(so.abs_scale) {
-                        if let Ok(f) = self.fp(&y[..nn], y[nn], Some(&ev.end))? {
-                            fp = f;
-                        }
-                    }
-                }
-                None => return Ok(Err(ShootingFailure::LineSearch.to_string())),
-            }
-        }
-    }
 }
 
 /// Continue the periodic branch of `family(p)` from the orbit near `x_start` at `opts.p_start`
@@ -1053,95 +646,6 @@ fn natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
     Ok(())
 }
 
-/// Bisect on `p` the stability change between `a` and `b` (consecutive natural points).
-fn locate_natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
-    ctx: &Ctx<'_, F>,
-    a: &BranchPoint,
-    b: &BranchPoint,
-    chord: &Chord,
-) -> Result<BranchBifurcation> {
-    let mut lo = a.clone();
-    let mut hi = b.clone();
-    let mut located = true;
-    while (hi.p - lo.p).abs() > ctx.opts.locate_tol {
-        let pm = 0.5 * (lo.p + hi.p);
-        let pred: Vec<f64> = (0..lo.state.len())
-            .map(|i| 0.5 * (lo.state[i] + hi.state[i]))
-            .collect();
-        match ctx.shoot(pm, &pred)? {
-            Ok(s) => {
-                let mut m = BranchPoint::from_shooting(pm, &s);
-                m.s = chord.to(&m);
-                if m.n_unstable == lo.n_unstable {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
-            Err(_) => {
-                located = false;
-                break;
-            }
-        }
-    }
-    Ok(bifurcation(&lo, &hi, located, false))
-}
-
-/// The record of a bracket `lo`–`hi` (a fold found by the tangent when `turning`).
-fn bifurcation(
-    lo: &BranchPoint,
-    hi: &BranchPoint,
-    located: bool,
-    turning: bool,
-) -> BranchBifurcation {
-    let unstable_end = if hi.n_unstable >= lo.n_unstable {
-        hi
-    } else {
-        lo
-    };
-    let (mu, kind) = if turning {
-        let mu = unstable_end
-            .multipliers
-            .iter()
-            .copied()
-            .min_by(|x, y| (*x - 1.0).norm().total_cmp(&(*y - 1.0).norm()))
-            .unwrap_or(c64::new(f64::NAN, f64::NAN));
-        (mu, Bifurcation::CyclicFold)
-    } else {
-        let mu = unstable_end
-            .multipliers
-            .iter()
-            .copied()
-            .filter(outside)
-            .min_by(|x, y| x.norm().total_cmp(&y.norm()))
-            .unwrap_or(c64::new(f64::NAN, f64::NAN));
-        let r = mu.norm();
-        let on_circle = [mu / r, (mu / r).conj()];
-        let used = if mu.im.abs() > 0.0 {
-            &on_circle[..]
-        } else {
-            &on_circle[..1]
-        };
-        let kind = classify_multipliers(used, &FloquetOptions::default())
-            .leading_bifurcation()
-            .unwrap_or(Bifurcation::CyclicFold);
-        (mu, kind)
-    };
-    BranchBifurcation {
-        p: 0.5 * (lo.p + hi.p),
-        s: 0.5 * (lo.s + hi.s),
-        bracket: (lo.p, hi.p),
-        s_bracket: (lo.s, hi.s),
-        located,
-        kind,
-        turning_point: turning,
-        multiplier: mu,
-        stable_before: lo.stable,
-        stable_after: hi.stable,
-        orbit: unstable_end.clone(),
-    }
-}
-
 fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
     ctx: &Ctx<'_, F>,
     first: Shooting,
@@ -1292,120 +796,4 @@ fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
         }
     }
     Ok(())
-}
-
-/// Folds (sign changes of `dp/ds`) and changes of the unstable count between the accepted
-/// points `a` and `b`, located by bisection on the step's arclength `σ`, in order.
-fn locate_arc<F: Fn(f64) -> Result<PiecewiseSystem>>(
-    ctx: &Ctx<'_, F>,
-    a: &Node,
-    b: &Node,
-) -> Result<Vec<BranchBifurcation>> {
-    let scale = ctx.scale(&a.pt);
-    let ta = scale.unit(&a.t);
-    let ya = a.pt.y();
-    let sigma = |pt: &BranchPoint| ctx.p_scale * dot(&ta, &scale.z(&sub(&pt.y(), &ya)));
-    let chord = Chord::new(ctx, &a.pt);
-    let pa = Probe {
-        pt: a.pt.clone(),
-        sigma: 0.0,
-    };
-    let pb = Probe {
-        pt: b.pt.clone(),
-        sigma: sigma(&b.pt),
-    };
-    // A probe at σ between two probes.
-    let probe = |lo: &Probe, hi: &Probe, sg: f64, fold: bool| -> Result<Attempt<Probe>> {
-        let w = (sg - lo.sigma) / (hi.sigma - lo.sigma);
-        let (yl, yh) = (lo.pt.y(), hi.pt.y());
-        let pred: Vec<f64> = yl.iter().zip(&yh).map(|(l, h)| l + w * (h - l)).collect();
-        let Corrected { s, p, end, .. } = attempt!(ctx.correct(&pred, &ta, &scale, &a.fp, false));
-        let mut pt = BranchPoint::from_shooting(p, &s);
-        pt.s = chord.to(&pt);
-        if fold {
-            pt.dp_ds = attempt!(ctx.tangent(&s, p, &pt, Some(&end), Some(&a.t))).dp_ds;
-        }
-        Ok(Ok(Probe { pt, sigma: sg }))
-    };
-    // Bracket the crossing to `locate_tol`: bisection on the unstable count; on `dp/ds`, which
-    // is smooth through a smooth fold, the Illinois variant of regula falsi (Dahlquist & Björck,
-    // *Numerical Methods*, 1974, §6.2.2) with its probes kept `locate_tol/2` inside the
-    // bracket, so that a converged estimate closes the bracket from both sides.
-    let bisect = |mut lo: Probe, mut hi: Probe, fold: bool| -> Result<(Probe, Probe, bool)> {
-        let tol = ctx.opts.locate_tol;
-        let (mut fl, mut fh) = (lo.pt.dp_ds, hi.pt.dp_ds);
-        let mut last_side = 0i8;
-        let mut located = true;
-        while hi.sigma - lo.sigma > tol {
-            let mid = 0.5 * (lo.sigma + hi.sigma);
-            let sg = if fold {
-                let r = (lo.sigma * fh - hi.sigma * fl) / (fh - fl);
-                if r.is_finite() {
-                    r.clamp(lo.sigma + 0.5 * tol, hi.sigma - 0.5 * tol)
-                } else {
-                    mid
-                }
-            } else {
-                mid
-            };
-            match probe(&lo, &hi, sg, fold)? {
-                Ok(m) => {
-                    let same = if fold {
-                        (m.pt.dp_ds > 0.0) == (lo.pt.dp_ds > 0.0)
-                    } else {
-                        m.pt.n_unstable == lo.pt.n_unstable
-                    };
-                    if same {
-                        fl = m.pt.dp_ds;
-                        lo = m;
-                        if last_side == -1 {
-                            fh *= 0.5;
-                        }
-                        last_side = -1;
-                    } else {
-                        fh = m.pt.dp_ds;
-                        hi = m;
-                        if last_side == 1 {
-                            fl *= 0.5;
-                        }
-                        last_side = 1;
-                    }
-                }
-                Err(_) => {
-                    located = false;
-                    break;
-                }
-            }
-        }
-        Ok((lo, hi, located))
-    };
-    let mut out = Vec::new();
-    if pb.sigma.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-        // The chord does not advance along t_a (a corner): nothing can be bisected.
-        if a.pt.n_unstable != b.pt.n_unstable || a.pt.dp_ds * b.pt.dp_ds < 0.0 {
-            out.push(bifurcation(
-                &a.pt,
-                &b.pt,
-                false,
-                a.pt.dp_ds * b.pt.dp_ds < 0.0,
-            ));
-        }
-        return Ok(out);
-    }
-    let count = |lo: Probe, hi: Probe, out: &mut Vec<BranchBifurcation>| -> Result<()> {
-        if lo.pt.n_unstable != hi.pt.n_unstable {
-            let (l, h, located) = bisect(lo, hi, false)?;
-            out.push(bifurcation(&l.pt, &h.pt, located, false));
-        }
-        Ok(())
-    };
-    if a.pt.dp_ds * b.pt.dp_ds < 0.0 {
-        let (lo, hi, located) = bisect(pa.clone(), pb.clone(), true)?;
-        count(pa, lo.clone(), &mut out)?;
-        out.push(bifurcation(&lo.pt, &hi.pt, located, true));
-        count(hi, pb, &mut out)?;
-    } else {
-        count(pa, pb, &mut out)?;
-    }
-    Ok(out)
 }
