@@ -38,6 +38,21 @@ fn max_rel(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
         / scale
 }
 
+/// The exact propagator and the RK4 oracle (200 substeps per output step) from `x0` over
+/// `revs` forcing periods at `spr` samples each: the largest relative difference and both
+/// switch counts.
+fn exact_vs_rk4(sys: &PiecewiseSystem, x0: &[f64], spr: usize, revs: usize) -> (f64, usize, usize) {
+    let dt = 2.0 * PI / sys.omega / spr as f64;
+    let opts = StepOptions {
+        dt: Some(dt),
+        ..Default::default()
+    };
+    let prop = ExactPropagator::new(sys, &opts).unwrap();
+    let (ex, sw) = states(&prop, x0, spr * revs);
+    let (rk, sw_rk) = rk4_reference(sys, x0, 0.0, dt, 200, spr * revs);
+    (max_rel(&ex, &rk), sw, sw_rk)
+}
+
 /// Bilinear spring with switching damping, harmonic force: exact vs fine RK4 with events.
 #[test]
 fn single_dof_bilinear_matches_rk4() {
@@ -49,17 +64,7 @@ fn single_dof_bilinear_matches_rk4() {
         30.0,
         -2.0,
     );
-    let period = 2.0 * PI / sys.omega;
-    let dt = period / 64.0;
-    let opts = StepOptions {
-        dt: Some(dt),
-        ..Default::default()
-    };
-    let prop = ExactPropagator::new(&sys, &opts).unwrap();
-    let x0 = [1e-3, 0.0];
-    let (ex, sw) = states(&prop, &x0, 64 * 20);
-    let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, dt, 200, 64 * 20);
-    let err = max_rel(&ex, &rk);
+    let (err, sw, sw_rk) = exact_vs_rk4(&sys, &[1e-3, 0.0], 64, 20);
     println!("switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
     assert_eq!(sw, sw_rk);
     assert!(sw > 20, "the test must switch ({sw})");
@@ -87,19 +92,7 @@ fn gap_law_with_offsets_matches_rk4() {
         25.0,
         3.0,
     );
-    let dt = 2.0 * PI / sys.omega / 64.0;
-    let prop = ExactPropagator::new(
-        &sys,
-        &StepOptions {
-            dt: Some(dt),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let x0 = [2e-4, 0.0];
-    let (ex, sw) = states(&prop, &x0, 64 * 20);
-    let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, dt, 200, 64 * 20);
-    let err = max_rel(&ex, &rk);
+    let (err, sw, sw_rk) = exact_vs_rk4(&sys, &[2e-4, 0.0], 64, 20);
     println!("gap law: switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
     assert_eq!(sw, sw_rk);
     assert!(sw > 40, "the test must cross both thresholds often ({sw})");

@@ -615,7 +615,7 @@ fn natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
                     })
                     .sum::<f64>()
                     .sqrt();
-                if corr > opts.max_correction * s.size {
+                if corr.is_nan() || corr > opts.max_correction * s.size {
                     last_reason = format!(
                         "corrector moved the orbit by {:.3} of its size (> {})",
                         corr / s.size,
@@ -718,7 +718,7 @@ fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
         let mut pt = BranchPoint::from_shooting(p, &s);
         let yb = pt.y();
         let corr = norm(&scale.z(&sub(&yb, &y_pred)));
-        if corr > opts.max_correction {
+        if corr.is_nan() || corr > opts.max_correction {
             last_reason = format!(
                 "corrector moved the point by {corr:.3} (scaled, > {})",
                 opts.max_correction
