@@ -301,7 +301,15 @@ impl Shooter {
                 }
             }
         }
-        let phi = st.tangent().expect("tangent set").clone();
+        let phi = match st.tangent() {
+            Some(phi) => phi.clone(),
+            None => {
+                return Err(Error::numerical(format!(
+                    "monodromy matrix undefined: {}",
+                    st.tangent_lost().unwrap_or("no tangent")
+                )))
+            }
+        };
         st.state(&mut x);
         if !(x.iter().all(|v| v.is_finite()) && phi.norm_max().is_finite()) {
             return Err(Error::numerical(

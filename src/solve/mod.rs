@@ -93,6 +93,8 @@ pub struct Trajectory {
     pub final_regime: Vec<usize>,
     /// Exact method only: tangencies below time resolution (no switch made); 0 for Newmark.
     pub unresolved_touches: usize,
+    /// Time spent sliding on a switching surface (s), discarded part included.
+    pub sliding_s: f64,
 }
 
 /// Run `sys` from `initial` with `method`, recording `opts.record` at `opts.n_samples` instants.
@@ -207,6 +209,7 @@ fn finish_exact(st: &ExactStepper, tr: &mut Trajectory) {
     tr.final_time = st.time();
     tr.final_regime = st.regime().to_vec();
     tr.unresolved_touches = st.unresolved_touches();
+    tr.sliding_s = st.sliding_time();
 }
 
 fn run_loop<S>(
@@ -228,6 +231,7 @@ fn run_loop<S>(
         final_state: vec![0.0; 2 * n],
         final_regime: Vec::new(),
         unresolved_touches: 0,
+        sliding_s: 0.0,
     };
     let total = opts.discard_samples + opts.n_samples;
     let mut done = 0usize;

@@ -10,8 +10,13 @@
 //! S = I + (f⁺ − f⁻) nᵀ / (nᵀ f⁻),   f⁺ − f⁻ = [0; −M⁻¹ w Δ(k s + c ṡ + f0)],   nᵀ f⁻ = ṡ.
 //! ```
 //!
-//! A grazing switch (`ṡ → 0` with a non-zero jump) makes `S` unbounded and is reported as
-//! [`Error::Numerical`].
+//! Where the restoring force is continuous the jump is `−M⁻¹wΔc ṡ` and `S = I − [0; M⁻¹wΔc][wᵀ 0]`
+//! is bounded, grazings included (applied in that closed form, see
+//! [`super::exact::saltation`]). A grazing switch on a force jump (`ṡ → 0` with a non-zero
+//! jump) makes `S` unbounded, and a sliding motion leaves the smooth flow: there the tangent is
+//! dropped; the Lyapunov exponent of the run is then *undefined* with the reason
+//! ([`Lyapunov::undefined`]), not an error, and the monodromy matrix is an
+//! [`Error::Numerical`] with the reason.
 
 use super::exact::{ExactPropagator, ExactStepper, StepEvent};
 use crate::error::{Error, Result};
@@ -62,6 +67,9 @@ pub struct Lyapunov {
     pub history: Vec<f64>,
     /// Final state of the trajectory.
     pub final_state: Vec<f64>,
+    /// Why the exponent is undefined (a force-jump grazing or sliding dropped the tangent);
+    /// `per_s` and `per_period` are NaN then.
+    pub undefined: Option<String>,
 }
 
 impl ExactPropagator {
@@ -77,7 +85,15 @@ impl ExactPropagator {
                 switches += 1;
             }
         }
-        let phi = st.tangent().expect("tangent set").clone();
+        let phi = match st.tangent() {
+            Some(phi) => phi.clone(),
+            None => {
+                return Err(Error::numerical(format!(
+                    "monodromy matrix undefined: {}",
+                    st.tangent_lost().unwrap_or("no tangent")
+                )))
+            }
+        };
         let mut final_state = vec![0.0; nn];
         st.state(&mut final_state);
         Ok(Monodromy {
@@ -115,6 +131,7 @@ pub(crate) struct Benettin {
     sum_log: f64,
     time: f64,
     history: Vec<f64>,
+    lost: Option<String>,
 }
 
 impl Benettin {
@@ -150,12 +167,13 @@ impl Benettin {
             sum_log: 0.0,
             time: 0.0,
             history: Vec::with_capacity(opts.intervals),
+            lost: None,
         })
     }
 
     /// Every interval has been run.
     pub(crate) fn finished(&self) -> bool {
-        self.done >= self.discard + self.intervals
+        self.lost.is_some() || self.done >= self.discard + self.intervals
     }
 
     /// Call after every step: renormalises at the end of each interval.
@@ -163,7 +181,14 @@ impl Benettin {
         if self.finished() || st.sample_index() < self.next {
             return Ok(());
         }
-        let y = st.tangent().expect("tangent set");
+        let Some(y) = st.tangent() else {
+            self.lost = Some(
+                st.tangent_lost()
+                    .unwrap_or("tangent not carried")
+                    .to_string(),
+            );
+            return Ok(());
+        };
         let norm = (0..y.nrows())
             .map(|i| y[(i, 0)].powi(2))
             .sum::<f64>()
@@ -188,6 +213,17 @@ impl Benettin {
 
     /// The estimate over the averaged intervals run so far (at least one).
     pub(crate) fn finish(self, st: &ExactStepper, omega: f64) -> Result<Lyapunov> {
+        let mut final_state = vec![0.0; st.state_len()];
+        st.state(&mut final_state);
+        if let Some(why) = self.lost.or_else(|| st.tangent_lost().map(str::to_string)) {
+            return Ok(Lyapunov {
+                per_s: f64::NAN,
+                per_period: f64::NAN,
+                history: self.history,
+                final_state,
+                undefined: Some(why),
+            });
+        }
         if self.history.is_empty() {
             return Err(Error::input(format!(
                 "Lyapunov: the run ended before the first averaged interval ({} of {} \
@@ -196,8 +232,6 @@ impl Benettin {
             )));
         }
         let per_s = self.sum_log / self.time;
-        let mut final_state = vec![0.0; st.state_len()];
-        st.state(&mut final_state);
         Ok(Lyapunov {
             per_s,
             per_period: if omega > 0.0 {
@@ -207,6 +241,7 @@ impl Benettin {
             },
             history: self.history,
             final_state,
+            undefined: None,
         })
     }
 }

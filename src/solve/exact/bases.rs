@@ -1,0 +1,229 @@
+//! Regime bases of the exact propagator: per-regime step tables, the laws' static data, the
+//! admissible band of each regime and the closed-form evaluation of `s`, `ṡ` and the curvature
+//! bound along the motion.
+//!
+//! # Merged regimes
+//! Two neighbouring regimes with the same `(k, c, f0)` give the same field, so the threshold
+//! between them is no switch at all: it is *inactive*, and the band of a regime runs from the
+//! nearest active threshold below to the nearest active one above. A linear limit
+//! (`k_b1 = k_b`, `c_b1 = c_b`) thus has no event, and cannot chatter.
+//!
+//! # Continuous-force thresholds
+//! At threshold `τ` between regimes `a` and `b` the restoring force jumps by
+//! `Δk·τ + Δf0 + Δc·ṡ` (`Δ = b − a`). Where `Δk·τ + Δf0 = 0` (every threshold of the full looseness
+//! law, `y_p = 0` of the simplified one) the force is continuous in the state, and only its
+//! velocity part jumps, by `Δc·ṡ`.
+
+use super::super::modal::{phi1, RegimeModal};
+use super::{ExactPropagator, Side, MAX_LAWS};
+use crate::fault::{Regime, SwitchingLaw};
+use faer::c64;
+
+pub(crate) const ZERO: c64 = c64 { re: 0.0, im: 0.0 };
+
+/// Relative size under which two regimes count as identical and a force jump as zero.
+const SAME_REL: f64 = 1e-12;
+
+/// `e^{λ_j h}` and `h φ₁(λ_j h) β_j` for one regime and one length `h`.
+#[derive(Debug, Clone)]
+pub(crate) struct LevelTable {
+    pub len: f64,
+    pub reg: usize,
+    pub e: Vec<c64>,
+    pub pb: Vec<c64>,
+    pub growth: f64,
+}
+
+impl LevelTable {
+    pub fn empty(nmax: usize) -> Self {
+        LevelTable {
+            len: f64::NAN,
+            reg: usize::MAX,
+            e: vec![ZERO; nmax],
+            pb: vec![ZERO; nmax],
+            growth: 1.0,
+        }
+    }
+    pub fn fill(&mut self, rm: &RegimeModal, reg: usize, len: f64) {
+        let nk = rm.nk();
+        let mut growth = 1.0f64;
+        for j in 0..nk {
+            let z = rm.lambda[j] * len;
+            let e = z.exp();
+            self.e[j] = e;
+            self.pb[j] = phi1(z) * len * rm.beta[j];
+            growth = growth.max(e.norm());
+        }
+        self.len = len;
+        self.reg = reg;
+        self.growth = growth;
+    }
+}
+
+/// Fill `t` for `(reg, len)` unless it already holds them.
+pub(crate) fn fill_level(t: &mut LevelTable, rm: &RegimeModal, reg: usize, len: f64) {
+    if t.len != len || t.reg != reg {
+        t.fill(rm, reg, len);
+    }
+}
+
+/// Static data of one switching law.
+#[derive(Debug, Clone)]
+pub(crate) struct LawInfo {
+    /// The law itself (thresholds, regimes, functional); its [`SwitchingLaw::regime_at`] is the
+    /// one regime rule.
+    pub law: SwitchingLaw,
+    /// Per threshold: the regimes on both sides differ (a switch happens there).
+    pub active: Vec<bool>,
+    /// Per threshold: the restoring force is continuous there (`Δk·τ + Δf0 = 0`).
+    pub continuous: Vec<bool>,
+    /// Index stride of this law in the regime-combination list.
+    pub stride: usize,
+    /// `M⁻¹ w` (length n).
+    pub minv_w: Vec<f64>,
+    /// Absolute size under which a distance `|s − τ|` is round-off (m).
+    pub noise: f64,
+}
+
+impl LawInfo {
+    pub fn new(law: &SwitchingLaw, stride: usize, minv_w: Vec<f64>, noise: f64) -> Self {
+        let same = |a: &Regime, b: &Regime| {
+            let close = |x: f64, y: f64| (x - y).abs() <= SAME_REL * x.abs().max(y.abs());
+            close(a.k, b.k) && close(a.c, b.c) && close(a.f0, b.f0)
+        };
+        let active = (0..law.thresholds.len())
+            .map(|i| !same(&law.regimes[i], &law.regimes[i + 1]))
+            .collect();
+        let continuous = law
+            .thresholds
+            .iter()
+            .enumerate()
+            .map(|(i, &tau)| {
+                let (a, b) = (&law.regimes[i], &law.regimes[i + 1]);
+                let jump = (b.k - a.k) * tau + (b.f0 - a.f0);
+                let scale = (a.k.abs() + b.k.abs()) * tau.abs() + a.f0.abs() + b.f0.abs();
+                jump.abs() <= SAME_REL * scale
+            })
+            .collect();
+        LawInfo {
+            law: law.clone(),
+            active,
+            continuous,
+            stride,
+            minv_w,
+            noise,
+        }
+    }
+
+    pub fn name(&self) -> &str {
+        &self.law.name
+    }
+    pub fn thresholds(&self) -> &[f64] {
+        &self.law.thresholds
+    }
+    pub fn regimes(&self) -> &[Regime] {
+        &self.law.regimes
+    }
+    pub fn terms(&self) -> &[(usize, f64)] {
+        &self.law.functional.terms
+    }
+
+    /// The band of regime `r`: the nearest active threshold below and above.
+    pub fn band(&self, r: usize) -> [Option<Bound>; 2] {
+        let th = self.thresholds();
+        let lower = (0..r).rev().find(|&i| self.active[i]).map(|i| Bound {
+            tau: th[i],
+            side: Side::Lower,
+            th: i,
+            enter: i,
+        });
+        let upper = (r..th.len()).find(|&i| self.active[i]).map(|i| Bound {
+            tau: th[i],
+            side: Side::Upper,
+            th: i,
+            enter: i + 1,
+        });
+        [lower, upper]
+    }
+}
+
+/// One side of a regime's admissible band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Bound {
+    pub tau: f64,
+    pub side: Side,
+    /// Index of the threshold.
+    pub th: usize,
+    /// The law's regime entered when the bound is crossed.
+    pub enter: usize,
+}
+
+/// `(s, ṡ, q)` of one law at one instant: value, rate and the curvature-bound factor.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Pt {
+    pub s: f64,
+    pub sd: f64,
+    pub q: f64,
+}
+
+pub(crate) type Pts = [Pt; MAX_LAWS];
+
+/// Signed distance to a bound and its rate: positive inside the band.
+pub(crate) fn dist(p: &Pt, tau: f64, side: Side) -> (f64, f64) {
+    match side {
+        Side::Lower => (p.s - tau, p.sd),
+        Side::Upper => (tau - p.s, -p.sd),
+    }
+}
+
+impl ExactPropagator {
+    /// Evaluate `(s, ṡ, q)` of every law at modal state `z` (regime `reg`) and time `t`.
+    pub(crate) fn eval(&self, reg: usize, z: &[c64], t: f64) -> Pts {
+        let rm = &self.regimes[reg];
+        let nk = rm.nk();
+        let (sn, cs) = (self.omega * t).sin_cos();
+        let rot = c64::new(cs, sn);
+        let mut out = [Pt::default(); MAX_LAWS];
+        for (l, lm) in rm.laws.iter().enumerate() {
+            let (mut s, mut sd, mut q) = (0.0, 0.0, 0.0);
+            let c = &lm.c[..nk];
+            let clam = &lm.clam[..nk];
+            let lam = &rm.lambda[..nk];
+            let beta = &rm.beta[..nk];
+            let z = &z[..nk];
+            for j in 0..nk {
+                let zd = lam[j] * z[j] + beta[j];
+                s += c[j].re * z[j].re - c[j].im * z[j].im;
+                sd += c[j].re * zd.re - c[j].im * zd.im;
+                q += clam[j] * (zd.re.abs() + zd.im.abs());
+            }
+            let h = lm.ah * rot;
+            s += h.re;
+            sd -= self.omega * h.im;
+            out[l] = Pt {
+                s,
+                sd,
+                q: q + lm.qh,
+            };
+        }
+        out
+    }
+
+    /// Sizes of the terms of `s` and `ṡ` of law `l` at modal state `z` (regime `reg`): the
+    /// scales against which round-off in `s − τ` and `ṡ` is judged.
+    pub(crate) fn term_sizes(&self, reg: usize, z: &[c64], l: usize) -> (f64, f64) {
+        let rm = &self.regimes[reg];
+        let lm = &rm.laws[l];
+        let (mut s, mut sd) = (lm.ah.norm(), self.omega * lm.ah.norm());
+        for j in 0..rm.nk() {
+            s += (lm.c[j] * z[j]).norm();
+            sd += (lm.c[j] * (rm.lambda[j] * z[j] + rm.beta[j])).norm();
+        }
+        (s, sd)
+    }
+
+    /// The admissible band of law `l` in regime combination `reg`.
+    pub(crate) fn bounds(&self, reg: usize, l: usize) -> [Option<Bound>; 2] {
+        self.bands[reg][l]
+    }
+}

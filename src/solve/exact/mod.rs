@@ -1,0 +1,323 @@
+//! The exact event-driven propagator for piecewise-affine systems.
+//!
+//! Inside one regime the motion is known in closed form (see [`super::modal`]): with modal
+//! coordinates `ζ` of `x − x_h(t)`,
+//!
+//! ```text
+//! x(t) = Re(V_w ζ(t)) + Re(X_r e^{iΩt}),   ζ_j(t₀ + τ) = e^{λ_j τ} ζ_j(t₀) + τ φ₁(λ_j τ) β_j.
+//! ```
+//!
+//! One step costs O(n) (elementwise products with precomputed `e^{λh}`, `h φ₁(λh) β`); a
+//! recorded DOF costs O(n) per sample; a switch costs O(n²) (back to physical coordinates, then
+//! into the new regime's modal coordinates). There is no truncation error: samples at
+//! `t₀ + k·dt` are the exact solution up to round-off and the conditioning of `V`.
+//!
+//! # Events
+//! Each switching law `l` has the functional `s_l(t) = wᵀu(t)`, known in closed form along the
+//! step. In the current regime the admissible band is `τ_lo ≤ s < τ_up`; the signed distances
+//! `d = s − τ_lo` and `d = τ_up − s` must stay positive. An event is the first time one of them
+//! becomes negative.
+//!
+//! Crossings are found by a *branch-and-bound* search that cannot miss a double crossing
+//! (grazing) inside a step. On an interval `[a, b]` of length `H` the curvature of `s` is bounded
+//! without sampling it:
+//!
+//! ```text
+//! |s̈(t)| ≤ Q = Σ_j |c_j λ_j| |ζ̇_j(a)| max(1, |e^{λ_j H}|) + Ω² |a_h|,
+//! ```
+//!
+//! (because `ζ̇_j(t) = e^{λ_j (t−a)} ζ̇_j(a)`), so `d(a + τ) ≥ d(a) + ḋ(a) τ − Q τ²/2` and
+//! likewise backwards from `b`. If the two quadratic lower bounds stay positive over parts of
+//! the interval that together cover it, `d` has no root in `[a, b]` (the interval is
+//! *excluded*). If `d(b) < 0` and `|ḋ(a)| > Q H`, `d` is monotone and has exactly one root,
+//! which is refined by safeguarded Newton iteration with the analytic derivative to
+//! [`ExactPropagator::time_tolerance`]. Otherwise the interval is halved (left half first, so
+//! the first root is found). Fast modes excited by a switch give a large `Q` at first, hence
+//! short sub-intervals just after the switch; once they have decayed a whole output step is
+//! excluded with one bound evaluation.
+//!
+//! An interval shorter than the time tolerance on which neither exclusion nor a sign change can
+//! be shown is a tangency below resolution (the two roots of a grazing pair are closer than the
+//! tolerance); it is counted in [`ExactStepper::unresolved_touches`] and no switch is made.
+//!
+//! # On the threshold
+//! At a transversal crossing the regime entered is the neighbour across the crossed (active)
+//! threshold. Where the motion is on a threshold with `ṡ ≈ 0` — a start at rest on the kink, or
+//! a grazing root — the regime is chosen from the motion itself ([`threshold`]): the regime the
+//! motion actually enters is the one whose closed-form motion from that state moves into its own
+//! band, judged at growing lengths `dt/2^m` until `s − τ` leaves round-off. This is the sign of
+//! the first non-vanishing derivative of `s`, evaluated without differentiating. Where both
+//! fields push into a threshold with a force jump the motion slides on it ([`sliding`]).
+//! More than [`StepOptions::max_switches_per_step`] switches inside one output step (an
+//! accumulation of impacts) end in sliding where the sliding condition holds, and stop the run
+//! with [`Error::Numerical`] otherwise.
+//!
+//! # Layout
+//! [`bases`]: per-regime step tables, laws, bands, evaluation of `s` · [`search`]: the
+//! branch-and-bound event search · [`threshold`]: the regime choice on a threshold ·
+//! [`saltation`]: the tangent dynamics across a switch · [`sliding`]: the constrained motion on
+//! a force jump · [`stepper`]: [`ExactStepper`], which drives them.
+
+pub(crate) mod bases;
+pub(crate) mod saltation;
+pub(crate) mod search;
+pub(crate) mod sliding;
+pub(crate) mod stepper;
+pub(crate) mod threshold;
+
+pub use stepper::ExactStepper;
+
+use super::modal::RegimeModal;
+use super::PiecewiseSystem;
+use crate::error::{Error, Result};
+use bases::{Bound, LawInfo, LevelTable};
+use std::sync::OnceLock;
+
+/// Most switching laws a system may have for this propagator.
+pub const MAX_LAWS: usize = 4;
+/// Levels of halving of an output step precomputed per regime.
+pub(crate) const NLEV: usize = 24;
+/// Deepest halving of a segment in the event search.
+pub(crate) const MAXDEPTH: usize = 56;
+
+/// Options of the stepper (not of the output).
+#[derive(Debug, Clone)]
+pub struct StepOptions {
+    /// Output step (s). Default: `None`, one 256th of the forcing period `2π/Ω`.
+    pub dt: Option<f64>,
+    /// Largest number of switches inside one output step before the motion is taken as an
+    /// accumulation of impacts: it then slides where the sliding condition holds, else the run
+    /// stops. Default 64.
+    pub max_switches_per_step: usize,
+    /// Bound on `Σ|ζ_j|` (≥ the Euclidean norm of `x − x_h`, SI units) above which the motion
+    /// is reported as divergent. Default `1e6`.
+    pub max_state_norm: f64,
+    /// Event time tolerance as a fraction of the forcing period (of `dt` when Ω = 0).
+    /// Default `1e-12`.
+    pub time_tolerance: f64,
+}
+
+impl Default for StepOptions {
+    fn default() -> Self {
+        StepOptions {
+            dt: None,
+            max_switches_per_step: 64,
+            max_state_norm: 1e6,
+            time_tolerance: 1e-12,
+        }
+    }
+}
+
+/// The sliding base of one (law, threshold), built on first use.
+type SlidingCell = OnceLock<std::result::Result<sliding::SlidingBase, String>>;
+
+/// Precomputed regime propagators of a [`PiecewiseSystem`] at its speed and one output step.
+#[derive(Debug, Clone)]
+pub struct ExactPropagator {
+    pub(crate) n: usize,
+    pub(crate) omega: f64,
+    pub(crate) dt: f64,
+    pub(crate) regimes: Vec<RegimeModal>,
+    pub(crate) levels: Vec<Vec<LevelTable>>,
+    pub(crate) laws: Vec<LawInfo>,
+    /// `bands[reg][l]`: the admissible band of law `l` in regime combination `reg`.
+    pub(crate) bands: Vec<[[Option<Bound>; 2]; MAX_LAWS]>,
+    pub(crate) tol_t: f64,
+    pub(crate) opts: StepOptions,
+    /// The system, kept when some threshold has a force jump (sliding may be needed there).
+    pub(crate) sys: Option<Box<PiecewiseSystem>>,
+    /// Per law, per threshold.
+    pub(crate) sliding: Vec<Vec<SlidingCell>>,
+}
+
+/// One side of the admissible band of a law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// `s ≥ τ_lo`; crossing it enters the regime below.
+    Lower,
+    /// `s < τ_up`; crossing it enters the regime above.
+    Upper,
+}
+
+/// What [`ExactStepper::step`] stopped at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepEvent {
+    /// Reached the next output instant `t₀ + k·dt`.
+    Sample { k: u64, t: f64 },
+    /// A switching law changed regime at time `t` (before the next output instant). Entering
+    /// and leaving a sliding motion are switches too (`from == to` on entering).
+    Switch {
+        t: f64,
+        law: usize,
+        from: usize,
+        to: usize,
+    },
+}
+
+impl ExactPropagator {
+    /// Precompute every regime of `sys` (eigendecomposition, harmonic response, step tables).
+    ///
+    /// Fails with [`Error::Numerical`] if a regime's state matrix is too close to defective for
+    /// an accurate diagonalisation (see [`super::modal::MAX_EIGENVECTOR_CONDITION`]), if the
+    /// dynamic stiffness is singular at Ω, or if the system has more than [`MAX_LAWS`] laws.
+    pub fn new(sys: &PiecewiseSystem, opts: &StepOptions) -> Result<Self> {
+        let n = sys.n();
+        if sys.laws.len() > MAX_LAWS {
+            return Err(Error::input(format!(
+                "the exact propagator handles at most {MAX_LAWS} switching laws, got {}",
+                sys.laws.len()
+            )));
+        }
+        let period = if sys.omega > 0.0 {
+            2.0 * std::f64::consts::PI / sys.omega
+        } else {
+            f64::NAN
+        };
+        let dt = match opts.dt {
+            Some(dt) => dt,
+            None if sys.omega > 0.0 => period / 256.0,
+            None => {
+                return Err(Error::input(
+                    "Ω = 0: the output step dt must be given (no forcing period)",
+                ))
+            }
+        };
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::input(format!(
+                "output step dt = {dt} must be positive"
+            )));
+        }
+        for law in &sys.laws {
+            if law.thresholds.windows(2).any(|w| w[0] >= w[1])
+                || law.thresholds.iter().any(|t| !t.is_finite())
+                || law.regimes.len() != law.thresholds.len() + 1
+            {
+                return Err(Error::input(format!(
+                    "switching law {:?}: thresholds must be finite and ascending, with one more \
+                     regime than thresholds",
+                    law.name
+                )));
+            }
+        }
+        let combos = sys.regime_combinations();
+        let regimes = combos
+            .iter()
+            .map(|r| RegimeModal::new(sys, r))
+            .collect::<Result<Vec<_>>>()?;
+        let levels = level_tables(&regimes, dt, 2 * n);
+        let mlu = faer::linalg::solvers::Solve::solve(&sys.m.partial_piv_lu(), {
+            let mut w = faer::Mat::<f64>::zeros(n, sys.laws.len());
+            for (l, law) in sys.laws.iter().enumerate() {
+                for &(i, c) in &law.functional.terms {
+                    w[(i, l)] += c;
+                }
+            }
+            w
+        });
+        let mut stride = 1;
+        let mut laws: Vec<LawInfo> = Vec::new();
+        for (l, law) in sys.laws.iter().enumerate().rev() {
+            // Round-off size of s − τ: relative to the thresholds and the harmonic amplitudes.
+            let scale = law
+                .thresholds
+                .iter()
+                .map(|t| t.abs())
+                .chain(regimes.iter().map(|r| r.laws[l].ah.norm()))
+                .fold(0.0, f64::max);
+            laws.push(LawInfo::new(
+                law,
+                stride,
+                (0..n).map(|i| mlu[(i, l)]).collect(),
+                1e-13 * scale,
+            ));
+            stride *= law.n_regimes();
+        }
+        laws.reverse();
+        let jumps = laws
+            .iter()
+            .any(|l| l.active.iter().zip(&l.continuous).any(|(&a, &c)| a && !c));
+        let sliding = laws
+            .iter()
+            .map(|l| l.thresholds().iter().map(|_| OnceLock::new()).collect())
+            .collect();
+        let tol_t = opts.time_tolerance * if sys.omega > 0.0 { period } else { dt };
+        let mut prop = ExactPropagator {
+            n,
+            omega: sys.omega,
+            dt,
+            regimes,
+            levels,
+            laws,
+            bands: Vec::new(),
+            tol_t,
+            opts: opts.clone(),
+            sys: jumps.then(|| Box::new(sys.clone())),
+            sliding,
+        };
+        prop.fill_bands();
+        Ok(prop)
+    }
+
+    /// Recompute the band table from the laws and regimes.
+    pub(crate) fn fill_bands(&mut self) {
+        self.bands = self
+            .regimes
+            .iter()
+            .map(|rm| {
+                let mut b = [[None; 2]; MAX_LAWS];
+                for (l, law) in self.laws.iter().enumerate() {
+                    b[l] = law.band(rm.regime[l]);
+                }
+                b
+            })
+            .collect();
+    }
+
+    /// Output step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Absolute event-time tolerance (s).
+    pub fn time_tolerance(&self) -> f64 {
+        self.tol_t
+    }
+
+    /// Largest eigenvector condition number over the regimes.
+    pub fn worst_condition(&self) -> f64 {
+        self.regimes.iter().map(|r| r.condition).fold(0.0, f64::max)
+    }
+
+    /// Index of a regime combination in the precomputed list.
+    pub(crate) fn regime_index(&self, regime: &[usize]) -> usize {
+        regime
+            .iter()
+            .zip(&self.laws)
+            .map(|(&r, l)| r * l.stride)
+            .sum()
+    }
+
+    /// Start a stepper at time `t0` in state `x0 = [u; v]` (length 2n). The regime is
+    /// [`crate::fault::SwitchingLaw::regime_at`] of the state off the thresholds; on a
+    /// threshold it is the regime the motion enters ([`threshold`]), or a sliding motion.
+    pub fn stepper(&self, t0: f64, x0: &[f64]) -> Result<ExactStepper<'_>> {
+        ExactStepper::start(self, t0, x0)
+    }
+}
+
+/// The step tables of every regime for `dt/2^m`, `m < NLEV`.
+pub(crate) fn level_tables(regimes: &[RegimeModal], dt: f64, nmax: usize) -> Vec<Vec<LevelTable>> {
+    regimes
+        .iter()
+        .enumerate()
+        .map(|(ri, rm)| {
+            (0..NLEV)
+                .map(|m| {
+                    let mut t = LevelTable::empty(nmax);
+                    t.fill(rm, ri, dt / f64::powi(2.0, m as i32));
+                    t
+                })
+                .collect()
+        })
+        .collect()
+}

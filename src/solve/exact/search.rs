@@ -1,0 +1,280 @@
+//! Event search of the exact propagator: branch-and-bound exclusion of crossings on a segment,
+//! and root refinement by safeguarded Newton iteration (see the module documentation of
+//! [`super`]).
+
+use super::bases::{dist, fill_level, Bound, Pts};
+use super::{ExactPropagator, Side, MAXDEPTH, NLEV};
+use crate::error::{Error, Result};
+use crate::solve::modal::phi1;
+use faer::c64;
+
+/// A located crossing.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Root {
+    pub t: f64,
+    pub law: usize,
+    pub bound: Bound,
+    pub sd: f64,
+    pub s: f64,
+}
+
+/// Scratch of the search: node start states, midpoints and level tables per depth.
+#[derive(Debug, Clone)]
+pub(crate) struct Scratch {
+    pub start: Vec<Vec<c64>>,
+    pub mid: Vec<Vec<c64>>,
+    pub lev: Vec<super::bases::LevelTable>,
+    pub end: Vec<c64>,
+    pub root_z: Vec<c64>,
+    pub x: Vec<f64>,
+    pub xtmp: Vec<f64>,
+    /// Modal states of the two candidate regimes at a threshold (regime choice).
+    pub cand: [Vec<c64>; 2],
+    pub touches: usize,
+}
+
+impl Scratch {
+    pub fn new(nn: usize) -> Self {
+        use super::bases::{LevelTable, ZERO};
+        Scratch {
+            start: vec![vec![ZERO; nn]; MAXDEPTH + 1],
+            mid: vec![vec![ZERO; nn]; MAXDEPTH + 1],
+            lev: (0..=MAXDEPTH).map(|_| LevelTable::empty(nn)).collect(),
+            end: vec![ZERO; nn],
+            root_z: vec![ZERO; nn],
+            x: vec![0.0; nn],
+            xtmp: vec![0.0; nn],
+            cand: [vec![ZERO; nn], vec![ZERO; nn]],
+            touches: 0,
+        }
+    }
+}
+
+/// Time over which `g0 + g1 τ − q τ²/2` stays positive (`g0 ≥ 0`).
+fn reach(g0: f64, g1: f64, q: f64) -> f64 {
+    if q <= 0.0 {
+        return if g1 >= 0.0 { f64::INFINITY } else { g0 / -g1 };
+    }
+    let s = (g1 * g1 + 2.0 * q * g0).sqrt();
+    if g1 <= 0.0 {
+        let den = s - g1;
+        if den > 0.0 {
+            2.0 * g0 / den
+        } else {
+            0.0
+        }
+    } else {
+        (g1 + s) / q
+    }
+}
+
+enum Status {
+    Excluded,
+    CrossMono,
+    Unknown,
+}
+
+pub(crate) struct Ctx<'a> {
+    pub prop: &'a ExactPropagator,
+    pub reg: usize,
+    pub full: bool,
+    pub seg: f64,
+}
+
+/// First crossing in `[a, a+h]` (node at depth `m`, start state in `sc.start[m]`). A distance
+/// counts as crossed only when it is below minus the law's round-off size.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn search(
+    ctx: &Ctx,
+    sc: &mut Scratch,
+    m: usize,
+    a: f64,
+    h: f64,
+    fa: Pts,
+    fb: Pts,
+    forced: Option<(usize, Side)>,
+) -> Result<Option<Root>> {
+    let prop = ctx.prop;
+    let growth = if ctx.full && m < NLEV {
+        prop.levels[ctx.reg][m].growth
+    } else {
+        // Level tables of this depth were filled by the parent (or by `step` for m = 0).
+        sc.lev[m].growth
+    };
+    let mut n_open = 0;
+    let mut mono: Option<(usize, Bound)> = None;
+    let mut crossing: Option<(usize, Bound)> = None;
+    for l in 0..prop.laws.len() {
+        let q = fa[l].q * growth;
+        let noise = prop.laws[l].noise;
+        for b in prop.bounds(ctx.reg, l).into_iter().flatten() {
+            let (mut da, dda) = dist(&fa[l], b.tau, b.side);
+            if forced == Some((l, b.side)) || da < 0.0 {
+                da = 0.0;
+            }
+            let (db, ddb) = dist(&fb[l], b.tau, b.side);
+            let status = if db < -noise {
+                if crossing.is_none() {
+                    crossing = Some((l, b));
+                }
+                if dda.abs() > q * h {
+                    Status::CrossMono
+                } else {
+                    Status::Unknown
+                }
+            } else if reach(da, dda, q) + reach(db.max(0.0), -ddb, q) >= h {
+                Status::Excluded
+            } else {
+                Status::Unknown
+            };
+            match status {
+                Status::Excluded => {}
+                Status::CrossMono => {
+                    n_open += 1;
+                    mono = Some((l, b));
+                }
+                Status::Unknown => n_open += 1,
+            }
+        }
+    }
+    if n_open == 0 {
+        return Ok(None);
+    }
+    if n_open == 1 {
+        if let Some((l, b)) = mono {
+            return refine(ctx, sc, m, a, h, l, b, &fa, &fb).map(Some);
+        }
+    }
+    if h <= prop.tol_t || m >= MAXDEPTH {
+        return match crossing {
+            Some((l, b)) => refine(ctx, sc, m, a, h, l, b, &fa, &fb).map(Some),
+            None => {
+                sc.touches += 1;
+                Ok(None)
+            }
+        };
+    }
+    // Halve: the midpoint state from the level-(m+1) table.
+    let h2 = 0.5 * h;
+    let rm = &prop.regimes[ctx.reg];
+    let nk = rm.nk();
+    let use_pre = ctx.full && m + 1 < NLEV;
+    if !use_pre {
+        let len = ctx.seg / f64::powi(2.0, (m + 1) as i32);
+        fill_level(&mut sc.lev[m + 1], rm, ctx.reg, len);
+    }
+    {
+        let tab = if use_pre {
+            &prop.levels[ctx.reg][m + 1]
+        } else {
+            &sc.lev[m + 1]
+        };
+        let (za, zm) = (&sc.start[m], &mut sc.mid[m]);
+        for j in 0..nk {
+            zm[j] = tab.e[j] * za[j] + tab.pb[j];
+        }
+    }
+    let amid = a + h2;
+    let fm = prop.eval(ctx.reg, &sc.mid[m], amid);
+    {
+        let (lo, hi) = sc.start.split_at_mut(m + 1);
+        hi[0][..nk].copy_from_slice(&lo[m][..nk]);
+    }
+    if let Some(r) = search(ctx, sc, m + 1, a, h2, fa, fm, forced)? {
+        return Ok(Some(r));
+    }
+    {
+        let (za, zm) = (&mut sc.start[m + 1], &sc.mid[m]);
+        za[..nk].copy_from_slice(&zm[..nk]);
+    }
+    search(ctx, sc, m + 1, amid, h2, fm, fb, None)
+}
+
+/// Evaluate the modal state at `a + tau` from the node start `start` into `out`, and return
+/// `(s, ṡ)` of law `l`.
+fn eval_at(ctx: &Ctx, start: &[c64], a: f64, tau: f64, l: usize, out: &mut [c64]) -> (f64, f64) {
+    let rm = &ctx.prop.regimes[ctx.reg];
+    let nk = rm.nk();
+    for j in 0..nk {
+        let z = rm.lambda[j] * tau;
+        out[j] = z.exp() * start[j] + phi1(z) * tau * rm.beta[j];
+    }
+    let p = ctx.prop.eval(ctx.reg, out, a + tau);
+    (p[l].s, p[l].sd)
+}
+
+/// Locate the root of the distance to bound `b` of law `l` in `[a, a+h]`, where it is
+/// non-negative at `a` and negative at `a + h`: safeguarded Newton with the analytic
+/// derivative, bisection when Newton leaves the bracket. The modal state at the root is left in
+/// `sc.root_z`.
+#[allow(clippy::too_many_arguments)]
+fn refine(
+    ctx: &Ctx,
+    sc: &mut Scratch,
+    m: usize,
+    a: f64,
+    h: f64,
+    l: usize,
+    b: Bound,
+    fa: &Pts,
+    fb: &Pts,
+) -> Result<Root> {
+    let prop = ctx.prop;
+    let (tau_th, side) = (b.tau, b.side);
+    let (da, _) = dist(&fa[l], tau_th, side);
+    let (db, _) = dist(&fb[l], tau_th, side);
+    let da = da.max(0.0);
+    let (mut lo, mut hi) = (0.0f64, h);
+    // Secant start.
+    let mut x = if da - db > 0.0 {
+        h * da / (da - db)
+    } else {
+        0.5 * h
+    };
+    let tol = prop.tol_t;
+    let mut last = (f64::NAN, f64::NAN);
+    for _ in 0..100 {
+        let start = &sc.start[m];
+        let (s, sd) = eval_at(ctx, start, a, x, l, &mut sc.root_z);
+        let (d, dd) = match side {
+            Side::Lower => (s - tau_th, sd),
+            Side::Upper => (tau_th - s, -sd),
+        };
+        last = (s, sd);
+        if d >= 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        if hi - lo <= tol {
+            break;
+        }
+        let newton = x - d / dd;
+        if newton.is_finite() && (newton - x).abs() <= 0.25 * tol {
+            // Converged: the Newton point (kept inside the bracket).
+            x = newton.clamp(lo, hi);
+            let (s, sd) = eval_at(ctx, &sc.start[m], a, x, l, &mut sc.root_z);
+            last = (s, sd);
+            break;
+        }
+        x = if newton > lo && newton < hi && newton.is_finite() {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    if !(last.0.is_finite() && last.1.is_finite()) {
+        return Err(Error::numerical(format!(
+            "switching law {:?}: event location produced a non-finite value near t = {} s",
+            prop.laws[l].name(),
+            a + x
+        )));
+    }
+    Ok(Root {
+        t: a + x,
+        law: l,
+        bound: b,
+        s: last.0,
+        sd: last.1,
+    })
+}
