@@ -93,6 +93,14 @@ pub struct RunResult {
     pub lyapunov: Option<LyapunovReport>,
     /// Regime switches in the recorded part.
     pub switches: usize,
+    /// Time spent sliding on a switching surface over the whole run (s; exact method).
+    pub sliding_s: f64,
+    /// Why the Lyapunov exponent requested is undefined (a grazing on a force jump or a
+    /// sliding motion dropped the tangent dynamics); `lyapunov` is `None` then.
+    pub lyapunov_undefined: Option<String>,
+    /// Anything requested and not fully delivered, one sentence each (also on stderr from
+    /// the CLI).
+    pub warnings: Vec<String>,
     pub peak_to_peak: [f64; 2],
     pub wall_s: f64,
 }
@@ -199,7 +207,19 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let spectrum_y = analysis::amplitude_spectrum(&y, spr, analysis::Window::Rectangular)?;
     let spectrum_z = analysis::amplitude_spectrum(&z, spr, analysis::Window::Rectangular)?;
 
+    let mut warnings = Vec::new();
+    if tr.unresolved_touches > 0 {
+        warnings.push(format!(
+            "{} tangencies of a switching surface were below the event-time resolution: no              switch was made there",
+            tr.unresolved_touches
+        ));
+    }
+    let lyapunov_undefined = lyap.as_ref().and_then(|l| l.undefined.clone());
+    if let Some(why) = &lyapunov_undefined {
+        warnings.push(format!("Lyapunov exponent undefined: {why}"));
+    }
     let lyapunov = lyap
+        .filter(|l| l.undefined.is_none())
         .map(|l| lyapunov_report(&l, spec))
         .transpose()
         .map_err(at)?;
@@ -256,6 +276,9 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         evidence,
         lyapunov,
         switches: tr.switches_recorded,
+        sliding_s: tr.sliding_s,
+        lyapunov_undefined,
+        warnings,
         peak_to_peak,
         wall_s: start.elapsed().as_secs_f64(),
     })

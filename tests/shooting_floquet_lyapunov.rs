@@ -123,15 +123,11 @@ fn lyapunov_equals_log_floquet_over_period() {
 #[test]
 fn non_convergence_is_a_result() {
     let sys = bilinear(2.6);
-    // Grazing: the origin lies on the threshold at rest, where the damping jump makes the
-    // propagator refuse the saltation matrix; reported as a failure with the reason.
+    // The origin lies on the threshold at rest. The force is continuous there (a damping jump
+    // only), so the saltation matrix is bounded (its closed form, issue 10) and shooting from
+    // that start converges instead of failing on a "grazing".
     let s = shoot(&sys, &[0.0, 0.0], &ShootingOptions::default()).unwrap();
-    println!("grazing start: {:?}", s.failure);
-    assert!(!s.converged);
-    match &s.failure {
-        Some(ShootingFailure::Propagation(m)) => assert!(m.contains("grazing"), "{m}"),
-        f => panic!("expected a grazing failure, got {f:?}"),
-    }
+    assert!(s.converged, "{:?}", s.failure);
     // Iteration cap with an unreachable tolerance.
     let s = shoot(
         &sys,

@@ -136,6 +136,10 @@ pub struct CriticalArgs {
     /// Speed range searched (r/min), `MIN:MAX`.
     #[arg(long, default_value = "100:30000", value_name = "MIN:MAX")]
     pub range: String,
+    /// Leave out the Rayleigh damping (bearing damping stays): the speeds the Rayleigh
+    /// calibration (`[damping.rayleigh]` without n1/n2) is fitted at. Default: with it.
+    #[arg(long)]
+    pub no_rayleigh: bool,
 }
 
 #[derive(Args, Debug)]
@@ -184,9 +188,10 @@ pub struct RunArgs {
     /// Samples per revolution.
     #[arg(long = "samples-per-rev", default_value_t = 256)]
     pub samples_per_rev: usize,
-    /// Node recorded and classified (1-based).
-    #[arg(long, default_value_t = 26)]
-    pub node: usize,
+    /// Node recorded and classified (1-based). Default: the case's `record_node`, else the
+    /// node of the first bearing on a pedestal (the faulted support), else the last node.
+    #[arg(long)]
+    pub node: Option<usize>,
     /// Integration method.
     #[arg(long, default_value = "exact", value_parser = ["exact", "newmark"])]
     pub method: String,

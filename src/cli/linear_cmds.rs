@@ -107,10 +107,16 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
 
 pub fn critical(a: CriticalArgs) -> CliResult<()> {
     let (lo, hi) = args::parse_pair("--range", &a.range)?;
-    let (_, model) = build(&a.common)?;
+    let (_, mut model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
+    let damping = if a.no_rayleigh {
+        model.c_rayleigh.fill(0.0);
+        "bearings only (Rayleigh damping left out)"
+    } else {
+        "Rayleigh and bearings"
+    };
     let c = linear::critical_speeds_with(&model, lo, hi, regime(&a.common))?;
-    let report = json!({ "critical_speeds_rpm": c });
+    let report = json!({ "critical_speeds_rpm": c, "damping": damping });
     if let Some(out) = out {
         out.csv(
             "critical_speeds.csv",
@@ -121,7 +127,10 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
     if a.common.json {
         print_json(&report);
     } else {
-        println!("Critical speeds of {} (forward whirl = 1X):", model.name);
+        println!(
+            "Critical speeds of {} (forward whirl = 1X; damping: {damping}):",
+            model.name
+        );
         for (i, n) in c.iter().enumerate() {
             println!("  {}: {n:.1} r/min ({:.3} Hz)", i + 1, n / 60.0);
         }

@@ -33,10 +33,10 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     if a.samples_per_rev < 4 {
         return Err(CliError::usage("--samples-per-rev: at least 4"));
     }
-    if a.node == 0 || a.node > model.n_nodes() {
+    let node = a.node.unwrap_or_else(|| case.default_record_node());
+    if node == 0 || node > model.n_nodes() {
         return Err(CliError::usage(format!(
-            "--node {}: out of range 1..={}",
-            a.node,
+            "--node {node}: out of range 1..={}",
             model.n_nodes()
         )));
     }
@@ -44,7 +44,7 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     spec.revs = a.revs;
     spec.transient = a.transient;
     spec.samples_per_rev = a.samples_per_rev;
-    spec.node = a.node;
+    spec.node = node;
     spec.method = match a.method.as_str() {
         "newmark" => {
             if a.newmark_steps < a.samples_per_rev || a.newmark_steps % a.samples_per_rev != 0 {
@@ -91,6 +91,9 @@ pub fn report(r: &RunResult) -> Value {
         "peak_to_peak": {"y": r.peak_to_peak[0], "z": r.peak_to_peak[1]},
         "spectrum_peaks_y": peaks,
         "switches": r.switches,
+        "sliding_s": r.sliding_s,
+        "lyapunov_undefined": r.lyapunov_undefined,
+        "warnings": r.warnings,
         "wall_s": r.wall_s,
     })
 }
@@ -100,6 +103,9 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
     let spec = run_spec(&case, &model, &a.run)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let r = run_point(&model, &spec)?;
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
     let rep = report(&r);
     if let Some(out) = out {
         write_run_files(&out, &r)?;
@@ -127,6 +133,9 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
                 "  largest Lyapunov exponent {:.4} /s = {:.5} ± {:.5} per rev",
                 l.per_s, l.per_rev, l.uncertainty_per_rev
             );
+        }
+        if r.sliding_s > 0.0 {
+            println!("  slid on a switching surface for {:.6} s", r.sliding_s);
         }
         println!(
             "  peak-to-peak y {:.3} um, z {:.3} um; {} switches; {:.2} s",

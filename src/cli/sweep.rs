@@ -31,6 +31,12 @@ pub struct SweepPoint {
     pub peak_to_peak_y: f64,
     pub peak_to_peak_z: f64,
     pub switches: usize,
+    /// Time spent sliding on a switching surface (s).
+    #[serde(default)]
+    pub sliding_s: f64,
+    /// Why the Lyapunov exponent is undefined, when it is.
+    #[serde(default)]
+    pub lyapunov_undefined: Option<String>,
     /// Once-per-revolution y and z of the node (m).
     pub poincare_y: Vec<f64>,
     pub poincare_z: Vec<f64>,
@@ -118,6 +124,8 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             peak_to_peak_y: r.peak_to_peak[0],
             peak_to_peak_z: r.peak_to_peak[1],
             switches: r.switches,
+            sliding_s: r.sliding_s,
+            lyapunov_undefined: r.lyapunov_undefined.clone(),
             poincare_y: r.poincare.iter().map(|p| p[0]).collect(),
             poincare_z: r.poincare.iter().map(|p| p[1]).collect(),
             spectrum_y: r
@@ -155,6 +163,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         Col::f64("peak_to_peak_y_m", |r: &SweepPoint| r.peak_to_peak_y),
         Col::f64("peak_to_peak_z_m", |r: &SweepPoint| r.peak_to_peak_z),
         Col::f64("switches", |r: &SweepPoint| r.switches as f64),
+        Col::f64("sliding_s", |r: &SweepPoint| r.sliding_s),
     ];
     write_results_csv(&out.path("points.csv"), &outcome, &cols)?;
     let figures = sweep_figures(&out, &spec, &outcome, a.run.revs)?;

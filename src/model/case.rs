@@ -15,6 +15,9 @@ pub struct Case {
     pub description: Option<String>,
     /// Default running speed for `simulate`/`sweep` (r/min); the CLI's `--speed` overrides it.
     pub speed_rpm: Option<f64>,
+    /// Node (1-based) recorded and classified by `simulate`/`sweep` unless `--node` is given;
+    /// default [`Case::default_record_node`].
+    pub record_node: Option<usize>,
     #[serde(default)]
     pub material: Vec<MaterialSpec>,
     #[serde(default)]
@@ -62,6 +65,20 @@ impl Case {
         } else {
             n + 1
         }
+    }
+
+    /// The node recorded by default: `record_node`, else the node of the first bearing that
+    /// stands on a pedestal (the journal next to the fault: a pedestal's support is its
+    /// switching law), else the last node.
+    pub fn default_record_node(&self) -> usize {
+        self.record_node
+            .or_else(|| {
+                self.bearing
+                    .iter()
+                    .find(|b| self.pedestal.iter().any(|p| p.name == b.to))
+                    .map(|b| b.node)
+            })
+            .unwrap_or_else(|| self.n_nodes().max(1))
     }
 }
 

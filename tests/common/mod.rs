@@ -59,6 +59,7 @@ pub fn empty_case() -> Case {
         name: Some("test".into()),
         description: None,
         speed_rpm: None,
+        record_node: None,
         material: vec![steel(7850.0)],
         shaft: vec![],
         disc: vec![],
