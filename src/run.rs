@@ -210,7 +210,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let mut warnings = Vec::new();
     if tr.unresolved_touches > 0 {
         warnings.push(format!(
-            "{} tangencies of a switching surface were below the event-time resolution: no              switch was made there",
+            "{} tangencies of a switching surface were below the event-time resolution: no switch was made there",
             tr.unresolved_touches
         ));
     }

@@ -82,7 +82,9 @@ pub(crate) struct Ctx<'a> {
 }
 
 /// First crossing in `[a, a+h]` (node at depth `m`, start state in `sc.start[m]`). A distance
-/// counts as crossed only when it is below minus the law's round-off size.
+/// counts as crossed only when it is below minus the law's round-off size `ε_l`, and an
+/// interval is excluded when `d > −ε_l` is shown on it: a motion that stays on a threshold to
+/// round-off (at rest on a kink) is neither a crossing nor an unresolvable tangency.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn search(
     ctx: &Ctx,
@@ -122,7 +124,7 @@ pub(crate) fn search(
                 } else {
                     Status::Unknown
                 }
-            } else if reach(da, dda, q) + reach(db.max(0.0), -ddb, q) >= h {
+            } else if reach(da + noise, dda, q) + reach(db + noise, -ddb, q) >= h {
                 Status::Excluded
             } else {
                 Status::Unknown

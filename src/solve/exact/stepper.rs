@@ -575,7 +575,7 @@ impl<'p> ExactStepper<'p> {
                 Ok(StepEvent::Switch {
                     t,
                     law: l,
-                    from: th,
+                    from: if rnew == th { th + 1 } else { th },
                     to: rnew,
                 })
             }
