@@ -214,6 +214,32 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     Ok(())
 }
 
+/// A `:log` range axis.
+fn is_log(axis: &sweep::spec::Axis) -> bool {
+    matches!(
+        axis.params[0].given,
+        sweep::spec::Values::Range { log: true, .. }
+    )
+}
+
+fn scaled(v: f64, log: bool) -> f64 {
+    if log {
+        v.log10()
+    } else {
+        v
+    }
+}
+
+/// The axis label: quantity and unit of the first parameter, `log₁₀` on a log axis.
+fn axis_label(axis: &sweep::spec::Axis) -> String {
+    let q = crate::model::case::quantity_label(&axis.params[0].path);
+    if is_log(axis) {
+        format!("log₁₀ {q}")
+    } else {
+        q
+    }
+}
+
 fn sweep_figures(
     out: &OutDir,
     spec: &SweepSpec,
@@ -225,7 +251,9 @@ fn sweep_figures(
     if o.points.is_empty() {
         return Ok(figs);
     }
-    let x_of = |p: &Point| p.params[0].1;
+    // A `:log` axis is drawn in log₁₀ of the value (equal cells, labelled so).
+    let log0 = is_log(&spec.axes[0]);
+    let x_of = |p: &Point| scaled(p.params[0].1, log0);
     if spec.axes.len() == 1 {
         let columns = o
             .points
@@ -238,7 +266,7 @@ fn sweep_figures(
             .collect();
         let mut b = BifurcationPlot::new(
             "Bifurcation diagram",
-            paths[0].clone(),
+            axis_label(&spec.axes[0]),
             "y once per revolution (µm)",
             columns,
         );
@@ -255,14 +283,18 @@ fn sweep_figures(
             .iter()
             .step_by(step)
             .map(|r| WaterfallLine {
-                label: format!("{:.4}", x_of(&r.point)),
+                label: format!("{:.4}", r.point.params[0].1),
                 order: (0..r.value.spectrum_y.len())
                     .map(|k| k as f64 / revs as f64)
                     .collect(),
                 amplitude: r.value.spectrum_y.iter().map(|a| a * 1e6).collect(),
             })
             .collect();
-        let w = WaterfallPlot::new("Spectrum cascade of y", paths[0].clone(), lines);
+        let w = WaterfallPlot::new(
+            "Spectrum cascade of y",
+            crate::model::case::quantity_label(&paths[0]),
+            lines,
+        );
         plot::waterfall(&out.path("cascade"), &w)?;
         figs.push(FigureRef::new(
             "cascade",
@@ -270,8 +302,17 @@ fn sweep_figures(
         ));
     } else if spec.axes.len() == 2 {
         let shape = spec.shape();
-        let xs: Vec<f64> = spec.axes[0].params[0].values.clone();
-        let ys: Vec<f64> = spec.axes[1].params[0].values.clone();
+        let log1 = is_log(&spec.axes[1]);
+        let xs: Vec<f64> = spec.axes[0].params[0]
+            .values
+            .iter()
+            .map(|&v| scaled(v, log0))
+            .collect();
+        let ys: Vec<f64> = spec.axes[1].params[0]
+            .values
+            .iter()
+            .map(|&v| scaled(v, log1))
+            .collect();
         let mut grid = vec![vec!["undetermined".to_string(); shape[0]]; shape[1]];
         for r in &o.points {
             grid[r.point.grid[1]][r.point.grid[0]] = r.value.verdict.clone();
@@ -283,8 +324,8 @@ fn sweep_figures(
         if axes_ok {
             let m = VerdictMap {
                 title: "Verdict map".into(),
-                x_label: paths[0].clone(),
-                y_label: spec.axes[1].params[0].path.clone(),
+                x_label: axis_label(&spec.axes[0]),
+                y_label: axis_label(&spec.axes[1]),
                 x: xs,
                 y: ys,
                 verdicts: grid,

@@ -267,3 +267,44 @@ pub struct GravitySpec {
 fn default_g() -> f64 {
     9.81
 }
+
+/// The quantity and unit a case path stands for, for axis labels: `speed_rpm` → `speed (r/min)`,
+/// `pedestal[0].support.kb1` → `k_b1 (N/m)`; an unknown key gives the path itself.
+pub fn quantity_label(path: &str) -> String {
+    let key = path.rsplit('.').next().unwrap_or(path);
+    let key = key.split('[').next().unwrap_or(key);
+    let q = match key {
+        "speed_rpm" => "speed (r/min)",
+        "kb" => "k_b (N/m)",
+        "kb1" => "k_b1 (N/m)",
+        "kb2" => "k_b2 (N/m)",
+        "cb" => "c_b (N·s/m)",
+        "cb1" => "c_b1 (N·s/m)",
+        "cb2" => "c_b2 (N·s/m)",
+        "clearance" => "clearance δ1 (m)",
+        "mass" => "mass (kg)",
+        "kyy" => "k_yy (N/m)",
+        "kzz" => "k_zz (N/m)",
+        "kyz" => "k_yz (N/m)",
+        "kzy" => "k_zy (N/m)",
+        "cyy" => "c_yy (N·s/m)",
+        "czz" => "c_zz (N·s/m)",
+        "cyz" => "c_yz (N·s/m)",
+        "czy" => "c_zy (N·s/m)",
+        "mr" => "unbalance m·r (kg·m)",
+        "phase_deg" => "unbalance phase (°)",
+        "E" => "E (Pa)",
+        "G" => "G (Pa)",
+        "rho" => "density (kg/m³)",
+        "od" => "outer diameter (m)",
+        "id" => "inner diameter (m)",
+        "length" => "length (m)",
+        "width" => "width (m)",
+        "xi1" => "ξ1",
+        "xi2" => "ξ2",
+        "alpha" => "Rayleigh α (1/s)",
+        "beta" => "Rayleigh β (s)",
+        _ => return path.to_string(),
+    };
+    q.to_string()
+}

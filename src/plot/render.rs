@@ -225,10 +225,18 @@ pub(crate) fn title_band<DB: DrawingBackend>(
     let h = s.title * 2;
     let (top, rest) = area.split_vertically(h);
     let (w, _) = top.dim_in_pixel();
+    // Shrink a long title to fit the canvas (with a margin of one title height each side).
+    let room = w.saturating_sub(2 * s.title).max(1);
+    let need = super::style::text_width(title, s.title).max(1);
+    let px = if need > room {
+        (s.title * room / need).max(s.title / 2)
+    } else {
+        s.title
+    };
     top.draw(&Text::new(
         title.to_string(),
         (w as i32 / 2, h as i32 / 2),
-        (FONT, s.title)
+        (FONT, px)
             .into_font()
             .color(&BLACK)
             .pos(plotters::style::text_anchor::Pos::new(

@@ -17,7 +17,7 @@ mod physics;
 mod schema;
 
 pub use physics::check_case;
-pub use schema::{check_structure, Field, Kind, CASE_SCHEMA};
+pub use schema::*;
 
 use crate::model::overrides::KeyPath;
 
