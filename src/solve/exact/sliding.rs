@@ -72,6 +72,11 @@ impl SlidingBase {
                 "sliding is integrated only for a system with one switching law",
             ));
         }
+        if sys.n() < 2 {
+            return Err(unsupported(
+                "sliding of a one-DOF system is not integrated (nothing moves once it is held)",
+            ));
+        }
         let (p, coef) = match law.functional.terms[..] {
             [(p, c)] if c != 0.0 => (p, c),
             _ => return Err(unsupported("sliding needs a one-DOF functional s = c·u_p")),
