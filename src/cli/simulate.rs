@@ -34,10 +34,10 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     if a.samples_per_rev < 4 {
         return Err(CliError::usage("--samples-per-rev: at least 4"));
     }
-    if a.node == 0 || a.node > model.n_nodes() {
+    let node = a.node.unwrap_or_else(|| case.default_record_node());
+    if node == 0 || node > model.n_nodes() {
         return Err(CliError::usage(format!(
-            "--node {}: out of range 1..={}",
-            a.node,
+            "--node {node}: out of range 1..={}",
             model.n_nodes()
         )));
     }
@@ -45,7 +45,7 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     spec.revs = a.revs;
     spec.transient = a.transient;
     spec.samples_per_rev = a.samples_per_rev;
-    spec.node = a.node;
+    spec.node = node;
     spec.method = match a.method.as_str() {
         "newmark" => {
             if a.newmark_steps < a.samples_per_rev || a.newmark_steps % a.samples_per_rev != 0 {
@@ -93,6 +93,8 @@ pub fn report(r: &RunResult) -> Value {
         "spectrum_peaks_y": peaks,
         "switches": r.switches,
         "floquet": floquet_json(r),
+        "sliding_s": r.sliding_s,
+        "lyapunov_undefined": r.lyapunov_undefined,
         "warnings": r.warnings,
         "wall_s": r.wall_s,
     })
@@ -154,6 +156,9 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
                 "  largest Lyapunov exponent {:.4} /s = {:.5} ± {:.5} per rev",
                 l.per_s, l.per_rev, l.uncertainty_per_rev
             );
+        }
+        if r.sliding_s > 0.0 {
+            println!("  slid on a switching surface for {:.6} s", r.sliding_s);
         }
         println!(
             "  peak-to-peak y {:.3} µm, z {:.3} µm; {} switches; {:.2} s",

@@ -31,6 +31,12 @@ pub struct SweepPoint {
     pub peak_to_peak_y: f64,
     pub peak_to_peak_z: f64,
     pub switches: usize,
+    /// Time spent sliding on a switching surface (s).
+    #[serde(default)]
+    pub sliding_s: f64,
+    /// Why the Lyapunov exponent is undefined, when it is.
+    #[serde(default)]
+    pub lyapunov_undefined: Option<String>,
     /// Once-per-revolution y and z of the node (m).
     pub poincare_y: Vec<f64>,
     pub poincare_z: Vec<f64>,
@@ -138,6 +144,8 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             peak_to_peak_y: r.peak_to_peak[0],
             peak_to_peak_z: r.peak_to_peak[1],
             switches: r.switches,
+            sliding_s: r.sliding_s,
+            lyapunov_undefined: r.lyapunov_undefined.clone(),
             poincare_y: r.poincare.iter().map(|p| p[0]).collect(),
             poincare_z: r.poincare.iter().map(|p| p[1]).collect(),
             spectrum_y: r
@@ -228,6 +236,7 @@ fn csv_columns() -> Vec<Col<'static, SweepPoint>> {
         Col::f64("peak_to_peak_y_m", |r: &SweepPoint| r.peak_to_peak_y),
         Col::f64("peak_to_peak_z_m", |r: &SweepPoint| r.peak_to_peak_z),
         Col::f64("switches", |r: &SweepPoint| r.switches as f64),
+        Col::f64("sliding_s", |r: &SweepPoint| r.sliding_s),
     ]
 }
 
@@ -293,6 +302,32 @@ pub(super) fn publish(
     Ok(())
 }
 
+/// A `:log` range axis.
+fn is_log(axis: &sweep::spec::Axis) -> bool {
+    matches!(
+        axis.params[0].given,
+        sweep::spec::Values::Range { log: true, .. }
+    )
+}
+
+fn scaled(v: f64, log: bool) -> f64 {
+    if log {
+        v.log10()
+    } else {
+        v
+    }
+}
+
+/// The axis label: quantity and unit of the first parameter, `log₁₀` on a log axis.
+fn axis_label(axis: &sweep::spec::Axis) -> String {
+    let q = crate::model::case::quantity_label(&axis.params[0].path);
+    if is_log(axis) {
+        format!("log₁₀ {q}")
+    } else {
+        q
+    }
+}
+
 fn sweep_figures(
     out: &OutDir,
     spec: &SweepSpec,
@@ -304,7 +339,9 @@ fn sweep_figures(
     if o.points.is_empty() {
         return Ok(figs);
     }
-    let x_of = |p: &Point| p.params[0].1;
+    // A `:log` axis is drawn in log₁₀ of the value (equal cells, labelled so).
+    let log0 = is_log(&spec.axes[0]);
+    let x_of = |p: &Point| scaled(p.params[0].1, log0);
     if spec.axes.len() == 1 {
         let columns = o
             .points
@@ -317,7 +354,7 @@ fn sweep_figures(
             .collect();
         let mut b = BifurcationPlot::new(
             "Bifurcation diagram",
-            paths[0].clone(),
+            axis_label(&spec.axes[0]),
             "y once per revolution (µm)",
             columns,
         );
@@ -334,14 +371,18 @@ fn sweep_figures(
             .iter()
             .step_by(step)
             .map(|r| WaterfallLine {
-                label: format!("{:.4}", x_of(&r.point)),
+                label: format!("{:.4}", r.point.params[0].1),
                 order: (0..r.value.spectrum_y.len())
                     .map(|k| k as f64 / revs as f64)
                     .collect(),
                 amplitude: r.value.spectrum_y.iter().map(|a| a * 1e6).collect(),
             })
             .collect();
-        let w = WaterfallPlot::new("Spectrum cascade of y", paths[0].clone(), lines);
+        let w = WaterfallPlot::new(
+            "Spectrum cascade of y",
+            crate::model::case::quantity_label(&paths[0]),
+            lines,
+        );
         plot::waterfall(&out.path("cascade"), &w)?;
         figs.push(FigureRef::new(
             "cascade",
@@ -349,8 +390,17 @@ fn sweep_figures(
         ));
     } else if spec.axes.len() == 2 {
         let shape = spec.shape();
-        let xs: Vec<f64> = spec.axes[0].params[0].values.clone();
-        let ys: Vec<f64> = spec.axes[1].params[0].values.clone();
+        let log1 = is_log(&spec.axes[1]);
+        let xs: Vec<f64> = spec.axes[0].params[0]
+            .values
+            .iter()
+            .map(|&v| scaled(v, log0))
+            .collect();
+        let ys: Vec<f64> = spec.axes[1].params[0]
+            .values
+            .iter()
+            .map(|&v| scaled(v, log1))
+            .collect();
         let mut grid = vec![vec!["undetermined".to_string(); shape[0]]; shape[1]];
         for r in &o.points {
             grid[r.point.grid[1]][r.point.grid[0]] = r.value.verdict.clone();
@@ -362,8 +412,8 @@ fn sweep_figures(
         if axes_ok {
             let m = VerdictMap {
                 title: "Verdict map".into(),
-                x_label: paths[0].clone(),
-                y_label: spec.axes[1].params[0].path.clone(),
+                x_label: axis_label(&spec.axes[0]),
+                y_label: axis_label(&spec.axes[1]),
                 x: xs,
                 y: ys,
                 verdicts: grid,
