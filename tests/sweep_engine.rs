@@ -312,7 +312,9 @@ fn a_mismatched_manifest_is_refused() {
     let mut changed = manifest(&spec());
     changed.options = serde_json::json!({"node": 19, "method": "exact"});
     let m = open(&changed, OpenMode::Resume);
-    assert!(m.contains("options") && m.contains("\"node\":19"), "{m}");
+    // Each differing option is named with both values; equal ones are not listed.
+    assert!(m.contains("option `node`: 26 vs now 19"), "{m}");
+    assert!(!m.contains("`method`"), "{m}");
 
     let changed = Manifest::new(
         "rig.toml",
