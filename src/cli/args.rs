@@ -34,6 +34,25 @@ pub enum Command {
     /// Continue a periodic orbit over one case parameter by shooting: Floquet multipliers,
     /// stable and unstable parts, located bifurcations.
     Continue(ContinueArgs),
+    /// Read a ROSS `Rotor.save()` file and write the equivalent case file.
+    ImportRoss(ImportRossArgs),
+    /// Write a case as a ROSS `Rotor.save()` file (what ROSS cannot hold is named in warnings).
+    ExportRoss(ExportRossArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ImportRossArgs {
+    /// The ROSS file (TOML, from `Rotor.save()`).
+    pub rotor: PathBuf,
+    /// Write the case here (default: standard output).
+    #[arg(long, value_name = "CASE.toml")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+pub struct ExportRossArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
 }
 
 #[derive(Args, Debug)]

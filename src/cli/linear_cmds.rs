@@ -5,7 +5,7 @@ use super::output::OutDir;
 use super::{CliError, CliResult};
 use crate::linear;
 use crate::model::{load::load_case, Case, LinearSupport, Model, NodeDof};
-use serde_json::json;
+use serde_json::{json, Value};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
 
@@ -26,6 +26,49 @@ fn regime(common: &CaseArgs) -> LinearSupport {
     }
 }
 
+/// The JSON report of `modal` (DESIGN.md): the listed `modes` of `m` at `speed` (r/min).
+pub fn modal_report(speed: f64, m: &linear::Modal, modes: &[linear::Mode]) -> Value {
+    json!({
+        "speed_rpm": speed,
+        "modes": modes.iter().map(|md| json!({
+            "frequency_hz": md.frequency_hz,
+            "natural_frequency_hz": md.natural_frequency_hz,
+            "damping_ratio": md.damping_ratio,
+            "log_decrement": md.log_decrement,
+            "whirl": md.whirl,
+        })).collect::<Vec<_>>(),
+        "overdamped": m.overdamped,
+        "heavily_damped": m.heavily_damped,
+    })
+}
+
+/// The JSON report of `critical`.
+pub fn critical_report(c: &[f64]) -> Value {
+    json!({ "critical_speeds_rpm": c })
+}
+
+/// The JSON report of `campbell`.
+pub fn campbell_report(c: &linear::Campbell) -> Value {
+    json!({
+        "speeds_rpm": c.speeds_rpm,
+        "frequencies_hz": c.frequencies_hz,
+        "whirl": c.whirl,
+        "critical_speeds_rpm": c.critical_speeds_rpm,
+    })
+}
+
+/// The JSON report of `unbalance` at `node` (1-based) in direction `dir` (`y` or `z`).
+pub fn unbalance_report(node: usize, dir: &str, r: &linear::UnbalanceResponse) -> Value {
+    json!({
+        "node": node,
+        "dir": dir,
+        "speeds_rpm": r.speeds_rpm,
+        "amplitude_m": r.amplitude,
+        "phase_deg": r.phase_deg,
+        "peaks": r.peaks,
+    })
+}
+
 fn print_json(v: &serde_json::Value) {
     println!(
         "{}",
@@ -44,18 +87,7 @@ pub fn modal(a: ModalArgs) -> CliResult<()> {
     )?;
     let m = basis.modal(speed * RPM, linear::Extent::Lowest(a.modes))?;
     let modes = &m.modes[..a.modes.min(m.modes.len())];
-    let report = json!({
-        "speed_rpm": speed,
-        "modes": modes.iter().map(|md| json!({
-            "frequency_hz": md.frequency_hz,
-            "natural_frequency_hz": md.natural_frequency_hz,
-            "damping_ratio": md.damping_ratio,
-            "log_decrement": md.log_decrement,
-            "whirl": md.whirl,
-        })).collect::<Vec<_>>(),
-        "overdamped": m.overdamped,
-        "heavily_damped": m.heavily_damped,
-    });
+    let report = modal_report(speed, &m, modes);
     if let Some(out) = out {
         let mut cols = vec![("x_m".to_string(), model.node_x.clone())];
         for (i, md) in modes.iter().enumerate() {
@@ -110,7 +142,7 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
     let (_, model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let c = linear::critical_speeds_with(&model, lo, hi, regime(&a.common))?;
-    let report = json!({ "critical_speeds_rpm": c });
+    let report = critical_report(&c);
     if let Some(out) = out {
         out.csv(
             "critical_speeds.csv",
@@ -134,12 +166,7 @@ pub fn campbell(a: CampbellArgs) -> CliResult<()> {
     let (_, model) = build(&a.common)?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let c = linear::campbell(&model, &speeds, a.modes, regime(&a.common))?;
-    let report = json!({
-        "speeds_rpm": c.speeds_rpm,
-        "frequencies_hz": c.frequencies_hz,
-        "whirl": c.whirl,
-        "critical_speeds_rpm": c.critical_speeds_rpm,
-    });
+    let report = campbell_report(&c);
     if let Some(out) = out {
         let n = c.frequencies_hz.iter().map(|f| f.len()).min().unwrap_or(0);
         let mut cols = vec![("speed_rpm".to_string(), c.speeds_rpm.clone())];
@@ -201,14 +228,7 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
     let d = if a.dir == "z" { NodeDof::Z } else { NodeDof::Y };
     let dof = model.dof(a.node, d);
     let r = linear::unbalance_response(&model, &speeds, dof, regime(&a.common), operating)?;
-    let report = json!({
-        "node": a.node,
-        "dir": a.dir,
-        "speeds_rpm": r.speeds_rpm,
-        "amplitude_m": r.amplitude,
-        "phase_deg": r.phase_deg,
-        "peaks": r.peaks,
-    });
+    let report = unbalance_report(a.node, &a.dir, &r);
     if let Some(out) = out {
         out.csv(
             "unbalance_response.csv",

@@ -2,14 +2,15 @@
 //! building the model and from running; every command returns a `Result` and `main` maps errors
 //! to exit codes: 2 for usage and input errors, 1 for runtime failures.
 
-mod args;
+pub mod args;
 mod continuation;
 mod figures;
-mod linear_cmds;
+pub mod linear_cmds;
 mod output;
 mod reproduce;
-mod simulate;
-mod sweep;
+mod ross;
+pub mod simulate;
+pub mod sweep;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -65,6 +66,8 @@ pub fn main() -> ExitCode {
         Command::Reproduce(a) => reproduce::reproduce(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Continue(a) => continuation::continuation(a),
+        Command::ImportRoss(a) => ross::import_ross(a),
+        Command::ExportRoss(a) => ross::export_ross(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,7 +10,7 @@ use crate::model::{CaseSource, Model};
 use crate::plot::{
     self, BifurcationColumn, BifurcationPlot, VerdictMap, WaterfallLine, WaterfallPlot,
 };
-use crate::run::{run_point, LyapunovReport};
+use crate::run::{run_point, LyapunovReport, RunResult};
 use crate::sweep::report::{write_points_json, write_results_csv, Col};
 use crate::sweep::{self, Manifest, OpenMode, Point, Store, SweepOptions, SweepSpec};
 use serde::{Deserialize, Serialize};
@@ -36,6 +36,38 @@ pub struct SweepPoint {
     pub poincare_z: Vec<f64>,
     /// Amplitude spectrum of y (m) at orders `k / revs`, up to order 4.
     pub spectrum_y: Vec<f64>,
+}
+
+/// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
+pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
+    let n_keep = (CASCADE_MAX_ORDER * revs as f64) as usize + 1;
+    SweepPoint {
+        verdict: r.classification.verdict.to_string(),
+        period: r.classification.verdict.period(),
+        reason: r.classification.reason.clone(),
+        lyapunov: r
+            .lyapunov
+            .filter(|l| l.per_s.is_finite() && l.uncertainty_per_rev.is_finite()),
+        zero_one_k: r
+            .evidence
+            .zero_one
+            .as_ref()
+            .map(|z| z.k)
+            .filter(|k| k.is_finite()),
+        distinct_poincare_points: r.evidence.poincare.distinct,
+        peak_to_peak_y: r.peak_to_peak[0],
+        peak_to_peak_z: r.peak_to_peak[1],
+        switches: r.switches,
+        poincare_y: r.poincare.iter().map(|p| p[0]).collect(),
+        poincare_z: r.poincare.iter().map(|p| p[1]).collect(),
+        spectrum_y: r
+            .spectrum_y
+            .amplitude
+            .iter()
+            .take(n_keep)
+            .cloned()
+            .collect(),
+    }
 }
 
 pub fn sweep(a: SweepArgs) -> CliResult<()> {
@@ -100,34 +132,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     let work = |p: &Point| -> crate::Result<SweepPoint> {
         let (model, rs) = prepare(p)?;
         let r = run_point(&model, &rs)?;
-        let n_keep = (CASCADE_MAX_ORDER * rs.revs as f64) as usize + 1;
-        Ok(SweepPoint {
-            verdict: r.classification.verdict.to_string(),
-            period: r.classification.verdict.period(),
-            reason: r.classification.reason.clone(),
-            lyapunov: r
-                .lyapunov
-                .filter(|l| l.per_s.is_finite() && l.uncertainty_per_rev.is_finite()),
-            zero_one_k: r
-                .evidence
-                .zero_one
-                .as_ref()
-                .map(|z| z.k)
-                .filter(|k| k.is_finite()),
-            distinct_poincare_points: r.evidence.poincare.distinct,
-            peak_to_peak_y: r.peak_to_peak[0],
-            peak_to_peak_z: r.peak_to_peak[1],
-            switches: r.switches,
-            poincare_y: r.poincare.iter().map(|p| p[0]).collect(),
-            poincare_z: r.poincare.iter().map(|p| p[1]).collect(),
-            spectrum_y: r
-                .spectrum_y
-                .amplitude
-                .iter()
-                .take(n_keep)
-                .cloned()
-                .collect(),
-        })
+        Ok(sweep_point(&r, rs.revs))
     };
     let outcome = match a.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()

@@ -14,6 +14,7 @@ pub mod atomic;
 pub mod csv;
 pub mod html;
 pub mod npz;
+pub mod ross;
 pub mod summary;
 
 pub use atomic::{commit_temp, temp_path_for, write_atomic, write_atomic_with};

@@ -1,0 +1,204 @@
+//! ROSS import/export: ROSS's own rotors (fixtures saved by ROSS 2.3.0 with its modal results,
+//! `scripts/ross_fixtures.py`) imported and compared, and an export → import round trip.
+
+use rotorfault::io::ross;
+use rotorfault::linear;
+use rotorfault::model::{load_case_str, LinearSupport, Model};
+use serde_json::Value;
+
+const RPM: f64 = std::f64::consts::PI / 30.0;
+
+fn fixture(name: &str) -> (Model, Value) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ross/");
+    let text = std::fs::read_to_string(format!("{dir}{name}.toml")).unwrap();
+    let case_text = ross::import_str(&text, &format!("{name}.toml")).unwrap();
+    let case = load_case_str(&case_text, name, &[]).unwrap();
+    let model = Model::from_case(&case).unwrap();
+    let json: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}{name}.json")).unwrap())
+            .unwrap();
+    (model, json)
+}
+
+/// Largest relative error of the natural frequencies against ROSS's, over every listed speed.
+fn worst_frequency_error(name: &str) -> f64 {
+    let (model, json) = fixture(name);
+    let mut worst: f64 = 0.0;
+    for s in json["speeds"].as_array().unwrap() {
+        let rpm = s["speed_rpm"].as_f64().unwrap();
+        let m = linear::modal(&model, rpm * RPM, LinearSupport::Contact).unwrap();
+        let ours: Vec<f64> = m.modes.iter().map(|md| md.frequency_hz).collect();
+        for (k, f) in s["frequency_hz"].as_array().unwrap().iter().enumerate() {
+            let f = f.as_f64().unwrap();
+            let e = (ours[k] - f).abs() / f;
+            eprintln!(
+                "{name} {rpm} r/min mode {}: ROSS {f:.6} Hz, rotorfault {:.6} Hz, {e:.2e}",
+                k + 1,
+                ours[k]
+            );
+            worst = worst.max(e);
+        }
+    }
+    worst
+}
+
+#[test]
+fn rotor_example_frequencies_match_ross() {
+    // Measured: 0 (same element, same formulation; the issue allows 0.1 %).
+    assert!(worst_frequency_error("rotor_example") < 1e-3);
+}
+
+#[test]
+fn hollow_cross_coupled_frequencies_match_ross() {
+    // Hollow and solid sections, two materials, an Euler–Bernoulli element, cross-coupled
+    // damped bearings. Measured: 0 (the issue allows 0.1 %).
+    assert!(worst_frequency_error("hollow_cross_coupled") < 1e-3);
+}
+
+/// A case ROSS can hold: rows of several elements, hollow and solid, two materials, discs by
+/// geometry and by mass properties, cross-coupled damped bearings, stiffness-proportional
+/// damping.
+const CASE: &str = r#"
+name = "roundtrip"
+[[material]]
+name = "steel"
+E = 2.1e11
+rho = 7800.0
+nu = 0.29
+[[material]]
+name = "ti"
+E = 1.1e11
+G = 4.2e10
+rho = 4500.0
+nu = 0.30952380952380953
+[[shaft]]
+length = 0.05
+od = 0.04
+material = "steel"
+n = 4
+[[shaft]]
+length = 0.03
+od = 0.06
+id = 0.025
+material = "ti"
+n = 3
+shear = false
+[[shaft]]
+length = 0.05
+od = 0.04
+material = "steel"
+n = 4
+gyroscopic = false
+[[disc]]
+node = 5
+od = 0.2
+id = 0.04
+width = 0.03
+material = "steel"
+[[disc]]
+node = 9
+mass = 3.0
+Id = 0.01
+Ip = 0.018
+[[bearing]]
+node = 1
+kyy = 3e7
+kzz = 2e7
+kyz = 4e6
+kzy = -4e6
+cyy = 900.0
+czz = 700.0
+cyz = 30.0
+czy = -30.0
+[[bearing]]
+node = 12
+kyy = 2.5e7
+kzz = 2.5e7
+cyy = 500.0
+czz = 500.0
+[damping]
+alpha = 0.0
+beta = 2e-5
+"#;
+
+fn max_rel_diff(a: &faer::Mat<f64>, b: &faer::Mat<f64>) -> f64 {
+    assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
+    let scale = (0..a.nrows())
+        .flat_map(|i| (0..a.ncols()).map(move |j| (i, j)))
+        .map(|(i, j)| a[(i, j)].abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut d: f64 = 0.0;
+    for i in 0..a.nrows() {
+        for j in 0..a.ncols() {
+            d = d.max((a[(i, j)] - b[(i, j)]).abs() / scale);
+        }
+    }
+    d
+}
+
+#[test]
+fn export_then_import_gives_the_same_matrices() {
+    let case = load_case_str(CASE, "roundtrip.toml", &[]).unwrap();
+    let model = Model::from_case(&case).unwrap();
+    let e = ross::export(&case, &model).unwrap();
+    assert!(e.warnings.is_empty(), "{:?}", e.warnings);
+    let back_text = ross::import_str(&e.text, "exported.toml").unwrap();
+    let back = Model::from_case(&load_case_str(&back_text, "back", &[]).unwrap()).unwrap();
+    let pairs = [
+        ("M", &model.m, &back.m),
+        ("K", &model.k, &back.k),
+        ("C_bearing", &model.c_bearing, &back.c_bearing),
+        ("G", &model.g, &back.g),
+        ("C_rayleigh", &model.c_rayleigh, &back.c_rayleigh),
+    ];
+    for (name, a, b) in pairs {
+        let d = max_rel_diff(a, b);
+        // Measured: ≤ 2e-16 (ν = E/(2G) − 1 recomputed on import rounds in the last bit).
+        assert!(
+            d < 1e-13,
+            "{name}: largest difference {d:e} of the largest entry"
+        );
+    }
+    assert_eq!(model.node_x, back.node_x);
+}
+
+#[test]
+fn unrepresentable_elements_are_named() {
+    let tapered = r#"
+ross_version = "2.3.0"
+[parameters]
+["ShaftElement_S0"]
+L = 0.1
+idl = 0.0
+odl = 0.05
+idr = 0.0
+odr = 0.04
+n = 0
+[ "ShaftElement_S0".material ]
+name = "Steel"
+rho = 7810.0
+E = 2.11e11
+G_s = 8.12e10
+"#;
+    let e = ross::import_str(tapered, "t.toml").unwrap_err().to_string();
+    assert!(
+        e.contains("ShaftElement_S0") && e.contains("tapered"),
+        "{e}"
+    );
+    let point_mass = format!("{tapered}\n[\"PointMass_P1\"]\nn = 1\nm = 2.0\n")
+        .replace("odr = 0.04", "odr = 0.05");
+    let e = ross::import_str(&point_mass, "p.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("PointMass_P1") && e.contains("point mass"),
+        "{e}"
+    );
+    let magnetic = format!("{tapered}\n[\"MagneticBearingElement_M\"]\nn = 0\n")
+        .replace("odr = 0.04", "odr = 0.05");
+    let e = ross::import_str(&magnetic, "m.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("MagneticBearingElement_M"), "{e}");
+}
