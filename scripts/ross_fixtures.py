@@ -11,7 +11,8 @@ Needs a real ROSS from PyPI, pinned (the fixtures are committed, so CI does not 
 
 For each rotor it writes tests/fixtures/ross/NAME.toml (ROSS's own ``Rotor.save()``) and
 NAME.json: ROSS's damped natural frequencies ``wd`` (Hz) and log decrements of the lowest
-modes at several speeds (r/min), from ``Rotor.run_modal(speed)``.
+modes at several speeds (r/min), from ``Rotor.run_modal(speed)``, lateral modes only (ROSS
+classifies each mode as lateral, axial or torsional; rotorfault models the lateral DOF).
 """
 
 import json
@@ -60,13 +61,38 @@ def hollow_cross_coupled():
     return rs.Rotor(shaft, disks, bearings)
 
 
+def speed_dependent():
+    """ROSS's rotor_example shaft and disks on fluid-film-like bearings whose coefficients are
+    tabulated over frequency (ROSS interpolates them with a spline; seven points)."""
+    base = rs.rotor_example()
+    w = np.linspace(0.0, 1200.0, 7)  # rad/s
+    s = w / 1200.0
+    bearings = [
+        rs.BearingElement(
+            n=n,
+            frequency=w,
+            kxx=1.0e6 * (1.0 + 1.5 * s + 0.4 * s**2) * f,
+            kyy=0.8e6 * (1.0 + 2.0 * s) * f,
+            kxy=2.0e5 * s * f,
+            kyx=-3.0e5 * s * f,
+            cxx=2.0e3 * (1.0 - 0.4 * s) * f,
+            cyy=2.5e3 * (1.0 - 0.3 * s) * f,
+        )
+        for n, f in [(0, 1.0), (6, 1.2)]
+    ]
+    return rs.Rotor(base.shaft_elements, base.disk_elements, bearings)
+
+
 def modal_table(rotor):
     speeds = []
     for rpm in SPEEDS_RPM:
         m = rotor.run_modal(speed=rpm * np.pi / 30.0, num_modes=2 * N_MODES + 8)
         wd = np.asarray(m.wd) / (2 * np.pi)
         ld = np.asarray(m.log_dec)
-        keep = wd > 1e-6
+        # ROSS 2.x elements have 6 DOF per node; rotorfault's 4 lateral DOF have no axial or
+        # torsional modes, so those (ROSS's own classification) are left out.
+        lateral = np.array([sh.mode_type == "Lateral" for sh in m.shapes])
+        keep = (wd > 1e-6) & lateral
         speeds.append(
             {
                 "speed_rpm": rpm,
@@ -84,6 +110,7 @@ def main():
     rotors = {
         "rotor_example": rs.rotor_example(),
         "hollow_cross_coupled": hollow_cross_coupled(),
+        "speed_dependent": speed_dependent(),
     }
     for name, rotor in rotors.items():
         path = OUT / f"{name}.toml"
@@ -92,7 +119,7 @@ def main():
         data = {
             "ross_version": rs.__version__,
             "rotor": name,
-            "source": "ross.Rotor.run_modal(speed), wd/(2 pi) and log_dec of the lowest modes",
+            "source": "ross.Rotor.run_modal(speed): wd/(2 pi) and log_dec of the lowest lateral modes",
             "speeds": modal_table(again),
         }
         (OUT / f"{name}.json").write_text(json.dumps(data, indent=2) + "\n")

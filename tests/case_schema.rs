@@ -13,6 +13,7 @@ fn sample(kind: Kind) -> String {
         Kind::Text => "\"a\"".into(),
         Kind::Choice(options) => format!("\"{}\"", options[0]),
         Kind::Directions => "[\"y\"]".into(),
+        Kind::Numbers => "[1.5, 2.5]".into(),
         Kind::Table(sub) => format!("{{ {} }}", all_fields(sub, None).join(", ")),
         Kind::Tables(sub) => format!("[{{ {} }}]", all_fields(sub, None).join(", ")),
     }
@@ -78,5 +79,9 @@ fn schema_matches_serde() {
     check::<RayleighSpec>("rayleigh", RAYLEIGH_SCHEMA);
     check::<DampingSpec>("damping", DAMPING_SCHEMA);
     check::<GravitySpec>("gravity", GRAVITY_SCHEMA);
+    check::<rotorfault::model::bearing_table::BearingTableSpec>(
+        "bearing_table",
+        rotorfault::model::bearing_table::SCHEMA,
+    );
     check::<Case>("case", CASE_SCHEMA);
 }

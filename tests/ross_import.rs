@@ -55,6 +55,14 @@ fn hollow_cross_coupled_frequencies_match_ross() {
     assert!(worst_frequency_error("hollow_cross_coupled") < 1e-3);
 }
 
+#[test]
+fn speed_dependent_bearings_match_ross() {
+    // Bearing tables over seven frequencies, interpolated by a not-a-knot spline here and by
+    // ROSS's smoothing spline (s = m): the main coefficients agree to ~1e-7. Measured: 1e-9
+    // (the issue allows 0.1 %).
+    assert!(worst_frequency_error("speed_dependent") < 1e-3);
+}
+
 /// A case ROSS can hold: rows of several elements, hollow and solid, two materials, discs by
 /// geometry and by mass properties, cross-coupled damped bearings, stiffness-proportional
 /// damping.
@@ -154,6 +162,7 @@ fn export_then_import_gives_the_same_matrices() {
     ];
     for (name, a, b) in pairs {
         let d = max_rel_diff(a, b);
+        eprintln!("{name}: largest difference {d:e}");
         // Measured: ≤ 2e-16 (ν = E/(2G) − 1 recomputed on import rounds in the last bit).
         assert!(
             d < 1e-13,
@@ -195,6 +204,11 @@ G_s = 8.12e10
         e.contains("PointMass_P1") && e.contains("point mass"),
         "{e}"
     );
+    let layered = format!("{tapered}\n[\"ShaftElement_S1\"]\nL = 0.1\nidl = 0.05\nodl = 0.06\nidr = 0.05\nodr = 0.06\nn = 0\n[\"ShaftElement_S1\".material]\nname = \"Steel\"\nrho = 7810.0\nE = 2.11e11\nG_s = 8.12e10\n").replace("odr = 0.04", "odr = 0.05");
+    let e = ross::import_str(&layered, "l.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("layered"), "{e}");
     let magnetic = format!("{tapered}\n[\"MagneticBearingElement_M\"]\nn = 0\n")
         .replace("odr = 0.04", "odr = 0.05");
     let e = ross::import_str(&magnetic, "m.toml")

@@ -10,7 +10,7 @@ from conftest import ROOT, SEED, plain
 FIX = ROOT / "tests" / "fixtures" / "ross"
 
 
-@pytest.mark.parametrize("name", ["rotor_example", "hollow_cross_coupled"])
+@pytest.mark.parametrize("name", ["rotor_example", "hollow_cross_coupled", "speed_dependent"])
 def test_from_ross_file_matches_ross_frequencies(name):
     case = rf.from_ross(FIX / f"{name}.toml")
     ref = json.loads((FIX / f"{name}.json").read_text())

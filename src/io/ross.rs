@@ -22,7 +22,9 @@
 //!
 //! Anything rotorfault cannot represent (tapered elements, axial load or torque, Hutchinson's
 //! shear coefficient, added-mass coefficients, axial stiffness, point masses, links to point
-//! masses, speed-dependent coefficients, other element classes) is an error naming the element.
+//! masses, layered sections, other element classes) is an error naming the element.
+//! Speed-dependent bearing and seal coefficients become `[[bearing_table]]` entries
+//! ([`crate::model::bearing_table`]), ROSS's `frequency` (rad/s) written as r/min.
 
 use crate::error::{Error, Result};
 use crate::model::{Case, Model};
@@ -79,6 +81,12 @@ pub fn import_str(text: &str, name: &str) -> Result<String> {
     let mut damping: Option<(f64, f64)> = None;
     for (k, (n, key, t)) in shafts.iter().enumerate() {
         let el = Element { file: name, key };
+        if k > 0 && *n == shafts[k - 1].0 {
+            return Err(el.err(&format!(
+                "a second element on span n = {n} (a layered section): rotorfault has one \
+                 element per span"
+            )));
+        }
         if *n != k as i64 {
             return Err(el.err(&format!(
                 "element number n = {n}, expected {k}: the shaft must be one line of \
@@ -302,39 +310,66 @@ fn bearing(el: &Element, t: &Table) -> Result<String> {
         return Err(el.err("linked to a point mass (`n_link`): not supported"));
     }
     let n = el.int(t, "n")?;
-    let constant = |k: &str| -> Result<f64> {
-        let v = el.coeffs(t, k)?;
-        if v.iter().any(|x| *x != v[0]) {
-            return Err(el.err(&format!(
-                "`{k}` varies with frequency: speed-dependent coefficients are not supported"
-            )));
+    let zero = |k: &str, why: &str| -> Result<()> {
+        if el.coeffs(t, k)?.iter().any(|x| *x != 0.0) {
+            return Err(el.err(&format!("`{k}` is not zero: {why}")));
         }
-        Ok(v[0])
+        Ok(())
     };
     for k in ["mxx", "myy", "mxy", "myx", "mzz"] {
-        if constant(k)? != 0.0 {
-            return Err(el.err(&format!(
-                "`{k}` is not zero: rotorfault bearings have no added mass"
-            )));
-        }
+        zero(k, "rotorfault bearings have no added mass")?;
     }
     for k in ["kzz", "czz"] {
-        if constant(k)? != 0.0 {
-            return Err(el.err(&format!("`{k}` is not zero: rotorfault has no axial DOF")));
-        }
+        zero(k, "rotorfault has no axial DOF")?;
     }
-    let mut s = format!("[[bearing]]  # {}\nnode = {}\n", el.key, n + 1);
+    let mut coeffs = Vec::new();
     for kind in ["k", "c"] {
         for (ross, ours) in MAP {
-            let _ = writeln!(
-                s,
-                "{kind}{ours} = {}",
-                num(constant(&format!("{kind}{ross}"))?)
-            );
+            coeffs.push((
+                format!("{kind}{ours}"),
+                el.coeffs(t, &format!("{kind}{ross}"))?,
+            ));
         }
+    }
+    let constant = coeffs.iter().all(|(_, v)| v.iter().all(|x| *x == v[0]));
+    if constant {
+        let mut s = format!("[[bearing]]  # {}\nnode = {}\n", el.key, n + 1);
+        for (k, v) in &coeffs {
+            let _ = writeln!(s, "{k} = {}", num(v[0]));
+        }
+        s.push('\n');
+        return Ok(s);
+    }
+    // Speed-dependent: a table over ROSS's `frequency` (rad/s), evaluated at the spin speed.
+    let freq = el.coeffs(t, "frequency")?;
+    let mut s =
+        format!(
+        "[[bearing_table]]  # {} (ROSS frequency in rad/s as r/min)\nnode = {}\nspeed_rpm = {}\n",
+        el.key,
+        n + 1,
+        array(&freq.iter().map(|w| w * 30.0 / std::f64::consts::PI).collect::<Vec<_>>())
+    );
+    for (k, v) in &coeffs {
+        if v.len() != freq.len() && v.len() != 1 {
+            return Err(el.err(&format!(
+                "`{k}` has {} values for {} frequencies",
+                v.len(),
+                freq.len()
+            )));
+        }
+        let _ = writeln!(
+            s,
+            "{k} = {}",
+            if v.len() == 1 { num(v[0]) } else { array(v) }
+        );
     }
     s.push('\n');
     Ok(s)
+}
+
+fn array(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
+    format!("[{}]", items.join(", "))
 }
 
 /// A ROSS file written from a case, with what ROSS cannot hold named.

@@ -150,6 +150,7 @@ struct Coords {
 /// problem is solved. Mode shapes carry the first-order correction `q_t = −Q_tt⁻¹ Q_tr q_r`.
 pub struct ModalBasis<'a> {
     model: &'a Model,
+    sup: LinearSupport,
     full: Coords,
     reduced: Option<Coords>,
 }
@@ -158,29 +159,10 @@ impl<'a> ModalBasis<'a> {
     /// The full basis of `model` with its supports in regime `sup`.
     pub fn new(model: &'a Model, sup: LinearSupport) -> Result<Self> {
         let (c, k) = model.linear_matrices(0.0, sup);
-        let (phi, lam) = linalg::mass_normalised_modes(&model.m, &k)?;
-        let lmax = lam.iter().cloned().fold(0.0, f64::max).max(1.0);
-        let s_min = 1e-6 * lmax.sqrt();
-        let s = lam.iter().map(|&l| l.max(0.0).sqrt().max(s_min)).collect();
-        let kt = phi.transpose() * &k * &phi;
-        let ct = phi.transpose() * &c * &phi;
-        let gt = phi.transpose() * &model.g * &phi;
-        if !linalg::all_finite(&kt) || !linalg::all_finite(&ct) || !linalg::all_finite(&gt) {
-            return Err(Error::numerical("non-finite projected matrices"));
-        }
-        let n = lam.len();
-        let full = Coords {
-            phi,
-            s,
-            kt,
-            ct,
-            gt,
-            retained: n,
-            band: f64::INFINITY,
-        };
         Ok(ModalBasis {
             model,
-            full,
+            sup,
+            full: full_coords(model, &c, &k)?,
             reduced: None,
         })
     }
@@ -224,6 +206,15 @@ impl<'a> ModalBasis<'a> {
     /// Damped modes at spin `omega` (rad/s) covering `extent`, sorted by frequency. The
     /// truncated coordinates are used when their result is certified, the full ones otherwise.
     pub fn modal(&self, omega: f64, extent: Extent) -> Result<Modal> {
+        if !self.model.bearing_tables.is_empty() {
+            // Speed-dependent bearings: the full coordinates of the matrices at this speed.
+            let (d, k) = self.model.linear_matrices(omega, self.sup);
+            let c = &d - omega * &self.model.g;
+            let at = full_coords(self.model, &c, &k)?;
+            return Ok(
+                solve(self.model, &at, omega, extent)?.expect("full coordinates hold every mode")
+            );
+        }
         if let (Some(c), false) = (&self.reduced, extent == Extent::All) {
             if let Some(modal) = solve(self.model, c, omega, extent)? {
                 return Ok(modal);
@@ -234,6 +225,32 @@ impl<'a> ModalBasis<'a> {
                 .expect("full coordinates hold every mode"),
         )
     }
+}
+
+/// The full (mass-normalised, undamped) coordinates of damping `c` (without gyroscopics) and
+/// stiffness `k`.
+fn full_coords(model: &Model, c: &Mat<f64>, k: &Mat<f64>) -> Result<Coords> {
+    let (phi, lam) = linalg::mass_normalised_modes(&model.m, k)?;
+    let lmax = lam.iter().cloned().fold(0.0, f64::max).max(1.0);
+    let s_min = 1e-6 * lmax.sqrt();
+    let s = lam.iter().map(|&l| l.max(0.0).sqrt().max(s_min)).collect();
+    let kt = phi.transpose() * k * &phi;
+    let ct = phi.transpose() * c * &phi;
+    let gt = phi.transpose() * &model.g * &phi;
+    if !linalg::all_finite(&kt) || !linalg::all_finite(&ct) || !linalg::all_finite(&gt) {
+        return Err(Error::numerical("non-finite projected matrices"));
+    }
+    let n = lam.len();
+    let full = Coords {
+        phi,
+        s,
+        kt,
+        ct,
+        gt,
+        retained: n,
+        band: f64::INFINITY,
+    };
+    Ok(full)
 }
 
 /// The truncated, augmented coordinates of `full` keeping its lowest `m` modes.

@@ -12,6 +12,7 @@
 //! matrices only (so it does not switch with the looseness state), bearings `C_b, K_b`, and the
 //! pedestal supports `K_sup` (linear, or a switching law handed to the solver).
 
+use super::bearing_table::BearingTable;
 use super::case::{Case, Direction, LoosenessForm, SupportLawKind};
 use super::element::{shaft_element, BeamSection, DiscProps};
 use crate::error::{Error, Result};
@@ -104,6 +105,8 @@ pub struct Model {
     /// g (m/s²) when gravity is on.
     pub gravity: Option<f64>,
     pub rayleigh: Rayleigh,
+    /// Speed-dependent bearings (`[[bearing_table]]`), evaluated at each analysis' speed.
+    pub bearing_tables: Vec<BearingTable>,
     m_rotor: Mat<f64>,
     k_shaft: Mat<f64>,
 }
@@ -154,6 +157,9 @@ impl Model {
     pub fn linear_matrices(&self, omega: f64, sup: LinearSupport) -> (Mat<f64>, Mat<f64>) {
         let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;
         let mut k = self.k.clone();
+        for t in &self.bearing_tables {
+            t.add_to(omega, &mut k, &mut d);
+        }
         for p in &self.pedestals {
             let (kk, cc) = match (p.support, sup) {
                 (Support::Linear { k, c }, _) => (k, c),
@@ -204,6 +210,9 @@ impl Model {
     pub fn system(&self, omega: f64) -> PiecewiseSystem {
         let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;
         let mut k = self.k.clone();
+        for t in &self.bearing_tables {
+            t.add_to(omega, &mut k, &mut d);
+        }
         let mut laws = Vec::new();
         for p in &self.pedestals {
             match p.support {
@@ -415,6 +424,13 @@ fn assemble(case: &Case) -> Result<Model> {
         }
     }
 
+    let mut bearing_tables = Vec::new();
+    for t in &case.bearing_table {
+        let n = check_node(t.node, "bearing_table")?;
+        bearing_nodes.push(n);
+        bearing_tables.push(BearingTable::new(t, 4 * (n - 1)));
+    }
+
     let unbalances = case
         .unbalance
         .iter()
@@ -443,6 +459,7 @@ fn assemble(case: &Case) -> Result<Model> {
         discs,
         bearing_nodes,
         gravity,
+        bearing_tables,
         rayleigh: Rayleigh {
             alpha: 0.0,
             beta: 0.0,

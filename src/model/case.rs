@@ -29,6 +29,9 @@ pub struct Case {
     pub unbalance: Vec<UnbalanceSpec>,
     pub damping: Option<DampingSpec>,
     pub gravity: Option<GravitySpec>,
+    /// Speed-dependent bearings ([`crate::model::bearing_table`]).
+    #[serde(default)]
+    pub bearing_table: Vec<crate::model::bearing_table::BearingTableSpec>,
 }
 
 /// An isotropic material. `G = E / (2(1+ν))` unless `G` is given.

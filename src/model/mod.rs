@@ -2,6 +2,7 @@
 //! assembly.
 
 mod assembly;
+pub mod bearing_table;
 pub mod case;
 pub mod element;
 pub mod load;

@@ -39,6 +39,8 @@ pub enum Kind {
     Choice(&'static [&'static str]),
     /// An array of directions, `["y"]` or `["z"]`.
     Directions,
+    /// A number or an array of numbers (`[[bearing_table]]`).
+    Numbers,
     /// A table (`[x]` or `x = { … }`) with these keys.
     Table(&'static [Field]),
     /// An array of tables (`[[x]]`) with these keys.
@@ -169,6 +171,7 @@ pub static CASE_SCHEMA: &[Field] = &[
     opt("unbalance", Tables(UNBALANCE_SCHEMA)),
     opt("damping", Table(DAMPING_SCHEMA)),
     opt("gravity", Table(GRAVITY_SCHEMA)),
+    opt("bearing_table", Tables(crate::model::bearing_table::SCHEMA)),
 ];
 
 /// One problem found in a case: where (a key path) and what.
@@ -404,6 +407,13 @@ fn check_item(item: &Item, field: &Field, here: &KeyPath, issues: &mut Vec<Issue
             }
             _ => bad(issues, "an array of directions such as [\"y\"]"),
         },
+        Kind::Numbers => match item.as_value() {
+            Some(Value::Integer(_) | Value::Float(_)) => {}
+            Some(Value::Array(a))
+                if a.iter()
+                    .all(|v| matches!(v, Value::Integer(_) | Value::Float(_))) => {}
+            _ => bad(issues, "a number or an array of numbers"),
+        },
     }
 }
 
@@ -555,6 +565,13 @@ pub fn check_case(case: &Case) -> Vec<Issue> {
             );
         }
         check_pedestal(&mut c, &p, ped);
+    }
+    for (i, t) in case.bearing_table.iter().enumerate() {
+        let p = root.key("bearing_table").index(i);
+        c.node(p.key("node"), t.node, nodes);
+        for (path, msg) in crate::model::bearing_table::check(t, &p) {
+            c.push(path, msg);
+        }
     }
     let ped_names: Vec<&str> = case.pedestal.iter().map(|p| p.name.as_str()).collect();
     let mut carried: HashSet<&str> = HashSet::new();

@@ -67,6 +67,7 @@ pub fn empty_case() -> Case {
         unbalance: vec![],
         damping: None,
         gravity: None,
+        bearing_table: vec![],
     }
 }
 
