@@ -6,6 +6,7 @@ tests/fixtures/ross/NAME.json (written by scripts/ross_fixtures.py with ROSS 2.3
 """
 
 import json
+import math
 import pathlib
 
 import rotorfault as rf
@@ -20,8 +21,11 @@ for name in ["rotor_example", "hollow_cross_coupled", "speed_dependent"]:
     print("|---:|---:|---:|---:|---:|---:|---:|")
     worst = 0.0
     for s in ref["speeds"]:
-        ours = case.modal(s["speed_rpm"], modes=len(s["frequency_hz"]))["modes"]
-        for k, (f, d) in enumerate(zip(s["frequency_hz"], s["log_decrement"])):
+        # rotorfault's `modal` lists the resonant modes (damping ratio < 0.5); ROSS lists all.
+        pairs = [(f, d) for f, d in zip(s["frequency_hz"], s["log_decrement"])
+                 if d / math.hypot(2 * math.pi, d) < 0.5]
+        ours = case.modal(s["speed_rpm"], modes=len(pairs))["modes"]
+        for k, (f, d) in enumerate(pairs):
             e = abs(ours[k]["frequency_hz"] - f) / f
             worst = max(worst, e)
             print(f"| {s['speed_rpm']:.0f} | {k + 1} | {f:.6f} | {ours[k]['frequency_hz']:.6f} | "
