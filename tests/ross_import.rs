@@ -44,22 +44,22 @@ fn worst_frequency_error(name: &str) -> f64 {
 
 #[test]
 fn rotor_example_frequencies_match_ross() {
-    // Measured: 0 (same element, same formulation; the issue allows 0.1 %).
+    // Measured: 5.7e-12 (same element, same formulation; the issue allows 0.1 %).
     assert!(worst_frequency_error("rotor_example") < 1e-3);
 }
 
 #[test]
 fn hollow_cross_coupled_frequencies_match_ross() {
     // Hollow and solid sections, two materials, an Euler–Bernoulli element, cross-coupled
-    // damped bearings. Measured: 0 (the issue allows 0.1 %).
+    // damped bearings. Measured: 3.3e-11 (the issue allows 0.1 %).
     assert!(worst_frequency_error("hollow_cross_coupled") < 1e-3);
 }
 
 #[test]
 fn speed_dependent_bearings_match_ross() {
     // Bearing tables over seven frequencies, interpolated by a not-a-knot spline here and by
-    // ROSS's smoothing spline (s = m): the main coefficients agree to ~1e-7. Measured: 1e-9
-    // (the issue allows 0.1 %).
+    // ROSS's smoothing spline (s = m); these tables are low-order polynomials, which both
+    // reproduce exactly. Measured: 2.4e-12 (the issue allows 0.1 %).
     assert!(worst_frequency_error("speed_dependent") < 1e-3);
 }
 
@@ -163,7 +163,8 @@ fn export_then_import_gives_the_same_matrices() {
     for (name, a, b) in pairs {
         let d = max_rel_diff(a, b);
         eprintln!("{name}: largest difference {d:e}");
-        // Measured: ≤ 2e-16 (ν = E/(2G) − 1 recomputed on import rounds in the last bit).
+        // Measured: 0 for every matrix (bit-identical); the bound allows ν = E/(2G) − 1,
+        // recomputed on import, to round differently on another platform.
         assert!(
             d < 1e-13,
             "{name}: largest difference {d:e} of the largest entry"
