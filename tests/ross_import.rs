@@ -124,6 +124,13 @@ kyy = 2.5e7
 kzz = 2.5e7
 cyy = 500.0
 czz = 500.0
+[[bearing_table]]
+node = 8
+speed_rpm = [500.0, 1500.0, 3000.0, 4000.0, 6000.0]
+kyy = [1e6, 1.3e6, 1.9e6, 2.0e6, 2.6e6]
+kzz = 1.1e6
+kyz = [0.0, 1e4, 4e4, 5e4, 9e4]
+cyy = [300.0, 280.0, 200.0, 190.0, 150.0]
 [damping]
 alpha = 0.0
 beta = 2e-5
@@ -171,6 +178,17 @@ fn export_then_import_gives_the_same_matrices() {
         );
     }
     assert_eq!(model.node_x, back.node_x);
+    // The speed-dependent bearing comes back as a table: same matrices at and between its
+    // speeds (r/min → rad/s → r/min rounds in the last bits of the speeds).
+    for rpm in [500.0, 2000.0, 3000.0, 5200.0, 7000.0] {
+        let w = rpm * std::f64::consts::PI / 30.0;
+        let (da, ka) = model.linear_matrices(w, LinearSupport::Contact);
+        let (db, kb) = back.linear_matrices(w, LinearSupport::Contact);
+        let (dk, dd) = (max_rel_diff(&ka, &kb), max_rel_diff(&da, &db));
+        eprintln!("{rpm} r/min: K {dk:e}, D {dd:e}");
+        // Measured: K 0, D 0 to 2e-16.
+        assert!(dk < 1e-12 && dd < 1e-12, "{rpm} r/min: K {dk:e}, D {dd:e}");
+    }
 }
 
 #[test]

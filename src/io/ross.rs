@@ -372,6 +372,48 @@ fn array(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
+/// A `[[bearing_table]]` as a ROSS bearing with coefficients over `frequency` (rad/s).
+fn table_element(k: usize, t: &crate::model::bearing_table::BearingTableSpec) -> String {
+    use crate::model::bearing_table::Coefficient;
+    let speeds = t.speeds();
+    let expand = |c: &Coefficient| match c {
+        Coefficient::Constant(v) => vec![*v; speeds.len()],
+        Coefficient::Table(v) => v.clone(),
+    };
+    let mut c: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    for (ross, ours) in MAP {
+        let (kv, cv) = match ours {
+            "yy" => (&t.kyy, &t.cyy),
+            "zz" => (&t.kzz, &t.czz),
+            "yz" => (&t.kyz, &t.cyz),
+            _ => (&t.kzy, &t.czy),
+        };
+        c.insert(format!("k{ross}"), expand(kv));
+        c.insert(format!("c{ross}"), expand(cv));
+    }
+    for z in ["kzz", "czz", "mxx", "mxy", "myx", "myy", "mzz"] {
+        c.insert(z.into(), vec![0.0; speeds.len()]);
+    }
+    c.insert(
+        "frequency".into(),
+        speeds
+            .iter()
+            .map(|r| r * std::f64::consts::PI / 30.0)
+            .collect(),
+    );
+    let mut s = format!("[\"BearingElement_Bearing {k}\"]\n");
+    for (key, v) in &c {
+        let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
+        let _ = writeln!(s, "{key} = [ {},]", items.join(", "));
+    }
+    let _ = writeln!(
+        s,
+        "n = {}\nscale_factor = 1\ntag = \"Bearing {k}\"\n",
+        t.node - 1
+    );
+    s
+}
+
 /// A ROSS file written from a case, with what ROSS cannot hold named.
 #[derive(Debug, Clone)]
 pub struct Export {
@@ -380,9 +422,10 @@ pub struct Export {
 }
 
 /// Writes the ROSS `Rotor.save()` file of a case (the inverse of [`import_str`] for the part
-/// ROSS can hold). Pedestals, their laws and bearings on them, unbalances, gravity and
-/// Rayleigh damping with an α term (which ROSS would apply to the shaft only) are named in
-/// the warnings; bearings on a pedestal are written to ground.
+/// ROSS can hold; `[[bearing_table]]` entries become bearings over `frequency`). Pedestals,
+/// their laws and bearings on them, unbalances, gravity and Rayleigh damping with an α term
+/// (which ROSS would apply to the shaft only) are named in the warnings; bearings on a
+/// pedestal are written to ground.
 pub fn export(case: &Case, model: &Model) -> Result<Export> {
     let mut w = Vec::new();
     let mut out = String::from(
@@ -486,6 +529,9 @@ pub fn export(case: &Case, model: &Model) -> Result<Export> {
             "n = {}\nscale_factor = 1\ntag = \"Bearing {k}\"\n",
             b.node - 1
         );
+    }
+    for (j, t) in case.bearing_table.iter().enumerate() {
+        out.push_str(&table_element(case.bearing.len() + j, t));
     }
     for p in &case.pedestal {
         w.push(format!(
