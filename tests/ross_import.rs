@@ -186,7 +186,7 @@ fn export_then_import_gives_the_same_matrices() {
         let (db, kb) = back.linear_matrices(w, LinearSupport::Contact);
         let (dk, dd) = (max_rel_diff(&ka, &kb), max_rel_diff(&da, &db));
         eprintln!("{rpm} r/min: K {dk:e}, D {dd:e}");
-        // Measured: K 0, D 0 to 2e-16.
+        // Measured: K ≤ 5e-22, D 0.
         assert!(dk < 1e-12 && dd < 1e-12, "{rpm} r/min: K {dk:e}, D {dd:e}");
     }
 }
