@@ -70,6 +70,7 @@ pub fn empty_case() -> Case {
         unbalance: vec![],
         damping: None,
         gravity: None,
+        bearing_table: vec![],
     }
 }
 

@@ -154,6 +154,13 @@ pub fn check_case(case: &Case) -> Vec<Issue> {
         }
         check_pedestal(&mut c, &p, ped);
     }
+    for (i, t) in case.bearing_table.iter().enumerate() {
+        let p = root.key("bearing_table").index(i);
+        c.node(p.key("node"), t.node, nodes);
+        for (path, msg) in crate::model::bearing_table::check(t, &p) {
+            c.push(path, msg);
+        }
+    }
     let ped_names: Vec<&str> = case.pedestal.iter().map(|p| p.name.as_str()).collect();
     let mut carried: HashSet<&str> = HashSet::new();
     let mut unresolved = false;

@@ -24,6 +24,8 @@ pub enum Kind {
     Choice(&'static [&'static str]),
     /// An array of directions, `["y"]` or `["z"]`.
     Directions,
+    /// A number or an array of numbers (`[[bearing_table]]`).
+    Numbers,
     /// A table (`[x]` or `x = { … }`) with these keys.
     Table(&'static [Field]),
     /// An array of tables (`[[x]]`) with these keys.
@@ -155,6 +157,7 @@ pub static CASE_SCHEMA: &[Field] = &[
     opt("unbalance", Tables(UNBALANCE_SCHEMA)),
     opt("damping", Table(DAMPING_SCHEMA)),
     opt("gravity", Table(GRAVITY_SCHEMA)),
+    opt("bearing_table", Tables(crate::model::bearing_table::SCHEMA)),
 ];
 
 fn type_name(item: &Item) -> String {
@@ -325,6 +328,13 @@ fn check_item(item: &Item, field: &Field, here: &KeyPath, issues: &mut Vec<Issue
                 }
             }
             _ => bad(issues, "an array of directions such as [\"y\"]"),
+        },
+        Kind::Numbers => match item.as_value() {
+            Some(Value::Integer(_) | Value::Float(_)) => {}
+            Some(Value::Array(a))
+                if a.iter()
+                    .all(|v| matches!(v, Value::Integer(_) | Value::Float(_))) => {}
+            _ => bad(issues, "a number or an array of numbers"),
         },
     }
 }
