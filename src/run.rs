@@ -28,6 +28,8 @@ pub struct RunSpec {
     pub samples_per_rev: usize,
     /// 1-based node whose motion is recorded and classified (default 26, the right journal).
     pub node: usize,
+    /// Integration method; [`Method::Auto`] resolves to the exact propagator for the
+    /// piecewise-affine laws of a constant-speed run.
     pub method: Method,
     pub initial: Initial,
     /// Compute the largest Lyapunov exponent (default true).
@@ -93,6 +95,8 @@ pub struct RunResult {
     pub lyapunov: Option<LyapunovReport>,
     /// Regime switches in the recorded part.
     pub switches: usize,
+    /// The method that ran (`"exact"`, `"implicit"`, `"newmark"`).
+    pub method: &'static str,
     pub peak_to_peak: [f64; 2],
     pub wall_s: f64,
 }
@@ -148,9 +152,12 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     };
     // One propagator serves the run and its Lyapunov exponent (the per-regime precomputation
     // is the same).
-    let prop = match spec.method {
+    // Every law of a model's PiecewiseSystem is piecewise affine and the speed is constant:
+    // `auto` takes the exact propagator.
+    let method = spec.method.resolve(true);
+    let prop = match method {
         Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
-        Method::Newmark { .. } => None,
+        _ => None,
     };
     let lopts = LyapunovOptions {
         renormalise_every: spr,
@@ -169,7 +176,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             None,
         ),
         None => (
-            solve::simulate(&sys, spec.method, &spec.initial, &opts).map_err(at)?,
+            solve::simulate(&sys, method, &spec.initial, &opts).map_err(at)?,
             None,
         ),
     };
@@ -222,7 +229,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         peaks: spectrum_y.peaks(LINE_THRESHOLD),
         resolution: 1.0 / spec.revs as f64,
     });
-    if spec.floquet && matches!(spec.method, Method::Exact) {
+    if spec.floquet && matches!(method, Method::Exact) {
         if let Some(n) = evidence
             .poincare
             .period
@@ -256,6 +263,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         evidence,
         lyapunov,
         switches: tr.switches_recorded,
+        method: method.name(),
         peak_to_peak,
         wall_s: start.elapsed().as_secs_f64(),
     })

@@ -187,9 +187,18 @@ pub struct RunArgs {
     /// Node recorded and classified (1-based).
     #[arg(long, default_value_t = 26)]
     pub node: usize,
-    /// Integration method.
-    #[arg(long, default_value = "exact", value_parser = ["exact", "newmark"])]
+    /// Integration method: `auto` (exact where every law is piecewise affine and the speed
+    /// constant, implicit otherwise), `exact`, `implicit` (Radau IIA, error-controlled), or
+    /// `newmark`.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "exact", "implicit", "newmark"])]
     pub method: String,
+    /// Relative tolerance of the implicit integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    pub rtol: f64,
+    /// Absolute tolerance of the implicit integrator on displacements (m); velocities use
+    /// atol × the running speed in rad/s.
+    #[arg(long, default_value_t = 1e-9)]
+    pub atol: f64,
     /// Newmark steps per revolution (with `--method newmark`).
     #[arg(long = "newmark-steps", default_value_t = 4096)]
     pub newmark_steps: usize,

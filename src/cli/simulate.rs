@@ -7,7 +7,7 @@ use super::{CliError, CliResult};
 use crate::io::{self, NpyArray};
 use crate::model::{Case, Model};
 use crate::run::{run_point, RunResult, RunSpec};
-use crate::solve::{Initial, Method};
+use crate::solve::{ImplicitOptions, Initial, Method};
 use serde_json::{json, Value};
 
 /// Build the run specification from the flags and the case.
@@ -57,7 +57,25 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
                 steps_per_period: a.newmark_steps,
             }
         }
-        _ => Method::Exact,
+        "exact" => Method::Exact,
+        m => {
+            if !(a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0) {
+                return Err(CliError::usage(format!(
+                    "--rtol {} --atol {}: tolerances must be positive, rtol below 1",
+                    a.rtol, a.atol
+                )));
+            }
+            let io = ImplicitOptions {
+                rtol: a.rtol,
+                atol: a.atol,
+                h_max: None,
+            };
+            if m == "implicit" {
+                Method::Implicit(io)
+            } else {
+                Method::Auto(io)
+            }
+        }
     };
     spec.initial = match a.initial.as_str() {
         "zero" => Initial::Zero,
@@ -91,6 +109,7 @@ pub fn report(r: &RunResult) -> Value {
         "peak_to_peak": {"y": r.peak_to_peak[0], "z": r.peak_to_peak[1]},
         "spectrum_peaks_y": peaks,
         "switches": r.switches,
+        "method": r.method,
         "wall_s": r.wall_s,
     })
 }

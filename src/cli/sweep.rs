@@ -67,8 +67,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         let rs = run_spec(&case, &model, &a.run).map_err(|e| crate::Error::input(e.message))?;
         Ok((model, rs))
     };
+    // The method that runs (`auto` resolved; the same for every point of a model).
+    let mut method_ran = "exact";
     if let Some(p) = points.first() {
-        prepare(p)?;
+        method_ran = prepare(p)?.1.method.resolve(true).name();
     }
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {
         path: a.common.case.clone(),
@@ -77,7 +79,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     let options = json!({
         "set": a.common.set, "revs": a.run.revs, "transient": a.run.transient,
         "samples_per_rev": a.run.samples_per_rev, "node": a.run.node, "method": a.run.method,
-        "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
+        "rtol": a.run.rtol, "atol": a.run.atol, "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
     });
     let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
@@ -184,10 +186,14 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "points": outcome.points.len(),
         "failed": outcome.failed.len(),
         "resumed": outcome.resumed,
+        "method": method_ran,
         "wall_s": wall,
     });
     if a.common.json {
-        let text = sweep::report::points_json(&outcome, &[("wall_s", json!(wall))])?;
+        let text = sweep::report::points_json(
+            &outcome,
+            &[("method", json!(method_ran)), ("wall_s", json!(wall))],
+        )?;
         println!("{text}");
     } else {
         println!(

@@ -17,12 +17,15 @@
 
 pub mod catalogue;
 pub mod exact;
+pub mod implicit;
 pub mod initial;
 pub mod modal;
 pub mod newmark;
+pub mod speed;
 pub mod system;
 pub mod tangent;
 
+pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
 pub use initial::{initial_state, static_equilibrium, Initial};
 pub use newmark::{NewmarkIntegrator, NewmarkStepper};
@@ -40,6 +43,33 @@ pub enum Method {
     /// Newmark-β, average acceleration, nominal `steps_per_period` steps per forcing period
     /// (rounded up so that the step divides the output step).
     Newmark { steps_per_period: usize },
+    /// Implicit Radau IIA (order 5) with error control and events ([`implicit`]).
+    Implicit(ImplicitOptions),
+    /// The exact propagator where it applies (every law piecewise affine, constant speed),
+    /// the implicit integrator with these options otherwise; see [`Method::resolve`].
+    Auto(ImplicitOptions),
+}
+
+impl Method {
+    /// The name reported in JSON (`"exact"`, `"newmark"`, `"implicit"`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Exact => "exact",
+            Method::Newmark { .. } => "newmark",
+            Method::Implicit(_) => "implicit",
+            Method::Auto(_) => "auto",
+        }
+    }
+
+    /// The method that runs: `Auto` becomes `Exact` when `exact_applies` (every force law
+    /// piecewise affine and the speed constant), `Implicit` otherwise; others are unchanged.
+    pub fn resolve(self, exact_applies: bool) -> Method {
+        match self {
+            Method::Auto(_) if exact_applies => Method::Exact,
+            Method::Auto(io) => Method::Implicit(io),
+            m => m,
+        }
+    }
 }
 
 /// Options of one run.
@@ -104,7 +134,9 @@ pub fn simulate(
 ) -> Result<Trajectory> {
     let n = check_record(sys, opts)?;
     let x0 = initial_state(sys, initial)?;
-    match method {
+    // A PiecewiseSystem is piecewise affine at constant speed by construction.
+    match method.resolve(true) {
+        Method::Auto(_) => unreachable!("resolved above"),
         Method::Exact => run_exact(&ExactPropagator::new(sys, &opts.step)?, &x0, opts),
         Method::Newmark { steps_per_period } => {
             let nm = NewmarkIntegrator::new(sys, steps_per_period, &opts.step)?;
@@ -120,6 +152,10 @@ pub fn simulate(
             tr.final_time = st.time();
             tr.final_regime = st.regime().to_vec();
             Ok(tr)
+        }
+        Method::Implicit(io) => {
+            let ns = NonlinearSystem::from_piecewise(sys);
+            Ok(implicit::simulate_implicit(&ns, &io, &x0, opts)?.0)
         }
     }
 }

@@ -1,0 +1,871 @@
+//! The Radau IIA stepper on the second-order system, with error control, events and dense
+//! output.
+//!
+//! **Stages.** With stage accelerations `A_j` (j = 1..3) the stage velocities and displacements
+//! are `V_i = v + h Σ a_ij A_j` and `U_i = u + h c_i v + h² Σ (A²)_ij A_j`, and the collocation
+//! equations are `R_i = M A_i + C(t_i) V_i + K U_i − f(t_i, U_i, V_i) = 0`. Their Newton matrix
+//! is `I⊗M + h A⊗C̃ + h² A²⊗K̃` (`C̃ = C + ΩG − ∂f/∂u̇`, `K̃ = K − ∂f/∂u`); with `A = TΛT⁻¹` it
+//! is block-diagonal in `W = (T⁻¹⊗I) A`: one real `E₁ = M + hλ₁C̃ + h²λ₁²K̃` and one complex
+//! `E₂ = M + hλ₂C̃ + h²λ₂²K̃`, each n×n. No 2n first-order form is ever built.
+//!
+//! **Factorisations** are cached per (modes of the elements, step level): steps are quantised
+//! to `h = 2^{ℓ/4}` s, so a piecewise-affine case refactorises only when it meets a new
+//! (regime, level) pair, and its Newton iteration — the Jacobian being exact — takes one
+//! solve per step. Otherwise (smooth nonlinear elements, a varying speed) the simplified Newton
+//! iteration runs to convergence and the Jacobian is refreshed when it contracts slowly.
+//!
+//! **Error.** RADAU5's estimate in second-order form: `r = h(Σ e_i F_i − γ₀ f₀)`,
+//! `F_i = (V_i, A_i)`, filtered by `(I − hγ₀J)⁻¹`, which in second-order form is
+//! `E₁ e_v = M r_v − hγ₀ K̃ r_u`, `e_u = r_u + hγ₀ e_v`. Weighted RMS norm with
+//! `atol + rtol |x|` (velocities: `atol·ω_ref`). Step factor `0.9 err^{−1/4}` in `[0.2, 4]`.
+//!
+//! **Dense output and events.** Between step ends the quintic Hermite interpolant on
+//! `(u, u̇, ü)` at both ends gives samples exactly at the requested instants. Event functions
+//! are checked at θ = ¼, ½, ¾, 1 of each accepted step; the first crossing is found by Illinois
+//! iteration on the interpolant, the step is cut there, the element's mode changes and the
+//! integration restarts from the interpolated state with a consistent acceleration.
+
+use super::problem::NonlinearSystem;
+use super::radau::{hermite5, Tableau};
+use super::ImplicitOptions;
+use crate::error::{Error, Result};
+use crate::fault::{ForceInput, ForceOutput};
+use crate::solve::{StepEvent, StepOptions};
+use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::{c64, Mat};
+use std::collections::HashMap;
+use std::rc::Rc;
+
+/// `out += alpha · a x` (column-major dense matrix).
+pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
+    for (j, &xj) in x.iter().enumerate() {
+        let s = alpha * xj;
+        if s != 0.0 {
+            let c = a.col(j).try_as_col_major().unwrap().as_slice();
+            for (o, cij) in out.iter_mut().zip(c) {
+                *o += cij * s;
+            }
+        }
+    }
+}
+
+struct Factor {
+    e1: PartialPivLu<f64>,
+    e2: PartialPivLu<c64>,
+    ktil: Mat<f64>,
+    /// Spin at which `ΩG` entered `C̃`.
+    omega: f64,
+}
+
+struct ElemInfo {
+    dofs: Vec<usize>,
+    n_ev: usize,
+}
+
+/// Step level of a length: `h = 2^{ℓ/4}`.
+fn level_of(h: f64) -> i64 {
+    (4.0 * h.log2()).floor() as i64
+}
+fn h_of(level: i64) -> f64 {
+    (level as f64 / 4.0).exp2()
+}
+
+/// Per-element scratch (local DOF values, forces and Jacobians).
+#[derive(Default)]
+struct Local {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    f: Vec<f64>,
+    jq: Vec<f64>,
+    jv: Vec<f64>,
+    g: Vec<f64>,
+}
+
+/// One accepted step kept for dense output: Hermite data on `[t, t + h]`, used up to `θ_end`.
+struct Segment {
+    t: f64,
+    h: f64,
+    th_end: f64,
+    x: [Vec<f64>; 6],
+    switch: Option<(usize, usize, usize, f64)>,
+}
+
+/// A run of the implicit integrator (see the module documentation).
+pub struct ImplicitStepper<'s> {
+    sys: &'s NonlinearSystem,
+    tb: Tableau,
+    opts: ImplicitOptions,
+    step_opts: StepOptions,
+    n: usize,
+    dt: f64,
+    t0: f64,
+    k: u64,
+    h_max: f64,
+    atol_v: f64,
+    exact_jac: bool,
+    m_lu: PartialPivLu<f64>,
+    elems: Vec<ElemInfo>,
+    modes: Vec<usize>,
+    // Integrator state.
+    t: f64,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    level: i64,
+    cache: HashMap<(Vec<usize>, i64), Rc<Factor>>,
+    // Stage buffers (3n each, stage-major).
+    sa: Vec<f64>,
+    sv: Vec<f64>,
+    su: Vec<f64>,
+    sr: Vec<f64>,
+    w1: Mat<f64>,
+    w2: Mat<c64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+    loc: Local,
+    seg: Option<Segment>,
+    spare: [Vec<f64>; 6],
+    out_theta: f64,
+    // Counters.
+    switches: usize,
+    switches_since_sample: usize,
+    n_steps: usize,
+    n_rejected: usize,
+    n_factor: usize,
+}
+
+impl<'s> ImplicitStepper<'s> {
+    /// Start at `t0` from `x0 = [u; v]`; samples every `step.dt` (default: 1/256 of the
+    /// forcing period at the largest speed).
+    pub fn new(
+        sys: &'s NonlinearSystem,
+        opts: &ImplicitOptions,
+        step: &StepOptions,
+        t0: f64,
+        x0: &[f64],
+    ) -> Result<Self> {
+        let n = sys.n();
+        if x0.len() != 2 * n {
+            return Err(Error::input("implicit: initial state must have length 2n"));
+        }
+        if !(opts.rtol > 0.0 && opts.atol > 0.0 && opts.rtol < 1.0) {
+            return Err(Error::input(format!(
+                "implicit: tolerances must be positive (rtol {} < 1, atol {})",
+                opts.rtol, opts.atol
+            )));
+        }
+        let w_ref = sys
+            .speed
+            .max_omega()
+            .max(sys.harmonic.as_ref().map_or(0.0, |h| h.0));
+        let period = if w_ref > 0.0 {
+            2.0 * std::f64::consts::PI / w_ref
+        } else {
+            f64::INFINITY
+        };
+        let dt = match step.dt {
+            Some(dt) if dt > 0.0 && dt.is_finite() => dt,
+            Some(dt) => return Err(Error::input(format!("implicit: output step {dt} s"))),
+            None if period.is_finite() => period / 256.0,
+            None => return Err(Error::input("Ω = 0: the output step dt must be given")),
+        };
+        let h_max = opts
+            .h_max
+            .unwrap_or(if period.is_finite() { period / 16.0 } else { 64.0 * dt });
+        let m_lu = sys.m.partial_piv_lu();
+        let elems: Vec<ElemInfo> = sys
+            .elements
+            .iter()
+            .map(|e| ElemInfo {
+                dofs: e.dofs().to_vec(),
+                n_ev: e.n_events(),
+            })
+            .collect();
+        if let Some(bad) = elems.iter().flat_map(|e| &e.dofs).find(|&&d| d >= n) {
+            return Err(Error::input(format!(
+                "implicit: a force element reads DOF {bad} (n = {n})"
+            )));
+        }
+        let mmax = elems.iter().map(|e| e.dofs.len()).max().unwrap_or(0);
+        let gmax = elems.iter().map(|e| e.n_ev).max().unwrap_or(0);
+        let loc = Local {
+            q: vec![0.0; mmax],
+            qd: vec![0.0; mmax],
+            f: vec![0.0; mmax],
+            jq: vec![0.0; mmax * mmax],
+            jv: vec![0.0; mmax * mmax],
+            g: vec![0.0; gmax],
+        };
+        let exact_jac = sys.elements.iter().all(|e| e.piecewise_affine())
+            && (sys.gyro.is_none() || sys.speed.is_constant());
+        let z = || vec![0.0; n];
+        let mut st = ImplicitStepper {
+            sys,
+            tb: Tableau::radau_iia5(),
+            opts: *opts,
+            step_opts: step.clone(),
+            n,
+            dt,
+            t0,
+            k: 0,
+            h_max,
+            atol_v: opts.atol * w_ref.max(1.0),
+            exact_jac,
+            m_lu,
+            elems,
+            modes: Vec::new(),
+            t: t0,
+            u: x0[..n].to_vec(),
+            v: x0[n..].to_vec(),
+            a: z(),
+            level: level_of(h_max / 16.0),
+            cache: HashMap::new(),
+            sa: vec![0.0; 3 * n],
+            sv: vec![0.0; 3 * n],
+            su: vec![0.0; 3 * n],
+            sr: vec![0.0; 3 * n],
+            w1: Mat::zeros(n, 1),
+            w2: Mat::zeros(n, 1),
+            tmp: z(),
+            tmp2: z(),
+            loc,
+            seg: None,
+            spare: [z(), z(), z(), z(), z(), z()],
+            out_theta: 0.0,
+            switches: 0,
+            switches_since_sample: 0,
+            n_steps: 0,
+            n_rejected: 0,
+            n_factor: 0,
+        };
+        st.modes = st.initial_modes();
+        st.consistent_acceleration();
+        Ok(st)
+    }
+
+    fn initial_modes(&mut self) -> Vec<usize> {
+        let (om, _, phi) = self.sys.speed.at(self.t);
+        (0..self.elems.len())
+            .map(|e| {
+                self.gather(e, true);
+                let x = ForceInput {
+                    t: self.t,
+                    phi,
+                    omega: om,
+                    q: &self.loc.q[..self.elems[e].dofs.len()],
+                    qd: &self.loc.qd[..self.elems[e].dofs.len()],
+                };
+                self.sys.elements[e].initial_mode(&x)
+            })
+            .collect()
+    }
+
+    /// Local values of element `e` from the current state (`cur`) into `loc.q, loc.qd`.
+    fn gather(&mut self, e: usize, _cur: bool) {
+        for (l, &d) in self.elems[e].dofs.iter().enumerate() {
+            self.loc.q[l] = self.u[d];
+            self.loc.qd[l] = self.v[d];
+        }
+    }
+
+    /// Add the element forces at `(t, u, v)` in the current modes to `out`; with `jac`, add
+    /// `−∂f/∂u` to `kt` and `−∂f/∂v` to `ct` too.
+    fn add_element_forces(
+        &mut self,
+        t: f64,
+        u: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+        mut jac: Option<(&mut Mat<f64>, &mut Mat<f64>)>,
+    ) {
+        let (om, _, phi) = self.sys.speed.at(t);
+        for (e, info) in self.elems.iter().enumerate() {
+            let m = info.dofs.len();
+            let loc = &mut self.loc;
+            for (l, &d) in info.dofs.iter().enumerate() {
+                loc.q[l] = u[d];
+                loc.qd[l] = v[d];
+            }
+            loc.f[..m].fill(0.0);
+            loc.jq[..m * m].fill(0.0);
+            loc.jv[..m * m].fill(0.0);
+            let x = ForceInput {
+                t,
+                phi,
+                omega: om,
+                q: &loc.q[..m],
+                qd: &loc.qd[..m],
+            };
+            self.sys.elements[e].eval(
+                self.modes[e],
+                &x,
+                &mut ForceOutput {
+                    f: &mut loc.f[..m],
+                    dfdq: &mut loc.jq[..m * m],
+                    dfdqd: &mut loc.jv[..m * m],
+                },
+            );
+            for (l, &d) in info.dofs.iter().enumerate() {
+                out[d] += loc.f[l];
+            }
+            if let Some((kt, ct)) = jac.as_mut() {
+                for (i, &di) in info.dofs.iter().enumerate() {
+                    for (j, &dj) in info.dofs.iter().enumerate() {
+                        kt[(di, dj)] -= loc.jq[i * m + j];
+                        ct[(di, dj)] -= loc.jv[i * m + j];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Total force `f(t) + Σ f_e − C v − Ω G v − K u` at `(t, u, v)` into `out`.
+    fn net_force(&mut self, t: f64, u: &[f64], v: &[f64], out: &mut [f64]) {
+        self.sys.load(t, out);
+        let mut tmp = std::mem::take(&mut self.tmp2);
+        tmp.fill(0.0);
+        self.add_element_forces(t, u, v, &mut tmp, None);
+        for (o, x) in out.iter_mut().zip(&tmp) {
+            *o += x;
+        }
+        self.tmp2 = tmp;
+        gemv_add(&self.sys.c, v, -1.0, out);
+        gemv_add(&self.sys.k, u, -1.0, out);
+        if let Some(g) = &self.sys.gyro {
+            gemv_add(g, v, -self.sys.speed.omega(t), out);
+        }
+    }
+
+    /// `a = M⁻¹ (f − C v − K u)` at the current state and modes.
+    fn consistent_acceleration(&mut self) {
+        let (u, v) = (self.u.clone(), self.v.clone());
+        let mut f = vec![0.0; self.n];
+        self.net_force(self.t, &u, &v, &mut f);
+        let rhs = Mat::<f64>::from_fn(self.n, 1, |i, _| f[i]);
+        let sol = self.m_lu.solve(&rhs);
+        for i in 0..self.n {
+            self.a[i] = sol[(i, 0)];
+        }
+    }
+
+    fn build_factor(&mut self, h: f64) -> Factor {
+        let sys = self.sys;
+        let om = sys.speed.omega(self.t);
+        let mut ct = sys.c.clone();
+        if let Some(g) = &sys.gyro {
+            ct = &ct + om * g;
+        }
+        let mut kt = sys.k.clone();
+        let (u, v) = (self.u.clone(), self.v.clone());
+        let mut scratch = vec![0.0; self.n];
+        self.add_element_forces(self.t, &u, &v, &mut scratch, Some((&mut kt, &mut ct)));
+        let (l1, l2) = (self.tb.lambda_re, self.tb.lambda_c);
+        let n = self.n;
+        let e1 = Mat::<f64>::from_fn(n, n, |i, j| {
+            sys.m[(i, j)] + h * l1 * ct[(i, j)] + h * h * l1 * l1 * kt[(i, j)]
+        });
+        let (p, q) = (l2 * h, l2 * l2 * (h * h));
+        let e2 = Mat::<c64>::from_fn(n, n, |i, j| {
+            c64::new(sys.m[(i, j)], 0.0) + p * ct[(i, j)] + q * kt[(i, j)]
+        });
+        self.n_factor += 1;
+        Factor {
+            e1: e1.partial_piv_lu(),
+            e2: e2.partial_piv_lu(),
+            ktil: kt,
+            omega: om,
+        }
+    }
+
+    /// The factorisation for step `h` at `level` (`None`: a one-off length), refreshed when
+    /// `refresh` or when the spin moved more than 2 % since it was made.
+    fn factor(&mut self, h: f64, level: Option<i64>, refresh: bool) -> Rc<Factor> {
+        let om = self.sys.speed.omega(self.t);
+        let Some(lv) = level else {
+            return Rc::new(self.build_factor(h));
+        };
+        let key = (self.modes.clone(), lv);
+        if let Some(f) = self.cache.get(&key) {
+            let stale = !self.exact_jac
+                && self.sys.gyro.is_some()
+                && (f.omega - om).abs() > 0.02 * om.abs().max(1e-9);
+            if !refresh && !stale {
+                return f.clone();
+            }
+        }
+        if !self.exact_jac && (refresh || self.cache.len() > 64) {
+            self.cache.clear();
+        }
+        if self.cache.len() > 256 {
+            self.cache.clear();
+        }
+        let f = Rc::new(self.build_factor(h));
+        self.cache.insert(key, f.clone());
+        f
+    }
+
+    /// Stage velocities and displacements from the stage accelerations.
+    fn stages(&mut self, h: f64) {
+        let n = self.n;
+        let tb = &self.tb;
+        for i in 0..3 {
+            for d in 0..n {
+                let (a0, a1, a2) = (self.sa[d], self.sa[n + d], self.sa[2 * n + d]);
+                self.sv[i * n + d] =
+                    self.v[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
+                self.su[i * n + d] = self.u[d]
+                    + h * tb.c[i] * self.v[d]
+                    + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
+            }
+        }
+    }
+
+    /// Collocation residuals `R_i = −(f_i − C V_i − K U_i) + M A_i` into `sr`.
+    fn residuals(&mut self, h: f64) {
+        let n = self.n;
+        let mut f = std::mem::take(&mut self.tmp);
+        let (su, sv) = (std::mem::take(&mut self.su), std::mem::take(&mut self.sv));
+        for i in 0..3 {
+            let ti = self.t + self.tb.c[i] * h;
+            self.net_force(ti, &su[i * n..(i + 1) * n], &sv[i * n..(i + 1) * n], &mut f);
+            let r = &mut self.sr[i * n..(i + 1) * n];
+            for (rd, fd) in r.iter_mut().zip(&f) {
+                *rd = -fd;
+            }
+            gemv_add(&self.sys.m, &self.sa[i * n..(i + 1) * n], 1.0, r);
+        }
+        self.su = su;
+        self.sv = sv;
+        self.tmp = f;
+    }
+
+    fn scale_u(&self, d: f64, x0: f64, x1: f64) -> f64 {
+        d / (self.opts.atol + self.opts.rtol * x0.abs().max(x1.abs()))
+    }
+    fn scale_v(&self, d: f64, x0: f64, x1: f64) -> f64 {
+        d / (self.atol_v + self.opts.rtol * x0.abs().max(x1.abs()))
+    }
+
+    /// One Newton solve of the stages for step `h`. Returns the scaled norm of the last
+    /// correction of the end state, or `None` when the iteration diverged.
+    fn newton(&mut self, h: f64, fac: &Factor) -> Option<f64> {
+        let n = self.n;
+        for i in 0..3 {
+            self.sa[i * n..(i + 1) * n].copy_from_slice(&self.a);
+        }
+        let tb = self.tb.clone();
+        let max_it = if self.exact_jac { 1 } else { 10 };
+        let mut prev = f64::INFINITY;
+        for it in 0..max_it {
+            self.stages(h);
+            self.residuals(h);
+            for d in 0..n {
+                let r = [self.sr[d], self.sr[n + d], self.sr[2 * n + d]];
+                self.w1[(d, 0)] = -(0..3).map(|i| tb.tinv[0][i].re * r[i]).sum::<f64>();
+                self.w2[(d, 0)] = -(0..3).map(|i| tb.tinv[1][i] * r[i]).sum::<c64>();
+            }
+            fac.e1.solve_in_place(self.w1.as_mut());
+            fac.e2.solve_in_place(self.w2.as_mut());
+            let mut norm = 0.0;
+            for d in 0..n {
+                let (x1, x2) = (self.w1[(d, 0)], self.w2[(d, 0)]);
+                let mut da = [0.0; 3];
+                for (i, dai) in da.iter_mut().enumerate() {
+                    *dai = tb.t[i][0].re * x1 + 2.0 * (tb.t[i][1] * x2).re;
+                    self.sa[i * n + d] += *dai;
+                }
+                let du = h * h * (0..3).map(|j| tb.a2[2][j] * da[j]).sum::<f64>();
+                let dv = h * (0..3).map(|j| tb.a[2][j] * da[j]).sum::<f64>();
+                let (uu, vv) = (self.u[d], self.v[d]);
+                norm += self.scale_u(du, uu, uu).powi(2) + self.scale_v(dv, vv, vv).powi(2);
+            }
+            let norm = (norm / (2 * n) as f64).sqrt();
+            if !norm.is_finite() {
+                return None;
+            }
+            if self.exact_jac {
+                self.stages(h);
+                return Some(norm);
+            }
+            if it > 0 {
+                let rate = norm / prev;
+                if rate >= 0.9 {
+                    return None;
+                }
+                if rate / (1.0 - rate) * norm < 0.03 {
+                    self.stages(h);
+                    return Some(rate);
+                }
+            } else if norm < 1e-12 {
+                self.stages(h);
+                return Some(0.0);
+            }
+            prev = norm;
+        }
+        None
+    }
+
+    /// The filtered embedded error estimate of the step just solved (scaled RMS norm).
+    fn error(&mut self, h: f64, fac: &Factor) -> f64 {
+        let n = self.n;
+        let tb = &self.tb;
+        let l = tb.lambda_re;
+        let (mut ru, mut rv) = (std::mem::take(&mut self.tmp), std::mem::take(&mut self.tmp2));
+        for d in 0..n {
+            ru[d] = h * ((0..3).map(|i| tb.e[i] * self.sv[i * n + d]).sum::<f64>() - l * self.v[d]);
+            rv[d] = h * ((0..3).map(|i| tb.e[i] * self.sa[i * n + d]).sum::<f64>() - l * self.a[d]);
+        }
+        self.w1.col_mut(0).fill(0.0);
+        {
+            let w = self.w1.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            gemv_add(&self.sys.m, &rv, 1.0, w);
+            gemv_add(&fac.ktil, &ru, -h * l, w);
+        }
+        fac.e1.solve_in_place(self.w1.as_mut());
+        let mut err = 0.0;
+        for d in 0..n {
+            let ev = self.w1[(d, 0)];
+            let eu = ru[d] + h * l * ev;
+            let (u1, v1) = (self.su[2 * n + d], self.sv[2 * n + d]);
+            err += self.scale_u(eu, self.u[d], u1).powi(2)
+                + self.scale_v(ev, self.v[d], v1).powi(2);
+        }
+        self.tmp = ru;
+        self.tmp2 = rv;
+        (err / (2 * n) as f64).sqrt()
+    }
+
+    /// Take one accepted step (with retries) from the current state and set the segment.
+    fn advance(&mut self) -> Result<()> {
+        let n = self.n;
+        let mut refresh = false;
+        loop {
+            let mut level = self.level.min(level_of(self.h_max));
+            let mut h = h_of(level);
+            let mut lv = Some(level);
+            if let Some(&bp) = self.sys.speed.breakpoints().iter().find(|&&b| b > self.t) {
+                if bp - self.t < h * (1.0 + 1e-9) {
+                    h = bp - self.t;
+                    lv = None;
+                }
+            }
+            if h < 1e-14 * self.t.abs().max(1.0) {
+                return Err(Error::numerical(format!(
+                    "implicit: step size underflow at t = {:.9} s (h = {h:e})",
+                    self.t
+                )));
+            }
+            let fac = self.factor(h, lv, refresh);
+            refresh = false;
+            let Some(_) = self.newton(h, &fac) else {
+                self.n_rejected += 1;
+                if !self.exact_jac && !refresh {
+                    refresh = true;
+                }
+                self.level = level - 4;
+                continue;
+            };
+            let err = self.error(h, &fac);
+            if !err.is_finite() {
+                self.n_rejected += 1;
+                self.level = level - 4;
+                continue;
+            }
+            let fac_h = (0.9 * err.powf(-0.25)).clamp(0.2, 4.0);
+            if err > 1.0 {
+                self.n_rejected += 1;
+                self.level = level_of(h * fac_h).min(level - 1);
+                continue;
+            }
+            // Accepted: the proposed next level (no growth right after a one-off length).
+            level = level_of(h * fac_h);
+            if lv.is_none() {
+                level = level.min(self.level);
+            }
+            self.level = level;
+            self.n_steps += 1;
+            // Segment: start data, end data.
+            let mut x = std::mem::replace(&mut self.spare, Default::default());
+            x[0].copy_from_slice(&self.u);
+            x[1].copy_from_slice(&self.v);
+            x[2].copy_from_slice(&self.a);
+            x[3].copy_from_slice(&self.su[2 * n..]);
+            x[4].copy_from_slice(&self.sv[2 * n..]);
+            x[5].copy_from_slice(&self.sa[2 * n..]);
+            let mut seg = Segment {
+                t: self.t,
+                h,
+                th_end: 1.0,
+                x,
+                switch: None,
+            };
+            let event = self.find_event(&seg);
+            match event {
+                None => {
+                    self.u.copy_from_slice(&seg.x[3]);
+                    self.v.copy_from_slice(&seg.x[4]);
+                    self.a.copy_from_slice(&seg.x[5]);
+                    self.t = if lv.is_none() {
+                        // Land exactly on the breakpoint.
+                        self.t + h
+                    } else {
+                        seg.t + h
+                    };
+                }
+                Some((e, j, th)) => {
+                    seg.th_end = th;
+                    let mut u = std::mem::take(&mut self.u);
+                    let mut v = std::mem::take(&mut self.v);
+                    interpolate_all(&seg, th, &mut u, &mut v);
+                    self.u = u;
+                    self.v = v;
+                    self.t = seg.t + th * h;
+                    self.gather(e, true);
+                    let (om, _, phi) = self.sys.speed.at(self.t);
+                    let m = self.elems[e].dofs.len();
+                    let xin = ForceInput {
+                        t: self.t,
+                        phi,
+                        omega: om,
+                        q: &self.loc.q[..m],
+                        qd: &self.loc.qd[..m],
+                    };
+                    let from = self.modes[e];
+                    let to = self.sys.elements[e].next_mode(from, j, &xin);
+                    self.modes[e] = to;
+                    self.consistent_acceleration();
+                    self.switches += 1;
+                    self.switches_since_sample += 1;
+                    seg.switch = Some((e, from, to, self.t));
+                    if self.switches_since_sample > self.step_opts.max_switches_per_step {
+                        return Err(Error::numerical(format!(
+                            "implicit: {:?} switched more than {} times between two samples \
+                             near t = {:.12} s: sliding or chattering motion",
+                            self.sys.elements[e].name(),
+                            self.step_opts.max_switches_per_step,
+                            self.t
+                        )));
+                    }
+                }
+            }
+            let norm = self.u.iter().chain(&self.v).map(|x| x * x).sum::<f64>().sqrt();
+            if !norm.is_finite() || norm > self.step_opts.max_state_norm {
+                return Err(Error::numerical(format!(
+                    "implicit: the state diverged or is not finite at t = {:.9} s",
+                    self.t
+                )));
+            }
+            if let Some(old) = self.seg.replace(seg) {
+                self.spare = old.x;
+            } else {
+                self.spare = Default::default();
+                for s in self.spare.iter_mut() {
+                    *s = vec![0.0; n];
+                }
+            }
+            return Ok(());
+        }
+    }
+
+    /// Element-local values at fraction `th` of `seg` into `loc.q, loc.qd`.
+    fn gather_at(&mut self, e: usize, seg: &Segment, th: f64) {
+        let (b, d) = hermite5(th);
+        let h = seg.h;
+        let w = [1.0, h, h * h, 1.0, h, h * h];
+        for (l, &dof) in self.elems[e].dofs.iter().enumerate() {
+            let mut q = 0.0;
+            let mut qd = 0.0;
+            for k in 0..6 {
+                q += b[k] * w[k] * seg.x[k][dof];
+                qd += d[k] * w[k] * seg.x[k][dof];
+            }
+            self.loc.q[l] = q;
+            self.loc.qd[l] = qd / h;
+        }
+    }
+
+    /// Event function `j` of element `e` at fraction `th` of `seg`.
+    fn event_value(&mut self, e: usize, j: usize, seg: &Segment, th: f64) -> f64 {
+        self.event_values(e, seg, th);
+        self.loc.g[j]
+    }
+
+    fn event_values(&mut self, e: usize, seg: &Segment, th: f64) {
+        self.gather_at(e, seg, th);
+        let t = seg.t + th * seg.h;
+        let (om, _, phi) = self.sys.speed.at(t);
+        let m = self.elems[e].dofs.len();
+        let x = ForceInput {
+            t,
+            phi,
+            omega: om,
+            q: &self.loc.q[..m],
+            qd: &self.loc.qd[..m],
+        };
+        let ne = self.elems[e].n_ev;
+        self.sys.elements[e].events(self.modes[e], &x, &mut self.loc.g[..ne]);
+    }
+
+    /// The first event in `seg`: `(element, event, θ)`.
+    fn find_event(&mut self, seg: &Segment) -> Option<(usize, usize, f64)> {
+        const CHECKS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+        let mut best: Option<(usize, usize, f64)> = None;
+        for e in 0..self.elems.len() {
+            let ne = self.elems[e].n_ev;
+            if ne == 0 {
+                continue;
+            }
+            let mut vals = vec![[0.0; 5]; ne];
+            for (c, &th) in CHECKS.iter().enumerate() {
+                self.event_values(e, seg, th);
+                for j in 0..ne {
+                    vals[j][c] = self.loc.g[j];
+                }
+            }
+            for (j, g) in vals.iter().enumerate() {
+                let g0 = g[0];
+                let Some(c) = (1..5).find(|&c| g[c] < 0.0 && g[c] < g0 && g[c].is_finite())
+                else {
+                    continue;
+                };
+                if best.is_some_and(|b| b.2 <= CHECKS[c - 1]) {
+                    continue;
+                }
+                let (mut lo, mut hi) = (CHECKS[c - 1], CHECKS[c]);
+                let (mut glo, mut ghi) = (g[c - 1].max(0.0), g[c]);
+                let tol = 4.0 * f64::EPSILON;
+                let mut kept = 0i32;
+                for _ in 0..100 {
+                    if hi - lo <= tol {
+                        break;
+                    }
+                    let mut th = lo + (hi - lo) * glo / (glo - ghi);
+                    if !(th > lo && th < hi) {
+                        th = 0.5 * (lo + hi);
+                    }
+                    let gv = self.event_value(e, j, seg, th);
+                    if gv < 0.0 {
+                        hi = th;
+                        ghi = gv;
+                        if kept == -1 {
+                            glo *= 0.5;
+                        }
+                        kept = -1;
+                    } else {
+                        lo = th;
+                        glo = gv;
+                        if kept == 1 {
+                            ghi *= 0.5;
+                        }
+                        kept = 1;
+                        if gv == 0.0 {
+                            hi = th;
+                            break;
+                        }
+                    }
+                }
+                if best.is_none_or(|b| hi < b.2) {
+                    best = Some((e, j, hi));
+                }
+            }
+        }
+        best
+    }
+
+    /// Advance to the next output instant or the next switch before it.
+    pub fn step(&mut self) -> Result<StepEvent> {
+        loop {
+            if let Some(seg) = &mut self.seg {
+                let ts = self.t0 + (self.k + 1) as f64 * self.dt;
+                let t_end = seg.t + seg.th_end * seg.h;
+                if ts <= t_end {
+                    self.k += 1;
+                    self.out_theta = ((ts - seg.t) / seg.h).clamp(0.0, 1.0);
+                    self.switches_since_sample = 0;
+                    return Ok(StepEvent::Sample { k: self.k, t: ts });
+                }
+                if let Some((e, from, to, t)) = seg.switch.take() {
+                    self.out_theta = seg.th_end;
+                    return Ok(StepEvent::Switch {
+                        t,
+                        law: e,
+                        from,
+                        to,
+                    });
+                }
+            }
+            self.advance()?;
+        }
+    }
+
+    /// Displacement and velocity of one DOF at the last returned instant.
+    pub fn dof(&self, d: usize) -> (f64, f64) {
+        match &self.seg {
+            Some(seg) => interpolate(seg, self.out_theta, d),
+            None => (self.u[d], self.v[d]),
+        }
+    }
+
+    /// State `[u; v]` at the last returned instant.
+    pub fn state(&self, x: &mut [f64]) {
+        let n = self.n;
+        for d in 0..n {
+            let (u, v) = self.dof(d);
+            x[d] = u;
+            x[n + d] = v;
+        }
+    }
+
+    /// Time of the last returned instant.
+    pub fn time(&self) -> f64 {
+        match &self.seg {
+            Some(seg) => seg.t + self.out_theta * seg.h,
+            None => self.t,
+        }
+    }
+
+    /// Current modes, one per element.
+    pub fn modes(&self) -> &[usize] {
+        &self.modes
+    }
+
+    /// Counters: (accepted steps, rejected steps, factorisations, switches).
+    pub fn stats(&self) -> StepperStats {
+        StepperStats {
+            steps: self.n_steps,
+            rejected: self.n_rejected,
+            factorisations: self.n_factor,
+            switches: self.switches,
+        }
+    }
+}
+
+/// Work counters of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct StepperStats {
+    pub steps: usize,
+    pub rejected: usize,
+    pub factorisations: usize,
+    pub switches: usize,
+}
+
+fn interpolate(seg: &Segment, th: f64, d: usize) -> (f64, f64) {
+    let (b, db) = hermite5(th);
+    let h = seg.h;
+    let w = [1.0, h, h * h, 1.0, h, h * h];
+    let mut u = 0.0;
+    let mut v = 0.0;
+    for k in 0..6 {
+        u += b[k] * w[k] * seg.x[k][d];
+        v += db[k] * w[k] * seg.x[k][d];
+    }
+    (u, v / h)
+}
+
+fn interpolate_all(seg: &Segment, th: f64, u: &mut [f64], v: &mut [f64]) {
+    for d in 0..u.len() {
+        let (a, b) = interpolate(seg, th, d);
+        u[d] = a;
+        v[d] = b;
+    }
+}
