@@ -23,6 +23,7 @@ pub mod model;
 pub mod plot;
 pub mod reproduce;
 pub mod run;
+pub mod runup;
 pub mod solve;
 pub mod sweep;
 

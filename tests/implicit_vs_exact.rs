@@ -54,7 +54,9 @@ fn poincare_error(a: &Trajectory, b: &Trajectory, spr: usize) -> f64 {
         .map(|i| {
             let (lo, hi) = a.disp[i]
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                    (l.min(x), h.max(x))
+                });
             hi - lo
         })
         .fold(0.0, f64::max);
@@ -95,7 +97,9 @@ fn implicit_matches_exact_on_p1_looseness() {
     let slopes: Vec<f64> = (1..errs.len())
         .map(|i| (errs[i - 1] / errs[i]).log10())
         .collect();
-    eprintln!("implicit vs exact, P1 λ=4: tol {tols:?} → errors {errs:?}, decades per decade {slopes:?}");
+    eprintln!(
+        "implicit vs exact, P1 λ=4: tol {tols:?} → errors {errs:?}, decades per decade {slopes:?}"
+    );
     // Measured (2026-12-15): 1.1e-4, 6.5e-6, 3.3e-7, 2.6e-9 of the orbit size.
     assert!(errs[2] < 1e-6 && errs[3] < 1e-8, "{errs:?}");
     assert!(slopes.iter().all(|&s| s > 0.5), "{slopes:?}");
@@ -107,7 +111,9 @@ fn implicit_matches_exact_on_p1_looseness() {
 fn implicit_is_fifth_order_on_fixed_steps() {
     let m = Mat::from_fn(2, 2, |i, j| if i == j { [1.0, 2.0][i] } else { 0.0 });
     let k = Mat::from_fn(2, 2, |i, j| [[400.0, -100.0], [-100.0, 300.0]][i][j]);
-    let d = Mat::from_fn(2, 2, |i, j| 0.01 * k[(i, j)] + if i == j { 0.1 } else { 0.0 });
+    let d = Mat::from_fn(2, 2, |i, j| {
+        0.01 * k[(i, j)] + if i == j { 0.1 } else { 0.0 }
+    });
     let omega = 10.0;
     let sys = rotorfault::solve::PiecewiseSystem {
         m,
@@ -206,13 +212,19 @@ fn events_are_located_at_the_closed_form_onset() {
     // Free fall: m = 2 kg, F = −19.62 N, H = 0.1 m.
     let t = onset(0.0, -19.62, 0.1, 0.0);
     let want = (2.0 * 0.1 * 2.0 / 19.62f64).sqrt();
-    eprintln!("free fall onset {t:.15} vs {want:.15}: {:e} s", (t - want).abs());
+    eprintln!(
+        "free fall onset {t:.15} vs {want:.15}: {:e} s",
+        (t - want).abs()
+    );
     // Measured 3e-17 s.
     assert!((t - want).abs() < 1e-10);
     // Oscillator: k = 800 N/m, m = 2 kg (ω = 20 rad/s), A = 1e-3 m, τ = 0.3e-3 m.
     let t = onset(800.0, 0.0, 1e-3, 0.3e-3);
     let want = (0.3f64).acos() / 20.0;
-    eprintln!("oscillator onset {t:.15} vs {want:.15}: {:e} s", (t - want).abs());
+    eprintln!(
+        "oscillator onset {t:.15} vs {want:.15}: {:e} s",
+        (t - want).abs()
+    );
     assert!((t - want).abs() < 1e-10);
 }
 

@@ -16,6 +16,7 @@
 
 pub mod continuation;
 pub mod floquet;
+pub mod order_tracking;
 pub mod poincare;
 pub mod shooting;
 pub mod spectrum;

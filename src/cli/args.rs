@@ -34,6 +34,42 @@ pub enum Command {
     /// Continue a periodic orbit over one case parameter by shooting: Floquet multipliers,
     /// stable and unstable parts, located bifurcations.
     Continue(ContinueArgs),
+    /// Run-up or coast-down at a constant rate: 1X Bode and polar plots by order tracking,
+    /// orbits, resonance peaks with API 617 amplification factors.
+    Runup(RunupArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RunupArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Start speed (r/min).
+    #[arg(long, value_name = "RPM")]
+    pub from: f64,
+    /// End speed (r/min); below --from for a coast-down.
+    #[arg(long, value_name = "RPM")]
+    pub to: f64,
+    /// Acceleration (r/min per s).
+    #[arg(long, value_name = "RPM_PER_S")]
+    pub rate: Option<f64>,
+    /// Duration of the ramp (s), instead of --rate.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Node (1-based) recorded and tracked; default: the last node.
+    #[arg(long)]
+    pub node: Option<usize>,
+    /// Output samples per revolution at the largest speed.
+    #[arg(long = "samples-per-rev", default_value_t = 64)]
+    pub samples_per_rev: usize,
+    /// Relative tolerance of the implicit integrator.
+    #[arg(long, default_value_t = 1e-6)]
+    pub rtol: f64,
+    /// Absolute tolerance on displacements (m).
+    #[arg(long, default_value_t = 1e-9)]
+    pub atol: f64,
+    /// Speeds (r/min) at which orbits are drawn; default: the peaks.
+    #[arg(long = "orbit-at", value_name = "RPM", value_delimiter = ',')]
+    pub orbit_at: Vec<f64>,
 }
 
 #[derive(Args, Debug)]

@@ -8,6 +8,7 @@ mod figures;
 mod linear_cmds;
 mod output;
 mod reproduce;
+mod runup;
 mod simulate;
 mod sweep;
 
@@ -65,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(a) => reproduce::reproduce(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Continue(a) => continuation::continuation(a),
+        Command::Runup(a) => runup::runup(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

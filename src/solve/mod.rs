@@ -25,8 +25,8 @@ pub mod speed;
 pub mod system;
 pub mod tangent;
 
-pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
+pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use initial::{initial_state, static_equilibrium, Initial};
 pub use newmark::{NewmarkIntegrator, NewmarkStepper};
 pub use system::PiecewiseSystem;

@@ -127,6 +127,29 @@ impl SpeedProfile {
         self.w.iter().cloned().fold(0.0, f64::max)
     }
 
+    /// The time at which the rotor angle reaches `phi` (rad); φ must be non-decreasing, so
+    /// `None` where it is not reached (or where the speed is zero).
+    pub fn time_at_angle(&self, phi: f64) -> Option<f64> {
+        let n = self.t.len();
+        if phi < self.phi[0] {
+            return (self.w[0] > 0.0).then(|| phi / self.w[0]);
+        }
+        let k = self.phi.partition_point(|&p| p <= phi) - 1;
+        let d = phi - self.phi[k];
+        if k + 1 == n {
+            return (self.w[k] > 0.0).then(|| self.t[k] + d / self.w[k]);
+        }
+        let a = (self.w[k + 1] - self.w[k]) / (self.t[k + 1] - self.t[k]);
+        let w = self.w[k];
+        // ½ a τ² + w τ − d = 0, the root in [0, t_{k+1} − t_k], written stably.
+        let disc = w * w + 2.0 * a * d;
+        if disc < 0.0 {
+            return None;
+        }
+        let tau = 2.0 * d / (w + disc.sqrt());
+        tau.is_finite().then(|| self.t[k] + tau)
+    }
+
     /// Time at which the profile first reaches the speed `omega` (rad/s) on a monotone
     /// segment; `None` if never.
     pub fn time_at_speed(&self, omega: f64) -> Option<f64> {
@@ -166,6 +189,10 @@ mod tests {
         assert_eq!(p.at(1.75).1, -100.0);
         assert_eq!(p.at(2.5).1, 0.0);
         assert!((p.time_at_speed(60.0).unwrap() - 1.0).abs() < 1e-12);
+        for &t in &[0.2, 0.9, 1.7, 2.6] {
+            let back = p.time_at_angle(p.at(t).2).unwrap();
+            assert!((back - t).abs() < 1e-12, "{t} → {back}");
+        }
     }
 
     #[test]

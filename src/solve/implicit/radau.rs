@@ -92,7 +92,11 @@ impl Tableau {
             use faer::linalg::solvers::Solve;
             v.full_piv_lu().solve(&rhs)
         };
-        let e = [a[2][0] - bh[(0, 0)], a[2][1] - bh[(1, 0)], a[2][2] - bh[(2, 0)]];
+        let e = [
+            a[2][0] - bh[(0, 0)],
+            a[2][1] - bh[(1, 0)],
+            a[2][2] - bh[(2, 0)],
+        ];
         Tableau {
             c,
             a,
@@ -146,7 +150,10 @@ mod tests {
         for i in 0..3 {
             for k in 1..=3 {
                 let l: f64 = (0..3).map(|j| tb.a[i][j] * tb.c[j].powi(k - 1)).sum();
-                assert!((l - tb.c[i].powi(k) / k as f64).abs() < 1e-15, "C({k}) row {i}");
+                assert!(
+                    (l - tb.c[i].powi(k) / k as f64).abs() < 1e-15,
+                    "C({k}) row {i}"
+                );
             }
         }
         for k in 1..=5 {
@@ -155,7 +162,11 @@ mod tests {
         }
         let q6: f64 = (0..3).map(|i| tb.a[2][i] * tb.c[i].powi(5)).sum();
         assert!((q6 - 1.0 / 6.0).abs() > 1e-4, "order is exactly 5");
-        let lam = [tb.lambda_c.conj() * 0.0 + tb.lambda_re, tb.lambda_c, tb.lambda_c.conj()];
+        let lam = [
+            tb.lambda_c.conj() * 0.0 + tb.lambda_re,
+            tb.lambda_c,
+            tb.lambda_c.conj(),
+        ];
         for i in 0..3 {
             for j in 0..3 {
                 let at: c64 = (0..3).map(|l| tb.t[l][j] * tb.a[i][l]).sum();
@@ -166,7 +177,9 @@ mod tests {
         }
         // ŷ: γ₀ + Σ b̂ = 1, Σ b̂ c = 1/2, Σ b̂ c² = 1/3, with b̂ = b − e.
         for k in 0..3 {
-            let s: f64 = (0..3).map(|i| (tb.a[2][i] - tb.e[i]) * tb.c[i].powi(k)).sum();
+            let s: f64 = (0..3)
+                .map(|i| (tb.a[2][i] - tb.e[i]) * tb.c[i].powi(k))
+                .sum();
             let want = [1.0 - tb.lambda_re, 0.5, 1.0 / 3.0][k as usize];
             assert!((s - want).abs() < 1e-14);
         }
@@ -177,11 +190,19 @@ mod tests {
     /// The quintic Hermite interpolant reproduces a quintic exactly.
     #[test]
     fn hermite5_is_exact_for_quintics() {
-        let p = |t: f64| 1.0 - 2.0 * t + 0.5 * t * t + 3.0 * t.powi(3) - t.powi(4) + 0.7 * t.powi(5);
+        let p =
+            |t: f64| 1.0 - 2.0 * t + 0.5 * t * t + 3.0 * t.powi(3) - t.powi(4) + 0.7 * t.powi(5);
         let dp = |t: f64| -2.0 + t + 9.0 * t * t - 4.0 * t.powi(3) + 3.5 * t.powi(4);
         let ddp = |t: f64| 1.0 + 18.0 * t - 12.0 * t * t + 14.0 * t.powi(3);
         let (t0, h) = (0.3, 0.8);
-        let data = [p(t0), h * dp(t0), h * h * ddp(t0), p(t0 + h), h * dp(t0 + h), h * h * ddp(t0 + h)];
+        let data = [
+            p(t0),
+            h * dp(t0),
+            h * h * ddp(t0),
+            p(t0 + h),
+            h * dp(t0 + h),
+            h * h * ddp(t0 + h),
+        ];
         for k in 0..=10 {
             let th = k as f64 / 10.0;
             let (b, d) = hermite5(th);

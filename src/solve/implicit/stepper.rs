@@ -169,9 +169,11 @@ impl<'s> ImplicitStepper<'s> {
             None if period.is_finite() => period / 256.0,
             None => return Err(Error::input("Ω = 0: the output step dt must be given")),
         };
-        let h_max = opts
-            .h_max
-            .unwrap_or(if period.is_finite() { period / 16.0 } else { 64.0 * dt });
+        let h_max = opts.h_max.unwrap_or(if period.is_finite() {
+            period / 16.0
+        } else {
+            64.0 * dt
+        });
         let m_lu = sys.m.partial_piv_lu();
         let elems: Vec<ElemInfo> = sys
             .elements
@@ -510,14 +512,22 @@ impl<'s> ImplicitStepper<'s> {
         let n = self.n;
         let tb = &self.tb;
         let l = tb.lambda_re;
-        let (mut ru, mut rv) = (std::mem::take(&mut self.tmp), std::mem::take(&mut self.tmp2));
+        let (mut ru, mut rv) = (
+            std::mem::take(&mut self.tmp),
+            std::mem::take(&mut self.tmp2),
+        );
         for d in 0..n {
             ru[d] = h * ((0..3).map(|i| tb.e[i] * self.sv[i * n + d]).sum::<f64>() - l * self.v[d]);
             rv[d] = h * ((0..3).map(|i| tb.e[i] * self.sa[i * n + d]).sum::<f64>() - l * self.a[d]);
         }
         self.w1.col_mut(0).fill(0.0);
         {
-            let w = self.w1.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
+            let w = self
+                .w1
+                .col_mut(0)
+                .try_as_col_major_mut()
+                .unwrap()
+                .as_slice_mut();
             gemv_add(&self.sys.m, &rv, 1.0, w);
             gemv_add(&fac.ktil, &ru, -h * l, w);
         }
@@ -527,8 +537,8 @@ impl<'s> ImplicitStepper<'s> {
             let ev = self.w1[(d, 0)];
             let eu = ru[d] + h * l * ev;
             let (u1, v1) = (self.su[2 * n + d], self.sv[2 * n + d]);
-            err += self.scale_u(eu, self.u[d], u1).powi(2)
-                + self.scale_v(ev, self.v[d], v1).powi(2);
+            err +=
+                self.scale_u(eu, self.u[d], u1).powi(2) + self.scale_v(ev, self.v[d], v1).powi(2);
         }
         self.tmp = ru;
         self.tmp2 = rv;
@@ -648,7 +658,13 @@ impl<'s> ImplicitStepper<'s> {
                     }
                 }
             }
-            let norm = self.u.iter().chain(&self.v).map(|x| x * x).sum::<f64>().sqrt();
+            let norm = self
+                .u
+                .iter()
+                .chain(&self.v)
+                .map(|x| x * x)
+                .sum::<f64>()
+                .sqrt();
             if !norm.is_finite() || norm > self.step_opts.max_state_norm {
                 return Err(Error::numerical(format!(
                     "implicit: the state diverged or is not finite at t = {:.9} s",
@@ -724,8 +740,7 @@ impl<'s> ImplicitStepper<'s> {
             }
             for (j, g) in vals.iter().enumerate() {
                 let g0 = g[0];
-                let Some(c) = (1..5).find(|&c| g[c] < 0.0 && g[c] < g0 && g[c].is_finite())
-                else {
+                let Some(c) = (1..5).find(|&c| g[c] < 0.0 && g[c] < g0 && g[c].is_finite()) else {
                     continue;
                 };
                 if best.is_some_and(|b| b.2 <= CHECKS[c - 1]) {

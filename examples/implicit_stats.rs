@@ -1,0 +1,40 @@
+//! Work counters of the implicit integrator on the seed rig (λ = 4, 1680 r/min):
+//! `cargo run --release --example implicit_stats -- REVS RTOL ATOL`.
+use rotorfault::model::{load_case, Model, NodeDof};
+use rotorfault::solve::implicit::{simulate_implicit, NonlinearSystem};
+use rotorfault::solve::{initial_state, ImplicitOptions, Initial, RunOptions, StepOptions};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let revs: usize = args.get(1).map_or(20, |s| s.parse().unwrap());
+    let rtol: f64 = args.get(2).map_or(1e-7, |s| s.parse().unwrap());
+    let atol: f64 = args.get(3).map_or(1e-11, |s| s.parse().unwrap());
+    let case = load_case(std::path::Path::new("cases/ma2013.toml"), &[]).unwrap();
+    let model = Model::from_case(&case).unwrap();
+    let omega = 1680.0 * std::f64::consts::PI / 30.0;
+    let sys = model.system(omega);
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let ns = NonlinearSystem::from_piecewise(&sys);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let opts = RunOptions {
+        step: StepOptions {
+            dt: Some(period / 256.0),
+            ..Default::default()
+        },
+        n_samples: 256 * revs,
+        record: vec![model.dof(26, NodeDof::Y)],
+        ..Default::default()
+    };
+    let io = ImplicitOptions {
+        rtol,
+        atol,
+        h_max: None,
+    };
+    let t = std::time::Instant::now();
+    let (tr, stats) = simulate_implicit(&ns, &io, &x0, &opts).unwrap();
+    println!(
+        "{revs} revs: {:.3} s, {stats:?}, switches {}",
+        t.elapsed().as_secs_f64(),
+        tr.switches
+    );
+}

@@ -1,0 +1,318 @@
+//! `runup`: a run-up or coast-down at a constant rate, with 1X order tracking (Bode, polar),
+//! the resonance peaks and their API 617 amplification factors.
+
+use super::args::RunupArgs;
+use super::linear_cmds::build;
+use super::output::OutDir;
+use super::{CliError, CliResult};
+use crate::io::{self, NpyArray};
+use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
+use crate::runup::{run_runup, RunupResult, RunupSpec};
+use crate::solve::ImplicitOptions;
+use serde_json::{json, Value};
+
+/// Parse and check the flags into a run specification.
+pub fn runup_spec(a: &RunupArgs, n_nodes: usize) -> CliResult<RunupSpec> {
+    let (from, to) = (a.from, a.to);
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0) || from == to {
+        return Err(CliError::usage(format!(
+            "--from {from} --to {to}: two different positive speeds (r/min) are needed"
+        )));
+    }
+    let rate = match (a.rate, a.duration) {
+        (Some(r), None) if r.is_finite() && r > 0.0 => r,
+        (None, Some(d)) if d.is_finite() && d > 0.0 => (to - from).abs() / d,
+        (Some(_), Some(_)) => {
+            return Err(CliError::usage("give --rate or --duration, not both"));
+        }
+        (None, None) => {
+            return Err(CliError::usage(
+                "give --rate RPM_PER_S or --duration S (the ramp from --from to --to)",
+            ))
+        }
+        (Some(r), _) => return Err(CliError::usage(format!("--rate {r}: must be positive"))),
+        (_, Some(d)) => return Err(CliError::usage(format!("--duration {d}: must be positive"))),
+    };
+    let node = a.node.unwrap_or(n_nodes);
+    if node == 0 || node > n_nodes {
+        return Err(CliError::usage(format!(
+            "--node {node}: out of range 1..={n_nodes}"
+        )));
+    }
+    if !(a.rtol > 0.0 && a.rtol < 1.0 && a.atol > 0.0) {
+        return Err(CliError::usage(format!(
+            "--rtol {} --atol {}: tolerances must be positive, rtol below 1",
+            a.rtol, a.atol
+        )));
+    }
+    if a.samples_per_rev < 8 {
+        return Err(CliError::usage("--samples-per-rev: at least 8"));
+    }
+    Ok(RunupSpec {
+        from_rpm: from,
+        to_rpm: to,
+        rate_rpm_per_s: rate,
+        node,
+        samples_per_rev: a.samples_per_rev,
+        implicit: ImplicitOptions {
+            rtol: a.rtol,
+            atol: a.atol,
+            h_max: None,
+        },
+    })
+}
+
+/// The JSON report (DESIGN.md "Round 2 interfaces", `runup --json`), plus `method` and the
+/// integrator's work counters.
+pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
+    let peaks: Vec<Value> = r
+        .peaks
+        .iter()
+        .map(|p| {
+            json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
+                        "half_power_rpm": p.half_power_rpm})
+        })
+        .collect();
+    json!({
+        "node": spec.node,
+        "from_rpm": spec.from_rpm,
+        "to_rpm": spec.to_rpm,
+        "rate_rpm_per_s": spec.rate_rpm_per_s,
+        "bode": {
+            "speed_rpm": r.bode_y.speed_rpm,
+            "amplitude_y": r.bode_y.amplitude,
+            "phase_y_deg": r.bode_y.phase_deg,
+            "amplitude_z": r.bode_z.amplitude,
+            "phase_z_deg": r.bode_z.phase_deg,
+        },
+        "peaks": peaks,
+        "method": "implicit",
+        "steps": r.stats.steps,
+        "rejected_steps": r.stats.rejected,
+        "switches": r.stats.switches,
+        "wall_s": r.wall_s,
+    })
+}
+
+pub fn runup(a: RunupArgs) -> CliResult<()> {
+    let (_case, model) = build(&a.common)?;
+    let spec = runup_spec(&a, model.n_nodes())?;
+    let out = OutDir::open(a.common.out.as_deref())?;
+    let bar = progress_bar(a.common.json);
+    let r = run_runup(&model, &spec, |f| bar.set_position((f * 1000.0) as u64))?;
+    bar.finish_and_clear();
+    let rep = report(&spec, &r);
+    if let Some(out) = out {
+        write_files(&out, &r)?;
+        write_figures(&out, &spec, &r, &a.orbit_at)?;
+        write_index(&out, &spec, &r)?;
+        out.finish(&rep)?;
+    }
+    if a.common.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rep).expect("plain JSON")
+        );
+    } else {
+        println!(
+            "{}: {} {} → {} r/min at {:.1} r/min/s, node {}: {} steps, {:.1} s",
+            model.name,
+            if spec.to_rpm > spec.from_rpm {
+                "run-up"
+            } else {
+                "coast-down"
+            },
+            spec.from_rpm,
+            spec.to_rpm,
+            spec.rate_rpm_per_s,
+            spec.node,
+            r.stats.steps,
+            r.wall_s
+        );
+        for p in &r.peaks {
+            println!(
+                "  peak at {:.0} r/min: 1X {:.3} um, AF {}",
+                p.speed_rpm,
+                p.amplitude * 1e6,
+                p.af.map_or("-".into(), |x| format!("{x:.2}"))
+            );
+        }
+    }
+    Ok(())
+}
+
+fn progress_bar(quiet: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal;
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(1000), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("runup [{bar:30}] {percent}%, {elapsed} elapsed, ETA {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+fn write_files(out: &OutDir, r: &RunupResult) -> CliResult<()> {
+    io::write_npz(
+        &out.path("timeseries.npz"),
+        &[
+            NpyArray::vector("t_s", r.t.clone()),
+            NpyArray::vector("speed_rpm", r.speed_rpm.clone()),
+            NpyArray::vector("y_m", r.y.clone()),
+            NpyArray::vector("z_m", r.z.clone()),
+            NpyArray::vector("vy_m_s", r.vy.clone()),
+            NpyArray::vector("vz_m_s", r.vz.clone()),
+        ],
+    )?;
+    out.csv(
+        "bode.csv",
+        &[
+            ("speed_rpm".into(), r.bode_y.speed_rpm.clone()),
+            ("amplitude_y_m".into(), r.bode_y.amplitude.clone()),
+            ("phase_y_deg".into(), r.bode_y.phase_deg.clone()),
+            ("amplitude_z_m".into(), r.bode_z.amplitude.clone()),
+            ("phase_z_deg".into(), r.bode_z.phase_deg.clone()),
+        ],
+    )?;
+    out.csv(
+        "peaks.csv",
+        &[
+            (
+                "speed_rpm".into(),
+                r.peaks.iter().map(|p| p.speed_rpm).collect(),
+            ),
+            (
+                "amplitude_m".into(),
+                r.peaks.iter().map(|p| p.amplitude).collect(),
+            ),
+            (
+                "af".into(),
+                r.peaks.iter().map(|p| p.af.unwrap_or(f64::NAN)).collect(),
+            ),
+        ],
+    )?;
+    Ok(())
+}
+
+const UM: f64 = 1e6;
+
+fn write_figures(
+    out: &OutDir,
+    spec: &RunupSpec,
+    r: &RunupResult,
+    orbit_at: &[f64],
+) -> CliResult<()> {
+    let b = &r.bode_y;
+    let bz = &r.bode_z;
+    let um = |v: &[f64]| v.iter().map(|x| x * UM).collect::<Vec<f64>>();
+    let mut bode = LinePlot::new(
+        format!("Bode plot, 1X at node {} (order tracking)", spec.node),
+        "speed (r/min)",
+        "1X amplitude (µm, 0-peak)",
+        vec![
+            Series::new("y", b.speed_rpm.clone(), um(&b.amplitude)),
+            Series::new("z", bz.speed_rpm.clone(), um(&bz.amplitude)).dashed(),
+        ],
+    );
+    bode.panels.push(plot::Panel::new(
+        "1X phase (deg)",
+        vec![
+            Series::new("y", b.speed_rpm.clone(), b.phase_deg.clone()),
+            Series::new("z", bz.speed_rpm.clone(), bz.phase_deg.clone()).dashed(),
+        ],
+    ));
+    plot::line_plot(&out.path("bode"), &bode)?;
+    let polar = OrbitPlot::new(
+        format!("Polar plot of 1X at node {} (y: Re, Im)", spec.node),
+        vec![OrbitData::new(
+            "1X, y",
+            b.coeff.iter().map(|c| c.im * UM).collect(),
+            b.coeff.iter().map(|c| c.re * UM).collect(),
+        )],
+    );
+    plot::orbit(&out.path("polar"), &polar)?;
+    // Orbits over one revolution around chosen speeds (default: the peaks).
+    let speeds: Vec<f64> = if orbit_at.is_empty() {
+        r.peaks.iter().map(|p| p.speed_rpm).collect()
+    } else {
+        orbit_at.to_vec()
+    };
+    let mut orbits = Vec::new();
+    for &s in &speeds {
+        let Some(t) = r.profile.time_at_speed(s * crate::solve::speed::RPM) else {
+            continue;
+        };
+        let period = 60.0 / s;
+        let k0 = ((t - 0.5 * period) / r.dt).max(0.0) as usize;
+        let k1 = (((t + 0.5 * period) / r.dt) as usize).min(r.t.len());
+        if k1 > k0 + 2 {
+            orbits.push(OrbitData::new(
+                format!("{s:.0} r/min"),
+                um(&r.y[k0..k1]),
+                um(&r.z[k0..k1]),
+            ));
+        }
+    }
+    if !orbits.is_empty() {
+        plot::orbit(
+            &out.path("orbits"),
+            &OrbitPlot::new(format!("Orbits of node {}", spec.node), orbits),
+        )?;
+    }
+    Ok(())
+}
+
+fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()> {
+    use crate::io::{FigureRef, FileLink, HtmlTable, IndexPage, Section};
+    let rows = r
+        .peaks
+        .iter()
+        .map(|p| {
+            vec![
+                format!("{:.0}", p.speed_rpm),
+                format!("{:.3}", p.amplitude * UM),
+                p.af.map_or("-".into(), |x| format!("{x:.2}")),
+            ]
+        })
+        .collect();
+    let mut figures = vec![
+        FigureRef::new("bode", "Bode plot: 1X amplitude and phase vs speed"),
+        FigureRef::new("polar", "Polar (Nyquist) plot of the 1X vector of y"),
+    ];
+    if out.path("orbits.png").exists() {
+        figures.push(FigureRef::new("orbits", "Orbits over one revolution"));
+    }
+    let page = IndexPage {
+        title: format!(
+            "rotorfault runup — {} → {} r/min at {:.1} r/min/s",
+            spec.from_rpm, spec.to_rpm, spec.rate_rpm_per_s
+        ),
+        intro: Some(format!(
+            "Node {}; implicit Radau IIA, {} steps, {} switches, {:.1} s.",
+            spec.node, r.stats.steps, r.stats.switches, r.wall_s
+        )),
+        sections: vec![Section {
+            heading: "Response".into(),
+            text: None,
+            figures,
+            tables: vec![HtmlTable {
+                caption: Some("Resonance peaks (API 617 half-power amplification factor)".into()),
+                header: vec!["speed (r/min)".into(), "1X (µm)".into(), "AF".into()],
+                rows,
+            }],
+            files: vec![
+                FileLink::new("timeseries.npz", "time, speed, y, z and velocities"),
+                FileLink::new("bode.csv", "1X amplitude and phase per revolution"),
+                FileLink::new("peaks.csv", "resonance peaks"),
+            ],
+        }],
+    };
+    io::write_index(out.dir(), &page)?;
+    Ok(())
+}

@@ -1,0 +1,177 @@
+//! A run-up or coast-down of a model at a prescribed speed ramp: model → nonlinear system with
+//! Ω(t) → implicit integration → order tracking (1X Bode, polar) and resonance peaks.
+//!
+//! The equations are those of [`crate::solve::implicit::NonlinearSystem`] built from the model:
+//! the fixed damping (Rayleigh, bearings, linear supports), `Ω(t)·G`, unbalance with its
+//! centripetal and angular-acceleration terms, gravity, and the looseness laws as force
+//! elements. The run starts from the linear steady state at the start speed (in the regimes of
+//! the static equilibrium).
+
+use crate::analysis::order_tracking::{bode_peaks, track_order, BodePeak, Tracked};
+use crate::error::{Error, Result};
+use crate::fault::{ForceElement, SwitchingElement};
+use crate::model::{Model, NodeDof};
+use crate::solve::implicit::{ImplicitStepper, NonlinearSystem, StepperStats, UnbalanceLoad};
+use crate::solve::speed::{SpeedProfile, RPM};
+use crate::solve::{initial_state, ImplicitOptions, Initial, StepEvent, StepOptions};
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunupSpec {
+    pub from_rpm: f64,
+    pub to_rpm: f64,
+    /// r/min per second, > 0 (the sign follows from `from`/`to`).
+    pub rate_rpm_per_s: f64,
+    /// 1-based node recorded and tracked.
+    pub node: usize,
+    /// Output samples per revolution at the largest speed (default 64).
+    pub samples_per_rev: usize,
+    pub implicit: ImplicitOptions,
+}
+
+/// The outcome of a run-up.
+#[derive(Debug, Clone)]
+pub struct RunupResult {
+    pub t: Vec<f64>,
+    pub speed_rpm: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub vy: Vec<f64>,
+    pub vz: Vec<f64>,
+    pub bode_y: Tracked,
+    pub bode_z: Tracked,
+    pub peaks: Vec<BodePeak>,
+    pub dt: f64,
+    pub profile: SpeedProfile,
+    pub stats: StepperStats,
+    pub wall_s: f64,
+}
+
+/// The model's equations at the speed profile `speed`.
+pub fn nonlinear_system(model: &Model, speed: SpeedProfile) -> NonlinearSystem {
+    let sys0 = model.system(0.0);
+    let has_gyro = model.g.norm_max() > 0.0;
+    NonlinearSystem {
+        m: sys0.m,
+        c: sys0.d,
+        k: sys0.k,
+        gyro: has_gyro.then(|| model.g.clone()),
+        speed,
+        unbalances: model
+            .unbalances
+            .iter()
+            .map(|u| UnbalanceLoad {
+                dof_y: model.dof(u.node, NodeDof::Y),
+                dof_z: model.dof(u.node, NodeDof::Z),
+                mr: u.mr,
+                phase: u.phase,
+            })
+            .collect(),
+        harmonic: None,
+        f_const: sys0.f_const,
+        elements: sys0
+            .laws
+            .into_iter()
+            .map(|l| Box::new(SwitchingElement::new(l)) as Box<dyn ForceElement>)
+            .collect(),
+    }
+}
+
+/// Run the run-up; `progress(fraction)` is called now and then.
+pub fn run_runup(
+    model: &Model,
+    spec: &RunupSpec,
+    mut progress: impl FnMut(f64),
+) -> Result<RunupResult> {
+    let start = std::time::Instant::now();
+    let (a, b) = (spec.from_rpm, spec.to_rpm);
+    if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0 && a != b) {
+        return Err(Error::input(format!(
+            "run-up from {a} to {b} r/min: both speeds must be positive and differ"
+        )));
+    }
+    if !(spec.rate_rpm_per_s.is_finite() && spec.rate_rpm_per_s > 0.0) {
+        return Err(Error::input(format!(
+            "run-up rate {} r/min/s must be positive",
+            spec.rate_rpm_per_s
+        )));
+    }
+    if spec.node == 0 || spec.node > model.n_nodes() {
+        return Err(Error::input(format!(
+            "node {} out of range 1..={}",
+            spec.node,
+            model.n_nodes()
+        )));
+    }
+    let duration = (b - a).abs() / spec.rate_rpm_per_s;
+    let profile = SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?;
+    let sys = nonlinear_system(model, profile.clone());
+    // Start: the linear steady state at the start speed.
+    let x0 = initial_state(&model.system(a * RPM), &Initial::LinearSteadyState)?;
+    let spr = spec.samples_per_rev.max(8);
+    let dt = 2.0 * std::f64::consts::PI / (a.max(b) * RPM) / spr as f64;
+    let step = StepOptions {
+        dt: Some(dt),
+        ..Default::default()
+    };
+    let (dy, dz) = (
+        model.dof(spec.node, NodeDof::Y),
+        model.dof(spec.node, NodeDof::Z),
+    );
+    let n_samples = (duration / dt).floor() as usize;
+    let mut st = ImplicitStepper::new(&sys, &spec.implicit, &step, 0.0, &x0)?;
+    let cap = n_samples + 1;
+    let mut r = RunupResult {
+        t: Vec::with_capacity(cap),
+        speed_rpm: Vec::with_capacity(cap),
+        y: Vec::with_capacity(cap),
+        z: Vec::with_capacity(cap),
+        vy: Vec::with_capacity(cap),
+        vz: Vec::with_capacity(cap),
+        bode_y: Tracked::default(),
+        bode_z: Tracked::default(),
+        peaks: vec![],
+        dt,
+        profile: profile.clone(),
+        stats: StepperStats::default(),
+        wall_s: 0.0,
+    };
+    let push = |r: &mut RunupResult, t: f64, st: &ImplicitStepper| {
+        let (y, vy) = st.dof(dy);
+        let (z, vz) = st.dof(dz);
+        r.t.push(t);
+        r.speed_rpm.push(profile.omega(t) / RPM);
+        r.y.push(y);
+        r.z.push(z);
+        r.vy.push(vy);
+        r.vz.push(vz);
+    };
+    push(&mut r, 0.0, &st);
+    let every = (n_samples / 200).max(1);
+    let mut done = 0usize;
+    while done < n_samples {
+        if let StepEvent::Sample { t, .. } = st.step()? {
+            done += 1;
+            push(&mut r, t, &st);
+            if done % every == 0 {
+                progress(done as f64 / n_samples as f64);
+            }
+        }
+    }
+    r.stats = st.stats();
+    let nrev = 32;
+    r.bode_y = track_order(&profile, 0.0, dt, &r.y, &r.vy, 1.0, nrev)?;
+    r.bode_z = track_order(&profile, 0.0, dt, &r.z, &r.vz, 1.0, nrev)?;
+    // Peaks of the larger of the two 1X amplitudes, within ±1 % of the speed span.
+    let amp: Vec<f64> = r
+        .bode_y
+        .amplitude
+        .iter()
+        .zip(&r.bode_z.amplitude)
+        .map(|(a, b)| a.max(*b))
+        .collect();
+    let window = (amp.len() / 100).max(2);
+    r.peaks = bode_peaks(&r.bode_y.speed_rpm, &amp, window);
+    r.wall_s = start.elapsed().as_secs_f64();
+    Ok(r)
+}
