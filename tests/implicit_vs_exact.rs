@@ -253,3 +253,21 @@ fn same_start_for_both_engines() {
     .unwrap();
     assert_eq!(tr.t.len(), 3);
 }
+
+/// λ = 2 (k_b1 = 200 N/m, c_b1 = 31.25 N·s/m), 1680 r/min, a chaotic case of the seed: over the
+/// first revolutions, before e^{λt} amplifies the difference, the implicit run at tight
+/// tolerance follows the exact one.
+#[test]
+fn implicit_follows_exact_over_the_first_revolutions_of_a_chaotic_case() {
+    let model = seed(200.0, 31.25);
+    let (spr, revs) = (16, 10);
+    let (exact, _) = run(&model, Method::Exact, revs, spr);
+    let (tr, _) = run(&model, implicit(1e-8, 1e-12), revs, spr);
+    let err = poincare_error(&exact, &tr, spr);
+    eprintln!(
+        "λ=2, first {revs} revs: Poincaré difference {err:e} of the orbit size, switches {} / {}",
+        exact.switches, tr.switches
+    );
+    assert_eq!(exact.switches, tr.switches);
+    assert!(err < 1e-6, "{err}");
+}

@@ -50,7 +50,8 @@ fn slow_runup_bode_equals_the_unbalance_response() {
         r.bode_y.speed_rpm.len(),
         r.peaks
     );
-    // At 25 r/min/s the deviation was 3.4 % (the lag of the transient, ∝ rate).
+    // Measured 0.725 % (phase 0.60°) at 5 r/min/s; 3.4 % at 25 r/min/s (the lag of the
+    // transient, ∝ rate). The issue asks for 1 %.
     assert!(worst < 0.01, "{worst}");
     assert_eq!(r.peaks.len(), 1, "{:?}", r.peaks);
 }
