@@ -32,9 +32,25 @@ fn main() {
     };
     let t = std::time::Instant::now();
     let (tr, stats) = simulate_implicit(&ns, &io, &x0, &opts).unwrap();
+    let wall = t.elapsed().as_secs_f64();
+    let ex = rotorfault::solve::simulate(
+        &sys,
+        rotorfault::solve::Method::Exact,
+        &Initial::Equilibrium,
+        &opts,
+    )
+    .unwrap();
+    let (lo, hi) = ex.disp[0]
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+            (l.min(x), h.max(x))
+        });
+    let err = (0..revs)
+        .map(|r| (tr.disp[0][(r + 1) * 256 - 1] - ex.disp[0][(r + 1) * 256 - 1]).abs())
+        .fold(0.0, f64::max)
+        / (hi - lo);
     println!(
-        "{revs} revs: {:.3} s, {stats:?}, switches {}",
-        t.elapsed().as_secs_f64(),
-        tr.switches
+        "{revs} revs: implicit {wall:.3} s, {stats:?}, switches {} (exact {}); Poincaré y difference {err:.2e} of the orbit size",
+        tr.switches, ex.switches
     );
 }

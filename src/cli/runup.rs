@@ -229,7 +229,10 @@ fn write_figures(
     ));
     plot::line_plot(&out.path("bode"), &bode)?;
     let polar = OrbitPlot::new(
-        format!("Polar plot of 1X at node {} (y: Re, Im)", spec.node),
+        format!(
+            "Polar plot of the 1X vector of y at node {}: horizontal Re, vertical Im",
+            spec.node
+        ),
         vec![OrbitData::new(
             "1X, y",
             b.coeff.iter().map(|c| c.im * UM).collect(),

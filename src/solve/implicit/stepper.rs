@@ -553,10 +553,12 @@ impl<'s> ImplicitStepper<'s> {
             let mut level = self.level.min(level_of(self.h_max));
             let mut h = h_of(level);
             let mut lv = Some(level);
+            let mut landing = None;
             if let Some(&bp) = self.sys.speed.breakpoints().iter().find(|&&b| b > self.t) {
                 if bp - self.t < h * (1.0 + 1e-9) {
                     h = bp - self.t;
                     lv = None;
+                    landing = Some(bp);
                 }
             }
             if h < 1e-14 * self.t.abs().max(1.0) {
@@ -615,12 +617,8 @@ impl<'s> ImplicitStepper<'s> {
                     self.u.copy_from_slice(&seg.x[3]);
                     self.v.copy_from_slice(&seg.x[4]);
                     self.a.copy_from_slice(&seg.x[5]);
-                    self.t = if lv.is_none() {
-                        // Land exactly on the breakpoint.
-                        self.t + h
-                    } else {
-                        seg.t + h
-                    };
+                    // Land exactly on a breakpoint (so that it is not met again).
+                    self.t = landing.unwrap_or(seg.t + h);
                 }
                 Some((e, j, th)) => {
                     seg.th_end = th;
