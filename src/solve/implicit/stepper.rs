@@ -597,7 +597,7 @@ impl<'s> ImplicitStepper<'s> {
             self.level = level;
             self.n_steps += 1;
             // Segment: start data, end data.
-            let mut x = std::mem::replace(&mut self.spare, Default::default());
+            let mut x = std::mem::take(&mut self.spare);
             x[0].copy_from_slice(&self.u);
             x[1].copy_from_slice(&self.v);
             x[2].copy_from_slice(&self.a);
