@@ -10,6 +10,7 @@ mod output;
 mod provenance;
 mod reproduce;
 mod ross;
+mod runup;
 pub mod simulate;
 pub mod sweep;
 mod sweep_merge;
@@ -97,6 +98,7 @@ pub fn main() -> ExitCode {
         Command::Continue(a) => continuation::continuation(a),
         Command::ImportRoss(a) => ross::import_ross(a),
         Command::ExportRoss(a) => ross::export_ross(a),
+        Command::Runup(a) => runup::runup(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -111,8 +111,10 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         let rs = run_spec(&case, &model, &a.run).map_err(|e| crate::Error::input(e.message))?;
         Ok((model, rs))
     };
+    // The method that runs (`auto` resolved; the same for every point of a model).
+    let mut method_ran = "exact";
     if let Some(p) = points.first() {
-        prepare(p)?;
+        method_ran = prepare(p)?.1.method.resolve(true).name();
     }
     super::linear_cmds::warn_implausible(&source.case()?);
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {
@@ -128,8 +130,9 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     let options = json!({
         "set": a.common.set, "revs": a.run.revs, "transient": a.run.transient,
         "samples_per_rev": a.run.samples_per_rev, "node": a.run.node, "method": a.run.method,
-        "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
+        "rtol": a.run.rtol, "atol": a.run.atol, "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
+        "method_ran": method_ran,
     });
     let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
     if let Some(n) = a.sbatch {
@@ -180,8 +183,11 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
             out,
             &spec,
             &outcome,
-            &a.param.join(" × "),
-            a.run.revs,
+            &SweepAbout {
+                params: &a.param.join(" × "),
+                revs: a.run.revs,
+                method: method_ran,
+            },
             start,
             a.common.json,
         ),
@@ -245,18 +251,33 @@ fn csv_columns() -> Vec<Col<'static, SweepPoint>> {
     ]
 }
 
+/// What a sweep's outputs say about how it ran.
+#[derive(Clone, Copy)]
+pub(super) struct SweepAbout<'a> {
+    /// The parameter specs, joined: titles the page.
+    pub params: &'a str,
+    /// Recorded revolutions per point (the cascade's resolution).
+    pub revs: usize,
+    /// The engine that ran (`exact`, `implicit`, `newmark`).
+    pub method: &'a str,
+}
+
 /// Writes the results of a whole sweep (run here or merged from shards) into `out`:
 /// `points.json`, `points.csv`, the figures, `index.html`, then `summary.json`; and prints the
-/// summary line (or, with `json_out`, the points as JSON). `params` titles the page.
+/// summary line (or, with `json_out`, the points as JSON).
 pub(super) fn publish(
     out: OutDir,
     spec: &SweepSpec,
     outcome: &sweep::SweepOutcome<SweepPoint>,
-    params: &str,
-    revs: usize,
+    about: &SweepAbout,
     start: std::time::Instant,
     json_out: bool,
 ) -> CliResult<()> {
+    let SweepAbout {
+        params,
+        revs,
+        method,
+    } = *about;
     write_points_json(&out.path("points.json"), outcome)?;
     write_results_csv(&out.path("points.csv"), outcome, &csv_columns())?;
     let figures = sweep_figures(&out, spec, outcome, revs)?;
@@ -286,10 +307,14 @@ pub(super) fn publish(
         "points": outcome.points.len(),
         "failed": outcome.failed.len(),
         "resumed": outcome.resumed,
+        "method": method,
         "wall_s": wall,
     });
     if json_out {
-        let text = sweep::report::points_json(outcome, &[("wall_s", json!(wall))])?;
+        let text = sweep::report::points_json(
+            outcome,
+            &[("method", json!(method)), ("wall_s", json!(wall))],
+        )?;
         println!("{text}");
     } else {
         println!(

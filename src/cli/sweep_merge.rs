@@ -2,7 +2,7 @@
 
 use super::args::SweepMergeArgs;
 use super::output::OutDir;
-use super::sweep::{publish, SweepPoint};
+use super::sweep::{publish, SweepAbout, SweepPoint};
 use super::{CliError, CliResult};
 use crate::sweep::shard::{self, is_incomplete};
 
@@ -40,8 +40,17 @@ pub fn sweep_merge(a: SweepMergeArgs) -> CliResult<()> {
         out,
         &merged.spec,
         &merged.outcome,
-        &merged.manifest.params.join(" × "),
-        revs,
+        &SweepAbout {
+            params: &merged.manifest.params.join(" × "),
+            revs,
+            // The engine that ran, as the sweep recorded it in the manifest.
+            method: merged
+                .manifest
+                .options
+                .get("method_ran")
+                .and_then(serde_json::Value::as_str)
+                .unwrap_or("exact"),
+        },
         start,
         a.json,
     )

@@ -131,7 +131,10 @@ mod tests {
         // A key with its unit left off.
         let top = ["name", "speed_rpm", "material", "shaft", "disc"];
         assert_eq!(suggest("speed", top), Some("speed_rpm"));
-        assert_eq!(suggest("phase", ["node", "mr", "phase_deg"]), Some("phase_deg"));
+        assert_eq!(
+            suggest("phase", ["node", "mr", "phase_deg"]),
+            Some("phase_deg")
+        );
         // Ambiguous completions are no suggestion.
         assert_eq!(suggest("k", ["k_a", "k_b"]), None);
     }
