@@ -16,6 +16,7 @@ pub mod cli;
 pub mod error;
 pub mod fault;
 pub mod figures;
+pub mod fit;
 pub mod io;
 pub mod linalg;
 pub mod linear;

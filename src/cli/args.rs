@@ -34,6 +34,33 @@ pub enum Command {
     /// Continue a periodic orbit over one case parameter by shooting: Floquet multipliers,
     /// stable and unstable parts, located bifurcations.
     Continue(ContinueArgs),
+    /// Update case values (bounded least squares) to match measured critical speeds, modal
+    /// frequencies and damping, or unbalance-response peaks.
+    Fit(FitArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// `PATH=LO:HI`, a case value to fit between bounds, started from the case's value;
+    /// comma-joined paths share one value (`shaft[0].length,shaft[2].length=0.01:0.04`).
+    #[arg(long = "param", value_name = "PATH=LO:HI", required = true)]
+    pub param: Vec<String>,
+    /// `NAME=VALUE[±SIGMA]`: `critical[k]` (r/min), `mode[k]@RPM` (Hz, k-th forward mode),
+    /// `damping[k]@RPM`, `peak_rpm[k]@NODE` (r/min), `peak_amplitude[k]@NODE` (m). SIGMA is
+    /// absolute or `N%`; default 1 % of VALUE; `+-` for `±`.
+    #[arg(long = "target", value_name = "NAME=VALUE", required = true)]
+    pub target: Vec<String>,
+    /// Speed grid of the unbalance responses behind `peak_*` targets (r/min), `START:STOP:STEP`.
+    #[arg(long, default_value = "100:10000:50", value_name = "A:B:STEP")]
+    pub speeds: String,
+    /// Response direction of `peak_*` targets.
+    #[arg(long, default_value = "y", value_parser = ["y", "z"])]
+    pub dir: String,
+    /// Iteration limit of the Levenberg–Marquardt loop.
+    #[arg(long = "max-iter", default_value_t = 100)]
+    pub max_iter: usize,
 }
 
 #[derive(Args, Debug)]

@@ -5,6 +5,7 @@
 mod args;
 mod continuation;
 mod figures;
+mod fit;
 mod linear_cmds;
 mod output;
 mod reproduce;
@@ -65,6 +66,7 @@ pub fn main() -> ExitCode {
         Command::Reproduce(a) => reproduce::reproduce(a),
         Command::Sweep(a) => sweep::sweep(a),
         Command::Continue(a) => continuation::continuation(a),
+        Command::Fit(a) => fit::fit(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
