@@ -127,6 +127,17 @@ fn three_parameters_two_targets_report_the_undetermined_direction() {
     let v = &r.undetermined[0].components;
     assert!(v.iter().all(|c| c.abs() > 0.05), "{v:?}");
     assert!(r.params.iter().all(|p| p.standard_error.is_none()));
+    // Second oracle, the beam scaling law: with the disc masses dominating, ω² ∝ EI/(m L³) ∝
+    // d⁴/L³, so both speeds stay put along (1, 1, 3/4) in (ln L_o, ln L_i, ln d). Bearings,
+    // shear and the shaft's own mass bend the direction a little: measured deviation 0.031.
+    let sign = v[0].signum();
+    let law = [1.0, 1.0, 0.75].map(|c: f64| c / 2.5625f64.sqrt() * sign);
+    let dev = v
+        .iter()
+        .zip(law)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(dev < 0.1, "{v:?} vs {law:?}");
 
     // The direction is real, not an artefact of the SVD: moving the fitted rig 1 % along it
     // leaves both critical speeds nearly unchanged (second order), while 1 % along the best
@@ -149,7 +160,7 @@ fn three_parameters_two_targets_report_the_undetermined_direction() {
             .map(|(a, b)| (a / b - 1.0).abs())
             .fold(0.0, f64::max)
     };
-    // Measured: 3e-6 along the null direction against 1e-2 along ln d.
-    assert!(rel(&along_null) < 3e-5, "{along_null:?}");
+    // Measured: 5.9e-6 along the null direction against 1.9e-2 along ln d.
+    assert!(rel(&along_null) < 2e-5, "{along_null:?}");
     assert!(rel(&along_d) > 3e-3, "{along_d:?}");
 }

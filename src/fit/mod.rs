@@ -290,10 +290,6 @@ impl Problem {
 /// `converged: false`, not as an error (the caller decides).
 pub fn fit(problem: &Problem) -> Result<FitReport> {
     let p0 = problem.initial()?;
-    let initial_values = problem.values_at(&p0).map_err(|e| match e {
-        Error::Numerical(m) => Error::numerical(format!("fit: at the start values: {m}")),
-        other => other,
-    })?;
     let x0: Vec<f64> = problem
         .params
         .iter()
@@ -305,7 +301,12 @@ pub fn fit(problem: &Problem) -> Result<FitReport> {
         .iter()
         .map(|par| (par.to_internal(par.lo), par.to_internal(par.hi)))
         .collect();
-    let sol = lm::minimise(|x| problem.residuals(x), &x0, &bounds, &problem.settings)?;
+    let sol = lm::minimise(|x| problem.residuals(x), &x0, &bounds, &problem.settings).map_err(
+        |e| match e {
+            Error::Numerical(m) => Error::numerical(format!("fit: {m}")),
+            other => other,
+        },
+    )?;
     let p: Vec<f64> = problem
         .params
         .iter()
@@ -336,7 +337,7 @@ pub fn fit(problem: &Problem) -> Result<FitReport> {
             name: t.name.clone(),
             target: t.value,
             sigma: t.sigma,
-            initial: initial_values[i],
+            initial: t.value + sol.initial_residuals[i] * t.sigma,
             model: t.value + sol.residuals[i] * t.sigma,
             weighted_residual: sol.residuals[i],
         })

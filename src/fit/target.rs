@@ -168,7 +168,7 @@ fn parse_name(name: &str) -> std::result::Result<Quantity, String> {
         other => {
             let hint = crate::model::validate::suggest(
                 other,
-                ["critical", "mode", "damping", "peak_rpm", "peak_amplitude"].into_iter(),
+                ["critical", "mode", "damping", "peak_rpm", "peak_amplitude"],
             )
             .map(|s| format!("did you mean `{s}`? "))
             .unwrap_or_default();

@@ -1,0 +1,369 @@
+//! The family of seed rigs: how much of the seed's Table 4 the unknown geometry explains.
+//!
+//! `cargo run --release --example rig_family -- [--grid small|full] [--out DIR] [--quick]`
+//!
+//! Every rig of the family has the seed's two critical speeds: for each choice of the free
+//! geometry (shaft diameter, disc diameter and width; the disc bore follows the shaft) the two
+//! span lengths (bearing–disc, 7 elements each side, and disc–disc, 11 elements) are fitted with
+//! [`rotorfault::fit`] to 1680 and 6450 r/min, undamped as in `docs/seed-rig.md`. The ratio of
+//! outer to inner span is then an outcome of the fit, not a free parameter. Each rig runs every
+//! Table 4 point of `reproduce ma2013` (same run specification as the full reproduction, without
+//! the bifurcation diagrams) with gravity on and off; the shipped rig runs a third time from the
+//! static equilibrium at rest (gravity on) to show what the start does.
+//!
+//! Writes `DIR/family.csv` (one row per run, appended as runs finish), `DIR/runs/*.json` (the
+//! Table 4 rows of each run) and `DIR/family.png` (agreement over the family).
+//! `--grid small`: the shipped rig plus one-at-a-time changes (5 rigs, 11 runs);
+//! `--grid full`: shaft 9/10/11 mm × disc Ø70/75/80 mm × width 20/25/30 mm (27 rigs, 55 runs).
+//! `--plot-only` redraws the figure from an existing `family.csv`.
+
+use plotters::prelude::*;
+use rotorfault::fit::{self, lm, Evaluation, Problem};
+use rotorfault::model::case::Direction;
+use rotorfault::model::{CaseSource, LinearSupport};
+use rotorfault::reproduce::ma2013::{self, Variant};
+use rotorfault::run::RunSpec;
+use rotorfault::solve::Initial;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, Clone, Copy)]
+struct Rig {
+    shaft_od: f64,
+    disc_od: f64,
+    disc_width: f64,
+}
+
+const SHIPPED: Rig = Rig {
+    shaft_od: 0.010,
+    disc_od: 0.075,
+    disc_width: 0.025,
+};
+
+impl Rig {
+    fn label(&self) -> String {
+        format!(
+            "d{:.0}_D{:.0}_w{:.0}",
+            self.shaft_od * 1e3,
+            self.disc_od * 1e3,
+            self.disc_width * 1e3
+        )
+    }
+    fn geometry_sets(&self) -> Vec<String> {
+        let mut s = Vec::new();
+        for i in 0..3 {
+            s.push(format!("shaft[{i}].od={:e}", self.shaft_od));
+        }
+        for i in 0..2 {
+            s.push(format!("disc[{i}].od={:e}", self.disc_od));
+            s.push(format!("disc[{i}].width={:e}", self.disc_width));
+            s.push(format!("disc[{i}].id={:e}", self.shaft_od));
+        }
+        s
+    }
+}
+
+fn grid(name: &str) -> Vec<Rig> {
+    match name {
+        "small" => vec![
+            SHIPPED,
+            Rig {
+                shaft_od: 0.009,
+                ..SHIPPED
+            },
+            Rig {
+                shaft_od: 0.011,
+                ..SHIPPED
+            },
+            Rig {
+                disc_width: 0.020,
+                ..SHIPPED
+            },
+            Rig {
+                disc_width: 0.030,
+                ..SHIPPED
+            },
+        ],
+        "full" => {
+            let mut v = Vec::new();
+            for d in [0.009, 0.010, 0.011] {
+                for od in [0.070, 0.075, 0.080] {
+                    for w in [0.020, 0.025, 0.030] {
+                        v.push(Rig {
+                            shaft_od: d,
+                            disc_od: od,
+                            disc_width: w,
+                        });
+                    }
+                }
+            }
+            v
+        }
+        other => panic!("--grid {other}: small or full"),
+    }
+}
+
+fn seed_source() -> CaseSource {
+    CaseSource::from_str(ma2013::CASE_TEXT, "cases/ma2013.toml").expect("shipped case")
+}
+
+/// Fits the two spans of `rig` to the seed's undamped critical speeds; returns the sets.
+fn fit_spans(rig: &Rig) -> (Vec<String>, [f64; 2], f64) {
+    let mut source = seed_source();
+    for s in rig.geometry_sets() {
+        source.set(&s).expect("geometry override");
+    }
+    // Undamped critical speeds, as the shipped rig was calibrated (docs/seed-rig.md).
+    source.set("damping.rayleigh.xi1=0.0").unwrap();
+    source.set("damping.rayleigh.xi2=0.0").unwrap();
+    let problem = Problem {
+        source,
+        params: vec![
+            fit::parse_param("shaft[0].length,shaft[2].length=0.005:0.08").unwrap(),
+            fit::parse_param("shaft[1].length=0.003:0.06").unwrap(),
+        ],
+        targets: vec![
+            fit::parse_target("critical[1]=1680±1").unwrap(),
+            fit::parse_target("critical[2]=6450±1").unwrap(),
+        ],
+        evaluation: Evaluation {
+            support: LinearSupport::Contact,
+            speeds_rpm: vec![],
+            direction: Direction::Y,
+        },
+        settings: lm::Settings::default(),
+    };
+    let t = Instant::now();
+    let r = fit::fit(&problem).unwrap_or_else(|e| panic!("{}: fit: {e}", rig.label()));
+    assert!(r.converged, "{}: fit did not converge", rig.label());
+    let (lo, li) = (r.params[0].value, r.params[1].value);
+    let mut sets = rig.geometry_sets();
+    for (i, l) in [(0, lo), (1, li), (2, lo)] {
+        sets.push(format!("shaft[{i}].length={l:e}"));
+    }
+    (sets, [lo, li], t.elapsed().as_secs_f64())
+}
+
+struct Count {
+    agreed: usize,
+    compared: usize,
+    by_study: Vec<(String, usize, usize)>,
+}
+
+fn run_table4(sets: &[String], initial: Initial, quick: bool) -> (Count, String) {
+    let mut spec = RunSpec::new(ma2013::N1);
+    spec.initial = initial;
+    if quick {
+        spec.transient = 200;
+        spec.revs = 1000;
+        spec.lyapunov_revs = 200;
+    } else {
+        spec.transient = 500;
+        spec.revs = 1200;
+        spec.lyapunov_revs = 400;
+    }
+    let variant = Variant {
+        sets: sets.to_vec(),
+    };
+    use rayon::prelude::*;
+    let studies = ma2013::studies();
+    let rows: Vec<Vec<ma2013::Table4Row>> = studies
+        .par_iter()
+        .map(|s| ma2013::table4_rows(s, &ma2013::run_study(s, &variant, &spec)))
+        .collect();
+    let mut count = Count {
+        agreed: 0,
+        compared: 0,
+        by_study: Vec::new(),
+    };
+    for (s, r) in studies.iter().zip(&rows) {
+        let c = r.iter().filter(|x| x.agree.is_some()).count();
+        let a = r.iter().filter(|x| x.agree == Some(true)).count();
+        count.agreed += a;
+        count.compared += c;
+        count
+            .by_study
+            .push((format!("C{}-{}", s.condition, s.kind.as_str()), a, c));
+    }
+    let flat: Vec<&ma2013::Table4Row> = rows.iter().flatten().collect();
+    let json = serde_json::to_string_pretty(&flat).expect("rows serialise");
+    (count, json)
+}
+
+fn main() {
+    rotorfault::deterministic();
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flag = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let out = PathBuf::from(flag("--out").unwrap_or_else(|| "out/rig-family".into()));
+    let grid_name = flag("--grid").unwrap_or_else(|| "small".into());
+    let quick = args.iter().any(|a| a == "--quick");
+    std::fs::create_dir_all(out.join("runs")).expect("output folder");
+    let csv = out.join("family.csv");
+    if args.iter().any(|a| a == "--plot-only") {
+        plot(&csv, &out.join("family.png"));
+        return;
+    }
+    let mut f = std::fs::File::create(&csv).expect("family.csv");
+    writeln!(
+        f,
+        "rig,shaft_od_mm,disc_od_mm,disc_width_mm,outer_elem_mm,inner_elem_mm,outer_to_inner,\
+         gravity,initial,agreed,compared,by_study,fit_s,run_s"
+    )
+    .unwrap();
+    let total = Instant::now();
+    // Jobs in order of value: the shipped case as it is (no fit: its lengths are its own
+    // calibration, 22.8/15.0 mm) with gravity on and off, the other rigs, the start at rest last.
+    let mut jobs: Vec<(Rig, bool, Initial)> = Vec::new();
+    for rig in grid(&grid_name) {
+        jobs.push((rig, true, Initial::LinearSteadyState));
+        jobs.push((rig, false, Initial::LinearSteadyState));
+    }
+    jobs.push((SHIPPED, true, Initial::Equilibrium));
+    let mut fitted: Vec<(String, Vec<String>, [f64; 2], f64)> = Vec::new();
+    for (rig, gravity, initial) in jobs {
+        let label = rig.label();
+        let (sets, [lo, li], fit_s) = if label == SHIPPED.label() {
+            (Vec::new(), [0.0228, 0.015], 0.0)
+        } else if let Some(f) = fitted.iter().find(|f| f.0 == label) {
+            (f.1.clone(), f.2, f.3)
+        } else {
+            let (sets, l, fit_s) = fit_spans(&rig);
+            eprintln!(
+                "{label}: spans {:.4} / {:.4} mm per element (fit {fit_s:.2} s)",
+                l[0] * 1e3,
+                l[1] * 1e3
+            );
+            fitted.push((label.clone(), sets.clone(), l, fit_s));
+            (sets, l, fit_s)
+        };
+        let mut s = sets.clone();
+        s.push(format!("gravity.enabled={gravity}"));
+        let init = match &initial {
+            Initial::Equilibrium => "rest",
+            _ => "linear",
+        };
+        let t = Instant::now();
+        let (count, json) = run_table4(&s, initial, quick);
+        let run_s = t.elapsed().as_secs_f64();
+        let tag = format!("{label}_{}_{init}", if gravity { "g" } else { "nog" });
+        std::fs::write(out.join("runs").join(format!("{tag}.json")), json).unwrap();
+        let mut by = String::new();
+        for (name, a, c) in &count.by_study {
+            let _ = write!(by, "{name}:{a}/{c} ");
+        }
+        writeln!(
+            f,
+            "{label},{},{},{},{:.6},{:.6},{:.5},{},{init},{},{},{},{fit_s:.2},{run_s:.1}",
+            rig.shaft_od * 1e3,
+            rig.disc_od * 1e3,
+            rig.disc_width * 1e3,
+            lo * 1e3,
+            li * 1e3,
+            7.0 * lo / (11.0 * li),
+            if gravity { "on" } else { "off" },
+            count.agreed,
+            count.compared,
+            by.trim(),
+        )
+        .unwrap();
+        f.flush().unwrap();
+        eprintln!("{tag}: {}/{} ({run_s:.0} s)", count.agreed, count.compared);
+    }
+    eprintln!("total {:.0} s", total.elapsed().as_secs_f64());
+    plot(&csv, &out.join("family.png"));
+}
+
+/// Agreement count per rig, gravity on and off (and the start at rest where run).
+fn plot(csv: &Path, png: &Path) {
+    rotorfault::plot::style::ensure_font();
+    let text = std::fs::read_to_string(csv).expect("family.csv");
+    let mut rigs: Vec<String> = Vec::new();
+    let mut pts: Vec<(usize, String, usize)> = Vec::new();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        if c.len() < 11 {
+            continue;
+        }
+        let label = format!("{} ({})", c[0], c[6]);
+        let i = match rigs.iter().position(|r| *r == label) {
+            Some(i) => i,
+            None => {
+                rigs.push(label);
+                rigs.len() - 1
+            }
+        };
+        let kind = format!("gravity {}, {} start", c[7], c[8]);
+        pts.push((i, kind, c[9].parse().unwrap_or(0)));
+    }
+    let root = BitMapBackend::new(png, (1200, 700)).into_drawing_area();
+    root.fill(&WHITE).unwrap();
+    let n = rigs.len().max(1);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Table 4 agreement over the family of seed rigs (all at 1680/6450 r/min)",
+            ("sans-serif", 26),
+        )
+        .margin(20)
+        .x_label_area_size(170)
+        .y_label_area_size(70)
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), 0f64..50f64)
+        .unwrap();
+    let labels = rigs.clone();
+    chart
+        .configure_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+                labels[i as usize].clone()
+            } else {
+                String::new()
+            }
+        })
+        .x_label_style(
+            ("sans-serif", 16)
+                .into_font()
+                .transform(FontTransform::Rotate90),
+        )
+        .y_desc("points agreeing with the seed's Table 4 (of 50)")
+        .label_style(("sans-serif", 18))
+        .draw()
+        .unwrap();
+    let kinds = [
+        ("gravity on, linear start", RGBColor(31, 119, 180), -0.15),
+        ("gravity off, linear start", RGBColor(214, 39, 40), 0.15),
+        ("gravity on, rest start", RGBColor(44, 160, 44), 0.0),
+    ];
+    for (kind, color, dx) in kinds {
+        let series: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| p.1 == kind)
+            .map(|p| (p.0 as f64 + dx, p.2 as f64))
+            .collect();
+        chart
+            .draw_series(
+                series.iter().map(|&(x, y)| {
+                    Rectangle::new([(x - 0.07, 0.0), (x + 0.07, y)], color.filled())
+                }),
+            )
+            .unwrap()
+            .label(kind)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 18))
+        .draw()
+        .unwrap();
+    root.present().unwrap();
+}
