@@ -5,6 +5,7 @@
 pub mod args;
 mod continuation;
 mod figures;
+mod fit;
 pub mod linear_cmds;
 mod output;
 mod provenance;
@@ -99,6 +100,7 @@ pub fn main() -> ExitCode {
         Command::ImportRoss(a) => ross::import_ross(a),
         Command::ExportRoss(a) => ross::export_ross(a),
         Command::Runup(a) => runup::runup(a),
+        Command::Fit(a) => fit::fit(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
