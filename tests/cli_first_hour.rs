@@ -315,3 +315,28 @@ fn a_refused_resume_names_the_option_that_differs() {
         "the unchanged options are not dumped: {err}"
     );
 }
+
+#[test]
+fn one_poincare_point_is_singular_in_the_reason() {
+    let out = on_seed(
+        "simulate",
+        &[
+            "--speed",
+            "1680",
+            "--revs",
+            "60",
+            "--transient",
+            "200",
+            "--no-lyapunov",
+            "--json",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let reason = v["reason"].as_str().unwrap_or_default().to_string();
+    assert!(reason.contains("1 Poincaré point recurs"), "{v}");
+}

@@ -305,8 +305,14 @@ pub fn classify(e: &Evidence) -> Classification {
             );
         }
         let base = format!(
-            "{} Poincaré points recur with period {n} (residual {:.1e}, drift {:.1e} of the orbit size)",
-            p.distinct, p.recurrence_residual, p.class_drift
+            "{} recur{} with period {n} (residual {:.1e}, drift {:.1e} of the orbit size)",
+            match p.distinct {
+                1 => "1 Poincaré point".to_string(),
+                k => format!("{k} Poincaré points"),
+            },
+            if p.distinct == 1 { "s" } else { "" },
+            p.recurrence_residual,
+            p.class_drift
         );
         return match &e.floquet {
             Some(f) if f.converged => {
