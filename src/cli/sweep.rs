@@ -401,7 +401,7 @@ fn sweep_figures(
             .iter()
             .step_by(step)
             .map(|r| WaterfallLine {
-                label: format!("{:.4}", r.point.params[0].1),
+                label: row_label(r.point.params[0].1),
                 order: (0..r.value.spectrum_y.len())
                     .map(|k| k as f64 / revs as f64)
                     .collect(),
@@ -458,4 +458,44 @@ fn sweep_figures(
         }
     }
     Ok(figs)
+}
+
+/// A cascade row's parameter value to 4 significant digits, trailing zeros dropped
+/// (`10.67`, `46203`, `2e8`), instead of four decimals on every value.
+fn row_label(v: f64) -> String {
+    fn trim(s: &str) -> &str {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            s
+        }
+    }
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() {
+        format!("{v}")
+    } else if (1e-3..1e6).contains(&a) {
+        let dec = (3 - a.log10().floor() as i32).max(0) as usize;
+        trim(&format!("{v:.dec$}")).to_string()
+    } else {
+        let s = format!("{v:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{e}", trim(m))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::row_label;
+
+    #[test]
+    fn row_labels_have_four_significant_digits() {
+        assert_eq!(row_label(10.673_41), "10.67");
+        assert_eq!(row_label(46_202.594), "46203");
+        assert_eq!(row_label(2e8), "2e8");
+        assert_eq!(row_label(37_476_348.457), "3.748e7");
+        assert_eq!(row_label(2.0), "2");
+        assert_eq!(row_label(0.000_123_4), "1.234e-4");
+        assert_eq!(row_label(1680.0), "1680");
+        assert_eq!(row_label(0.0), "0");
+    }
 }
