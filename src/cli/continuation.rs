@@ -2,7 +2,7 @@
 //! monodromy matrix.
 
 use super::args::ContinueArgs;
-use super::output::OutDir;
+use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::analysis::{
     continue_branch_with, Bifurcation, Branch, BranchBifurcation, BranchPoint, ContinuationMethod,
@@ -161,10 +161,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         out.finish(&report)?;
     }
     if a.common.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report).expect("plain JSON")
-        );
+        print_json(&report);
     } else {
         println!(
             "P{} branch over {path} ({}): {} points; {}",

@@ -1,7 +1,7 @@
 //! `modal`, `critical`, `campbell`, `unbalance`.
 
 use super::args::{self, CampbellArgs, CaseArgs, CriticalArgs, ModalArgs, UnbalanceArgs};
-use super::output::OutDir;
+use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::linear;
 use crate::model::{load::load_case, Case, LinearSupport, Model, NodeDof};
@@ -78,13 +78,6 @@ pub fn unbalance_report(node: usize, dir: &str, r: &linear::UnbalanceResponse) -
         "phase_deg": r.phase_deg,
         "peaks": r.peaks,
     })
-}
-
-fn print_json(v: &serde_json::Value) {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(v).expect("JSON of plain data")
-    );
 }
 
 pub fn modal(a: ModalArgs) -> CliResult<()> {

@@ -51,3 +51,11 @@ impl OutDir {
         Ok(())
     }
 }
+
+/// Print `v` as pretty JSON on stdout (the `--json` output of a command).
+pub fn print_json(v: &serde_json::Value) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(v).expect("JSON of plain data")
+    );
+}

@@ -3,7 +3,7 @@
 
 use super::args::RunupArgs;
 use super::linear_cmds::build;
-use super::output::OutDir;
+use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::io::{self, NpyArray};
 use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
@@ -109,10 +109,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         out.finish(&rep)?;
     }
     if a.common.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rep).expect("plain JSON")
-        );
+        print_json(&rep);
     } else {
         println!(
             "{}: {} {} → {} r/min at {:.1} r/min/s, node {}: {} steps, {:.1} s",

@@ -2,7 +2,7 @@
 
 use super::args::{RunArgs, SimulateArgs};
 use super::linear_cmds::build;
-use super::output::OutDir;
+use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::io::{self, NpyArray};
 use crate::model::{Case, Model};
@@ -157,10 +157,7 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
         out.finish(&rep)?;
     }
     if a.common.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rep).expect("plain JSON")
-        );
+        print_json(&rep);
     } else {
         println!(
             "{} at {} r/min, node {}: {} — {}",
