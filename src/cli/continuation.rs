@@ -4,6 +4,7 @@
 use super::args::ContinueArgs;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
+use crate::analysis::continuation::sig7;
 use crate::analysis::{
     continue_branch_with, Bifurcation, Branch, BranchBifurcation, BranchPoint, ContinuationMethod,
     ContinuationOptions, ShootingOptions, StopReason,
@@ -173,8 +174,8 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         for s in branch.segments() {
             println!(
                 "  {} .. {} (arclength {:.4e} .. {:.4e}): {}",
-                s.p_from,
-                s.p_to,
+                sig7(s.p_from),
+                sig7(s.p_to),
                 s.s_from,
                 s.s_to,
                 if s.stable { "stable" } else { "unstable" }
@@ -215,6 +216,22 @@ fn label(b: &BranchBifurcation) -> String {
 /// parameter, stable parts solid and unstable parts dashed, one series per piece (a branch that
 /// turns back at a fold draws back over itself), bifurcations as vertical markers.
 fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: usize) -> LinePlot {
+    // A positive parameter spanning a decade or more is drawn in log₁₀ (like a `:log` sweep).
+    let (lo, hi) = branch
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.p), b.max(q.p))
+        });
+    let log = lo > 0.0 && hi / lo >= 10.0;
+    let axis = |p: f64| if log { p.log10() } else { p };
+    let quantity = crate::model::case::quantity_label(path);
+    let x_label = if log {
+        format!("log₁₀ {quantity}")
+    } else {
+        quantity.clone()
+    };
+    let name = quantity.split(" (").next().unwrap_or(&quantity).to_string();
     let mut amp = Vec::new();
     let mut modulus = Vec::new();
     let (mut seen_stable, mut seen_unstable) = (false, false);
@@ -234,7 +251,7 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
                 s.dashed()
             }
         };
-        let x: Vec<f64> = piece.points.iter().map(|b| b.p).collect();
+        let x: Vec<f64> = piece.points.iter().map(|b| axis(b.p)).collect();
         let y: Vec<f64> = piece
             .points
             .iter()
@@ -246,26 +263,20 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
             .points
             .iter()
             .filter(|b| b.max_modulus.is_finite() && b.max_modulus > 0.0)
-            .map(|b| (b.p, b.max_modulus))
+            .map(|b| (axis(b.p), b.max_modulus))
             .unzip();
         if !x.is_empty() {
             modulus.push(style(Series::new(name, x, y)));
         }
     }
-    let (lo, hi) = branch
-        .points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
-            (a.min(q.p), b.max(q.p))
-        });
     modulus.push(
-        Series::new("", vec![lo, hi], vec![1.0, 1.0])
+        Series::new("", vec![axis(lo), axis(hi)], vec![1.0, 1.0])
             .color(6)
             .dashed(),
     );
     let mut lp = LinePlot::new(
-        format!("P{periods} branch over {path}: stable (solid) and unstable (dashed) orbits"),
-        path,
+        format!("P{periods} branch in {name}: stable (solid) and unstable (dashed) orbits"),
+        x_label,
         format!("y amplitude, node {node} (µm)"),
         amp,
     );
@@ -276,7 +287,7 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
         .bifurcations
         .iter()
         .map(|b| VMarker {
-            x: b.p,
+            x: axis(b.p),
             label: label(b),
         })
         .collect();

@@ -121,6 +121,11 @@ impl LinePlot {
     }
 }
 
+/// The labels of a panel's named series (those with a legend entry), in order.
+fn named_labels(p: &Panel) -> impl Iterator<Item = &String> {
+    p.series.iter().map(|s| &s.label).filter(|l| !l.is_empty())
+}
+
 /// Corner of a plot for a legend.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Corner {
@@ -373,12 +378,8 @@ impl Figure for LinePlot {
                 .margin_bottom(4)
                 .y_label_area_size(y_area)
                 .x_label_area_size(if last { x_area } else { 0 });
-            let legend = pi == 0
-                || self.panels[0]
-                    .series
-                    .iter()
-                    .map(|s| &s.label)
-                    .ne(p.series.iter().map(|s| &s.label));
+            // A lower panel repeats the legend only when its named series differ.
+            let legend = pi == 0 || named_labels(&self.panels[0]).ne(named_labels(p));
             let rows_here = if pi == 0 { Some(&rows[..]) } else { None };
             if p.log_y {
                 let mut ch =

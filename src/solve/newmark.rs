@@ -503,7 +503,7 @@ impl<'p> NewmarkStepper<'p> {
         self.switches_in_step += 1;
         if self.switches_in_step > nm.opts.max_switches_per_step {
             return Err(Error::numerical(format!(
-                "Newmark: switching law {:?} switched more than {} times in one output step near \
+                "Newmark: {} switched more than {} times in one output step near \
                  t = {t_sw:.12} s: sliding or chattering motion",
                 nm.laws[l].0, nm.opts.max_switches_per_step
             )));

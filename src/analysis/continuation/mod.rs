@@ -154,7 +154,7 @@ mod corrector;
 mod locate;
 mod output;
 
-pub use output::{BranchPiece, BranchSegment};
+pub use output::{sig7, BranchPiece, BranchSegment};
 
 use super::floquet::Bifurcation;
 use super::shooting::{Shooter, Shooting, ShootingFailure, ShootingOptions};
@@ -383,11 +383,12 @@ impl BranchBifurcation {
             ),
         };
         let place = if self.located {
-            format!("at {}", self.p)
+            format!("at {}", sig7(self.p))
         } else {
             format!(
                 "NOT LOCATED: somewhere in [{}, {}] (shooting failed while bisecting)",
-                self.bracket.0, self.bracket.1
+                sig7(self.bracket.0),
+                sig7(self.bracket.1)
             )
         };
         format!(
@@ -396,55 +397,6 @@ impl BranchBifurcation {
             self.multiplier.im,
             self.multiplier.norm()
         )
-    }
-}
-
-impl StopReason {
-    /// The run did not end as asked (a failed step or start).
-    pub fn is_failure(&self) -> bool {
-        matches!(self, StopReason::Failed { .. } | StopReason::StartFailed(_))
-    }
-
-    /// The variant's name: `End`, `MaxPoints`, `Failed`, `LeftRange`, `StartFailed`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            StopReason::End => "End",
-            StopReason::MaxPoints => "MaxPoints",
-            StopReason::Failed { .. } => "Failed",
-            StopReason::LeftRange { .. } => "LeftRange",
-            StopReason::StartFailed(_) => "StartFailed",
-        }
-    }
-
-    /// One sentence for people.
-    pub fn describe(&self) -> String {
-        match self {
-            StopReason::End => "reached the end of the range".into(),
-            StopReason::MaxPoints => "stopped after the maximum number of points".into(),
-            StopReason::Failed {
-                p_last,
-                reason,
-                near_fold,
-            } => format!(
-                "FAILED after p = {p_last}: the step fell below its minimum ({}){}",
-                if reason.is_empty() {
-                    "no reason recorded"
-                } else {
-                    reason
-                },
-                if *near_fold {
-                    "; the leading multiplier is near +1, a cyclic fold: try --method arclength"
-                } else {
-                    ""
-                }
-            ),
-            StopReason::LeftRange { p_last } => {
-                format!("the branch turned back and left the range at p = {p_last}")
-            }
-            StopReason::StartFailed(f) => {
-                format!("FAILED at the start: shooting did not converge ({f})")
-            }
-        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The branch as it is reported and drawn: stable and unstable segments split at the located
 //! bifurcations, and the points of each.
 
-use super::{Branch, BranchBifurcation, BranchPoint};
+use super::{Branch, BranchBifurcation, BranchPoint, StopReason};
 
 /// A stretch of the branch with one stability.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -142,5 +142,67 @@ impl BranchPoint {
     /// (`dir`). Always true for the natural-parameter method.
     pub fn runs_forward(&self, dir: f64) -> bool {
         self.dp_ds.is_nan() || self.dp_ds * dir > 0.0
+    }
+}
+
+/// `v` to 7 significant digits in its shortest form (`195969.9`, `2e5`), for messages; the
+/// JSON keeps full precision.
+pub fn sig7(v: f64) -> String {
+    match format!("{v:.6e}").parse::<f64>() {
+        Ok(r) if v.is_finite() => format!("{r}"),
+        _ => format!("{v}"),
+    }
+}
+
+impl StopReason {
+    /// The run did not end as asked (a failed step or start).
+    pub fn is_failure(&self) -> bool {
+        matches!(self, StopReason::Failed { .. } | StopReason::StartFailed(_))
+    }
+
+    /// The variant's name: `End`, `MaxPoints`, `Failed`, `LeftRange`, `StartFailed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StopReason::End => "End",
+            StopReason::MaxPoints => "MaxPoints",
+            StopReason::Failed { .. } => "Failed",
+            StopReason::LeftRange { .. } => "LeftRange",
+            StopReason::StartFailed(_) => "StartFailed",
+        }
+    }
+
+    /// One sentence for people.
+    pub fn describe(&self) -> String {
+        match self {
+            StopReason::End => "reached the end of the range".into(),
+            StopReason::MaxPoints => "stopped after the maximum number of points".into(),
+            StopReason::Failed {
+                p_last,
+                reason,
+                near_fold,
+            } => format!(
+                "FAILED after p = {}: the step fell below its minimum ({}){}",
+                sig7(*p_last),
+                if reason.is_empty() {
+                    "no reason recorded"
+                } else {
+                    reason
+                },
+                if *near_fold {
+                    "; the leading multiplier is near +1, a cyclic fold: try --method arclength"
+                } else {
+                    ""
+                }
+            ),
+            StopReason::LeftRange { p_last } => {
+                format!(
+                    "the branch turned back and left the range at p = {}",
+                    sig7(*p_last)
+                )
+            }
+            StopReason::StartFailed(f) => {
+                format!("FAILED at the start: shooting did not converge ({f})")
+            }
+        }
     }
 }

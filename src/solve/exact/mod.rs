@@ -193,7 +193,7 @@ impl ExactPropagator {
                 || law.regimes.len() != law.thresholds.len() + 1
             {
                 return Err(Error::input(format!(
-                    "switching law {:?}: thresholds must be finite and ascending, with one more \
+                    "{}: thresholds must be finite and ascending, with one more \
                      regime than thresholds",
                     law.name
                 )));

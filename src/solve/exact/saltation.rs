@@ -111,7 +111,7 @@ impl Tangent {
             -(b.c - a.c)
         } else if grazing {
             return Err(format!(
-                "grazing switch of law {:?} at t = {:.9} s on its force jump (threshold {:.6e} m, \
+                "grazing switch of {} at t = {:.9} s on its force jump (threshold {:.6e} m, \
                  ṡ = {:.3e} m/s): the saltation matrix is unbounded there",
                 law.name(),
                 r.t,

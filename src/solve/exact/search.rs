@@ -267,7 +267,7 @@ fn refine(
     }
     if !(last.0.is_finite() && last.1.is_finite()) {
         return Err(Error::numerical(format!(
-            "switching law {:?}: event location produced a non-finite value near t = {} s",
+            "{}: event location produced a non-finite value near t = {} s",
             prop.laws[l].name(),
             a + x
         )));

@@ -63,7 +63,7 @@ impl SlidingBase {
         let law = &sys.laws[l];
         let unsupported = |why: &str| {
             Error::numerical(format!(
-                "switching law {:?}: the motion slides on its force jump at {:.6e}, but {why}",
+                "{}: the motion slides on its force jump at {:.6e}, but {why}",
                 law.name, law.thresholds[th]
             ))
         };
@@ -250,7 +250,7 @@ impl ExactPropagator {
     pub(crate) fn sliding_base(&self, l: usize, th: usize) -> Result<&SlidingBase> {
         let sys = self.sys.as_ref().ok_or_else(|| {
             Error::numerical(format!(
-                "switching law {:?}: sliding requested on a threshold without a force jump",
+                "{}: sliding requested on a threshold without a force jump",
                 self.laws[l].name()
             ))
         })?;

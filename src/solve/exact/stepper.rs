@@ -358,9 +358,13 @@ impl<'p> ExactStepper<'p> {
             if !norm.is_finite() || norm > self.prop.opts.max_state_norm {
                 return Err(Error::numerical(format!(
                     "exact propagator: the state diverged (modal norm {norm:.3e} > {:.1e}) at \
-                     t = {t:.9} s in regime {:?}",
+                     t = {t:.9} s in regime {}",
                     self.prop.opts.max_state_norm,
                     self.regime()
+                        .iter()
+                        .map(|r| r.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 )));
             }
         }
@@ -481,8 +485,9 @@ impl<'p> ExactStepper<'p> {
             }
         }
         Err(Error::numerical(format!(
-            "switching law {:?} switched more than {} times within one output step near \
-             t = {:.12} s (threshold {:.6e}, regime {} ↔ {}) and no sliding motion holds there",
+            "{} switched more than {} times within one output step near t = {:.12} s \
+             (threshold {:.6e}, regime {} ↔ {}) and no sliding motion holds there; if the run \
+             starts on the threshold, --initial linear starts it away from it",
             law.name(),
             prop.opts.max_switches_per_step,
             r.t,
@@ -506,7 +511,7 @@ impl<'p> ExactStepper<'p> {
         let rcur = prop.regimes[self.reg].regime[l];
         let reg = self.reg - rcur * law.stride + th * law.stride;
         self.lose_tangent(format!(
-            "the motion slides on the force jump of law {:?} at {:.6e} (from t = {t:.9} s); \
+            "the motion slides on the force jump of {} at {:.6e} (from t = {t:.9} s); \
              the exponent through sliding is not computed",
             law.name(),
             law.thresholds()[th]

@@ -650,7 +650,7 @@ impl<'s> ImplicitStepper<'s> {
                     seg.switch = Some((e, from, to, self.t));
                     if self.switches_since_sample > self.step_opts.max_switches_per_step {
                         return Err(Error::numerical(format!(
-                            "implicit: {:?} switched more than {} times between two samples \
+                            "implicit: {} switched more than {} times between two samples \
                              near t = {:.12} s: sliding or chattering motion",
                             self.sys.elements[e].name(),
                             self.step_opts.max_switches_per_step,
