@@ -80,7 +80,8 @@ pub struct RunupArgs {
     /// Duration of the ramp (s), instead of --rate.
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
-    /// Node (1-based) recorded and tracked; default: the last node.
+    /// Node (1-based) recorded and tracked; default: the case's `record_node` (else the journal
+    /// on the loosened pedestal, else the last node), as for `simulate`.
     #[arg(long)]
     pub node: Option<usize>,
     /// Output samples per revolution at the largest speed.
@@ -137,7 +138,8 @@ pub struct ContinueArgs {
     /// Revolutions of the time run at START that gives the first orbit guess.
     #[arg(long, default_value_t = 500)]
     pub transient: usize,
-    /// Node (1-based) whose vertical amplitude is reported and drawn; default: the last node.
+    /// Node (1-based) whose vertical amplitude is reported and drawn; default: the case's
+    /// `record_node` (else the journal on the loosened pedestal, else the last node).
     #[arg(long)]
     pub node: Option<usize>,
     /// Continuation method: `arclength` (pseudo-arclength, follows the branch through folds

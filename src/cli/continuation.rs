@@ -53,7 +53,8 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     // Bad paths or values fail here, before any work (exit 2).
     let (model0, speed0) = build(p0)?;
     build(p1)?;
-    let node = a.node.unwrap_or(model0.n_nodes());
+    let default_node = source.case()?.default_record_node();
+    let node = a.node.unwrap_or(default_node);
     if node == 0 || node > model0.n_nodes() {
         return Err(CliError::usage(format!(
             "--node {node}: out of range 1..={}",

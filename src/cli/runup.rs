@@ -12,7 +12,8 @@ use crate::solve::ImplicitOptions;
 use serde_json::{json, Value};
 
 /// Parse and check the flags into a run specification.
-pub fn runup_spec(a: &RunupArgs, n_nodes: usize) -> CliResult<RunupSpec> {
+/// The run-up asked for; `default_node` is the case's recorded node ([`crate::model::Case::default_record_node`]).
+pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResult<RunupSpec> {
     let (from, to) = (a.from, a.to);
     if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0) || from == to {
         return Err(CliError::usage(format!(
@@ -33,7 +34,7 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize) -> CliResult<RunupSpec> {
         (Some(r), _) => return Err(CliError::usage(format!("--rate {r}: must be positive"))),
         (_, Some(d)) => return Err(CliError::usage(format!("--duration {d}: must be positive"))),
     };
-    let node = a.node.unwrap_or(n_nodes);
+    let node = a.node.unwrap_or(default_node);
     if node == 0 || node > n_nodes {
         return Err(CliError::usage(format!(
             "--node {node}: out of range 1..={n_nodes}"
@@ -95,8 +96,8 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
 }
 
 pub fn runup(a: RunupArgs) -> CliResult<()> {
-    let (_case, model) = build(&a.common)?;
-    let spec = runup_spec(&a, model.n_nodes())?;
+    let (case, model) = build(&a.common)?;
+    let spec = runup_spec(&a, model.n_nodes(), case.default_record_node())?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let bar = progress_bar(a.common.json);
     let r = run_runup(&model, &spec, |f| bar.set_position((f * 1000.0) as u64))?;
