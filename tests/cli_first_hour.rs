@@ -340,3 +340,51 @@ fn one_poincare_point_is_singular_in_the_reason() {
     let reason = v["reason"].as_str().unwrap_or_default().to_string();
     assert!(reason.contains("1 Poincaré point recurs"), "{v}");
 }
+
+/// The store identifies the case by its text, not by the path typed: a sweep resumed from
+/// another working directory (a relative path instead of an absolute one) is accepted, and
+/// `sweep.json` names the file without its directory.
+#[test]
+fn a_resume_from_another_directory_is_accepted() {
+    let dir = tmp("resume-cwd");
+    let run = |cwd: &Path, case: &Path| {
+        bin()
+            .current_dir(cwd)
+            .arg("sweep")
+            .arg(case)
+            .args([
+                "--param",
+                "speed_rpm=1000:1100:2",
+                "--revs",
+                "8",
+                "--transient",
+                "5",
+                "--no-lyapunov",
+                "--no-floquet",
+                "--json",
+                "--resume",
+                "--out",
+                dir.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap()
+    };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let first = run(root, Path::new("cases/ma2013.toml"));
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let again = run(&std::env::temp_dir(), &seed());
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    let manifest = std::fs::read_to_string(dir.join("sweep.json")).unwrap();
+    assert!(
+        manifest.contains("\"case_name\": \"ma2013.toml\""),
+        "{manifest}"
+    );
+}

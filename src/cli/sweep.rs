@@ -134,7 +134,15 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
         "method_ran": method_ran,
     });
-    let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
+    // The file's name identifies it in messages; its text (hash) identifies it for resuming, so
+    // a resume from another working directory is not refused.
+    let case_file = a
+        .common
+        .case
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_else(|| a.common.case.display().to_string());
+    let manifest = Manifest::new(&case_file, &text, &spec, options);
     if let Some(n) = a.sbatch {
         return super::sweep_slurm::write_scripts(&a, &dir, &manifest, n);
     }

@@ -54,7 +54,7 @@ pub const STORE_FORMAT: u32 = 1;
 pub struct Manifest {
     /// [`STORE_FORMAT`].
     pub format: u32,
-    /// The case file's name, as shown in messages.
+    /// The case file's name (without its directory), as shown in messages.
     pub case_name: String,
     /// FNV-1a 64-bit hash of the case text, 16 hex digits ([`hash_text`]).
     pub case_hash: String,
@@ -89,7 +89,7 @@ impl Manifest {
                 self.format, now.format
             ));
         }
-        if self.case_hash != now.case_hash || self.case_name != now.case_name {
+        if self.case_hash != now.case_hash {
             d.push(format!(
                 "case `{}` (hash {}) vs now `{}` (hash {})",
                 self.case_name, self.case_hash, now.case_name, now.case_hash
@@ -246,12 +246,13 @@ impl Store {
                     )));
                 }
                 if let Some(old) = &old {
-                    if old != manifest {
+                    let d = old.differences(manifest);
+                    if !d.is_empty() {
                         return Err(Error::input(format!(
                             "{} holds the manifest of another sweep ({}); discard it with \
                              --overwrite or choose another folder",
                             dir.display(),
-                            old.differences(manifest).join("; ")
+                            d.join("; ")
                         )));
                     }
                 }
