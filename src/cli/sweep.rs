@@ -143,6 +143,11 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_else(|| a.common.case.display().to_string());
     let manifest = Manifest::new(&case_file, &text, &spec, options);
+    let node = a
+        .run
+        .node
+        .unwrap_or_else(|| source.case().map_or(0, |c| c.default_record_node()));
+    let subject = format!("{case_file}, node {node}");
     if let Some(n) = a.sbatch {
         return super::sweep_slurm::write_scripts(&a, &dir, &manifest, n);
     }
@@ -195,6 +200,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
                 params: &a.param.join(" × "),
                 revs: a.run.revs,
                 method: method_ran,
+                subject: &subject,
             },
             start,
             a.common.json,
@@ -268,6 +274,8 @@ pub(super) struct SweepAbout<'a> {
     pub revs: usize,
     /// The engine that ran (`exact`, `implicit`, `newmark`).
     pub method: &'a str,
+    /// What was recorded, for figure titles: `"ma2013.toml, node 26"`.
+    pub subject: &'a str,
 }
 
 /// Writes the results of a whole sweep (run here or merged from shards) into `out`:
@@ -285,10 +293,11 @@ pub(super) fn publish(
         params,
         revs,
         method,
+        subject,
     } = *about;
     write_points_json(&out.path("points.json"), outcome)?;
     write_results_csv(&out.path("points.csv"), outcome, &csv_columns())?;
-    let figures = sweep_figures(&out, spec, outcome, revs)?;
+    let figures = sweep_figures(&out, spec, outcome, revs, subject)?;
     let wall = start.elapsed().as_secs_f64();
     let page = IndexPage {
         title: format!("rotorfault sweep — {params}"),
@@ -371,6 +380,7 @@ fn sweep_figures(
     spec: &SweepSpec,
     o: &sweep::SweepOutcome<SweepPoint>,
     revs: usize,
+    subject: &str,
 ) -> CliResult<Vec<FigureRef>> {
     let paths = spec.paths();
     let mut figs = Vec::new();
@@ -391,7 +401,7 @@ fn sweep_figures(
             })
             .collect();
         let mut b = BifurcationPlot::new(
-            "Bifurcation diagram",
+            format!("Bifurcation diagram ({subject})"),
             axis_label(&spec.axes[0]),
             "y once per revolution (µm)",
             columns,
@@ -417,7 +427,7 @@ fn sweep_figures(
             })
             .collect();
         let w = WaterfallPlot::new(
-            "Spectrum cascade of y",
+            format!("Spectrum cascade of y ({subject})"),
             crate::model::case::quantity_label(&paths[0]),
             lines,
         );
@@ -449,7 +459,7 @@ fn sweep_figures(
         }
         if axes_ok {
             let m = VerdictMap {
-                title: "Verdict map".into(),
+                title: format!("Verdict map ({subject})"),
                 x_label: axis_label(&spec.axes[0]),
                 y_label: axis_label(&spec.axes[1]),
                 x: xs,

@@ -36,6 +36,10 @@ pub fn sweep_merge(a: SweepMergeArgs) -> CliResult<()> {
         let names: Vec<String> = merged.shards.iter().map(|s| s.name()).collect();
         println!("sweep-merge: {} shards ({})", names.len(), names.join(", "));
     }
+    let subject = match merged.manifest.options.get("node").and_then(|n| n.as_u64()) {
+        Some(n) => format!("{}, node {n}", merged.manifest.case_name),
+        None => merged.manifest.case_name.clone(),
+    };
     publish(
         out,
         &merged.spec,
@@ -50,6 +54,7 @@ pub fn sweep_merge(a: SweepMergeArgs) -> CliResult<()> {
                 .get("method_ran")
                 .and_then(serde_json::Value::as_str)
                 .unwrap_or("exact"),
+            subject: &subject,
         },
         start,
         a.json,
