@@ -112,9 +112,11 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         Ok((model, rs))
     };
     // The method that runs (`auto` resolved; the same for every point of a model).
-    let mut method_ran = "exact";
+    let (mut method_ran, mut node_ran) = ("exact", 0);
     if let Some(p) = points.first() {
-        method_ran = prepare(p)?.1.method.resolve(true).name();
+        let rs = prepare(p)?.1;
+        method_ran = rs.method.resolve(true).name();
+        node_ran = rs.node;
     }
     super::linear_cmds::warn_implausible(&source.case()?);
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {
@@ -132,7 +134,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "samples_per_rev": a.run.samples_per_rev, "node": a.run.node, "method": a.run.method,
         "rtol": a.run.rtol, "atol": a.run.atol, "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
-        "method_ran": method_ran,
+        "method_ran": method_ran, "node_ran": node_ran,
     });
     // The file's name identifies it in messages; its text (hash) identifies it for resuming, so
     // a resume from another working directory is not refused.
@@ -143,11 +145,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         .map(|f| f.to_string_lossy().into_owned())
         .unwrap_or_else(|| a.common.case.display().to_string());
     let manifest = Manifest::new(&case_file, &text, &spec, options);
-    let node = a
-        .run
-        .node
-        .unwrap_or_else(|| source.case().map_or(0, |c| c.default_record_node()));
-    let subject = format!("{case_file}, node {node}");
+    let subject = format!("{case_file}, node {node_ran}");
     if let Some(n) = a.sbatch {
         return super::sweep_slurm::write_scripts(&a, &dir, &manifest, n);
     }

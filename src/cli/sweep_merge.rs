@@ -36,7 +36,12 @@ pub fn sweep_merge(a: SweepMergeArgs) -> CliResult<()> {
         let names: Vec<String> = merged.shards.iter().map(|s| s.name()).collect();
         println!("sweep-merge: {} shards ({})", names.len(), names.join(", "));
     }
-    let subject = match merged.manifest.options.get("node").and_then(|n| n.as_u64()) {
+    let subject = match merged
+        .manifest
+        .options
+        .get("node_ran")
+        .and_then(|n| n.as_u64())
+    {
         Some(n) => format!("{}, node {n}", merged.manifest.case_name),
         None => merged.manifest.case_name.clone(),
     };
