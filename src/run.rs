@@ -164,7 +164,18 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     // is the same).
     // Every law of a model's PiecewiseSystem is piecewise affine and the speed is constant:
     // `auto` takes the exact propagator.
-    let method = spec.method.resolve(true);
+    // Pedestal laws alone are piecewise affine at constant speed: `auto` takes the exact
+    // propagator; `[[fault]]` elements run on the implicit integrator only.
+    let method = spec.method.resolve(!model.has_faults());
+    if model.has_faults() && !matches!(method, Method::Implicit(_)) {
+        let names: Vec<&str> = model.faults.iter().map(|f| f.name()).collect();
+        return Err(Error::input(format!(
+            "--method {}: the case's faults ({}) run on the implicit integrator only; use \
+             --method implicit or auto",
+            method.name(),
+            names.join(", ")
+        )));
+    }
     let prop = match method {
         Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
         _ => None,
@@ -185,19 +196,30 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             solve::simulate_exact(p, &sys, &spec.initial, &opts).map_err(at)?,
             None,
         ),
-        None => (
-            solve::simulate(&sys, method, &spec.initial, &opts).map_err(at)?,
-            None,
-        ),
+        None => match method {
+            Method::Implicit(io) if model.has_faults() => {
+                // Start from the linear state of the piecewise system (the faults' forces are
+                // not in it); the transient settles the rest.
+                let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
+                let x0 = solve::initial_state(&sys, &spec.initial).map_err(at)?;
+                let (tr, _) =
+                    solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
+                (tr, None)
+            }
+            _ => (
+                solve::simulate(&sys, method, &spec.initial, &opts).map_err(at)?,
+                None,
+            ),
+        },
     };
     let mut warnings = Vec::new();
-    if !matches!(spec.method, Method::Exact) {
+    if !matches!(method, Method::Exact) {
         if spec.lyapunov {
-            warnings.push(
-                "no Lyapunov exponent: the Newmark integrator has no tangent dynamics (use \
-                 --method exact)"
-                    .to_string(),
-            );
+            warnings.push(format!(
+                "no Lyapunov exponent: the {} integrator has no tangent dynamics (the exact \
+                 propagator has; it runs piecewise-affine laws at constant speed)",
+                method.name()
+            ));
         }
         if spec.floquet {
             warnings.push(

@@ -9,9 +9,8 @@
 
 use crate::analysis::order_tracking::{bode_peaks, track_order, BodePeak, Tracked};
 use crate::error::{Error, Result};
-use crate::fault::{ForceElement, SwitchingElement};
 use crate::model::{Model, NodeDof};
-use crate::solve::implicit::{ImplicitStepper, NonlinearSystem, StepperStats, UnbalanceLoad};
+use crate::solve::implicit::{ImplicitStepper, StepperStats};
 use crate::solve::speed::{SpeedProfile, RPM};
 use crate::solve::{initial_state, ImplicitOptions, Initial, StepEvent, StepOptions};
 
@@ -47,36 +46,6 @@ pub struct RunupResult {
     pub wall_s: f64,
 }
 
-/// The model's equations at the speed profile `speed`.
-pub fn nonlinear_system(model: &Model, speed: SpeedProfile) -> NonlinearSystem {
-    let sys0 = model.system(0.0);
-    let has_gyro = model.g.norm_max() > 0.0;
-    NonlinearSystem {
-        m: sys0.m,
-        c: sys0.d,
-        k: sys0.k,
-        gyro: has_gyro.then(|| model.g.clone()),
-        speed,
-        unbalances: model
-            .unbalances
-            .iter()
-            .map(|u| UnbalanceLoad {
-                dof_y: model.dof(u.node, NodeDof::Y),
-                dof_z: model.dof(u.node, NodeDof::Z),
-                mr: u.mr,
-                phase: u.phase,
-            })
-            .collect(),
-        harmonic: None,
-        f_const: sys0.f_const,
-        elements: sys0
-            .laws
-            .into_iter()
-            .map(|l| Box::new(SwitchingElement::new(l)) as Box<dyn ForceElement>)
-            .collect(),
-    }
-}
-
 /// Run the run-up; `progress(fraction)` is called now and then.
 pub fn run_runup(
     model: &Model,
@@ -105,7 +74,7 @@ pub fn run_runup(
     }
     let duration = (b - a).abs() / spec.rate_rpm_per_s;
     let profile = SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?;
-    let sys = nonlinear_system(model, profile.clone());
+    let sys = model.nonlinear_system(profile.clone());
     // Start: the linear steady state at the start speed.
     let x0 = initial_state(&model.system(a * RPM), &Initial::LinearSteadyState)?;
     let spr = spec.samples_per_rev.max(8);

@@ -16,6 +16,9 @@ fn sample(kind: Kind) -> String {
         Kind::Numbers => "[1.5, 2.5]".into(),
         Kind::Table(sub) => format!("{{ {} }}", all_fields(sub, None).join(", ")),
         Kind::Tables(sub) => format!("[{{ {} }}]", all_fields(sub, None).join(", ")),
+        Kind::TaggedTables(t) => {
+            format!("[{{ {} }}]", all_fields(t.variants[0].1, None).join(", "))
+        }
     }
 }
 
@@ -38,13 +41,25 @@ fn serde_keys(err: &str) -> Vec<String> {
 }
 
 fn check<T: serde::de::DeserializeOwned>(name: &str, fields: &[Field]) {
-    // Same key set.
-    let err = toml::from_str::<T>("zz_not_a_key = 1")
+    check_keys::<T>(name, fields, None);
+}
+
+/// As [`check`], for one variant of a tagged table: `tag = "name"` selects it.
+fn check_keys<T: serde::de::DeserializeOwned>(name: &str, fields: &[Field], tag: Option<&str>) {
+    // Same key set (serde does not list the tag among the variant's keys).
+    let select = tag
+        .map(|t| format!("{t} = \"{name}\"\n"))
+        .unwrap_or_default();
+    let err = toml::from_str::<T>(&format!("{select}zz_not_a_key = 1"))
         .err()
         .unwrap()
         .to_string();
     let mut from_serde = serde_keys(&err);
-    let mut ours: Vec<String> = fields.iter().map(|f| f.key.to_string()).collect();
+    let mut ours: Vec<String> = fields
+        .iter()
+        .filter(|f| Some(f.key) != tag)
+        .map(|f| f.key.to_string())
+        .collect();
     from_serde.sort();
     ours.sort();
     assert_eq!(
@@ -84,4 +99,14 @@ fn schema_matches_serde() {
         rotorfault::model::bearing_table::SCHEMA,
     );
     check::<Case>("case", CASE_SCHEMA);
+}
+
+/// Every `[[fault]]` variant: its schema keys are its serde keys, selected by `type`.
+#[test]
+fn fault_schema_matches_serde() {
+    let t = &rotorfault::fault::FAULT_SCHEMA;
+    assert!(!t.variants.is_empty());
+    for (name, fields) in t.variants {
+        check_keys::<rotorfault::fault::FaultSpec>(name, fields, Some(t.tag));
+    }
 }

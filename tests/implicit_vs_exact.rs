@@ -189,7 +189,7 @@ fn events_are_located_at_the_closed_form_onset() {
             unbalances: vec![],
             harmonic: None,
             f_const: vec![f],
-            elements: vec![Box::new(SwitchingElement::new(law))],
+            elements: vec![std::sync::Arc::new(SwitchingElement::new(law))],
         };
         let io = ImplicitOptions {
             rtol: 1e-10,

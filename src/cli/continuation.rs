@@ -52,6 +52,15 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     // Bad paths or values fail here, before any work (exit 2).
     let (model0, speed0) = build(p0)?;
     build(p1)?;
+    if model0.has_faults() {
+        let names: Vec<&str> = model0.faults.iter().map(|f| f.name()).collect();
+        return Err(CliError::usage(format!(
+            "continue follows periodic orbits with the exact propagator's monodromy, which \
+             covers the pedestal laws only; the case's faults ({}) are not among them: use \
+             `rotorfault sweep` for a parameter study",
+            names.join(", ")
+        )));
+    }
     let node = a.node.unwrap_or(model0.n_nodes());
     if node == 0 || node > model0.n_nodes() {
         return Err(CliError::usage(format!(

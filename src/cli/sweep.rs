@@ -114,7 +114,8 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     // The method that runs (`auto` resolved; the same for every point of a model).
     let mut method_ran = "exact";
     if let Some(p) = points.first() {
-        method_ran = prepare(p)?.1.method.resolve(true).name();
+        let (model, rs) = prepare(p)?;
+        method_ran = rs.method.resolve(!model.has_faults()).name();
     }
     super::linear_cmds::warn_implausible(&source.case()?);
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {

@@ -1,12 +1,19 @@
-//! Fault laws: piecewise-affine connections that switch on a linear functional of the
-//! displacement (the pedestal looseness of Ma et al. 2013 now; a bearing clearance or a rub with
-//! a gap later is a new constructor here, not a new solver).
+//! Faults as force elements behind one contract ([`ForceElement`]): the piecewise-affine
+//! switching laws (the pedestal looseness of Ma et al. 2013, [`SwitchingLaw`]) and the
+//! `[[fault]]` entries of a case ([`FaultSpec`]: rub, crack, misalignment), one file each. A new
+//! fault is a new file here and an arm in [`crate::model::Model`]'s fault builder, not a new
+//! solver.
 
+pub mod crack;
 mod force;
 mod law;
 mod looseness;
+pub mod misalignment;
+pub mod rub;
+mod spec;
 
 pub use force::{ForceElement, ForceInput, ForceOutput};
 pub use looseness::SwitchingElement;
+pub use spec::{FaultSpec, FAULT_SCHEMA};
 
 pub use law::{Functional, Looseness, LoosenessModel, Regime, SwitchingLaw};

@@ -107,6 +107,9 @@ pub struct Model {
     pub rayleigh: Rayleigh,
     /// Speed-dependent bearings (`[[bearing_table]]`), evaluated at each analysis' speed.
     pub bearing_tables: Vec<BearingTable>,
+    /// The `[[fault]]` entries as force elements (not in the linear matrices; the implicit
+    /// integrator runs them, [`Model::nonlinear_system`]).
+    pub faults: Vec<std::sync::Arc<dyn crate::fault::ForceElement>>,
     m_rotor: Mat<f64>,
     k_shaft: Mat<f64>,
 }
@@ -147,6 +150,7 @@ impl Model {
         rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>,
     ) -> Result<Model> {
         let mut model = assemble(case)?;
+        model.faults = super::nonlinear::build_faults(case, &model)?;
         model.rayleigh = rayleigh(&model)?;
         model.c_rayleigh = rayleigh_matrix(&model, model.rayleigh.alpha, model.rayleigh.beta);
         Ok(model)
@@ -465,6 +469,7 @@ fn assemble(case: &Case) -> Result<Model> {
         bearing_nodes,
         gravity,
         bearing_tables,
+        faults: Vec::new(),
         rayleigh: Rayleigh {
             alpha: 0.0,
             beta: 0.0,

@@ -35,6 +35,9 @@ pub struct Case {
     /// Speed-dependent bearings ([`crate::model::bearing_table`]).
     #[serde(default)]
     pub bearing_table: Vec<crate::model::bearing_table::BearingTableSpec>,
+    /// Faults other than the pedestal looseness (`[[fault]]`, [`crate::fault::FaultSpec`]).
+    #[serde(default)]
+    pub fault: Vec<crate::fault::FaultSpec>,
 }
 
 /// An isotropic material. `G = E / (2(1+ν))` unless `G` is given.

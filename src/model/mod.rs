@@ -6,6 +6,7 @@ pub mod bearing_table;
 pub mod case;
 pub mod element;
 pub mod load;
+mod nonlinear;
 pub mod overrides;
 pub mod plausibility;
 pub mod validate;

@@ -242,7 +242,21 @@ fn set_in(doc: &mut DocumentMut, spec: &str) -> std::result::Result<KeyPath, Str
                 valid.join(", ")
             ));
         };
-        match (field.kind, idx) {
+        let kind = match field.kind {
+            Kind::TaggedTables(tagged) => {
+                match idx.and_then(|i| table.get(&key).and_then(|t| entry(t, i))) {
+                    // The keys of an existing entry are those of its variant.
+                    Some(entry) => Kind::Tables(
+                        tagged
+                            .fields_of(entry)
+                            .map_err(|m| format!("key `{}`: {m}", here.index(idx.unwrap_or(0))))?,
+                    ),
+                    None => Kind::Tables(tagged.variants[0].1),
+                }
+            }
+            k => k,
+        };
+        match (kind, idx) {
             (Kind::Tables(sub), Some(i)) => {
                 let len = table.get(&key).map(entries_len).unwrap_or(0);
                 if i >= len {

@@ -71,6 +71,7 @@ pub fn empty_case() -> Case {
         damping: None,
         gravity: None,
         bearing_table: vec![],
+        fault: vec![],
     }
 }
 

@@ -14,7 +14,7 @@
 //! [`physics`] (the checks on the deserialized case).
 
 mod physics;
-mod schema;
+pub mod schema;
 
 pub use physics::check_case;
 pub use schema::*;

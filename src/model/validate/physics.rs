@@ -213,6 +213,14 @@ pub fn check_case(case: &Case) -> Vec<Issue> {
         c.non_negative(p.key("mr"), u.mr);
     }
 
+    let shaft_elements = nodes.map(|n| n - 1);
+    for (i, f) in case.fault.iter().enumerate() {
+        let p = root.key("fault").index(i);
+        for (path, msg) in f.check(&p, nodes, shaft_elements) {
+            c.push(path, msg);
+        }
+    }
+
     if let Some(d) = &case.damping {
         check_damping(&mut c, &root.key("damping"), d);
     }

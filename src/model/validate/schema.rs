@@ -30,6 +30,65 @@ pub enum Kind {
     Table(&'static [Field]),
     /// An array of tables (`[[x]]`) with these keys.
     Tables(&'static [Field]),
+    /// An array of tables whose keys depend on the value of a tag key (`[[fault]]` by its
+    /// `type`, `[[bearing]]` by its `model`).
+    TaggedTables(&'static Tagged),
+}
+
+/// The variants of a [`Kind::TaggedTables`]: the tag key, its value when absent (`None`: the
+/// tag is required) and the keys of each variant (the tag itself included).
+#[derive(Debug)]
+pub struct Tagged {
+    pub tag: &'static str,
+    pub default: Option<&'static str>,
+    pub variants: &'static [(&'static str, &'static [Field])],
+}
+
+impl Tagged {
+    /// The keys of the variant `table` selects, or the message saying why none is.
+    pub fn fields_of(
+        &self,
+        table: &dyn TableLike,
+    ) -> std::result::Result<&'static [Field], String> {
+        let names: Vec<&str> = self.variants.iter().map(|v| v.0).collect();
+        let value = match table.get(self.tag) {
+            None => match self.default {
+                Some(d) => d.to_string(),
+                None => {
+                    return Err(format!(
+                        "missing required key `{}` (one of {})",
+                        self.tag,
+                        quoted(&names)
+                    ))
+                }
+            },
+            Some(item) => match item.as_str() {
+                Some(v) => v.to_string(),
+                None => {
+                    return Err(format!(
+                        "`{}` must be one of {}, got {}",
+                        self.tag,
+                        quoted(&names),
+                        type_name(item)
+                    ))
+                }
+            },
+        };
+        match self.variants.iter().find(|v| v.0 == value) {
+            Some(v) => Ok(v.1),
+            None => {
+                let hint = match suggest(&value, names.iter().copied()) {
+                    Some(x) => format!("; did you mean \"{x}\"?"),
+                    None => String::new(),
+                };
+                Err(format!(
+                    "`{}` must be one of {}, got \"{value}\"{hint}",
+                    self.tag,
+                    quoted(&names)
+                ))
+            }
+        }
+    }
 }
 
 /// One key of a table of the schema.
@@ -41,19 +100,29 @@ pub struct Field {
     pub required: bool,
 }
 
-const fn req(key: &'static str, kind: Kind) -> Field {
-    Field {
-        key,
-        kind,
-        required: true,
+impl Field {
+    /// A key that must be present.
+    pub const fn req(key: &'static str, kind: Kind) -> Field {
+        Field {
+            key,
+            kind,
+            required: true,
+        }
+    }
+    /// A key that may be absent.
+    pub const fn opt(key: &'static str, kind: Kind) -> Field {
+        Field {
+            key,
+            kind,
+            required: false,
+        }
     }
 }
+const fn req(key: &'static str, kind: Kind) -> Field {
+    Field::req(key, kind)
+}
 const fn opt(key: &'static str, kind: Kind) -> Field {
-    Field {
-        key,
-        kind,
-        required: false,
-    }
+    Field::opt(key, kind)
 }
 
 use Kind::{Bool, Choice, Count, Directions, Number, NumberOrInf, Table, Tables, Text};
@@ -158,6 +227,7 @@ pub static CASE_SCHEMA: &[Field] = &[
     opt("damping", Table(DAMPING_SCHEMA)),
     opt("gravity", Table(GRAVITY_SCHEMA)),
     opt("bearing_table", Tables(crate::model::bearing_table::SCHEMA)),
+    opt("fault", Kind::TaggedTables(&crate::fault::FAULT_SCHEMA)),
 ];
 
 fn type_name(item: &Item) -> String {
@@ -216,6 +286,50 @@ pub fn check_structure(
     }
 }
 
+/// Each entry of a tagged array of tables against the keys of its variant.
+fn check_tagged(item: &Item, tagged: &Tagged, key: &str, here: &KeyPath, issues: &mut Vec<Issue>) {
+    let one = |t: &dyn TableLike, at: KeyPath, issues: &mut Vec<Issue>| match tagged.fields_of(t) {
+        Ok(fields) => check_structure(t, fields, &at, issues),
+        Err(m) => {
+            let at = if t.contains_key(tagged.tag) {
+                at.key(tagged.tag)
+            } else {
+                at
+            };
+            issues.push(Issue::new(at, m))
+        }
+    };
+    match item {
+        Item::ArrayOfTables(a) => {
+            for (i, t) in a.iter().enumerate() {
+                one(t, here.index(i), issues);
+            }
+        }
+        Item::Value(Value::Array(a)) => {
+            for (i, v) in a.iter().enumerate() {
+                match v.as_inline_table() {
+                    Some(t) => one(t, here.index(i), issues),
+                    None => issues.push(Issue::new(
+                        here.index(i),
+                        format!("expected a table, got {}", value_name(v)),
+                    )),
+                }
+            }
+        }
+        Item::Table(_) => issues.push(Issue::new(
+            here.clone(),
+            format!("expected an array of tables: write `[[{key}]]`, not `[{key}]`"),
+        )),
+        _ => issues.push(Issue::new(
+            here.clone(),
+            format!(
+                "expected an array of tables `[[{key}]]`, got {}",
+                type_name(item)
+            ),
+        )),
+    }
+}
+
 fn check_item(item: &Item, field: &Field, here: &KeyPath, issues: &mut Vec<Issue>) {
     let key = field.key;
     let bad = |issues: &mut Vec<Issue>, what: &str| {
@@ -225,6 +339,7 @@ fn check_item(item: &Item, field: &Field, here: &KeyPath, issues: &mut Vec<Issue
         ))
     };
     match field.kind {
+        Kind::TaggedTables(tagged) => check_tagged(item, tagged, key, here, issues),
         Tables(sub) => match item {
             Item::ArrayOfTables(a) => {
                 for (i, t) in a.iter().enumerate() {

@@ -21,6 +21,7 @@ use crate::fault::{ForceElement, SwitchingElement};
 use crate::solve::speed::SpeedProfile;
 use crate::solve::PiecewiseSystem;
 use faer::{c64, Mat};
+use std::sync::Arc;
 
 /// One unbalance at a node, on its two translational DOFs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,7 +49,7 @@ pub struct NonlinearSystem {
     /// `(ω_h, f_h)`: a fixed-frequency load `Re(f_h e^{iω_h t})`.
     pub harmonic: Option<(f64, Vec<c64>)>,
     pub f_const: Vec<f64>,
-    pub elements: Vec<Box<dyn ForceElement>>,
+    pub elements: Vec<Arc<dyn ForceElement>>,
 }
 
 impl NonlinearSystem {
@@ -67,7 +68,7 @@ impl NonlinearSystem {
             elements: sys
                 .laws
                 .iter()
-                .map(|l| Box::new(SwitchingElement::new(l.clone())) as Box<dyn ForceElement>)
+                .map(|l| Arc::new(SwitchingElement::new(l.clone())) as Arc<dyn ForceElement>)
                 .collect(),
         }
     }
