@@ -31,6 +31,11 @@ pub fn orbit_data(r: &RunResult, label: &str) -> OrbitData {
     let pts = &r.poincare[r.poincare.len() - shown..];
     o.mark_y = pts.iter().map(|p| p[0] * UM).collect();
     o.mark_z = pts.iter().map(|p| p[1] * UM).collect();
+    o.circle = r
+        .contacts
+        .iter()
+        .find_map(|c| c.circle)
+        .map(|c| (c.centre[0] * UM, c.centre[1] * UM, c.radius * UM));
     o
 }
 

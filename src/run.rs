@@ -100,6 +100,8 @@ pub struct RunResult {
     /// Why the Lyapunov exponent requested is undefined (a grazing on a force jump or a
     /// sliding motion dropped the tangent dynamics); `lyapunov` is `None` then.
     pub lyapunov_undefined: Option<String>,
+    /// The contact elements of the model (rub), one report each, in fault order.
+    pub contacts: Vec<ContactReport>,
     /// The method that ran (`"exact"`, `"implicit"`, `"newmark"`).
     pub method: &'static str,
     pub peak_to_peak: [f64; 2],
@@ -109,6 +111,86 @@ pub struct RunResult {
     /// skipped 0–1 test, …): printed on stderr by the CLI and reported as `"warnings"` in
     /// the JSON. The one list of a run: solvers and analyses push theirs here.
     pub warnings: Vec<String>,
+}
+
+/// What a run records of one contact element ([`crate::fault::ForceElement::contact_force`]).
+#[derive(Debug, Clone)]
+pub struct ContactReport {
+    /// The element's name, e.g. `rub at node 3`.
+    pub name: String,
+    /// Normal contact force at each recorded sample (N, ≥ 0).
+    pub force_n: Vec<f64>,
+    /// Fraction of the recorded samples in contact (force > 0).
+    pub fraction: f64,
+    /// Largest normal force over the recorded samples (N).
+    pub max_force_n: f64,
+    /// The clearance circle when the element acts on the recorded node (for its orbit figure).
+    pub circle: Option<crate::fault::ClearanceCircle>,
+}
+
+/// The indices in `model.faults` of the contact elements.
+fn contact_elements(model: &Model) -> Vec<usize> {
+    (0..model.faults.len())
+        .filter(|&i| {
+            let m = model.faults[i].dofs().len();
+            let z = vec![0.0; m];
+            let x = crate::fault::ForceInput {
+                t: 0.0,
+                phi: 0.0,
+                omega: 0.0,
+                q: &z,
+                qd: &z,
+            };
+            model.faults[i].contact_force(&x).is_some()
+        })
+        .collect()
+}
+
+/// The contact reports from the recorded DOFs: element `e`'s DOFs are recorded at
+/// `cols[k]..cols[k] + m` of `tr`.
+fn contact_reports(
+    model: &Model,
+    which: &[usize],
+    first: usize,
+    tr: &solve::Trajectory,
+    omega: f64,
+    node: usize,
+) -> Vec<ContactReport> {
+    let node_dofs = [model.dof(node, NodeDof::Y), model.dof(node, NodeDof::Z)];
+    let mut col = first;
+    which
+        .iter()
+        .map(|&i| {
+            let el = &model.faults[i];
+            let m = el.dofs().len();
+            let (mut q, mut qd) = (vec![0.0; m], vec![0.0; m]);
+            let force_n: Vec<f64> = (0..tr.t.len())
+                .map(|k| {
+                    for l in 0..m {
+                        q[l] = tr.disp[col + l][k];
+                        qd[l] = tr.vel[col + l][k];
+                    }
+                    let x = crate::fault::ForceInput {
+                        t: tr.t[k],
+                        phi: omega * tr.t[k],
+                        omega,
+                        q: &q,
+                        qd: &qd,
+                    };
+                    el.contact_force(&x).unwrap_or(0.0)
+                })
+                .collect();
+            col += m;
+            let n = force_n.len().max(1) as f64;
+            ContactReport {
+                name: el.name().to_string(),
+                fraction: force_n.iter().filter(|&&f| f > 0.0).count() as f64 / n,
+                max_force_n: force_n.iter().copied().fold(0.0, f64::max),
+                force_n,
+                circle: el.clearance_circle().filter(|c| c.dofs == node_dofs),
+            }
+        })
+        .collect()
 }
 
 /// Relative spectral line threshold for the verdict evidence (lines below 1 % of the largest
@@ -143,6 +225,12 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     ];
     if let Some(p) = model.pedestals.first() {
         record.push(p.dof);
+    }
+    // The contact elements' DOFs, for their force series.
+    let contact_idx = contact_elements(model);
+    let contact_first = record.len();
+    for &i in &contact_idx {
+        record.extend_from_slice(model.faults[i].dofs());
     }
     let step = StepOptions {
         dt: Some(period / spec.samples_per_rev as f64),
@@ -243,7 +331,8 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     }
     let (y, z) = (tr.disp[0].clone(), tr.disp[1].clone());
     let (vy, vz) = (tr.vel[0].clone(), tr.vel[1].clone());
-    let yp = tr.disp.get(2).cloned();
+    let yp = model.pedestals.first().map(|_| tr.disp[2].clone());
+    let contacts = contact_reports(model, &contact_idx, contact_first, &tr, omega, spec.node);
     if y.iter().chain(&z).any(|v| !v.is_finite()) {
         return Err(Error::numerical(format!(
             "at {} r/min: non-finite displacement",
@@ -343,6 +432,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         lyapunov,
         switches: tr.switches_recorded,
         sliding_s: tr.sliding_s,
+        contacts,
         lyapunov_undefined,
         method: method.name(),
         peak_to_peak,

@@ -112,11 +112,27 @@ pub fn report(r: &RunResult) -> Value {
         "switches": r.switches,
         "floquet": floquet_json(r),
         "sliding_s": r.sliding_s,
+        "contacts": contacts_json(r),
         "lyapunov_undefined": r.lyapunov_undefined,
         "warnings": r.warnings,
         "method": r.method,
         "wall_s": r.wall_s,
     })
+}
+
+/// The contact elements of the run (rub): fraction of the recorded samples in contact and the
+/// largest normal force; `[]` without contact elements.
+pub fn contacts_json(r: &RunResult) -> Value {
+    r.contacts
+        .iter()
+        .map(|c| {
+            json!({
+                "name": c.name,
+                "contact_fraction": c.fraction,
+                "max_contact_force_n": c.max_force_n,
+            })
+        })
+        .collect()
 }
 
 /// The shooting check of the run: period, convergence and every Floquet multiplier
@@ -176,6 +192,14 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
         if r.sliding_s > 0.0 {
             println!("  slid on a switching surface for {:.6} s", r.sliding_s);
         }
+        for c in &r.contacts {
+            println!(
+                "  {}: in contact {:.1} % of the samples, largest normal force {:.4} N",
+                c.name,
+                100.0 * c.fraction,
+                c.max_force_n
+            );
+        }
         println!(
             "  peak-to-peak y {:.3} µm, z {:.3} µm; {} switches; {:.2} s",
             r.peak_to_peak[0] * 1e6,
@@ -200,6 +224,9 @@ pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
     if let Some(yp) = &r.yp {
         arrays.push(NpyArray::vector("yp_m", yp.clone()));
     }
+    for (i, c) in r.contacts.iter().enumerate() {
+        arrays.push(NpyArray::vector(contact_column(i), c.force_n.clone()));
+    }
     io::write_npz(&out.path("timeseries.npz"), &arrays)?;
     let spr = r.samples_per_rev;
     let tail = |v: &[f64]| crate::figures::tail(v, spr, crate::figures::SHOWN_REVS).to_vec();
@@ -212,6 +239,9 @@ pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
     ];
     if let Some(yp) = &r.yp {
         cols.push(("yp_m".into(), tail(yp)));
+    }
+    for (i, c) in r.contacts.iter().enumerate() {
+        cols.push((contact_column(i), tail(&c.force_n)));
     }
     out.csv("timeseries_tail.csv", &cols)?;
     out.csv(
@@ -234,6 +264,16 @@ pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
         ],
     )?;
     Ok(())
+}
+
+/// Column of the normal force of the `i`-th contact element: `contact_force_n` for the first,
+/// `contact_force_n_2`, … for the others.
+fn contact_column(i: usize) -> String {
+    if i == 0 {
+        "contact_force_n".into()
+    } else {
+        format!("contact_force_n_{}", i + 1)
+    }
 }
 
 fn write_index(out: &OutDir, r: &RunResult, title: &str) -> CliResult<()> {

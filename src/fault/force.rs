@@ -90,4 +90,30 @@ pub trait ForceElement: Send + Sync + std::fmt::Debug {
     fn piecewise_affine(&self) -> bool {
         false
     }
+
+    /// For a contact element: the normal contact force (N, ≥ 0; zero out of contact) at `x`, a
+    /// function of the state alone, so that a run can report it from its recorded DOFs.
+    /// Default `None` (not a contact element).
+    fn contact_force(&self, x: &ForceInput) -> Option<f64> {
+        let _ = x;
+        None
+    }
+
+    /// For a contact element on a node's `y, z`: the clearance circle to draw on its orbit.
+    /// Default `None`.
+    fn clearance_circle(&self) -> Option<ClearanceCircle> {
+        None
+    }
+}
+
+/// A circular clearance in the `(y, z)` plane of a node: contact when the node's distance from
+/// `centre` exceeds `radius`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClearanceCircle {
+    /// Global DOFs `[y, z]` of the node.
+    pub dofs: [usize; 2],
+    /// Centre `(y, z)` (m).
+    pub centre: [f64; 2],
+    /// Radius (m).
+    pub radius: f64,
 }

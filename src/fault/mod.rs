@@ -12,8 +12,9 @@ pub mod misalignment;
 pub mod rub;
 mod spec;
 
-pub use force::{ForceElement, ForceInput, ForceOutput};
+pub use force::{ClearanceCircle, ForceElement, ForceInput, ForceOutput};
 pub use looseness::SwitchingElement;
+pub use rub::RubElement;
 pub use spec::{FaultSpec, FAULT_SCHEMA};
 
 pub use law::{Functional, Looseness, LoosenessModel, Regime, SwitchingLaw};

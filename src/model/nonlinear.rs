@@ -16,7 +16,7 @@ pub(crate) fn build_faults(case: &Case, model: &Model) -> Result<Vec<Arc<dyn For
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            build_fault(f, model).map_err(|e| match e {
+            build_fault(f, case, model).map_err(|e| match e {
                 Error::Input(m) => Error::input(format!("fault[{i}] ({}): {m}", f.type_name())),
                 other => other,
             })
@@ -24,12 +24,34 @@ pub(crate) fn build_faults(case: &Case, model: &Model) -> Result<Vec<Arc<dyn For
         .collect()
 }
 
-fn build_fault(spec: &FaultSpec, model: &Model) -> Result<Arc<dyn ForceElement>> {
-    let _ = model;
-    Err(Error::input(format!(
-        "faults of type \"{}\" are not built by this version",
-        spec.type_name()
-    )))
+fn build_fault(spec: &FaultSpec, case: &Case, model: &Model) -> Result<Arc<dyn ForceElement>> {
+    match spec {
+        FaultSpec::Rub(r) => {
+            if r.node == 0 || r.node > model.n_nodes() {
+                return Err(Error::input(format!(
+                    "node {} is not a shaft node (1..={})",
+                    r.node,
+                    model.n_nodes()
+                )));
+            }
+            let radius = r.contact_radius(case).ok_or_else(|| {
+                Error::input(format!(
+                    "no contact radius at node {}: give `radius` (the disc there has no `od`)",
+                    r.node
+                ))
+            })?;
+            let dofs = [model.dof(r.node, NodeDof::Y), model.dof(r.node, NodeDof::Z)];
+            Ok(Arc::new(r.element(
+                format!("rub at node {}", r.node),
+                dofs,
+                radius,
+            )))
+        }
+        _ => Err(Error::input(format!(
+            "faults of type \"{}\" are not built by this version",
+            spec.type_name()
+        ))),
+    }
 }
 
 impl Model {

@@ -52,11 +52,24 @@ pub fn warnings(case: &Case) -> Vec<String> {
             }
         }
     }
+    for (i, f) in case.fault.iter().enumerate() {
+        let crate::fault::FaultSpec::Rub(r) = f else {
+            continue;
+        };
+        if let Some(radius) = r.contact_radius(case) {
+            if r.clearance > radius {
+                out.push(format!(
+                    "fault[{i}] (rub) at node {}: clearance {} m is larger than the rotor's radius                      there ({radius} m), wider than any orbit the shaft could make; {mm}",
+                    r.node, r.clearance
+                ));
+            }
+        }
+    }
     out
 }
 
 /// The largest outer diameter of the shaft elements meeting at `node` (1-based).
-fn shaft_od_at(case: &Case, node: usize) -> Option<f64> {
+pub(crate) fn shaft_od_at(case: &Case, node: usize) -> Option<f64> {
     let mut left_node = 1;
     let mut found: Option<f64> = None;
     for row in &case.shaft {

@@ -23,6 +23,9 @@ pub struct OrbitData {
     /// Optional points marked on the orbit (e.g. once-per-revolution samples), `y` and `z`.
     pub mark_y: Vec<f64>,
     pub mark_z: Vec<f64>,
+    /// Optional clearance circle `(centre y, centre z, radius)`, in the data's unit, drawn
+    /// dashed (a rub's stator).
+    pub circle: Option<(f64, f64, f64)>,
 }
 
 impl OrbitData {
@@ -135,6 +138,7 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
             mark_x: o.mark_z.clone(),
             mark_y: o.mark_y.clone(),
             free_scale: false,
+            circle: o.circle.map(|(cy, cz, r)| (cz, cy, r)),
         })
         .collect();
     // At equal scales an orbit much flatter than it is tall (a vertical looseness motion) is a
@@ -144,6 +148,7 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
             let mut p = panels[0].clone();
             p.title = title;
             p.free_scale = true;
+            p.circle = None;
             panels.push(p);
         }
     }
@@ -185,6 +190,7 @@ pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
             free_scale: false,
             mark_x: vec![],
             mark_y: vec![],
+            circle: None,
         })
         .collect();
     let g = XyGrid {
@@ -212,6 +218,18 @@ pub(crate) struct XyPanel {
     mark_y: Vec<f64>,
     /// Each axis fills the panel even when the grid draws at equal scales.
     free_scale: bool,
+    /// A circle `(centre x, centre y, radius)` drawn dashed and included in the data box.
+    circle: Option<(f64, f64, f64)>,
+}
+
+/// Points of a circle `(cx, cy, r)`, closed.
+fn circle_points((cx, cy, r): (f64, f64, f64)) -> Vec<(f64, f64)> {
+    (0..=180)
+        .map(|k| {
+            let a = k as f64 * std::f64::consts::TAU / 180.0;
+            (cx + r * a.cos(), cy + r * a.sin())
+        })
+        .collect()
 }
 
 /// Ratio of the spans below which an equal-scale orbit reads as a line.
@@ -290,8 +308,16 @@ impl Figure for XyGrid {
             .panels
             .iter()
             .map(|p| {
-                let (x0, x1) = min_max(p.x.iter().chain(&p.mark_x)).unwrap_or((0.0, 1.0));
-                let (y0, y1) = min_max(p.y.iter().chain(&p.mark_y)).unwrap_or((0.0, 1.0));
+                let (cx, cy): (Vec<f64>, Vec<f64>) = p
+                    .circle
+                    .map(|c| vec![(c.0 - c.2, c.1 - c.2), (c.0 + c.2, c.1 + c.2)])
+                    .unwrap_or_default()
+                    .into_iter()
+                    .unzip();
+                let (x0, x1) =
+                    min_max(p.x.iter().chain(&p.mark_x).chain(&cx)).unwrap_or((0.0, 1.0));
+                let (y0, y1) =
+                    min_max(p.y.iter().chain(&p.mark_y).chain(&cy)).unwrap_or((0.0, 1.0));
                 let (x0, x1) = padded(x0, x1, 0.06);
                 let (y0, y1) = padded(y0, y1, 0.06);
                 (
@@ -375,6 +401,9 @@ impl Figure for XyGrid {
                 .x_desc(self.x_label.clone())
                 .y_desc(self.y_label.clone())
                 .draw()?;
+            if let Some(c) = p.circle {
+                stroke_data(&ch, circle_points(c), VERMILLION, 2, Some((8.0, 5.0)), tgt)?;
+            }
             if p.line {
                 let pts: Vec<(f64, f64)> = p.x.iter().copied().zip(p.y.iter().copied()).collect();
                 stroke_data(&ch, pts, BLUE, 2, None, tgt)?;

@@ -1,0 +1,280 @@
+//! The rub-impact force element: a rigid stator ring of radial clearance `δ` around a shaft
+//! node, radial penalty contact with damping on the radial velocity, and regularised Coulomb
+//! friction against the slip velocity of the contact point.
+//!
+//! **Geometry.** With the rotor centre `(y, z)` and the stator centre `(y_s, z_s)`,
+//! `d = (y − y_s, z − z_s)`, `r = |d|`, the outward normal `n = d / r` and the tangent
+//! `t = (−n_z, n_y)` (`n` turned by +90°, the sense y → z of forward whirl and of the spin
+//! `Ω > 0`, the unbalance convention `F = m ε Ω² (cos φ, sin φ)`). The penetration is
+//! `e = r − δ`, its rate `ṙ = n·ḋ`, and the whirl velocity of the centre along the tangent
+//! `v_t = t·ḋ = (d_y ż − d_z ẏ) / r`.
+//!
+//! **Normal force.** While `e > 0`, `N = k_c e + c_c ṙ` (Kelvin–Voigt on the radial motion
+//! only), clamped at `N ≥ 0`: a stator never pulls the rotor.
+//!
+//! **Friction.** The rotor surface at the contact point moves at `v_t + Ω R` along `t` (`R` the
+//! contact radius), the stator is at rest, so the slip velocity is `v_s = v_t + Ω R`, and the
+//! Coulomb force on the rotor is `−μ N sgn(v_s) t`. The sign function is regularised as
+//! `tanh(v_s / v_ε)` ([`RubElement::slip_velocity`], default [`DEFAULT_SLIP_VELOCITY`]): for
+//! `|v_s| ≥ 3 v_ε` the friction is within 0.5 % of Coulomb's; below, the contact sticks
+//! through a stiff tangential damper of slope `μ N / v_ε`, which carries stick–slip and the
+//! rolling contact of dry-friction whip (`v_s → 0`, backward whirl at `v_t = −Ω R`).
+//!
+//! The force on the rotor is `f = −N n − μ N s t`, `s = tanh(v_s / v_ε)`.
+//!
+//! **Modes** (so the integrator locates every impact and lift-off, and the force is smooth
+//! inside each mode): 0 open (`e ≤ 0`, no force), 1 closed (`e > 0`, `N > 0`), 2 penetrated but
+//! separating fast enough that `k_c e + c_c ṙ ≤ 0` (no force; reached only with `c_c > 0`).
+//! Events: mode 0 `g = δ − r` → 1; mode 1 `g₀ = e` → 0, `g₁ = N` → 2; mode 2 `g₀ = e` → 0,
+//! `g₁ = −(k_c e + c_c ṙ)` → 1.
+//!
+//! **Jacobian** (mode 1; closed form, tested against finite differences), with
+//! `∂n/∂d = t tᵀ / r`, `∂t/∂d = −n tᵀ / r`, `∂ṙ/∂d = v_t tᵀ / r`, `∂v_t/∂d = −ṙ tᵀ / r`,
+//! `s' = (1 − s²) / v_ε`:
+//!
+//! ```text
+//! ∂N/∂d = k_c nᵀ + c_c v_t tᵀ / r,              ∂N/∂ḋ = c_c nᵀ
+//! ∂f/∂d = −(n + μ s t) ∂N/∂d − (N / r) t tᵀ + (μ N s / r) n tᵀ + (μ N s' ṙ / r) t tᵀ
+//! ∂f/∂ḋ = −(n + μ s t) c_c nᵀ − μ N s' t tᵀ
+//! ```
+//!
+//! Sources: the model is that of Muszynska, *Rotordynamics* (CRC 2005), ch. 5 (rotor-to-stator
+//! rub), and Choy & Padovan, "Non-linear transient analysis of rotor-casing rub events", J.
+//! Sound Vib. 113 (1987) 529–545; the friction regularisation is the usual smooth Coulomb law
+//! (e.g. Pennestrì et al., Nonlinear Dyn. 83 (2016), review of friction models).
+
+use crate::fault::{ClearanceCircle, ForceElement, ForceInput, ForceOutput};
+
+/// Default regularisation velocity `v_ε` of the friction law (m/s).
+pub const DEFAULT_SLIP_VELOCITY: f64 = 1e-3;
+
+/// Open: no contact.
+pub const OPEN: usize = 0;
+/// Closed: in contact, pushing.
+pub const CLOSED: usize = 1;
+/// Penetrated but the damped normal force would pull: no force.
+pub const LIFTING: usize = 2;
+
+/// The rub between a shaft node and a rigid stator (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct RubElement {
+    name: String,
+    /// Global DOFs `[y, z]` of the node.
+    dofs: [usize; 2],
+    /// Radial clearance δ (m).
+    pub clearance: f64,
+    /// Contact stiffness `k_c` (N/m) and damping `c_c` (N·s/m).
+    pub stiffness: f64,
+    pub damping: f64,
+    /// Coulomb coefficient μ.
+    pub friction: f64,
+    /// Stator centre `(y_s, z_s)` (m).
+    pub offset: [f64; 2],
+    /// Contact radius `R` (m).
+    pub radius: f64,
+    /// Regularisation velocity `v_ε` (m/s).
+    pub slip_velocity: f64,
+}
+
+/// The contact kinematics at one state.
+#[derive(Debug, Clone, Copy)]
+pub struct Kinematics {
+    /// Distance of the rotor centre from the stator centre (m).
+    pub r: f64,
+    /// Outward normal and tangent.
+    pub n: [f64; 2],
+    pub t: [f64; 2],
+    /// Penetration `r − δ` (m), radial and tangential velocity (m/s).
+    pub e: f64,
+    pub rdot: f64,
+    pub vt: f64,
+    /// Slip velocity `v_t + Ω R` (m/s).
+    pub slip: f64,
+    /// Undamped-clamped normal force `k_c e + c_c ṙ` (N; may be negative).
+    pub n_raw: f64,
+}
+
+impl RubElement {
+    /// A rub at the node whose `y, z` DOFs are `dofs`; parameters as in the fields.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: impl Into<String>,
+        dofs: [usize; 2],
+        clearance: f64,
+        stiffness: f64,
+        damping: f64,
+        friction: f64,
+        offset: [f64; 2],
+        radius: f64,
+    ) -> Self {
+        RubElement {
+            name: name.into(),
+            dofs,
+            clearance,
+            stiffness,
+            damping,
+            friction,
+            offset,
+            radius,
+            slip_velocity: DEFAULT_SLIP_VELOCITY,
+        }
+    }
+
+    /// The contact kinematics at `x` (`q = [y, z]`, `q̇ = [ẏ, ż]`).
+    pub fn kinematics(&self, x: &ForceInput) -> Kinematics {
+        let dy = x.q[0] - self.offset[0];
+        let dz = x.q[1] - self.offset[1];
+        let r = dy.hypot(dz);
+        // At the stator centre the normal is undefined and no contact is possible (δ > 0).
+        let n = if r > 0.0 {
+            [dy / r, dz / r]
+        } else {
+            [1.0, 0.0]
+        };
+        let t = [-n[1], n[0]];
+        let rdot = n[0] * x.qd[0] + n[1] * x.qd[1];
+        let vt = t[0] * x.qd[0] + t[1] * x.qd[1];
+        let e = r - self.clearance;
+        Kinematics {
+            r,
+            n,
+            t,
+            e,
+            rdot,
+            vt,
+            slip: vt + x.omega * self.radius,
+            n_raw: self.stiffness * e + self.damping * rdot,
+        }
+    }
+
+    /// The normal contact force `N ≥ 0` (N) at `x`: a function of the state alone (the modes
+    /// follow the state).
+    pub fn normal_force(&self, x: &ForceInput) -> f64 {
+        let k = self.kinematics(x);
+        if k.e > 0.0 {
+            k.n_raw.max(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    fn mode_at(&self, k: &Kinematics) -> usize {
+        if k.e <= 0.0 {
+            OPEN
+        } else if k.n_raw > 0.0 {
+            CLOSED
+        } else {
+            LIFTING
+        }
+    }
+}
+
+impl ForceElement for RubElement {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn dofs(&self) -> &[usize] {
+        &self.dofs
+    }
+
+    fn initial_mode(&self, x: &ForceInput) -> usize {
+        self.mode_at(&self.kinematics(x))
+    }
+
+    fn eval(&self, mode: usize, x: &ForceInput, out: &mut ForceOutput) {
+        if mode != CLOSED {
+            return;
+        }
+        let kin = self.kinematics(x);
+        let Kinematics {
+            r,
+            n,
+            t,
+            rdot,
+            vt,
+            slip,
+            n_raw: nf,
+            ..
+        } = kin;
+        let (kc, cc, mu) = (self.stiffness, self.damping, self.friction);
+        let s = (slip / self.slip_velocity).tanh();
+        let sp = (1.0 - s * s) / self.slip_velocity;
+        // Force direction per unit N: a = n + μ s t.
+        let a = [n[0] + mu * s * t[0], n[1] + mu * s * t[1]];
+        for i in 0..2 {
+            out.f[i] -= nf * a[i];
+        }
+        let r = r.max(f64::MIN_POSITIVE);
+        // ∂N/∂d and ∂N/∂ḋ.
+        let dn_dq = [
+            kc * n[0] + cc * vt * t[0] / r,
+            kc * n[1] + cc * vt * t[1] / r,
+        ];
+        let dn_dv = [cc * n[0], cc * n[1]];
+        for i in 0..2 {
+            for j in 0..2 {
+                let tt = t[i] * t[j];
+                out.dfdq[i * 2 + j] += -a[i] * dn_dq[j] - nf / r * tt
+                    + mu * nf * s / r * n[i] * t[j]
+                    + mu * nf * sp * rdot / r * tt;
+                out.dfdqd[i * 2 + j] += -a[i] * dn_dv[j] - mu * nf * sp * tt;
+            }
+        }
+    }
+
+    fn n_events(&self) -> usize {
+        2
+    }
+
+    fn events(&self, mode: usize, x: &ForceInput, g: &mut [f64]) {
+        let k = self.kinematics(x);
+        match mode {
+            OPEN => {
+                g[0] = -k.e;
+                g[1] = f64::INFINITY;
+            }
+            CLOSED => {
+                g[0] = k.e;
+                // Without damping N = k_c e vanishes with e: one event (g₀) suffices.
+                g[1] = if self.damping > 0.0 {
+                    k.n_raw
+                } else {
+                    f64::INFINITY
+                };
+            }
+            _ => {
+                g[0] = k.e;
+                g[1] = -k.n_raw;
+            }
+        }
+    }
+
+    fn next_mode(&self, mode: usize, event: usize, x: &ForceInput) -> usize {
+        match (mode, event) {
+            (OPEN, _) => {
+                // Entering at e = 0: N = c_c ṙ, pushing unless the rotor grazes outward-still.
+                if self.kinematics(x).n_raw >= 0.0 || self.damping == 0.0 {
+                    CLOSED
+                } else {
+                    LIFTING
+                }
+            }
+            (_, 0) => OPEN,
+            (CLOSED, _) => LIFTING,
+            _ => CLOSED,
+        }
+    }
+
+    fn contact_force(&self, x: &ForceInput) -> Option<f64> {
+        Some(self.normal_force(x))
+    }
+
+    fn clearance_circle(&self) -> Option<ClearanceCircle> {
+        Some(ClearanceCircle {
+            dofs: self.dofs,
+            centre: self.offset,
+            radius: self.clearance,
+        })
+    }
+}
