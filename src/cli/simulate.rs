@@ -322,7 +322,15 @@ fn write_index(out: &OutDir, r: &RunResult, title: &str) -> CliResult<()> {
                             .unwrap_or("n/a (< 1000 revs)".into()),
                     ],
                     vec!["switches (recorded part)".into(), r.switches.to_string()],
-                ],
+                ]
+                .into_iter()
+                .chain(r.contacts.iter().map(|c| {
+                    vec![
+                        format!("{}: contact fraction, largest normal force", c.name),
+                        format!("{:.1} %, {:.4} N", 100.0 * c.fraction, c.max_force_n),
+                    ]
+                }))
+                .collect(),
             }],
             files: vec![
                 FileLink::new("timeseries.npz", "whole record (NumPy)"),
