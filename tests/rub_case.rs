@@ -54,11 +54,17 @@ fn a_full_annular_rub_is_reported_from_the_case_file() {
         let n = KC * (r.y[k].hypot(r.z[k]) - CLEARANCE);
         worst = worst.max((c.force_n[k] - n).abs() / n);
     }
-    eprintln!("normal force vs k_c(r − δ): {worst:e}; max {} N", c.max_force_n);
+    eprintln!(
+        "normal force vs k_c(r − δ): {worst:e}; max {} N",
+        c.max_force_n
+    );
     assert!(worst < 3.5e-7, "{worst:e}");
     // Below the rub, nothing touches.
     let r = run_point(&m, &spec(2000.0, Method::Auto(ImplicitOptions::default()))).unwrap();
-    assert_eq!((r.contacts[0].fraction, r.contacts[0].max_force_n), (0.0, 0.0));
+    assert_eq!(
+        (r.contacts[0].fraction, r.contacts[0].max_force_n),
+        (0.0, 0.0)
+    );
 }
 
 #[test]
@@ -66,7 +72,10 @@ fn the_exact_propagator_refuses_the_rub_by_name() {
     let err = run_point(&model(&[]), &spec(2600.0, Method::Exact))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("rub at node 3") && err.contains("implicit"), "{err}");
+    assert!(
+        err.contains("rub at node 3") && err.contains("implicit"),
+        "{err}"
+    );
 }
 
 /// A run-up through the critical speed: without the stator the disc's 1X amplitude peaks at
@@ -99,8 +108,22 @@ fn simulate_reports_the_contact_and_writes_its_force() {
     let out = std::env::temp_dir().join(format!("rotorfault_rub_case_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let o = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-        .args(["simulate", "cases/jeffcott_rub.toml", "--speed", "2600", "--revs", "20"])
-        .args(["--transient", "200", "--no-lyapunov", "--no-floquet", "--json", "--out"])
+        .args([
+            "simulate",
+            "cases/jeffcott_rub.toml",
+            "--speed",
+            "2600",
+            "--revs",
+            "20",
+        ])
+        .args([
+            "--transient",
+            "200",
+            "--no-lyapunov",
+            "--no-floquet",
+            "--json",
+            "--out",
+        ])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

@@ -126,14 +126,21 @@ kzz = 1e7
         let case = load_case_str(&text, "t.toml", &[]).unwrap();
         assert!(warnings(&case).is_empty(), "{:?}", warnings(&case));
         // 0.2 m at the Ø0.1 m disc (radius 0.05 m); at node 2 the Ø12 mm shaft's 6 mm.
-        for (set, radius) in [("fault[0].clearance=0.2", "0.05 m"), ("fault[0].node=2", "0.006 m")]
-        {
+        for (set, radius) in [
+            ("fault[0].clearance=0.2", "0.05 m"),
+            ("fault[0].node=2", "0.006 m"),
+        ] {
             let sets = [set.to_string(), "fault[0].clearance=0.03".to_string()];
-            let sets = if set.contains("node") { &sets[..] } else { &sets[..1] };
+            let sets = if set.contains("node") {
+                &sets[..]
+            } else {
+                &sets[..1]
+            };
             let case = load_case_str(&text, "t.toml", sets).unwrap();
             let w = warnings(&case);
             assert!(
-                w.iter().any(|m| m.contains("fault[0] (rub)") && m.contains(radius)),
+                w.iter()
+                    .any(|m| m.contains("fault[0] (rub)") && m.contains(radius)),
                 "{w:?}"
             );
         }
