@@ -143,6 +143,22 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str, max_order: Option<f64
             ],
         ));
     }
+    if !r.contacts.is_empty() {
+        // The contact elements' normal forces under the motion that makes them.
+        h.panels.push(Panel::new(
+            "Normal contact force (N)",
+            r.contacts
+                .iter()
+                .map(|c| {
+                    Series::new(
+                        c.name.clone(),
+                        t.clone(),
+                        tail(&c.force_n, spr, revs).to_vec(),
+                    )
+                })
+                .collect(),
+        ));
+    }
     plot::line_plot(&dir.join("time_history"), &h)?;
     Ok(())
 }
