@@ -146,8 +146,9 @@ fn contact_elements(model: &Model) -> Vec<usize> {
         .collect()
 }
 
-/// The contact reports from the recorded DOFs: element `e`'s DOFs are recorded at
-/// `cols[k]..cols[k] + m` of `tr`.
+/// The contact reports from the recorded DOFs: the DOFs of the elements `which` (indices into
+/// `model.faults`) are recorded one element after the other from column `first` of `tr`; the
+/// circle is kept when the element acts on `node`'s `y, z`.
 fn contact_reports(
     model: &Model,
     which: &[usize],
