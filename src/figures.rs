@@ -31,6 +31,11 @@ pub fn orbit_data(r: &RunResult, label: &str) -> OrbitData {
     let pts = &r.poincare[r.poincare.len() - shown..];
     o.mark_y = pts.iter().map(|p| p[0] * UM).collect();
     o.mark_z = pts.iter().map(|p| p[1] * UM).collect();
+    o.circle = r
+        .contacts
+        .iter()
+        .find_map(|c| c.circle)
+        .map(|c| (c.centre[0] * UM, c.centre[1] * UM, c.radius * UM));
     o
 }
 
@@ -136,6 +141,22 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str, max_order: Option<f64
                 )
                 .dashed(),
             ],
+        ));
+    }
+    if !r.contacts.is_empty() {
+        // The contact elements' normal forces under the motion that makes them.
+        h.panels.push(Panel::new(
+            "Normal contact force (N)",
+            r.contacts
+                .iter()
+                .map(|c| {
+                    Series::new(
+                        c.name.clone(),
+                        t.clone(),
+                        tail(&c.force_n, spr, revs).to_vec(),
+                    )
+                })
+                .collect(),
         ));
     }
     plot::line_plot(&dir.join("time_history"), &h)?;

@@ -114,8 +114,8 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     // The method that runs (`auto` resolved; the same for every point of a model).
     let (mut method_ran, mut node_ran) = ("exact", 0);
     if let Some(p) = points.first() {
-        let rs = prepare(p)?.1;
-        method_ran = rs.method.resolve(true).name();
+        let (model, rs) = prepare(p)?;
+        method_ran = rs.method.resolve(!model.has_faults()).name();
         node_ran = rs.node;
     }
     super::linear_cmds::warn_implausible(&source.case()?);

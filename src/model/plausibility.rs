@@ -52,11 +52,24 @@ pub fn warnings(case: &Case) -> Vec<String> {
             }
         }
     }
+    for (i, f) in case.fault.iter().enumerate() {
+        let crate::fault::FaultSpec::Rub(r) = f else {
+            continue;
+        };
+        if let Some(radius) = r.contact_radius(case) {
+            if r.clearance > radius {
+                out.push(format!(
+                    "fault[{i}] (rub) at node {}: clearance {} m is larger than the rotor's radius                      there ({radius} m), wider than any orbit the shaft could make; {mm}",
+                    r.node, r.clearance
+                ));
+            }
+        }
+    }
     out
 }
 
 /// The largest outer diameter of the shaft elements meeting at `node` (1-based).
-fn shaft_od_at(case: &Case, node: usize) -> Option<f64> {
+pub(crate) fn shaft_od_at(case: &Case, node: usize) -> Option<f64> {
     let mut left_node = 1;
     let mut found: Option<f64> = None;
     for row in &case.shaft {
@@ -104,6 +117,33 @@ kzz = 1e7
     fn an_si_case_has_no_warnings() {
         let case = load_case_str(CASE, "t.toml", &[]).unwrap();
         assert!(warnings(&case).is_empty(), "{:?}", warnings(&case));
+    }
+
+    #[test]
+    fn a_rub_clearance_wider_than_the_rotor_is_caught() {
+        let rub = "\n[[fault]]\ntype = \"rub\"\nnode = 3\nclearance = 1e-4\nstiffness = 1e7\n";
+        let text = format!("{CASE}{rub}");
+        let case = load_case_str(&text, "t.toml", &[]).unwrap();
+        assert!(warnings(&case).is_empty(), "{:?}", warnings(&case));
+        // 0.2 m at the Ø0.1 m disc (radius 0.05 m); at node 2 the Ø12 mm shaft's 6 mm.
+        for (set, radius) in [
+            ("fault[0].clearance=0.2", "0.05 m"),
+            ("fault[0].node=2", "0.006 m"),
+        ] {
+            let sets = [set.to_string(), "fault[0].clearance=0.03".to_string()];
+            let sets = if set.contains("node") {
+                &sets[..]
+            } else {
+                &sets[..1]
+            };
+            let case = load_case_str(&text, "t.toml", sets).unwrap();
+            let w = warnings(&case);
+            assert!(
+                w.iter()
+                    .any(|m| m.contains("fault[0] (rub)") && m.contains(radius)),
+                "{w:?}"
+            );
+        }
     }
 
     #[test]
