@@ -235,3 +235,23 @@ G_s = 8.12e10
         .to_string();
     assert!(e.contains("MagneticBearingElement_M"), "{e}");
 }
+
+/// A case with a `[[fault]]` exports its rotor and names the fault it leaves out.
+#[test]
+fn export_names_the_faults_it_leaves_out() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/cases/jeffcott_rub.toml"
+    ))
+    .unwrap();
+    let case = load_case_str(&text, "jeffcott_rub.toml", &[]).unwrap();
+    let model = Model::from_case(&case).unwrap();
+    let e = ross::export(&case, &model).unwrap();
+    assert!(
+        e.warnings
+            .iter()
+            .any(|w| w.contains("fault[0] (type \"rub\")") && w.contains("not written")),
+        "{:?}",
+        e.warnings
+    );
+}

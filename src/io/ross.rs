@@ -425,7 +425,7 @@ pub struct Export {
 /// ROSS can hold; `[[bearing_table]]` entries become bearings over `frequency`). Pedestals,
 /// their laws and bearings on them, unbalances, gravity and Rayleigh damping with an α term
 /// (which ROSS would apply to the shaft only) are named in the warnings; bearings on a
-/// pedestal are written to ground.
+/// pedestal are written to ground; `[[fault]]` entries are named and not written.
 pub fn export(case: &Case, model: &Model) -> Result<Export> {
     let mut w = Vec::new();
     let mut out = String::from(
@@ -547,6 +547,13 @@ pub fn export(case: &Case, model: &Model) -> Result<Export> {
     }
     if model.gravity.is_some() {
         w.push("gravity: not part of a ROSS rotor file, not written".into());
+    }
+    for (i, f) in case.fault.iter().enumerate() {
+        // ROSS keeps faults (its rubbing, crack, misalignment classes) outside the rotor file.
+        w.push(format!(
+            "fault[{i}] (type \"{}\"): faults are not part of a ROSS rotor file, not written",
+            f.type_name()
+        ));
     }
     out.push_str(&mats);
     Ok(Export {
