@@ -9,6 +9,7 @@
 use crate::analysis::{self, Classification, Evidence, PoincareOptions, SpectralEvidence};
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
+use crate::solve::reduce::{self, ModelInfo, ReduceOptions};
 use crate::solve::{
     self, ExactPropagator, Initial, LyapunovOptions, Method, RunOptions, StepOptions,
 };
@@ -40,6 +41,9 @@ pub struct RunSpec {
     /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the exact
     /// monodromy matrix and its Floquet multipliers (default true).
     pub floquet: bool,
+    /// Full or certified reduced model (default `auto`, tolerance 1e-6; see
+    /// [`crate::solve::reduce`]).
+    pub reduce: ReduceOptions,
 }
 
 /// Largest period confirmed by shooting (the monodromy costs O(n³) per output step).
@@ -58,6 +62,7 @@ impl RunSpec {
             lyapunov: true,
             lyapunov_revs: 400,
             floquet: true,
+            reduce: ReduceOptions::default(),
         }
     }
 }
@@ -102,6 +107,8 @@ pub struct RunResult {
     pub lyapunov_undefined: Option<String>,
     /// The method that ran (`"exact"`, `"implicit"`, `"newmark"`).
     pub method: &'static str,
+    /// The model that ran (full or reduced, with its certificate).
+    pub model: ModelInfo,
     pub peak_to_peak: [f64; 2],
     pub wall_s: f64,
     /// What was asked for and not delivered, or delivered short, one sentence each (a Lyapunov
@@ -136,7 +143,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     }
     let omega = spec.speed_rpm * std::f64::consts::PI / 30.0;
     let period = 2.0 * std::f64::consts::PI / omega;
-    let sys = model.system(omega);
+    let full = model.system(omega);
     let mut record = vec![
         model.dof(spec.node, NodeDof::Y),
         model.dof(spec.node, NodeDof::Z),
@@ -144,6 +151,20 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     if let Some(p) = model.pedestals.first() {
         record.push(p.dof);
     }
+    let at = |e: Error| match e {
+        Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
+        other => other,
+    };
+    // The model that runs: the recorded DOFs stay physical coordinates of a reduced model.
+    let (reduced, model_info) =
+        reduce::choose(&full, &record, spec.samples_per_rev, &spec.reduce).map_err(at)?;
+    let (sys, initial) = match &reduced {
+        Some(r) => {
+            record = record.iter().map(|&d| r.coordinate(d).unwrap()).collect();
+            (&r.system, r.initial(&spec.initial))
+        }
+        None => (&full, spec.initial.clone()),
+    };
     let step = StepOptions {
         dt: Some(period / spec.samples_per_rev as f64),
         ..Default::default()
@@ -156,17 +177,13 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         discard_samples: spec.transient * spr,
         record,
     };
-    let at = |e: Error| match e {
-        Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
-        other => other,
-    };
     // One propagator serves the run and its Lyapunov exponent (the per-regime precomputation
     // is the same).
     // Every law of a model's PiecewiseSystem is piecewise affine and the speed is constant:
     // `auto` takes the exact propagator.
     let method = spec.method.resolve(true);
     let prop = match method {
-        Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
+        Method::Exact => Some(ExactPropagator::new(sys, &step).map_err(at)?),
         _ => None,
     };
     let lopts = LyapunovOptions {
@@ -177,16 +194,15 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let (tr, lyap) = match &prop {
         Some(p) if spec.lyapunov => {
             let (tr, l) =
-                solve::simulate_exact_with_lyapunov(p, &sys, &spec.initial, &opts, &lopts)
-                    .map_err(at)?;
+                solve::simulate_exact_with_lyapunov(p, sys, &initial, &opts, &lopts).map_err(at)?;
             (tr, Some(l))
         }
         Some(p) => (
-            solve::simulate_exact(p, &sys, &spec.initial, &opts).map_err(at)?,
+            solve::simulate_exact(p, sys, &initial, &opts).map_err(at)?,
             None,
         ),
         None => (
-            solve::simulate(&sys, method, &spec.initial, &opts).map_err(at)?,
+            solve::simulate(sys, method, &initial, &opts).map_err(at)?,
             None,
         ),
     };
@@ -291,7 +307,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
                 ..Default::default()
             };
             // Start from the end of the run, on the settled orbit; a failure is evidence too.
-            let sh = analysis::shoot(&sys, &tr.final_state, &sopts).map_err(at)?;
+            let sh = analysis::shoot(sys, &tr.final_state, &sopts).map_err(at)?;
             evidence.floquet = Some(sh.evidence());
         }
     }
@@ -323,6 +339,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         sliding_s: tr.sliding_s,
         lyapunov_undefined,
         method: method.name(),
+        model: model_info,
         peak_to_peak,
         wall_s: start.elapsed().as_secs_f64(),
         warnings,

@@ -92,6 +92,8 @@ pub struct RunupArgs {
     /// Absolute tolerance on displacements (m).
     #[arg(long, default_value_t = 1e-9)]
     pub atol: f64,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
     /// Speeds (r/min) at which orbits are drawn; default: the peaks.
     #[arg(long = "orbit-at", value_name = "RPM", value_delimiter = ',')]
     pub orbit_at: Vec<f64>,
@@ -140,6 +142,8 @@ pub struct ContinueArgs {
     /// Node (1-based) whose vertical amplitude is reported and drawn; default: the last node.
     #[arg(long)]
     pub node: Option<usize>,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
     /// Continuation method: `arclength` (pseudo-arclength, follows the branch through folds
     /// where it turns back) or `natural` (steps in the parameter, stops at a fold).
     #[arg(long, default_value = "arclength", value_parser = ["arclength", "natural"])]
@@ -209,6 +213,8 @@ pub struct ReproduceArgs {
     /// Short runs and coarse bifurcation diagrams (for CI).
     #[arg(long)]
     pub quick: bool,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
     /// Override applied to every run, e.g. `gravity.enabled=false` or
     /// `pedestal[0].support.model=full` (a choice the seed leaves open).
     #[arg(long = "set", value_name = "PATH=VALUE")]
@@ -335,6 +341,31 @@ pub struct RunArgs {
     /// Skip the shooting/Floquet confirmation of periodic candidates.
     #[arg(long = "no-floquet")]
     pub no_floquet: bool,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
+}
+
+/// Full or certified reduced model (every command that runs the nonlinear model).
+#[derive(Args, Debug, Clone)]
+pub struct ReduceArgs {
+    /// `auto`: the smallest Craig–Bampton reduction whose certificate (receptance error at the
+    /// fault and recorded DOFs, every regime, up to the Nyquist frequency) is below
+    /// --reduce-tol, else the full model; `off`: the full model; `N`: N interior modes.
+    #[arg(long, default_value = "auto", value_name = "auto|off|N")]
+    pub reduce: crate::solve::reduce::ReduceChoice,
+    /// Certificate below which `--reduce auto` reduces.
+    #[arg(long = "reduce-tol", default_value_t = crate::solve::reduce::DEFAULT_TOL)]
+    pub reduce_tol: f64,
+}
+
+impl ReduceArgs {
+    /// The library's options.
+    pub fn options(&self) -> crate::solve::reduce::ReduceOptions {
+        crate::solve::reduce::ReduceOptions {
+            choice: self.reduce,
+            tol: self.reduce_tol,
+        }
+    }
 }
 
 #[derive(Args, Debug)]

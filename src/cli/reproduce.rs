@@ -70,7 +70,10 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
     let start = Instant::now();
     let dir = a.out.clone().unwrap_or_else(|| "out/ma2013".into());
     let out = OutDir::open(Some(&dir))?.expect("folder given");
-    let fid = fidelity(a.quick);
+    let mut fid = fidelity(a.quick);
+    let reduce = super::simulate::reduce_options(&a.reduce)?;
+    fid.study.reduce = reduce;
+    fid.bif.reduce = reduce;
     let variant = Variant {
         sets: a.set.clone(),
     };
@@ -141,17 +144,55 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
         "agreements": agreed,
         "compared": compared.len(),
         "points": rows.len(),
+        "model": models_summary(&rows, &results),
         "timings_s": timings,
         "wall_s": start.elapsed().as_secs_f64(),
     });
     out.finish(&summary)?;
     println!(
-        "reproduce ma2013: {agreed}/{} verdicts agree with the seed's Table 4; {:.1} s; open {}/index.html",
+        "reproduce ma2013: {agreed}/{} verdicts agree with the seed's Table 4; model {}; {:.1} s; open {}/index.html",
         compared.len(),
+        summary["model"]["kind"].as_str().unwrap_or("?"),
         start.elapsed().as_secs_f64(),
         dir.display()
     );
     Ok(())
+}
+
+/// What ran over the study points and bifurcation columns: `kind` `"reduced"`, `"full"` or
+/// `"mixed"`, the largest coordinate count and certified error, and the count of each kind.
+fn models_summary(
+    rows: &[Table4Row],
+    results: &[(Vec<ma2013::PointOutcome>, BifRuns)],
+) -> serde_json::Value {
+    use crate::solve::reduce::{ModelInfo, ModelKind};
+    let infos: Vec<&ModelInfo> = rows
+        .iter()
+        .filter_map(|r| r.model.as_ref())
+        .chain(
+            results
+                .iter()
+                .flat_map(|(_, b)| b.cols.iter().filter_map(|(_, r)| r.as_ref().ok()))
+                .map(|r| &r.model),
+        )
+        .collect();
+    let reduced = infos
+        .iter()
+        .filter(|m| m.kind == ModelKind::Reduced)
+        .count();
+    let full = infos.len() - reduced;
+    let kind = match (reduced, full) {
+        (_, 0) => "reduced",
+        (0, _) => "full",
+        _ => "mixed",
+    };
+    json!({
+        "kind": kind,
+        "coordinates": infos.iter().map(|m| m.coordinates).max(),
+        "certified_error": infos.iter().map(|m| m.certified_error).fold(0.0, f64::max),
+        "reduced_runs": reduced,
+        "full_runs": full,
+    })
 }
 
 /// Fig. 4: unbalance response of node 19 (y) under both loading conditions, pedestal on the base.

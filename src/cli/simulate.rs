@@ -85,7 +85,21 @@ pub fn run_spec(case: &Case, model: &Model, a: &RunArgs) -> CliResult<RunSpec> {
     };
     spec.lyapunov = !a.no_lyapunov;
     spec.floquet = !a.no_floquet;
+    spec.reduce = reduce_options(&a.reduce)?;
     Ok(spec)
+}
+
+/// The reduction options of the flags, checked.
+pub fn reduce_options(
+    a: &super::args::ReduceArgs,
+) -> CliResult<crate::solve::reduce::ReduceOptions> {
+    if !(a.reduce_tol.is_finite() && a.reduce_tol > 0.0) {
+        return Err(CliError::usage(format!(
+            "--reduce-tol {}: must be a positive number",
+            a.reduce_tol
+        )));
+    }
+    Ok(a.options())
 }
 
 /// The JSON report of a run (DESIGN.md `simulate --json`).
@@ -115,6 +129,7 @@ pub fn report(r: &RunResult) -> Value {
         "lyapunov_undefined": r.lyapunov_undefined,
         "warnings": r.warnings,
         "method": r.method,
+        "model": r.model,
         "wall_s": r.wall_s,
     })
 }
@@ -176,6 +191,7 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
         if r.sliding_s > 0.0 {
             println!("  slid on a switching surface for {:.6} s", r.sliding_s);
         }
+        println!("  {}", r.model.describe());
         println!(
             "  peak-to-peak y {:.3} µm, z {:.3} µm; {} switches; {:.2} s",
             r.peak_to_peak[0] * 1e6,

@@ -45,6 +45,9 @@ pub struct SweepPoint {
     /// The run's warnings ([`crate::run::RunResult::warnings`]).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// The model that ran (full or reduced, with its certificate).
+    #[serde(default)]
+    pub model: Option<crate::solve::reduce::ModelInfo>,
 }
 
 /// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
@@ -79,6 +82,7 @@ pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
             .cloned()
             .collect(),
         warnings: r.warnings.clone(),
+        model: Some(r.model.clone()),
     }
 }
 
@@ -133,6 +137,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         "rtol": a.run.rtol, "atol": a.run.atol, "newmark_steps": a.run.newmark_steps, "initial": a.run.initial,
         "no_lyapunov": a.run.no_lyapunov, "no_floquet": a.run.no_floquet, "speed": a.run.speed,
         "method_ran": method_ran,
+        "reduce": a.run.reduce.reduce.to_string(), "reduce_tol": a.run.reduce.reduce_tol,
     });
     let manifest = Manifest::new(&a.common.case.display().to_string(), &text, &spec, options);
     if let Some(n) = a.sbatch {

@@ -340,6 +340,8 @@ pub struct Table4Row {
     pub zero_one_k: Option<f64>,
     pub distinct_poincare_points: Option<usize>,
     pub dominant_lines: String,
+    /// The model that ran (`None` for a failed run).
+    pub model: Option<crate::solve::reduce::ModelInfo>,
 }
 
 /// Table 4 rows of a study's outcomes.
@@ -381,6 +383,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
                 zero_one_k: k,
                 distinct_poincare_points: distinct,
                 dominant_lines: lines,
+                model: o.result.as_ref().ok().map(|r| r.model.clone()),
             }
         })
         .collect()

@@ -20,6 +20,7 @@ pub mod implicit;
 pub mod initial;
 pub mod modal;
 pub mod newmark;
+pub mod reduce;
 pub mod speed;
 pub mod system;
 pub mod tangent;
