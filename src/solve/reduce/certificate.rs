@@ -205,8 +205,8 @@ pub fn frequency_grid(omega: f64, samples_per_rev: usize) -> Vec<f64> {
 pub struct Certificate {
     /// The certified error: the largest of the terms below.
     pub error: f64,
-    /// Largest relative receptance error over the band, per regime
-    /// `max_ω max_pq |H̃_pq − H_pq| / max_ω max_pq |H_pq|`, the largest over the regimes.
+    /// Largest relative receptance error `max_pq |H̃_pq − H_pq| / max_pq |H_pq|` over the
+    /// frequencies and regimes.
     pub receptance: f64,
     /// Diagnostic (not part of `error`): the largest pointwise scaled error
     /// `|H̃_pq − H_pq| / √(|H_pp||H_qq|)` over frequencies and regimes.
@@ -289,11 +289,6 @@ pub fn certify(
         worst_omega: 0.0,
         pointwise: 0.0,
     };
-    let nr = full.h.first().map_or(0, |h| h.len());
-    // Per regime: the largest receptance error and the largest receptance over the grid.
-    let mut num = vec![0.0f64; nr];
-    let mut den = vec![0.0f64; nr];
-    let mut at = vec![0.0f64; nr];
     let nan_inf = |e: f64| if e.is_nan() { f64::INFINITY } else { e };
     for (f, &w) in grid.iter().enumerate() {
         for (r, hf) in full.h[f].iter().enumerate() {
@@ -312,11 +307,11 @@ pub fn certify(
                 }
             }
             cert.pointwise = cert.pointwise.max(nan_inf(pointwise));
-            if nan_inf(e) > num[r] {
-                num[r] = nan_inf(e);
-                at[r] = w;
+            let e = nan_inf(e / big);
+            if e > cert.receptance {
+                cert.receptance = e;
+                cert.worst_omega = w;
             }
-            den[r] = den[r].max(big);
             let (Some(uf), Some(ur)) = (&full.u[f][r], &reduced.u[f][r]) else {
                 continue;
             };
@@ -334,13 +329,6 @@ pub fn certify(
                     .fold(0.0, f64::max);
                 cert.load = cert.load.max(nan_inf(diff / top));
             }
-        }
-    }
-    for r in 0..nr {
-        let e = nan_inf(num[r] / den[r]);
-        if e > cert.receptance || (r == 0 && e.is_nan()) {
-            cert.receptance = e;
-            cert.worst_omega = at[r];
         }
     }
     cert.error = cert.receptance.max(cert.load);
