@@ -92,8 +92,6 @@ pub struct RunupArgs {
     /// Absolute tolerance on displacements (m).
     #[arg(long, default_value_t = 1e-9)]
     pub atol: f64,
-    #[command(flatten)]
-    pub reduce: ReduceArgs,
     /// Speeds (r/min) at which orbits are drawn; default: the peaks.
     #[arg(long = "orbit-at", value_name = "RPM", value_delimiter = ',')]
     pub orbit_at: Vec<f64>,
@@ -142,8 +140,6 @@ pub struct ContinueArgs {
     /// Node (1-based) whose vertical amplitude is reported and drawn; default: the last node.
     #[arg(long)]
     pub node: Option<usize>,
-    #[command(flatten)]
-    pub reduce: ReduceArgs,
     /// Continuation method: `arclength` (pseudo-arclength, follows the branch through folds
     /// where it turns back) or `natural` (steps in the parameter, stops at a fold).
     #[arg(long, default_value = "arclength", value_parser = ["arclength", "natural"])]
