@@ -13,7 +13,8 @@
 //! Both are *steppers with events*: [`ExactStepper::step`] / [`NewmarkStepper::step`] advance to
 //! the next output instant `t₀ + k·dt` or stop at a switch, returning a [`StepEvent`].
 //! [`simulate`] drives either over a run and records chosen DOFs. Tangent dynamics (Lyapunov
-//! exponent, monodromy matrix) are in [`tangent`]; initial states in [`initial`].
+//! exponent, monodromy matrix) are in [`tangent`]; initial states in [`initial`]; certified
+//! Craig–Bampton reduced models, which every engine runs unchanged, in [`reduce`].
 
 pub mod exact;
 pub mod implicit;
