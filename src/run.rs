@@ -9,6 +9,7 @@
 use crate::analysis::{self, Classification, Evidence, PoincareOptions, SpectralEvidence};
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
+use crate::solve::reduce::{self, ModelInfo, ReduceOptions};
 use crate::solve::{
     self, ExactPropagator, Initial, LyapunovOptions, Method, RunOptions, StepOptions,
 };
@@ -40,6 +41,9 @@ pub struct RunSpec {
     /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the exact
     /// monodromy matrix and its Floquet multipliers (default true).
     pub floquet: bool,
+    /// Full or certified reduced model (default `auto`, tolerance 1e-6; see
+    /// [`crate::solve::reduce`]).
+    pub reduce: ReduceOptions,
 }
 
 /// Largest period confirmed by shooting (the monodromy costs O(n³) per output step).
@@ -58,6 +62,7 @@ impl RunSpec {
             lyapunov: true,
             lyapunov_revs: 400,
             floquet: true,
+            reduce: ReduceOptions::default(),
         }
     }
 }
@@ -104,6 +109,8 @@ pub struct RunResult {
     pub contacts: Vec<ContactReport>,
     /// The method that ran (`"exact"`, `"implicit"`, `"newmark"`).
     pub method: &'static str,
+    /// The model that ran (full or reduced, with its certificate).
+    pub model: ModelInfo,
     pub peak_to_peak: [f64; 2],
     pub wall_s: f64,
     /// What was asked for and not delivered, or delivered short, one sentence each (a Lyapunov
@@ -194,6 +201,25 @@ fn contact_reports(
         .collect()
 }
 
+/// The full model for a case with `[[fault]]` elements (the reduction covers the pedestal laws'
+/// piecewise system only): `auto` says why in the model's `reason`, a mode count is refused.
+fn full_for_faults(
+    model: &Model,
+    opts: &ReduceOptions,
+) -> Result<(Option<reduce::ReducedSystem>, ModelInfo)> {
+    let names: Vec<&str> = model.faults.iter().map(|f| f.name()).collect();
+    let why = format!(
+        "the case's faults ({}) run on the full model: the certified reduction covers the \
+         pedestal laws only",
+        names.join(", ")
+    );
+    match opts.choice {
+        reduce::ReduceChoice::Modes(m) => Err(Error::input(format!("--reduce {m}: {why}"))),
+        reduce::ReduceChoice::Auto => Ok((None, ModelInfo::full(model.ndof, Some(why)))),
+        reduce::ReduceChoice::Off => Ok((None, ModelInfo::full(model.ndof, None))),
+    }
+}
+
 /// Relative spectral line threshold for the verdict evidence (lines below 1 % of the largest
 /// are not counted as lines).
 const LINE_THRESHOLD: f64 = 0.01;
@@ -219,7 +245,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     }
     let omega = spec.speed_rpm * std::f64::consts::PI / 30.0;
     let period = 2.0 * std::f64::consts::PI / omega;
-    let sys = model.system(omega);
+    let full = model.system(omega);
     let mut record = vec![
         model.dof(spec.node, NodeDof::Y),
         model.dof(spec.node, NodeDof::Z),
@@ -233,6 +259,24 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     for &i in &contact_idx {
         record.extend_from_slice(model.faults[i].dofs());
     }
+    let at = |e: Error| match e {
+        Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
+        other => other,
+    };
+    // The model that runs: the recorded DOFs stay physical coordinates of a reduced model. The
+    // reduction covers the piecewise system; `[[fault]]` elements run on the full model.
+    let (reduced, model_info) = if model.has_faults() {
+        full_for_faults(model, &spec.reduce)?
+    } else {
+        reduce::choose(&full, &record, spec.samples_per_rev, &spec.reduce).map_err(at)?
+    };
+    let (sys, initial) = match &reduced {
+        Some(r) => {
+            record = record.iter().map(|&d| r.coordinate(d).unwrap()).collect();
+            (&r.system, r.initial(&spec.initial))
+        }
+        None => (&full, spec.initial.clone()),
+    };
     let step = StepOptions {
         dt: Some(period / spec.samples_per_rev as f64),
         ..Default::default()
@@ -244,10 +288,6 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         n_samples: spec.revs * spr,
         discard_samples: spec.transient * spr,
         record,
-    };
-    let at = |e: Error| match e {
-        Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
-        other => other,
     };
     // One propagator serves the run and its Lyapunov exponent (the per-regime precomputation
     // is the same).
@@ -266,7 +306,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         )));
     }
     let prop = match method {
-        Method::Exact => Some(ExactPropagator::new(&sys, &step).map_err(at)?),
+        Method::Exact => Some(ExactPropagator::new(sys, &step).map_err(at)?),
         _ => None,
     };
     let lopts = LyapunovOptions {
@@ -277,12 +317,11 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     let (tr, lyap) = match &prop {
         Some(p) if spec.lyapunov => {
             let (tr, l) =
-                solve::simulate_exact_with_lyapunov(p, &sys, &spec.initial, &opts, &lopts)
-                    .map_err(at)?;
+                solve::simulate_exact_with_lyapunov(p, sys, &initial, &opts, &lopts).map_err(at)?;
             (tr, Some(l))
         }
         Some(p) => (
-            solve::simulate_exact(p, &sys, &spec.initial, &opts).map_err(at)?,
+            solve::simulate_exact(p, sys, &initial, &opts).map_err(at)?,
             None,
         ),
         None => match method {
@@ -290,13 +329,13 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
                 // Start from the linear state of the piecewise system (the faults' forces are
                 // not in it); the transient settles the rest.
                 let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
-                let x0 = solve::initial_state(&sys, &spec.initial).map_err(at)?;
+                let x0 = solve::initial_state(sys, &initial).map_err(at)?;
                 let (tr, _) =
                     solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
                 (tr, None)
             }
             _ => (
-                solve::simulate(&sys, method, &spec.initial, &opts).map_err(at)?,
+                solve::simulate(sys, method, &initial, &opts).map_err(at)?,
                 None,
             ),
         },
@@ -403,7 +442,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
                 ..Default::default()
             };
             // Start from the end of the run, on the settled orbit; a failure is evidence too.
-            let sh = analysis::shoot(&sys, &tr.final_state, &sopts).map_err(at)?;
+            let sh = analysis::shoot(sys, &tr.final_state, &sopts).map_err(at)?;
             evidence.floquet = Some(sh.evidence());
         }
     }
@@ -436,6 +475,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         contacts,
         lyapunov_undefined,
         method: method.name(),
+        model: model_info,
         peak_to_peak,
         wall_s: start.elapsed().as_secs_f64(),
         warnings,

@@ -9,6 +9,7 @@ use common::*;
 use rotorfault::fault::SwitchingElement;
 use rotorfault::model::{Model, Support};
 use rotorfault::run::{run_point, RunSpec};
+use rotorfault::solve::reduce::{ModelKind, ReduceChoice};
 use rotorfault::solve::{ImplicitOptions, Initial, Method};
 
 /// Exact vs implicit (rtol 1e-8) Poincaré points over 30 revolutions from rest: measured
@@ -24,6 +25,8 @@ fn spec(method: Method) -> RunSpec {
     s.lyapunov = false;
     s.floquet = false;
     s.method = method;
+    // Both runs on the full model: this compares the engines, not the reduction.
+    s.reduce.choice = ReduceChoice::Off;
     s
 }
 
@@ -96,4 +99,20 @@ fn auto_resolving_to_exact_warns_of_nothing_missing() {
         "{:?}",
         r.warnings
     );
+}
+
+/// A model with faults runs full: `auto` says why, a forced mode count is refused.
+#[test]
+fn a_model_with_faults_runs_full_and_says_why() {
+    let (_, moved) = law_as_fault();
+    let mut s = spec(Method::Auto(ImplicitOptions::default()));
+    s.revs = 2;
+    s.reduce.choice = ReduceChoice::Auto;
+    let r = run_point(&moved, &s).unwrap();
+    assert_eq!(r.model.kind, ModelKind::Full);
+    let why = r.model.reason.clone().unwrap_or_default();
+    assert!(why.contains("faults"), "{why}");
+    s.reduce.choice = ReduceChoice::Modes(10);
+    let err = run_point(&moved, &s).unwrap_err().to_string();
+    assert!(err.contains("--reduce 10"), "{err}");
 }

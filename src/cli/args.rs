@@ -211,6 +211,8 @@ pub struct ReproduceArgs {
     /// Short runs and coarse bifurcation diagrams (for CI).
     #[arg(long)]
     pub quick: bool,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
     /// Override applied to every run, e.g. `gravity.enabled=false` or
     /// `pedestal[0].support.model=full` (a choice the seed leaves open).
     #[arg(long = "set", value_name = "PATH=VALUE")]
@@ -337,6 +339,31 @@ pub struct RunArgs {
     /// Skip the shooting/Floquet confirmation of periodic candidates.
     #[arg(long = "no-floquet")]
     pub no_floquet: bool,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
+}
+
+/// Full or certified reduced model (every command that runs the nonlinear model).
+#[derive(Args, Debug, Clone)]
+pub struct ReduceArgs {
+    /// `auto`: the smallest Craig–Bampton reduction whose certificate (receptance error at the
+    /// fault and recorded DOFs, every regime, up to the Nyquist frequency) is below
+    /// --reduce-tol, else the full model; `off`: the full model; `N`: N interior modes.
+    #[arg(long, default_value = "auto", value_name = "auto|off|N")]
+    pub reduce: crate::solve::reduce::ReduceChoice,
+    /// Certificate below which `--reduce auto` reduces.
+    #[arg(long = "reduce-tol", default_value_t = crate::solve::reduce::DEFAULT_TOL)]
+    pub reduce_tol: f64,
+}
+
+impl ReduceArgs {
+    /// The library's options.
+    pub fn options(&self) -> crate::solve::reduce::ReduceOptions {
+        crate::solve::reduce::ReduceOptions {
+            choice: self.reduce,
+            tol: self.reduce_tol,
+        }
+    }
 }
 
 #[derive(Args, Debug)]
