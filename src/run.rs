@@ -191,7 +191,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         ),
     };
     let mut warnings = Vec::new();
-    if !matches!(spec.method, Method::Exact) {
+    if !matches!(method, Method::Exact) {
         if spec.lyapunov {
             warnings.push(
                 "no Lyapunov exponent: the Newmark integrator has no tangent dynamics (use \
@@ -327,6 +327,22 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         wall_s: start.elapsed().as_secs_f64(),
         warnings,
     })
+}
+
+impl RunResult {
+    /// The diagnostic signatures of the recorded motion of the node
+    /// ([`analysis::signatures`]): the first sample is at shaft angle `Ω t₀` (φ = 0 is the
+    /// phase of the unbalance forcing), the loops are counted over the verdict's period.
+    pub fn signatures(&self) -> Result<analysis::signatures::Signatures> {
+        let omega = self.speed_rpm * std::f64::consts::PI / 30.0;
+        analysis::signatures::Signatures::compute(
+            &self.y,
+            &self.z,
+            self.samples_per_rev,
+            omega * self.t.first().copied().unwrap_or(0.0),
+            self.classification.verdict.period(),
+        )
+    }
 }
 
 /// The report of a Lyapunov estimate; the uncertainty is the standard error of the means of 10

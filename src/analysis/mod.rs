@@ -11,14 +11,21 @@
 //!   folds) or natural-parameter continuation, its stable and unstable parts and located
 //!   bifurcations.
 //! * [`floquet`]: stability and bifurcation type from Floquet multipliers.
+//! * [`signatures`]: harmonic amplitudes and phases by order, forward/backward full spectrum,
+//!   orbit shape (ellipticity, precession, loops), sub-/super-harmonic ratios, DC shift.
+//! * [`resample`], [`measured`]: a measured record at equal shaft angles (constant speed or a
+//!   keyphasor), and every analysis above applied to it.
 //! * [`verdict`]: P`n` / quasi-periodic / chaotic / transient / undetermined from all of the
 //!   above, with the reason.
 
 pub mod continuation;
 pub mod floquet;
+pub mod measured;
 pub mod order_tracking;
 pub mod poincare;
+pub mod resample;
 pub mod shooting;
+pub mod signatures;
 pub mod spectrum;
 pub mod verdict;
 pub mod zero_one;

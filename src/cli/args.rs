@@ -47,6 +47,45 @@ pub enum Command {
     /// Update case values (bounded least squares) to match measured critical speeds, modal
     /// frequencies and damping, or unbalance-response peaks.
     Fit(FitArgs),
+    /// Analyse two probe signals from a CSV file (a machine or another code): harmonics and
+    /// phases, full spectrum, orbit shape, Poincaré section, verdict.
+    Analyze(AnalyzeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct AnalyzeArgs {
+    /// CSV file with a header line: a time column and two probe displacements (docs/analyze.md).
+    #[arg(value_name = "SIGNALS.csv")]
+    pub signals: PathBuf,
+    /// Constant running speed (r/min); the time origin t = 0 is the keyphasor (φ = 0).
+    #[arg(long, value_name = "RPM", required_unless_present = "keyphasor")]
+    pub rpm: Option<f64>,
+    /// Keyphasor column (name or 1-based position): a once-per-revolution pulse, each rising
+    /// crossing of the level halfway between its minimum and maximum is φ = 0.
+    #[arg(long, value_name = "COL", conflicts_with = "rpm")]
+    pub keyphasor: Option<String>,
+    /// Time, y and z columns, by name or 1-based position.
+    #[arg(long, value_name = "T,Y,Z", default_value = "1,2,3")]
+    pub columns: String,
+    /// Unit of the time column.
+    #[arg(long = "time-unit", default_value = "s", value_parser = ["s", "ms", "us"])]
+    pub time_unit: String,
+    /// Unit of the displacement columns (results are in m).
+    #[arg(long, default_value = "m", value_parser = ["m", "mm", "um"])]
+    pub unit: String,
+    /// Samples per revolution of the resampled record (default: the file's mean, rounded).
+    #[arg(long = "samples-per-rev", value_name = "N")]
+    pub samples_per_rev: Option<usize>,
+    /// Highest order drawn in the spectra (default: from the content, at least 4.5).
+    #[arg(long = "max-order", value_name = "ORDER")]
+    pub max_order: Option<f64>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write figures (spectrum, full spectrum, orbit, Poincaré), harmonics.csv and
+    /// summary.json into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

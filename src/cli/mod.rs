@@ -2,6 +2,7 @@
 //! building the model and from running; every command returns a `Result` and `main` maps errors
 //! to exit codes: 2 for usage and input errors, 1 for runtime failures.
 
+mod analyze;
 pub mod args;
 mod continuation;
 mod figures;
@@ -101,6 +102,7 @@ pub fn main() -> ExitCode {
         Command::ExportRoss(a) => ross::export_ross(a),
         Command::Runup(a) => runup::runup(a),
         Command::Fit(a) => fit::fit(a),
+        Command::Analyze(a) => analyze::analyze(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -115,8 +115,17 @@ pub fn report(r: &RunResult) -> Value {
         "lyapunov_undefined": r.lyapunov_undefined,
         "warnings": r.warnings,
         "method": r.method,
+        "signatures": signatures_json(r),
         "wall_s": r.wall_s,
     })
+}
+
+/// The run's signatures ([`RunResult::signatures`]) as JSON, or `{"error": ..}`.
+pub fn signatures_json(r: &RunResult) -> Value {
+    match r.signatures() {
+        Ok(s) => json!(s),
+        Err(e) => json!({"error": e.to_string()}),
+    }
 }
 
 /// The shooting check of the run: period, convergence and every Floquet multiplier
@@ -172,6 +181,9 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
                 "  largest Lyapunov exponent {:.4} /s = {:.5} ± {:.5} per rev",
                 l.per_s, l.per_rev, l.uncertainty_per_rev
             );
+        }
+        if let Ok(s) = r.signatures() {
+            println!("  {}", s.summary_line(1e6));
         }
         if r.sliding_s > 0.0 {
             println!("  slid on a switching surface for {:.6} s", r.sliding_s);

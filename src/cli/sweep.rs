@@ -45,6 +45,9 @@ pub struct SweepPoint {
     /// The run's warnings ([`crate::run::RunResult::warnings`]).
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// The run's signatures (`simulate --json`'s `"signatures"`).
+    #[serde(default)]
+    pub signatures: Option<serde_json::Value>,
 }
 
 /// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
@@ -79,6 +82,7 @@ pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
             .cloned()
             .collect(),
         warnings: r.warnings.clone(),
+        signatures: Some(super::simulate::signatures_json(r)),
     }
 }
 

@@ -1,4 +1,4 @@
-//! Output files: atomic writes, CSV, NumPy `.npz`, `summary.json`, `index.html`.
+//! Output files (and the one input of measured signals, [`signals`]): atomic writes, CSV, NumPy `.npz`, `summary.json`, `index.html`.
 //!
 //! Everything here takes plain data (numbers, strings, paths) and knows nothing about the
 //! rotor model or the solvers. Every writer goes through [`atomic`]: the bytes are written to a
@@ -15,6 +15,7 @@ pub mod csv;
 pub mod html;
 pub mod npz;
 pub mod ross;
+pub mod signals;
 pub mod summary;
 
 pub use atomic::{commit_temp, temp_path_for, write_atomic, write_atomic_with};

@@ -14,6 +14,7 @@
 //! | [`campbell`] | natural frequencies vs speed, forward/backward whirl, 1X line, critical speeds |
 //! | [`orbit`] | y–z orbits at equal axis scales, one or a grid of small multiples |
 //! | [`spectrum`] | amplitude vs order of 1X with labelled peaks |
+//! | [`full_spectrum`] | two-sided spectrum of y + iz: backward whirl left, forward right |
 //! | [`waterfall`] | spectrum cascade (pseudo-3-D, hidden lines removed) |
 //! | [`poincare`] | Poincaré sections, small multiples with verdicts |
 //! | [`bifurcation`] | Poincaré values vs a parameter |
@@ -28,8 +29,10 @@ pub mod style;
 pub use line::{line_plot, Band, LinePlot, Panel, Series, VMarker};
 pub use render::{figure_paths, FigureFiles};
 pub mod campbell;
+pub mod full_spectrum;
 pub mod spectrum;
 pub use campbell::{campbell, campbell_crossings, CampbellCurve, CampbellPlot, Crossing, Whirl};
+pub use full_spectrum::{full_spectrum, FullSpectrumPlot};
 pub use spectrum::{
     order_label, spectrum, waterfall, Peaks, SpectrumPlot, WaterfallLine, WaterfallPlot,
 };
