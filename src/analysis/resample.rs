@@ -7,7 +7,7 @@
 //! * [`ShaftAngle::Keyphasor`]: the instants `t_k` of a once-per-revolution mark,
 //!   `φ(t) = 2π (k + (t − t_k)/(t_{k+1} − t_k))` between marks `k` and `k + 1` (constant speed
 //!   within each revolution); φ = 0 at the first mark. [`keyphasor_marks`] finds them in a
-//!   pulse signal.
+//!   pulse signal, [`regularise_marks`] removes their sampling jitter.
 //!
 //! # Grid
 //! Revolution `k` holds the `N` samples at `φ = 2π(k + (j+1)/N)`, `j = 0..N−1`: its last sample
@@ -77,6 +77,71 @@ pub fn keyphasor_marks(t: &[f64], pulse: &[f64]) -> Result<Vec<f64>> {
         }
     }
     Ok(marks)
+}
+
+/// Largest residual (fraction of the mean revolution time) of the quadratic fit that
+/// [`regularise_marks`] accepts.
+pub const MARK_FIT_TOLERANCE: f64 = 0.02;
+
+/// Keyphasor marks of a steady or steadily accelerating shaft, freed of their sampling jitter:
+/// the least-squares quadratic `t_k = c₀ + c₁k + c₂k²` through the marks (constant angular
+/// acceleration), evaluated at every `k`. A mark located on a sampled pulse edge is off by up
+/// to half a sample step; the fit averages that error over all marks. `None` when a mark lies
+/// more than [`MARK_FIT_TOLERANCE`] of a revolution from the fit (a speed that does not
+/// follow a quadratic: use the marks as they are) or there are fewer than 4 marks.
+pub fn regularise_marks(marks: &[f64]) -> Option<Vec<f64>> {
+    let n = marks.len();
+    if n < 4 {
+        return None;
+    }
+    // Centred, scaled abscissa for conditioning.
+    let c = 0.5 * (n - 1) as f64;
+    let u: Vec<f64> = (0..n).map(|k| (k as f64 - c) / c.max(1.0)).collect();
+    let mut a = [[0.0; 3]; 3];
+    let mut b = [0.0; 3];
+    for (k, &uk) in u.iter().enumerate() {
+        let row = [1.0, uk, uk * uk];
+        for i in 0..3 {
+            b[i] += row[i] * marks[k];
+            for j in 0..3 {
+                a[i][j] += row[i] * row[j];
+            }
+        }
+    }
+    let coef = solve3(a, b)?;
+    let fit: Vec<f64> = u
+        .iter()
+        .map(|&uk| coef[0] + coef[1] * uk + coef[2] * uk * uk)
+        .collect();
+    let period = (marks[n - 1] - marks[0]) / (n - 1) as f64;
+    let worst = fit
+        .iter()
+        .zip(marks)
+        .map(|(f, m)| (f - m).abs())
+        .fold(0.0, f64::max);
+    (worst <= MARK_FIT_TOLERANCE * period && fit.windows(2).all(|w| w[1] > w[0])).then_some(fit)
+}
+
+/// Solve a 3×3 system by Cramer's rule (`None` if singular).
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&a);
+    if d.abs() < 1e-300 || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (c, xc) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for r in 0..3 {
+            m[r][c] = b[r];
+        }
+        *xc = det(&m) / d;
+    }
+    Some(x)
 }
 
 /// Cubic Lagrange value at `tau` through the four samples around index `i` (`t[i] ≤ τ`).
@@ -260,8 +325,8 @@ mod tests {
 
     #[test]
     fn cubic_interpolation_error_on_a_jittered_grid() {
-        // x = cos φ sampled at 200 uneven instants per revolution; error bound
-        // (2π/200)⁴/24·(1.3)⁴ ≈ 1.2e-7; measured max 3.1e-8.
+        // x = cos φ sampled at 200 uneven instants per revolution (steps 0.7–1.3 of the
+        // mean): bound (2π·1.3/200)⁴/24 ≈ 1.1e-7; measured max 4.6e-8, tolerance 3x.
         let rpm = 600.0;
         let mut t = Vec::new();
         let mut s = 0.0;
@@ -282,7 +347,7 @@ mod tests {
                 .zip(&r.signals[0])
                 .map(|(t, v)| (v - (w * t).cos()).abs())
                 .fold(0.0, f64::max);
-        assert!(err < 1e-7, "{err}");
+        assert!(err < 1.4e-7, "{err}");
     }
 
     #[test]
@@ -294,5 +359,32 @@ mod tests {
         let m = keyphasor_marks(&t, &p).unwrap();
         assert_eq!(m.len(), 9); // t = 0 starts high: no rising edge there
         assert!((m[0] - 0.0995).abs() < 1e-9, "{m:?}");
+    }
+
+    #[test]
+    fn quadratic_fit_removes_mark_jitter_and_refuses_a_jump() {
+        // Marks of a steady acceleration with ±0.5 % of a revolution of jitter.
+        let truth: Vec<f64> = (0..40)
+            .map(|k| 0.01 * k as f64 + 1e-6 * (k * k) as f64)
+            .collect();
+        let jit: Vec<f64> = truth
+            .iter()
+            .enumerate()
+            .map(|(k, t)| t + 5e-5 * if k % 3 == 0 { 1.0 } else { -0.5 })
+            .collect();
+        let fit = regularise_marks(&jit).unwrap();
+        let err = fit
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        // Measured 7.2e-6 s (the jitter pattern repeats every 3 marks, so its mean shifts the
+        // fit); raw jitter 5e-5 s; tolerance 3x.
+        assert!(err < 2.2e-5, "{err}");
+        let mut jump = truth.clone();
+        for t in jump.iter_mut().skip(20) {
+            *t += 0.005; // half a revolution lost
+        }
+        assert!(regularise_marks(&jump).is_none());
     }
 }

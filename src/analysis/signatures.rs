@@ -11,17 +11,20 @@
 //! `cos(Ωt + β)`.
 //!
 //! # Harmonics (order tracking on the angle grid)
-//! The complex amplitude of order `o = p/q` (1X = 1) is the DFT at that order over the last
-//! `L = q·⌊n_revs/q⌋` revolutions (`M = L·samples_per_rev` samples, the last ones):
+//! The complex amplitude of order `o` (1X = 1) is the DFT at that order over the last `L`
+//! revolutions (`M = L·samples_per_rev` samples, the last ones):
 //!
 //! ```text
 //! X_o = (2/M) Σ_n x_n e^{−i o φ_n},      x ≈ |X_o| cos(o φ + arg X_o)
 //! ```
 //!
-//! exact (to round-off) for any trigonometric polynomial in `φ` whose orders are multiples of
-//! `1/q` below the Nyquist order `samples_per_rev/2`: the record then holds a whole number of
-//! periods of every component, which is why a sub-harmonic `p/q` is taken over a multiple of
-//! `q` revolutions. Amplitudes are 0-peak; the phase is the cosine phase against the keyphasor
+//! exact (to round-off) for a trigonometric polynomial in `φ` below the Nyquist order
+//! `samples_per_rev/2` when `L` holds a whole number of periods of every component: `L` is
+//! the largest multiple of `m ≤ n_revs` for the first `m` of lcm(6, P), P, 6, 2, 1 not above
+//! `n_revs` (P: the motion's period in revolutions when known). Every order is taken over the
+//! same `L` revolutions: with `L` a multiple of 6, the 1/2X and 1/3X lines of a P2 or P3
+//! motion do not leak into each other or into 1X; a line whose period does not divide `L`
+//! (quasi-periodic motion) leaks as in [`super::spectrum`]. Amplitudes are 0-peak; the phase is the cosine phase against the keyphasor
 //! at `φ = 0`, the convention of `unbalance` and [`crate::analysis::order_tracking`] (a lag is
 //! negative). The phase of a sub-harmonic `p/q` depends on which of `q` keyphasor pulses is
 //! called `φ = 0` (the first one of the record's time origin).
@@ -150,8 +153,6 @@ pub struct Harmonic {
     pub backward_phase_deg: f64,
     /// The orbit of this order alone.
     pub ellipse: Ellipse,
-    /// Revolutions the order was taken over (a multiple of its denominator).
-    pub revs: usize,
 }
 
 /// The complex amplitude `X_o = (2/M) Σ x_n e^{−i o φ_n}` of order `order` over `x` (module
@@ -167,27 +168,12 @@ pub fn order_coefficient(x: &[f64], samples_per_rev: usize, phi0: f64, order: f6
 }
 
 impl Harmonic {
-    /// Order `p/q` of `y`, `z` (whole revolutions, first sample at angle `phi0`), or `None`
-    /// when the record is shorter than `q` revolutions.
-    pub fn compute(
-        y: &[f64],
-        z: &[f64],
-        samples_per_rev: usize,
-        phi0: f64,
-        (p, q): (u32, u32),
-    ) -> Option<Self> {
-        let n_revs = y.len() / samples_per_rev;
-        let revs = (n_revs / q as usize) * q as usize;
-        if revs == 0 {
-            return None;
-        }
-        let skip = (n_revs - revs) * samples_per_rev;
-        let phi_start = phi0 + 2.0 * PI * (n_revs - revs) as f64;
-        let order = p as f64 / q as f64;
-        let cy = order_coefficient(&y[skip..], samples_per_rev, phi_start, order);
-        let cz = order_coefficient(&z[skip..], samples_per_rev, phi_start, order);
+    /// Order `order` of `y`, `z` (whole revolutions, first sample at angle `phi0`).
+    pub fn compute(y: &[f64], z: &[f64], samples_per_rev: usize, phi0: f64, order: f64) -> Self {
+        let cy = order_coefficient(y, samples_per_rev, phi0, order);
+        let cz = order_coefficient(z, samples_per_rev, phi0, order);
         let (rp, rm) = circles(cy, cz);
-        Some(Harmonic {
+        Harmonic {
             order,
             amplitude_y: cy.norm(),
             phase_y_deg: cy.arg().to_degrees(),
@@ -198,9 +184,28 @@ impl Harmonic {
             backward: rm.norm(),
             backward_phase_deg: rm.arg().to_degrees(),
             ellipse: Ellipse::from_circles(rp, rm),
-            revs,
-        })
+        }
     }
+}
+
+/// Revolutions the harmonics are taken over (module documentation): the largest multiple of
+/// the first of lcm(6, P), P, 6, 2, 1 that is at most `n_revs`.
+pub fn harmonic_revs(n_revs: usize, period: Option<usize>) -> usize {
+    fn gcd(a: usize, b: usize) -> usize {
+        if b == 0 {
+            a
+        } else {
+            gcd(b, a % b)
+        }
+    }
+    let mut cands = Vec::new();
+    if let Some(p) = period.filter(|&p| p >= 1) {
+        cands.push(6 * p / gcd(6, p));
+        cands.push(p);
+    }
+    cands.extend([6, 2, 1]);
+    let m = cands.into_iter().find(|&m| m <= n_revs).unwrap_or(1);
+    (n_revs / m) * m
 }
 
 /// Forward and backward complex amplitudes `R₊ = (Y + iZ)/2`, `R₋ = (Ȳ + iZ̄)/2` of the
@@ -296,7 +301,9 @@ pub struct OrbitShape {
 pub struct Signatures {
     pub samples_per_rev: usize,
     pub n_revs: usize,
-    /// Harmonics of [`ORDERS`] (those the record is long enough for).
+    /// Revolutions (the last ones) the harmonics are taken over ([`harmonic_revs`]).
+    pub harmonic_revs: usize,
+    /// Harmonics of [`ORDERS`].
     pub harmonics: Vec<Harmonic>,
     pub orbit: OrbitShape,
     /// Σ sub-synchronous semi-major axes / 1X semi-major axis (`None` without a 1X line).
@@ -342,14 +349,20 @@ impl Signatures {
             ));
         }
         let n_revs = y.len() / samples_per_rev;
+        let revs = harmonic_revs(n_revs, period_revs);
+        let skip = (n_revs - revs) * samples_per_rev;
+        let phi_start = phi0 + 2.0 * PI * (n_revs - revs) as f64;
         let harmonics: Vec<Harmonic> = ORDERS
             .iter()
-            .filter_map(|&pq| Harmonic::compute(y, z, samples_per_rev, phi0, pq))
+            .map(|&(p, q)| {
+                let o = p as f64 / q as f64;
+                Harmonic::compute(&y[skip..], &z[skip..], samples_per_rev, phi_start, o)
+            })
             .collect();
         let one = harmonics
             .iter()
             .find(|h| h.order == 1.0)
-            .expect("1X is computed for any whole revolution");
+            .expect("1X is one of ORDERS");
         let sy = amplitude_spectrum(y, samples_per_rev, Window::Rectangular)?;
         let sz = amplitude_spectrum(z, samples_per_rev, Window::Rectangular)?;
         let full = FullSpectrum::from_spectra(&sy, &sz)?;
@@ -373,6 +386,7 @@ impl Signatures {
         Ok(Signatures {
             samples_per_rev,
             n_revs,
+            harmonic_revs: revs,
             harmonics,
             orbit,
             subharmonic_ratio: sub,
@@ -383,7 +397,7 @@ impl Signatures {
         })
     }
 
-    /// The harmonic of `order` (exact match of the [`ORDERS`] value), if computed.
+    /// The harmonic of `order` (exact match of the [`ORDERS`] value).
     pub fn harmonic(&self, order: f64) -> Option<&Harmonic> {
         self.harmonics.iter().find(|h| h.order == order)
     }
@@ -533,13 +547,13 @@ mod tests {
         let (y, z) = orbit(&[(1.0, c64::new(2.0, 0.0), c64::new(0.0, 0.0))], 64, 3, 0.0);
         let s = Signatures::compute(&y, &z, 64, 0.0, Some(1)).unwrap();
         let h = s.harmonic(1.0).unwrap();
-        // Round-off only: measured < 1e-15.
+        // Round-off only: measured errors ≤ 4.5e-16 here and below; tolerance 2e-15.
         assert!(
-            (h.forward - 2.0).abs() < 1e-12 && h.backward < 1e-12,
+            (h.forward - 2.0).abs() < 2e-15 && h.backward < 2e-15,
             "{h:?}"
         );
         assert_eq!(s.orbit.precession, Precession::Forward);
-        assert!((s.orbit.ellipticity - 1.0).abs() < 1e-12);
+        assert!((s.orbit.ellipticity - 1.0).abs() < 2e-15);
         assert_eq!(s.orbit.turning_number, Some(1));
         assert_eq!(s.orbit.crossings, 0);
         let (y, z) = orbit(&[(1.0, c64::new(0.0, 0.0), c64::new(0.0, 1.5))], 64, 3, 0.0);
@@ -564,7 +578,7 @@ mod tests {
             let s = Signatures::compute(&y, &z, 256, 0.0, Some(1)).unwrap();
             assert_eq!(s.orbit.crossings, cross, "a = {a}");
             assert_eq!(s.orbit.turning_number, Some(turn), "a = {a}");
-            assert!((s.superharmonic_ratio.unwrap() - a).abs() < 1e-12);
+            assert!((s.superharmonic_ratio.unwrap() - a).abs() < 2e-15);
         }
     }
 
@@ -579,12 +593,39 @@ mod tests {
         let sz = amplitude_spectrum(&z, 32, Window::Rectangular).unwrap();
         let f = FullSpectrum::from_spectra(&sy, &sz).unwrap();
         // Bins at 1X (k = 6) and 1X/2 (k = 3); measured agreement ~1e-16.
-        assert!((f.forward[6] - parts[0].1.norm()).abs() < 1e-12);
-        assert!((f.backward[6] - parts[0].2.norm()).abs() < 1e-12);
-        assert!((f.forward[3] - 0.3).abs() < 1e-12 && (f.backward[3] - 0.1).abs() < 1e-12);
+        assert!((f.forward[6] - parts[0].1.norm()).abs() < 2e-15);
+        assert!((f.backward[6] - parts[0].2.norm()).abs() < 2e-15);
+        assert!((f.forward[3] - 0.3).abs() < 2e-15 && (f.backward[3] - 0.1).abs() < 2e-15);
         let (o, a) = f.two_sided();
         assert_eq!(o.len(), 2 * f.orders.len() - 1);
         let k = o.iter().position(|&x| x == -1.0).unwrap();
-        assert!((a[k] - parts[0].2.norm()).abs() < 1e-12);
+        assert!((a[k] - parts[0].2.norm()).abs() < 2e-15);
+    }
+
+    #[test]
+    fn sub_harmonics_do_not_leak_in_a_record_of_29_revolutions() {
+        // 1X, 1X/2 and 1X/3 over 29 revolutions: the harmonics are taken over the last 24
+        // (a multiple of 6), where each line is a whole number of periods.
+        let parts = [
+            (1.0, c64::new(1.0, 0.2), c64::new(0.1, 0.0)),
+            (0.5, c64::new(0.0, 0.4), c64::new(0.0, 0.0)),
+            (1.0 / 3.0, c64::new(0.2, 0.0), c64::new(0.0, 0.1)),
+        ];
+        let (y, z) = orbit(&parts, 32, 29, 0.7);
+        let s = Signatures::compute(&y, &z, 32, 0.7, None).unwrap();
+        assert_eq!(s.harmonic_revs, 24);
+        for (o, rp, rm) in parts {
+            let h = s
+                .harmonics
+                .iter()
+                .find(|h| (h.order - o).abs() < 1e-12)
+                .unwrap();
+            // Measured ≤ 1.1e-15.
+            assert!((h.forward - rp.norm()).abs() < 4e-15, "{h:?}");
+            assert!((h.backward - rm.norm()).abs() < 4e-15, "{h:?}");
+        }
+        assert_eq!(harmonic_revs(29, Some(4)), 24);
+        assert_eq!(harmonic_revs(29, Some(5)), 25);
+        assert_eq!(harmonic_revs(5, None), 4);
     }
 }

@@ -6,7 +6,9 @@ use super::args::AnalyzeArgs;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::analysis::measured::{analyse_measured, MeasuredAnalysis};
-use crate::analysis::resample::{data_samples_per_rev, keyphasor_marks, ShaftAngle};
+use crate::analysis::resample::{
+    data_samples_per_rev, keyphasor_marks, regularise_marks, ShaftAngle, MARK_FIT_TOLERANCE,
+};
 use crate::io::signals::{read_signal_columns, ColumnRef};
 use crate::plot::{self, OrbitData, OrbitPlot, PoincarePanel, PoincarePlot};
 use serde_json::{json, Value};
@@ -25,6 +27,8 @@ struct Input {
     z: Vec<f64>,
     angle: ShaftAngle,
     names: Vec<String>,
+    /// Warnings of the reading.
+    notes: Vec<String>,
 }
 
 fn read_input(a: &AnalyzeArgs) -> CliResult<Input> {
@@ -51,6 +55,7 @@ fn read_input(a: &AnalyzeArgs) -> CliResult<Input> {
         "um" => 1e-6,
         _ => 1.0,
     };
+    let mut notes = Vec::new();
     let t: Vec<f64> = data.columns[0].iter().map(|v| v * t_scale).collect();
     let y: Vec<f64> = data.columns[1].iter().map(|v| v * x_scale).collect();
     let z: Vec<f64> = data.columns[2].iter().map(|v| v * x_scale).collect();
@@ -66,7 +71,18 @@ fn read_input(a: &AnalyzeArgs) -> CliResult<Input> {
         (None, Some(k)) => {
             let marks = keyphasor_marks(&t, k)
                 .map_err(|e| CliError::usage(format!("{file}, column `{}`: {e}", data.names[3])))?;
-            ShaftAngle::Keyphasor { marks }
+            match regularise_marks(&marks) {
+                Some(m) => ShaftAngle::Keyphasor { marks: m },
+                None => {
+                    notes.push(format!(
+                        "keyphasor marks used as found (the speed does not follow a quadratic in \
+                         the revolution count within {} % of a revolution): each carries up to \
+                         half a sample step of jitter",
+                        MARK_FIT_TOLERANCE * 100.0
+                    ));
+                    ShaftAngle::Keyphasor { marks }
+                }
+            }
         }
         (None, None) => return Err(CliError::usage("give --rpm RPM or --keyphasor COL")),
     };
@@ -76,6 +92,7 @@ fn read_input(a: &AnalyzeArgs) -> CliResult<Input> {
         z,
         angle,
         names: data.names,
+        notes,
     })
 }
 
@@ -111,7 +128,8 @@ pub fn analyze(a: AnalyzeArgs) -> CliResult<()> {
         c.message = format!("{file}: {}", c.message);
         c
     })?;
-    let mut warnings = m.warnings.clone();
+    let mut warnings = input.notes.clone();
+    warnings.extend(m.warnings.iter().cloned());
     if (spr as f64) < 0.9 * data_spr {
         warnings.push(format!(
             "resampled at {spr} samples per revolution below the file's {data_spr:.1}: content \
