@@ -344,7 +344,7 @@ fn simulate_then_analyze(name: &str, extra: &[&str]) -> (serde_json::Value, serd
                 "--speed",
                 "1680",
                 "--revs",
-                "40",
+                "36",
                 "--transient",
                 "300",
                 "--no-lyapunov",
@@ -373,8 +373,9 @@ fn simulate_then_analyze(name: &str, extra: &[&str]) -> (serde_json::Value, serd
 }
 
 /// The seed rig at 1680 r/min (λ = 4, condition 1): P1 from rest and P2 from the linear
-/// steady state (docs/reproduction.md, "Coexisting attractors"). Analysing the 40 recorded
-/// revolutions that `simulate --out` writes gives the run's verdict and signatures.
+/// steady state (docs/reproduction.md, "Coexisting attractors"). Analysing the recorded
+/// revolutions that `simulate --out` writes (timeseries_tail.csv: the last 40, here all 36,
+/// a multiple of 12 so that `analyze` keeps them all) gives the run's verdict and signatures.
 #[test]
 fn the_csv_of_a_simulate_run_gives_the_runs_verdict_and_signatures() {
     for (name, extra, verdict) in [

@@ -1,6 +1,8 @@
 //! The analyses of a run applied to a measured record (two probe signals from a machine or
-//! another code): resampling at equal shaft angles ([`super::resample`]), once-per-revolution
-//! Poincaré section, amplitude and full spectra, signatures and the verdict.
+//! another code): resampling at equal shaft angles ([`super::resample`]), trimming to the last
+//! [`whole_period_revs`] revolutions (so that the lines of P1–P4, P6 motions fall on bins),
+//! once-per-revolution Poincaré section, amplitude and full spectra, signatures and the
+//! verdict.
 //!
 //! What a measured signal cannot give: the largest Lyapunov exponent and the Floquet
 //! multipliers need the equations of motion (tangent dynamics, monodromy matrix), so the
@@ -9,7 +11,7 @@
 //! (it needs a positive exponent), quasi-periodic only with a closed curve *and* a regular
 //! 0–1 test (≥ 1000 revolutions). Each such limit is a warning of the result.
 
-use super::resample::{resample, AngleRecord, ShaftAngle};
+use super::resample::{resample, whole_period_revs, AngleRecord, ShaftAngle};
 use super::signatures::{FullSpectrum, Signatures};
 use super::spectrum::{amplitude_spectrum, Spectrum, Window, DEFAULT_PEAK_THRESHOLD};
 use super::verdict::{classify, Classification, Evidence, SpectralEvidence};
@@ -56,7 +58,8 @@ pub fn analyse_measured(
     angle: &ShaftAngle,
     samples_per_rev: usize,
 ) -> Result<MeasuredAnalysis> {
-    let record = resample(t, &[y, z], angle, samples_per_rev)?;
+    let mut record = resample(t, &[y, z], angle, samples_per_rev)?;
+    record.keep_last(whole_period_revs(record.n_revs));
     let mut warnings = vec![
         "no Lyapunov exponent and no Floquet check for a measured signal (they need the \
          equations of motion): a period rests on the Poincaré recurrence alone and chaos is \

@@ -53,6 +53,40 @@ pub struct AngleRecord {
     pub rev_speed_rpm: Vec<f64>,
 }
 
+impl AngleRecord {
+    /// Keep the last `revs` revolutions (all if `revs ≥ n_revs`).
+    pub fn keep_last(&mut self, revs: usize) {
+        if revs >= self.n_revs {
+            return;
+        }
+        let drop = self.n_revs - revs;
+        let cut = drop * self.samples_per_rev;
+        self.t.drain(..cut);
+        for s in &mut self.signals {
+            s.drain(..cut);
+        }
+        self.rev_speed_rpm.drain(..drop);
+        self.phi0 += 2.0 * PI * drop as f64;
+        self.n_revs = revs;
+        self.speed_rpm = self.rev_speed_rpm.len() as f64
+            / self.rev_speed_rpm.iter().map(|s| 1.0 / s).sum::<f64>();
+    }
+}
+
+/// Revolutions of a record of `n_revs` that the analyses use: the largest multiple of 12
+/// (records of at least 36 revolutions), 6 (at least 12) or 2, so that the lines of P1, P2,
+/// P3, P4, P6 (P12) motions fall on spectrum bins ([`super::spectrum`]).
+pub fn whole_period_revs(n_revs: usize) -> usize {
+    let m = if n_revs >= 36 {
+        12
+    } else if n_revs >= 12 {
+        6
+    } else {
+        2
+    };
+    (n_revs / m * m).max(1)
+}
+
 /// Rising crossings of the level halfway between the minimum and maximum of `pulse` (a
 /// once-per-revolution pulse train), each located by linear interpolation between the two
 /// samples around it.

@@ -152,7 +152,16 @@ impl Figure for FullSpectrumPlot {
         let px_per_x = pw as f64 / span;
         let px_per_y = ph as f64 / a_hi;
         let mut boxes: Vec<(f64, f64, f64, f64)> = Vec::new();
-        for i in find_peaks(&ox, &oy, 10, 0.03) {
+        // The orders of the signature tables first (1X, 1X/2, 2X, 1X/3, 3X), then by height.
+        let key = |o: f64| {
+            [1.0, 0.5, 2.0, 1.0 / 3.0, 3.0]
+                .iter()
+                .position(|k| (o.abs() - k).abs() < 1e-9)
+                .unwrap_or(usize::MAX)
+        };
+        let mut peaks = find_peaks(&ox, &oy, 12, 0.03);
+        peaks.sort_by_key(|&i| key(ox[i]));
+        for i in peaks {
             let t = signed_label(ox[i]);
             let w = text_width(&t, s.annotation) as f64 + 6.0;
             let cx = (ox[i] + o_hi) * px_per_x;
