@@ -482,6 +482,22 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     })
 }
 
+impl RunResult {
+    /// The diagnostic signatures of the recorded motion of the node
+    /// ([`analysis::signatures`]): the first sample is at shaft angle `Ω t₀` (φ = 0 is the
+    /// phase of the unbalance forcing), the loops are counted over the verdict's period.
+    pub fn signatures(&self) -> Result<analysis::signatures::Signatures> {
+        let omega = self.speed_rpm * std::f64::consts::PI / 30.0;
+        analysis::signatures::Signatures::compute(
+            &self.y,
+            &self.z,
+            self.samples_per_rev,
+            omega * self.t.first().copied().unwrap_or(0.0),
+            self.classification.verdict.period(),
+        )
+    }
+}
+
 /// The report of a Lyapunov estimate; the uncertainty is the standard error of the means of 10
 /// blocks of the per-revolution finite-time exponents.
 fn lyapunov_report(l: &solve::Lyapunov, spec: &RunSpec) -> Result<LyapunovReport> {

@@ -48,6 +48,9 @@ pub struct SweepPoint {
     /// The model that ran (full or reduced, with its certificate).
     #[serde(default)]
     pub model: Option<crate::solve::reduce::ModelInfo>,
+    /// The run's signatures (`simulate --json`'s `"signatures"`).
+    #[serde(default)]
+    pub signatures: Option<serde_json::Value>,
 }
 
 /// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
@@ -83,6 +86,7 @@ pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
             .collect(),
         warnings: r.warnings.clone(),
         model: Some(r.model.clone()),
+        signatures: Some(super::simulate::signatures_json(r)),
     }
 }
 
