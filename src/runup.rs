@@ -1,5 +1,6 @@
 //! A run-up or coast-down of a model at a prescribed speed ramp: model → nonlinear system with
-//! Ω(t) → implicit integration → order tracking (1X Bode, polar) and resonance peaks.
+//! Ω(t) → implicit integration → order tracking (1X Bode, polar, and any further orders asked
+//! for) and resonance peaks.
 //!
 //! The equations are those of [`crate::solve::implicit::NonlinearSystem`] built from the model:
 //! the fixed damping (Rayleigh, bearings, linear supports), `Ω(t)·G`, unbalance with its
@@ -26,6 +27,18 @@ pub struct RunupSpec {
     /// Output samples per revolution at the largest speed (default 64).
     pub samples_per_rev: usize,
     pub implicit: ImplicitOptions,
+    /// Further orders tracked besides 1X (e.g. `[2.0, 3.0]` for a crack's 2X and 3X
+    /// resonances at 1/2 and 1/3 of a critical speed); default none.
+    pub orders: Vec<f64>,
+}
+
+/// One further tracked order of a run-up: its Bode data in y and z and the peaks of the larger.
+#[derive(Debug, Clone)]
+pub struct OrderTrack {
+    pub order: f64,
+    pub y: Tracked,
+    pub z: Tracked,
+    pub peaks: Vec<BodePeak>,
 }
 
 /// The outcome of a run-up.
@@ -40,6 +53,8 @@ pub struct RunupResult {
     pub bode_y: Tracked,
     pub bode_z: Tracked,
     pub peaks: Vec<BodePeak>,
+    /// The further orders of [`RunupSpec::orders`], in that order.
+    pub orders: Vec<OrderTrack>,
     pub dt: f64,
     pub profile: SpeedProfile,
     pub stats: StepperStats,
@@ -100,6 +115,7 @@ pub fn run_runup(
         bode_y: Tracked::default(),
         bode_z: Tracked::default(),
         peaks: vec![],
+        orders: vec![],
         dt,
         profile: profile.clone(),
         stats: StepperStats::default(),
@@ -128,19 +144,33 @@ pub fn run_runup(
         }
     }
     r.stats = st.stats();
-    let nrev = 32;
-    r.bode_y = track_order(&profile, 0.0, dt, &r.y, &r.vy, 1.0, nrev)?;
-    r.bode_z = track_order(&profile, 0.0, dt, &r.z, &r.vz, 1.0, nrev)?;
-    // Peaks of the larger of the two 1X amplitudes, within ±1 % of the speed span.
-    let amp: Vec<f64> = r
-        .bode_y
+    let one = track(&profile, &r, 1.0)?;
+    (r.bode_y, r.bode_z, r.peaks) = (one.y, one.z, one.peaks);
+    for &o in &spec.orders {
+        if !(o.is_finite() && o > 0.0) {
+            return Err(Error::input(format!(
+                "tracked order {o}: orders must be positive"
+            )));
+        }
+        r.orders.push(track(&profile, &r, o)?);
+    }
+    r.wall_s = start.elapsed().as_secs_f64();
+    Ok(r)
+}
+
+/// Track `order` in y and z (32 angles per revolution, enough for orders below 16) and find
+/// the peaks of the larger of the two amplitudes, within ±1 % of the speed span.
+fn track(profile: &SpeedProfile, r: &RunupResult, order: f64) -> Result<OrderTrack> {
+    let nrev = 32.max((4.0 * order).ceil() as usize);
+    let y = track_order(profile, 0.0, r.dt, &r.y, &r.vy, order, nrev)?;
+    let z = track_order(profile, 0.0, r.dt, &r.z, &r.vz, order, nrev)?;
+    let amp: Vec<f64> = y
         .amplitude
         .iter()
-        .zip(&r.bode_z.amplitude)
+        .zip(&z.amplitude)
         .map(|(a, b)| a.max(*b))
         .collect();
     let window = (amp.len() / 100).max(2);
-    r.peaks = bode_peaks(&r.bode_y.speed_rpm, &amp, window);
-    r.wall_s = start.elapsed().as_secs_f64();
-    Ok(r)
+    let peaks = bode_peaks(&y.speed_rpm, &amp, window);
+    Ok(OrderTrack { order, y, z, peaks })
 }

@@ -28,6 +28,7 @@ fn slow_runup_bode_equals_the_unbalance_response() {
             atol: 1e-9,
             h_max: None,
         },
+        orders: vec![],
     };
     let r = run_runup(&model, &spec, |_| {}).unwrap();
     let (dy, dz) = (model.dof(node, NodeDof::Y), model.dof(node, NodeDof::Z));

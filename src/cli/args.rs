@@ -95,6 +95,10 @@ pub struct RunupArgs {
     /// Speeds (r/min) at which orbits are drawn; default: the peaks.
     #[arg(long = "orbit-at", value_name = "RPM", value_delimiter = ',')]
     pub orbit_at: Vec<f64>,
+    /// Further orders to track besides 1X (e.g. `2,3`: a crack's 2X and 3X at 1/2 and 1/3 of
+    /// a critical speed); reported under "orders" in the JSON and drawn in orders.png.
+    #[arg(long, value_name = "ORDER", value_delimiter = ',')]
+    pub orders: Vec<f64>,
 }
 
 #[derive(Args, Debug)]

@@ -45,6 +45,15 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize) -> CliResult<RunupSpec> {
             a.rtol, a.atol
         )));
     }
+    if let Some(o) = a
+        .orders
+        .iter()
+        .find(|o| !(o.is_finite() && **o > 0.0 && **o < 16.0))
+    {
+        return Err(CliError::usage(format!(
+            "--orders: {o} is not an order in (0, 16)"
+        )));
+    }
     if a.samples_per_rev < 8 {
         return Err(CliError::usage("--samples-per-rev: at least 8"));
     }
@@ -59,6 +68,7 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize) -> CliResult<RunupSpec> {
             atol: a.atol,
             h_max: None,
         },
+        orders: a.orders.clone(),
     })
 }
 
@@ -71,6 +81,25 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
         .map(|p| {
             json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
                         "half_power_rpm": p.half_power_rpm})
+        })
+        .collect();
+    let peak_json = |p: &crate::analysis::order_tracking::BodePeak| {
+        json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
+               "half_power_rpm": p.half_power_rpm})
+    };
+    let orders: Vec<Value> = r
+        .orders
+        .iter()
+        .map(|o| {
+            json!({
+                "order": o.order,
+                "speed_rpm": o.y.speed_rpm,
+                "amplitude_y": o.y.amplitude,
+                "phase_y_deg": o.y.phase_deg,
+                "amplitude_z": o.z.amplitude,
+                "phase_z_deg": o.z.phase_deg,
+                "peaks": o.peaks.iter().map(peak_json).collect::<Vec<_>>(),
+            })
         })
         .collect();
     json!({
@@ -86,6 +115,7 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
             "phase_z_deg": r.bode_z.phase_deg,
         },
         "peaks": peaks,
+        "orders": orders,
         "method": "implicit",
         "steps": r.stats.steps,
         "rejected_steps": r.stats.rejected,
@@ -133,6 +163,16 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
                 p.amplitude * 1e6,
                 p.af.map_or("-".into(), |x| format!("{x:.2}"))
             );
+        }
+        for o in &r.orders {
+            for p in &o.peaks {
+                println!(
+                    "  peak at {:.0} r/min: {}X {:.3} um",
+                    p.speed_rpm,
+                    o.order,
+                    p.amplitude * 1e6
+                );
+            }
         }
     }
     Ok(())
@@ -225,6 +265,23 @@ fn write_figures(
         ],
     ));
     plot::line_plot(&out.path("bode"), &bode)?;
+    if !r.orders.is_empty() {
+        let mut series = vec![Series::new("1X", b.speed_rpm.clone(), um(&b.amplitude))];
+        for o in &r.orders {
+            series.push(Series::new(
+                format!("{}X", o.order),
+                o.y.speed_rpm.clone(),
+                um(&o.y.amplitude),
+            ));
+        }
+        let plot = LinePlot::new(
+            format!("Tracked orders of y at node {}", spec.node),
+            "speed (r/min)",
+            "amplitude (µm, 0-peak)",
+            series,
+        );
+        plot::line_plot(&out.path("orders"), &plot)?;
+    }
     let polar = OrbitPlot::new(
         format!(
             "Polar plot of the 1X vector of y at node {}: horizontal Re, vertical Im",
@@ -285,6 +342,12 @@ fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()>
         FigureRef::new("bode", "Bode plot: 1X amplitude and phase vs speed"),
         FigureRef::new("polar", "Polar (Nyquist) plot of the 1X vector of y"),
     ];
+    if out.path("orders.png").exists() {
+        figures.push(FigureRef::new(
+            "orders",
+            "Amplitudes of the tracked orders of y vs speed",
+        ));
+    }
     if out.path("orbits.png").exists() {
         figures.push(FigureRef::new("orbits", "Orbits over one revolution"));
     }

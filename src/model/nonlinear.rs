@@ -4,8 +4,11 @@
 use std::sync::Arc;
 
 use super::case::Case;
+use super::element::{plane_matrices, BeamSection};
 use super::{Model, NodeDof};
 use crate::error::{Error, Result};
+use crate::fault::crack::{compliance, CrackElement, CrackSpec};
+use crate::fault::misalignment::{MisalignmentElement, MisalignmentKind, MisalignmentSpec};
 use crate::fault::{FaultSpec, ForceElement, SwitchingElement};
 use crate::solve::implicit::{NonlinearSystem, UnbalanceLoad};
 use crate::solve::speed::SpeedProfile;
@@ -16,7 +19,7 @@ pub(crate) fn build_faults(case: &Case, model: &Model) -> Result<Vec<Arc<dyn For
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            build_fault(f, model).map_err(|e| match e {
+            build_fault(f, case, model).map_err(|e| match e {
                 Error::Input(m) => Error::input(format!("fault[{i}] ({}): {m}", f.type_name())),
                 other => other,
             })
@@ -24,12 +27,103 @@ pub(crate) fn build_faults(case: &Case, model: &Model) -> Result<Vec<Arc<dyn For
         .collect()
 }
 
-fn build_fault(spec: &FaultSpec, model: &Model) -> Result<Arc<dyn ForceElement>> {
-    let _ = model;
+fn build_fault(spec: &FaultSpec, case: &Case, model: &Model) -> Result<Arc<dyn ForceElement>> {
+    match spec {
+        FaultSpec::Crack(c) => Ok(Arc::new(build_crack(c, case, model)?)),
+        FaultSpec::Misalignment(m) => Ok(Arc::new(build_misalignment(m, model)?)),
+        other => Err(Error::input(format!(
+            "faults of type \"{}\" are not built by this version",
+            other.type_name()
+        ))),
+    }
+}
+
+/// The section of 1-based shaft element `element` of `case` (the same rows as the assembly).
+fn shaft_section(case: &Case, element: usize) -> Result<BeamSection> {
+    let mut first = 1;
+    for row in &case.shaft {
+        if element < first + row.n {
+            let mat = case
+                .material
+                .iter()
+                .find(|m| m.name == row.material)
+                .ok_or_else(|| Error::input(format!("unknown material \"{}\"", row.material)))?;
+            return Ok(BeamSection {
+                length: row.length,
+                od: row.od,
+                id: row.id,
+                e: mat.e,
+                g: mat.g.unwrap_or(mat.e / (2.0 * (1.0 + mat.nu))),
+                rho: mat.rho,
+                nu: mat.nu,
+                shear: row.shear,
+                rotary_inertia: row.rotary_inertia,
+                gyroscopic: row.gyroscopic,
+            });
+        }
+        first += row.n;
+    }
     Err(Error::input(format!(
-        "faults of type \"{}\" are not built by this version",
-        spec.type_name()
+        "element {element} is out of range 1..={}",
+        first - 1
     )))
+}
+
+/// A crack: the element's plane bending stiffness `k₄` (src/model/element.rs), the loss
+/// ratios (given, or from the depth by the strip method on the element's own section), and
+/// the crack angle relative to the first unbalance.
+fn build_crack(c: &CrackSpec, case: &Case, model: &Model) -> Result<CrackElement> {
+    let sec = shaft_section(case, c.element)?;
+    let losses = match (c.depth, c.dk_xi, c.dk_eta) {
+        (Some(d), None, None) => {
+            if sec.id > 0.0 {
+                return Err(Error::input(format!(
+                    "`depth` needs a solid section (the strip-method compliance), but element \
+                     {} is hollow (id = {} m); give `dk_xi` and `dk_eta`",
+                    c.element, sec.id
+                )));
+            }
+            compliance::loss_ratios(d, sec.od, sec.length, sec.nu)
+        }
+        (None, Some(x), Some(e)) => (x, e),
+        _ => {
+            return Err(Error::input(
+                "give the crack by `depth` or by both `dk_xi` and `dk_eta`",
+            ))
+        }
+    };
+    let beta = model.unbalances.first().map_or(0.0, |u| u.phase);
+    Ok(CrackElement::new(
+        format!("crack on element {}", c.element),
+        4 * (c.element - 1),
+        plane_matrices(&sec).k,
+        losses,
+        c.law,
+        c.breathing,
+        beta + c.angle_deg.to_radians(),
+    ))
+}
+
+/// A misaligned coupling at its node (angular stiffness 0 for a parallel misalignment).
+fn build_misalignment(m: &MisalignmentSpec, model: &Model) -> Result<MisalignmentElement> {
+    if m.node == 0 || m.node > model.n_nodes() {
+        return Err(Error::input(format!(
+            "node {} is out of range 1..={}",
+            m.node,
+            model.n_nodes()
+        )));
+    }
+    let (offset, tilt) = match m.kind {
+        MisalignmentKind::Parallel => (m.offset, 0.0),
+        MisalignmentKind::Angular => (0.0, m.angle_deg.to_radians()),
+        MisalignmentKind::Combined => (m.offset, m.angle_deg.to_radians()),
+    };
+    Ok(MisalignmentElement::new(
+        format!("misaligned coupling at node {}", m.node),
+        model.dof(m.node, NodeDof::Y),
+        (m.coupling_stiffness, m.angular_stiffness.unwrap_or(0.0)),
+        (offset, tilt, m.direction_deg.to_radians()),
+    ))
 }
 
 impl Model {

@@ -1,6 +1,13 @@
-//! A breathing transverse crack on one shaft element (`[[fault]] type = "crack"`).
+//! A breathing transverse crack on one shaft element (`[[fault]] type = "crack"`): the entry
+//! ([`CrackSpec`]), the depth → loss ratios of the strip method ([`compliance`]) and the force
+//! element ([`CrackElement`]). Theory: docs/theory.md, "Breathing crack".
 
 use serde::{Deserialize, Serialize};
+
+pub mod compliance;
+mod element;
+
+pub use element::CrackElement;
 
 use super::spec::{in_range, Problems};
 use crate::model::overrides::KeyPath;
@@ -17,6 +24,19 @@ pub enum BreathingLaw {
     Mayes,
 }
 
+/// What decides how far the crack is open.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Breathing {
+    /// From the response: open while the crack mouth is in tension, judged from the mean
+    /// curvature of the cracked element in the crack frame ([`CrackElement`]).
+    #[default]
+    Response,
+    /// From the rotor angle alone: open while the crack mouth faces down (a weight-dominated
+    /// sag, the classic assumption).
+    Angle,
+}
+
 /// `[[fault]] type = "crack"`.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -30,6 +50,9 @@ pub struct CrackSpec {
     pub dk_eta: Option<f64>,
     #[serde(default)]
     pub law: BreathingLaw,
+    /// Opening judged from the response (default) or from the angle.
+    #[serde(default)]
+    pub breathing: Breathing,
     /// Crack edge relative to the first unbalance (degrees).
     #[serde(default)]
     pub angle_deg: f64,
@@ -43,12 +66,13 @@ pub static SCHEMA: &[Field] = &[
     Field::opt("dk_xi", Kind::Number),
     Field::opt("dk_eta", Kind::Number),
     Field::opt("law", Kind::Choice(&["gasch", "mayes"])),
+    Field::opt("breathing", Kind::Choice(&["response", "angle"])),
     Field::opt("angle_deg", Kind::Number),
 ];
 
 impl CrackSpec {
     /// Ranges of the entry at `p`: the element exists, and the crack is given either by
-    /// `depth` in (0, 1) or by both loss ratios in [0, 1).
+    /// `depth` in (0, [`compliance::MAX_DEPTH`]] or by both loss ratios in [0, 1).
     pub fn check(&self, p: &KeyPath, elements: Option<usize>) -> Problems {
         let mut out = Vec::new();
         in_range(
@@ -60,8 +84,15 @@ impl CrackSpec {
         );
         match (self.depth, self.dk_xi, self.dk_eta) {
             (Some(d), None, None) => {
-                if !(d > 0.0 && d < 1.0) {
-                    out.push((p.key("depth"), format!("must be in (0, 1) (a/D), got {d}")));
+                if !(d > 0.0 && d <= compliance::MAX_DEPTH) {
+                    out.push((
+                        p.key("depth"),
+                        format!(
+                            "must be in (0, {}] (a/D, the range of the strip-method compliance), \
+                             got {d}; give `dk_xi` and `dk_eta` for a deeper crack",
+                            compliance::MAX_DEPTH
+                        ),
+                    ));
                 }
             }
             (None, Some(x), Some(e)) => {
