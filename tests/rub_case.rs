@@ -90,6 +90,7 @@ fn a_run_up_through_the_critical_is_held_by_the_stator() {
         node: 3,
         samples_per_rev: 32,
         implicit: ImplicitOptions::default(),
+        orders: vec![],
     };
     let peak = |m: &Model| {
         let r = run_runup(m, &spec, |_| {}).unwrap();
