@@ -201,7 +201,9 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
                 // Start from the linear state of the piecewise system (the faults' forces are
                 // not in it); the transient settles the rest.
                 let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
-                let x0 = solve::initial_state(&sys, &spec.initial).map_err(at)?;
+                let x0 = model
+                    .fault_initial_state(omega, &spec.initial)
+                    .map_err(at)?;
                 let (tr, _) =
                     solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
                 (tr, None)

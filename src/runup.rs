@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::implicit::{ImplicitStepper, StepperStats};
 use crate::solve::speed::{SpeedProfile, RPM};
-use crate::solve::{initial_state, ImplicitOptions, Initial, StepEvent, StepOptions};
+use crate::solve::{ImplicitOptions, Initial, StepEvent, StepOptions};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -76,7 +76,7 @@ pub fn run_runup(
     let profile = SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?;
     let sys = model.nonlinear_system(profile.clone());
     // Start: the linear steady state at the start speed.
-    let x0 = initial_state(&model.system(a * RPM), &Initial::LinearSteadyState)?;
+    let x0 = model.fault_initial_state(a * RPM, &Initial::LinearSteadyState)?;
     let spr = spec.samples_per_rev.max(8);
     let dt = 2.0 * std::f64::consts::PI / (a.max(b) * RPM) / spr as f64;
     let step = StepOptions {

@@ -44,6 +44,9 @@ pub enum Command {
     /// Run-up or coast-down at a constant rate: 1X Bode and polar plots by order tracking,
     /// orbits, resonance peaks with API 617 amplification factors.
     Runup(RunupArgs),
+    /// Static equilibrium with gravity and the nonlinear bearings at a speed: eccentricity
+    /// ratio, attitude angle, load and linearised coefficients of each bearing.
+    Equilibrium(EquilibriumArgs),
     /// Update case values (bounded least squares) to match measured critical speeds, modal
     /// frequencies and damping, or unbalance-response peaks.
     Fit(FitArgs),
@@ -232,6 +235,15 @@ pub struct CaseArgs {
     /// Linear regime of looseness supports: `contact` (k_b, c_b) or `bolts` (k_b1, c_b1).
     #[arg(long, default_value = "contact", value_parser = ["contact", "bolts"])]
     pub regime: String,
+}
+
+#[derive(Args, Debug)]
+pub struct EquilibriumArgs {
+    #[command(flatten)]
+    pub common: CaseArgs,
+    /// Spin speed (r/min); default: the case's `speed_rpm`.
+    #[arg(long, value_name = "RPM")]
+    pub speed: Option<f64>,
 }
 
 #[derive(Args, Debug)]

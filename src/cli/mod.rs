@@ -4,6 +4,7 @@
 
 pub mod args;
 mod continuation;
+mod equilibrium;
 mod figures;
 mod fit;
 pub mod linear_cmds;
@@ -101,6 +102,7 @@ pub fn main() -> ExitCode {
         Command::ExportRoss(a) => ross::export_ross(a),
         Command::Runup(a) => runup::runup(a),
         Command::Fit(a) => fit::fit(a),
+        Command::Equilibrium(a) => equilibrium::equilibrium(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

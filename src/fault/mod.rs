@@ -4,16 +4,23 @@
 //! fault is a new file here and an arm in [`crate::model::Model`]'s fault builder, not a new
 //! solver.
 
+pub mod bearing_clearance;
+pub mod bearing_short;
 pub mod crack;
+mod dual;
 mod force;
+pub mod journal;
 mod law;
 mod looseness;
 pub mod misalignment;
 pub mod rub;
 mod spec;
 
+pub use bearing_clearance::ClearanceBearing;
+pub use bearing_short::ShortBearing;
 pub use force::{ForceElement, ForceInput, ForceOutput};
 pub use looseness::SwitchingElement;
-pub use spec::{FaultSpec, FAULT_SCHEMA};
+pub(crate) use spec::{non_negative, positive};
+pub use spec::{FaultSpec, Problems, FAULT_SCHEMA};
 
 pub use law::{Functional, Looseness, LoosenessModel, Regime, SwitchingLaw};

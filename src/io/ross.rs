@@ -500,6 +500,15 @@ pub fn export(case: &Case, model: &Model) -> Result<Export> {
         );
     }
     for (k, b) in case.bearing.iter().enumerate() {
+        let Some(b_lin) = b.linear() else {
+            return Err(crate::error::Error::input(format!(
+                "bearing {k} at node {}: model \"{}\" is nonlinear and has no ROSS bearing \
+                 element; linearise it first (`rotorfault equilibrium CASE --json` gives its \
+                 coefficients at a speed)",
+                b.node,
+                b.model_name()
+            )));
+        };
         if b.to != "ground" {
             w.push(format!(
                 "bearing {k} at node {}: on pedestal {:?}, written to ground",
@@ -509,10 +518,10 @@ pub fn export(case: &Case, model: &Model) -> Result<Export> {
         let mut c: BTreeMap<String, f64> = BTreeMap::new();
         for (ross, ours) in MAP {
             let (kv, cv) = match ours {
-                "yy" => (b.kyy, b.cyy),
-                "zz" => (b.kzz, b.czz),
-                "yz" => (b.kyz, b.cyz),
-                _ => (b.kzy, b.czy),
+                "yy" => (b_lin.kyy, b_lin.cyy),
+                "zz" => (b_lin.kzz, b_lin.czz),
+                "yz" => (b_lin.kyz, b_lin.cyz),
+                _ => (b_lin.kzy, b_lin.czy),
             };
             c.insert(format!("k{ross}"), kv);
             c.insert(format!("c{ross}"), cv);

@@ -158,7 +158,7 @@ pub struct ModalBasis<'a> {
 impl<'a> ModalBasis<'a> {
     /// The full basis of `model` with its supports in regime `sup`.
     pub fn new(model: &'a Model, sup: LinearSupport) -> Result<Self> {
-        let (c, k) = model.linear_matrices(0.0, sup);
+        let (c, k) = model.try_linear_matrices(0.0, sup)?;
         Ok(ModalBasis {
             model,
             sup,
@@ -206,9 +206,9 @@ impl<'a> ModalBasis<'a> {
     /// Damped modes at spin `omega` (rad/s) covering `extent`, sorted by frequency. The
     /// truncated coordinates are used when their result is certified, the full ones otherwise.
     pub fn modal(&self, omega: f64, extent: Extent) -> Result<Modal> {
-        if !self.model.bearing_tables.is_empty() {
+        if self.model.has_speed_dependent_bearings() {
             // Speed-dependent bearings: the full coordinates of the matrices at this speed.
-            let (d, k) = self.model.linear_matrices(omega, self.sup);
+            let (d, k) = self.model.try_linear_matrices(omega, self.sup)?;
             let c = &d - omega * &self.model.g;
             let at = full_coords(self.model, &c, &k)?;
             return Ok(solve(self.model, &at, omega, extent, false)?

@@ -15,7 +15,7 @@ const RPM: f64 = std::f64::consts::PI / 30.0;
 
 /// Complex response of every DOF at spin `omega` (rad/s).
 pub fn response_at(model: &Model, omega: f64, sup: LinearSupport) -> Result<Vec<c64>> {
-    let (d, k) = model.linear_matrices(omega, sup);
+    let (d, k) = model.try_linear_matrices(omega, sup)?;
     let n = model.ndof;
     let a = Mat::<c64>::from_fn(n, n, |i, j| {
         c64::new(

@@ -12,9 +12,11 @@
 //! matrices only (so it does not switch with the looseness state), bearings `C_b, K_b`, and the
 //! pedestal supports `K_sup` (linear, or a switching law handed to the solver).
 
+use super::bearing::BearingModel;
 use super::bearing_table::BearingTable;
 use super::case::{Case, Direction, LoosenessForm, SupportLawKind};
 use super::element::{shaft_element, BeamSection, DiscProps};
+use super::nonlinear_bearing::{nonlinear_bearing, NonlinearBearing};
 use crate::error::{Error, Result};
 use crate::fault::{Functional, Looseness, LoosenessModel};
 use crate::solve::PiecewiseSystem;
@@ -107,8 +109,11 @@ pub struct Model {
     pub rayleigh: Rayleigh,
     /// Speed-dependent bearings (`[[bearing_table]]`), evaluated at each analysis' speed.
     pub bearing_tables: Vec<BearingTable>,
-    /// The `[[fault]]` entries as force elements (not in the linear matrices; the implicit
-    /// integrator runs them, [`Model::nonlinear_system`]).
+    /// The nonlinear `[[bearing]]` entries (short oil film, clearance), in file order; their
+    /// elements are also the first entries of [`Model::faults`].
+    pub nonlinear_bearings: Vec<NonlinearBearing>,
+    /// The nonlinear bearings' and the `[[fault]]` entries' force elements (not in the linear
+    /// matrices; the implicit integrator runs them, [`Model::nonlinear_system`]).
     pub faults: Vec<std::sync::Arc<dyn crate::fault::ForceElement>>,
     m_rotor: Mat<f64>,
     k_shaft: Mat<f64>,
@@ -150,7 +155,8 @@ impl Model {
         rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>,
     ) -> Result<Model> {
         let mut model = assemble(case)?;
-        model.faults = super::nonlinear::build_faults(case, &model)?;
+        let faults = super::nonlinear::build_faults(case, &model)?;
+        model.faults.extend(faults);
         model.rayleigh = rayleigh(&model)?;
         model.c_rayleigh = rayleigh_matrix(&model, model.rayleigh.alpha, model.rayleigh.beta);
         Ok(model)
@@ -162,13 +168,30 @@ impl Model {
     }
 
     /// Damping and stiffness of the linearised model at spin `omega` (rad/s), supports in the
-    /// chosen regime: `(D, K) = (C1 + C_b + C_sup + Ω G, K + K_sup)`.
+    /// chosen regime: `(D, K) = (C1 + C_b + C_sup + Ω G, K + K_sup)`, nonlinear bearings by
+    /// their linear coefficients at `omega` ([`crate::model::nonlinear_bearing`]).
+    ///
+    /// # Panics
+    /// When a short bearing's static equilibrium at `omega` fails; use
+    /// [`Model::try_linear_matrices`] for models with short bearings.
     pub fn linear_matrices(&self, omega: f64, sup: LinearSupport) -> (Mat<f64>, Mat<f64>) {
+        self.try_linear_matrices(omega, sup)
+            .unwrap_or_else(|e| panic!("linear matrices at {omega} rad/s: {e}"))
+    }
+
+    /// [`Model::linear_matrices`], failing when a short bearing's static equilibrium at
+    /// `omega` cannot be found.
+    pub fn try_linear_matrices(
+        &self,
+        omega: f64,
+        sup: LinearSupport,
+    ) -> Result<(Mat<f64>, Mat<f64>)> {
         let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;
         let mut k = self.k.clone();
         for t in &self.bearing_tables {
             t.add_to(omega, &mut k, &mut d);
         }
+        self.add_nonlinear_bearings(omega, &mut d, &mut k)?;
         for p in &self.pedestals {
             let (kk, cc) = match (p.support, sup) {
                 (Support::Linear { k, c }, _) => (k, c),
@@ -178,7 +201,7 @@ impl Model {
             k[(p.dof, p.dof)] += kk;
             d[(p.dof, p.dof)] += cc;
         }
-        (d, k)
+        Ok((d, k))
     }
 
     /// Complex amplitude of the unbalance load at spin `omega`: `F = Re(f e^{iΩt})` with
@@ -400,6 +423,7 @@ fn assemble(case: &Case) -> Result<Model> {
 
     let mut c_bearing = Mat::<f64>::zeros(ndof, ndof);
     let mut bearing_nodes = Vec::new();
+    let mut nonlinear_bearings = Vec::new();
     for b in &case.bearing {
         let n = check_node(b.node, "bearing")?;
         bearing_nodes.push(n);
@@ -419,8 +443,15 @@ fn assemble(case: &Case) -> Result<Model> {
             };
             l[row].push((p.dof, -1.0));
         }
-        let kb = [[b.kyy, b.kyz], [b.kzy, b.kzz]];
-        let cb = [[b.cyy, b.cyz], [b.czy, b.czz]];
+        let coefficients = match &b.model {
+            BearingModel::Linear(c) => c,
+            _ => {
+                nonlinear_bearings.push(nonlinear_bearing(b, n, &l)?);
+                continue;
+            }
+        };
+        let kb = coefficients.k();
+        let cb = coefficients.c();
         for a in 0..2 {
             for bb in 0..2 {
                 for &(i, li) in &l[a] {
@@ -469,7 +500,11 @@ fn assemble(case: &Case) -> Result<Model> {
         bearing_nodes,
         gravity,
         bearing_tables,
-        faults: Vec::new(),
+        faults: nonlinear_bearings
+            .iter()
+            .map(NonlinearBearing::element)
+            .collect(),
+        nonlinear_bearings,
         rayleigh: Rayleigh {
             alpha: 0.0,
             beta: 0.0,

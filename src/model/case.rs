@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::bearing::{BearingModel, BearingSpec, Coefficients, ShortGeometry};
+
 /// A whole case file.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -139,34 +141,6 @@ pub struct DiscSpec {
     pub id: Option<f64>,
     pub width: Option<f64>,
     pub material: Option<String>,
-}
-
-/// A linear bearing between a shaft node and ground or a pedestal.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct BearingSpec {
-    pub node: usize,
-    pub kyy: f64,
-    pub kzz: f64,
-    #[serde(default)]
-    pub kyz: f64,
-    #[serde(default)]
-    pub kzy: f64,
-    #[serde(default)]
-    pub cyy: f64,
-    #[serde(default)]
-    pub czz: f64,
-    #[serde(default)]
-    pub cyz: f64,
-    #[serde(default)]
-    pub czy: f64,
-    /// `"ground"` or the name of a pedestal.
-    #[serde(default = "default_ground")]
-    pub to: String,
-}
-
-fn default_ground() -> String {
-    "ground".to_string()
 }
 
 /// A support mass with its own DOF, connected to the base by `support`.

@@ -2,11 +2,14 @@
 //! assembly.
 
 mod assembly;
+pub mod bearing;
 pub mod bearing_table;
 pub mod case;
 pub mod element;
+pub mod equilibrium;
 pub mod load;
 mod nonlinear;
+pub mod nonlinear_bearing;
 pub mod overrides;
 pub mod plausibility;
 pub mod validate;

@@ -342,10 +342,9 @@ fn check_disc(
 }
 
 fn check_bearing(c: &mut Checker, p: &KeyPath, b: &BearingSpec) {
-    c.non_negative(p.key("kyy"), b.kyy);
-    c.non_negative(p.key("kzz"), b.kzz);
-    c.non_negative(p.key("cyy"), b.cyy);
-    c.non_negative(p.key("czz"), b.czz);
+    for (path, msg) in b.check(p) {
+        c.push(path, msg);
+    }
 }
 
 fn check_pedestal(c: &mut Checker, p: &KeyPath, ped: &PedestalSpec) {

@@ -157,19 +157,6 @@ pub static DISC_SCHEMA: &[Field] = &[
     opt("width", Number),
     opt("material", Text),
 ];
-/// `[[bearing]]` ([`BearingSpec`]).
-pub static BEARING_SCHEMA: &[Field] = &[
-    req("node", Count),
-    req("kyy", Number),
-    req("kzz", Number),
-    opt("kyz", Number),
-    opt("kzy", Number),
-    opt("cyy", Number),
-    opt("czz", Number),
-    opt("cyz", Number),
-    opt("czy", Number),
-    opt("to", Text),
-];
 /// `[pedestal.support]` ([`SupportSpec`]).
 pub static SUPPORT_SCHEMA: &[Field] = &[
     req("law", Choice(&["linear", "looseness"])),
@@ -221,7 +208,10 @@ pub static CASE_SCHEMA: &[Field] = &[
     opt("material", Tables(MATERIAL_SCHEMA)),
     opt("shaft", Tables(SHAFT_SCHEMA)),
     opt("disc", Tables(DISC_SCHEMA)),
-    opt("bearing", Tables(BEARING_SCHEMA)),
+    opt(
+        "bearing",
+        Kind::TaggedTables(&crate::model::bearing::BEARING_SCHEMA),
+    ),
     opt("pedestal", Tables(PEDESTAL_SCHEMA)),
     opt("unbalance", Tables(UNBALANCE_SCHEMA)),
     opt("damping", Table(DAMPING_SCHEMA)),
