@@ -71,7 +71,7 @@ fn override_creates_absent_valid_keys() {
         ]),
     )
     .unwrap();
-    assert_eq!(case.bearing[0].kyz, 1e6);
+    assert_eq!(case.bearing[0].linear().unwrap().kyz, 1e6);
     assert_eq!(case.damping.unwrap().rayleigh.unwrap().xi2, 0.02);
 }
 

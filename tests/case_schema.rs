@@ -87,7 +87,6 @@ fn schema_matches_serde() {
     check::<MaterialSpec>("material", MATERIAL_SCHEMA);
     check::<ShaftRow>("shaft", SHAFT_SCHEMA);
     check::<DiscSpec>("disc", DISC_SCHEMA);
-    check::<BearingSpec>("bearing", BEARING_SCHEMA);
     check::<PedestalSpec>("pedestal", PEDESTAL_SCHEMA);
     check::<SupportSpec>("support", SUPPORT_SCHEMA);
     check::<UnbalanceSpec>("unbalance", UNBALANCE_SCHEMA);
@@ -109,4 +108,21 @@ fn fault_schema_matches_serde() {
     for (name, fields) in t.variants {
         check_keys::<rotorfault::fault::FaultSpec>(name, fields, Some(t.tag));
     }
+}
+
+/// Every `[[bearing]]` model: its schema keys are its serde keys, selected by `model`
+/// (`"linear"` when absent).
+#[test]
+fn bearing_schema_matches_serde() {
+    let t = &rotorfault::model::bearing::BEARING_SCHEMA;
+    assert_eq!(t.default, Some("linear"));
+    for (name, fields) in t.variants {
+        check_keys::<BearingSpec>(name, fields, Some(t.tag));
+    }
+    // A bearing file without `model` is the linear bearing it always was.
+    let b: BearingSpec = toml::from_str("node = 2\nkyy = 1e7\nkzz = 2e7\ncyy = 5.0").unwrap();
+    assert_eq!(b.node, 2);
+    assert_eq!(b.to, "ground");
+    let c = b.linear().expect("linear by default");
+    assert_eq!((c.kyy, c.kzz, c.cyy, c.czz), (1e7, 2e7, 5.0, 0.0));
 }

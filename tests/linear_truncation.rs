@@ -70,6 +70,7 @@ fn cross_coupled_bearings_truncation_matches_the_full_model() {
     // couples every mode and enters the augmentation.
     let mut case = seed_case();
     for b in &mut case.bearing {
+        let b = b.linear_mut().expect("the seed's bearings are linear");
         b.kyz = 4e7;
         b.kzy = -6e7;
         b.cyz = 150.0;

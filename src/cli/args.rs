@@ -244,6 +244,10 @@ pub struct EquilibriumArgs {
     /// Spin speed (r/min); default: the case's `speed_rpm`.
     #[arg(long, value_name = "RPM")]
     pub speed: Option<f64>,
+    /// Also find the stability threshold (onset of oil whirl) of the linearised model in this
+    /// speed range (r/min), `MIN:MAX`.
+    #[arg(long, value_name = "MIN:MAX")]
+    pub threshold: Option<String>,
 }
 
 #[derive(Args, Debug)]

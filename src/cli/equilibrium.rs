@@ -56,7 +56,21 @@ pub fn equilibrium(a: EquilibriumArgs) -> CliResult<()> {
         ));
     }
     let eq = model.equilibrium(speed * RPM)?;
-    let report = equilibrium_report(&model, speed, &eq);
+    let mut report = equilibrium_report(&model, speed, &eq);
+    let threshold = match &a.threshold {
+        Some(range) => {
+            let (lo, hi) = parse_range(range)?;
+            let t = crate::linear::stability_threshold(
+                &model,
+                lo,
+                hi,
+                crate::model::LinearSupport::Contact,
+            )?;
+            report["threshold"] = serde_json::to_value(t).expect("plain data");
+            Some((lo, hi, t))
+        }
+        None => None,
+    };
     if let Some(out) = OutDir::open(a.common.out.as_deref())? {
         out.finish(&report)?;
     }
@@ -90,5 +104,32 @@ pub fn equilibrium(a: EquilibriumArgs) -> CliResult<()> {
             c.cyy, c.cyz, c.czy, c.czz
         );
     }
+    match threshold {
+        Some((_, _, Some(t))) => println!(
+            "stability threshold {:.1} r/min: mode at {:.3} Hz, whirl frequency ratio {:.4}",
+            t.speed_rpm, t.frequency_hz, t.whirl_ratio
+        ),
+        Some((lo, hi, None)) => println!(
+            "no stability threshold in {lo}..{hi} r/min (stable throughout, or unstable from its start)"
+        ),
+        None => {}
+    }
     Ok(())
+}
+
+fn parse_range(s: &str) -> CliResult<(f64, f64)> {
+    let bad = || {
+        CliError::usage(format!(
+            "--threshold {s}: expected MIN:MAX in r/min, 0 < MIN < MAX"
+        ))
+    };
+    let (a, b) = s.split_once(':').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+    );
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return Err(bad());
+    }
+    Ok((lo, hi))
 }

@@ -179,4 +179,41 @@ mod tests {
         let free = clearance_force(&k, delta, false, [1e-5, 0.0], v);
         assert_eq!(free.f, [0.0; 2]);
     }
+
+    /// Event functions: positive inside the mode, zero on the gap circle, and the contact mode
+    /// is entered from free and left back.
+    #[test]
+    fn events_mark_the_gap() {
+        let j = Journal::new(0, 1, None);
+        let e = ClearanceBearing::new("t".into(), coeffs(), 1e-5, j);
+        let at = |q: [f64; 2], mode: usize| {
+            let qd = [0.0; 2];
+            let x = ForceInput {
+                t: 0.0,
+                phi: 0.0,
+                omega: 100.0,
+                q: &q,
+                qd: &qd,
+            };
+            let mut g = [0.0];
+            e.events(mode, &x, &mut g);
+            (e.initial_mode(&x), g[0])
+        };
+        let (m_in, g_in) = at([3e-6, 4e-6], 0);
+        assert_eq!(m_in, 0);
+        assert!((g_in - 5e-6).abs() < 1e-18);
+        let (m_out, g_out) = at([6e-6, 1e-5], 1);
+        assert_eq!(m_out, 1);
+        assert!((g_out - (6e-6f64.hypot(1e-5) - 1e-5)).abs() < 1e-18);
+        assert!(at([6e-6, 8e-6], 1).1.abs() < 1e-18);
+        let x = ForceInput {
+            t: 0.0,
+            phi: 0.0,
+            omega: 0.0,
+            q: &[0.0; 2],
+            qd: &[0.0; 2],
+        };
+        assert_eq!(e.next_mode(0, 0, &x), 1);
+        assert_eq!(e.next_mode(1, 0, &x), 0);
+    }
 }

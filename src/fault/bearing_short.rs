@@ -201,15 +201,35 @@ mod tests {
     #[test]
     fn closed_form_integrals_match_quadrature() {
         let mut worst = 0.0f64;
-        for &eps in &[0.05, 0.2, 0.5, 0.8] {
+        for &eps in &[0.01, 0.05, 0.2, 0.5, 0.8, 0.95] {
             for &a1 in &[0.0, 1.0, 3.0, 4.5, -2.0] {
                 let cf = {
                     let lo = antiderivatives(Dual::c(eps), a1);
                     let hi = antiderivatives(Dual::c(eps), a1 + std::f64::consts::PI);
                     [hi[0].v - lo[0].v, hi[1].v - lo[1].v, hi[2].v - lo[2].v]
                 };
-                let q = integrals_quadrature(Dual::c(eps), a1);
-                for (x, y) in cf.iter().zip([q.0.v, q.1.v, q.2.v]) {
+                // Reference: 16 panels of the 24-point rule (the integrand peaks at ε = 0.8).
+                let mut q = [0.0; 3];
+                let rule = gauss_legendre_24();
+                let w = std::f64::consts::PI / 16.0;
+                for p in 0..16 {
+                    for (x, wt) in rule {
+                        let alpha = a1 + w * (p as f64 + 0.5 * (x + 1.0));
+                        let (sa, ca) = alpha.sin_cos();
+                        let inv = 0.5 * w * wt / (1.0 - eps * ca).powi(3);
+                        q[0] += inv * sa * ca;
+                        q[1] += inv * ca * ca;
+                        q[2] += inv * sa * sa;
+                    }
+                }
+                if eps <= EPS_QUADRATURE {
+                    // The element's own one-panel rule where it is used.
+                    let g = integrals_quadrature(Dual::c(eps), a1);
+                    for (x, y) in [g.0.v, g.1.v, g.2.v].iter().zip(q) {
+                        worst = worst.max((x - y).abs() / (1.0 + y.abs()));
+                    }
+                }
+                for (x, y) in cf.iter().zip(q) {
                     worst = worst.max((x - y).abs() / (1.0 + y.abs()));
                 }
             }

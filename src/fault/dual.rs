@@ -3,6 +3,9 @@
 //! with their differentials; Griewank & Walther, *Evaluating Derivatives*, 2nd ed., 2008,
 //! ch. 3), so a force and its Jacobian cannot disagree.
 
+// The product and quotient rules use `+` and `*` inside `Mul` and `Div`: that is the point.
+#![allow(clippy::suspicious_arithmetic_impl)]
+
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// `v + Σ d_i ε_i` with `ε_i ε_j = 0`: a value and its gradient with respect to four inputs.

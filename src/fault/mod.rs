@@ -20,7 +20,6 @@ pub use bearing_clearance::ClearanceBearing;
 pub use bearing_short::ShortBearing;
 pub use force::{ForceElement, ForceInput, ForceOutput};
 pub use looseness::SwitchingElement;
-pub(crate) use spec::{non_negative, positive};
 pub use spec::{FaultSpec, Problems, FAULT_SCHEMA};
 
 pub use law::{Functional, Looseness, LoosenessModel, Regime, SwitchingLaw};

@@ -31,6 +31,16 @@ use serde::{Deserialize, Serialize};
 
 use crate::fault::Problems;
 use crate::model::overrides::KeyPath;
+use crate::model::validate::fmt_num;
+
+/// `v > 0` (`strict`) or `v ≥ 0`, else a problem at `path` (numbers as the other checks write
+/// them).
+fn sign(out: &mut Problems, path: KeyPath, v: f64, strict: bool) {
+    if v.is_nan() || v < 0.0 || (strict && v == 0.0) {
+        let what = if strict { "positive" } else { "non-negative" };
+        out.push((path, format!("must be {what}, got {}", fmt_num(v))));
+    }
+}
 use crate::model::validate::schema::{Field, Kind, Tagged};
 
 /// One `[[bearing]]` entry: where it sits and its model.
@@ -129,6 +139,14 @@ impl BearingSpec {
         }
     }
 
+    /// The coefficients of a linear bearing, mutable (`None` for the nonlinear models).
+    pub fn linear_mut(&mut self) -> Option<&mut Coefficients> {
+        match &mut self.model {
+            BearingModel::Linear(c) => Some(c),
+            _ => None,
+        }
+    }
+
     /// Signs and ranges of the entry at `p` (the node and `to` are checked by the caller).
     pub fn check(&self, p: &KeyPath) -> Problems {
         let mut out = Vec::new();
@@ -139,7 +157,7 @@ impl BearingSpec {
                 ("cyy", c.cyy),
                 ("czz", c.czz),
             ] {
-                crate::fault::non_negative(out, p.key(key), v);
+                sign(out, p.key(key), v, false);
             }
         };
         match &self.model {
@@ -148,7 +166,12 @@ impl BearingSpec {
                 radial_clearance,
                 coefficients: c,
             } => {
-                crate::fault::non_negative(&mut out, p.key("radial_clearance"), *radial_clearance);
+                sign(
+                    &mut out,
+                    p.key("radial_clearance"),
+                    *radial_clearance,
+                    false,
+                );
                 coefficients(&mut out, c);
             }
             BearingModel::Short(g) => {
@@ -158,15 +181,15 @@ impl BearingSpec {
                     ("radial_clearance", g.radial_clearance),
                     ("viscosity", g.viscosity),
                 ] {
-                    crate::fault::positive(&mut out, p.key(key), v);
+                    sign(&mut out, p.key(key), v, true);
                 }
                 if g.diameter > 0.0 && g.radial_clearance >= 0.5 * g.diameter {
                     out.push((
                         p.key("radial_clearance"),
                         format!(
                             "must be far below the journal radius {} m (typically c/R ≈ 0.001–0.003), got {} m",
-                            0.5 * g.diameter,
-                            g.radial_clearance
+                            fmt_num(0.5 * g.diameter),
+                            fmt_num(g.radial_clearance)
                         ),
                     ));
                 }

@@ -77,6 +77,8 @@ pub struct Equilibrium {
 }
 
 const MAX_ITER: usize = 200;
+/// Converged when the largest residual is this fraction of the largest force term.
+const TOL: f64 = 1e-10;
 
 impl Model {
     /// The static equilibrium at spin `omega` (rad/s), see the module documentation. Fails
@@ -84,13 +86,22 @@ impl Model {
     pub fn equilibrium(&self, omega: f64) -> Result<Equilibrium> {
         let ns = self.nonlinear_system(SpeedProfile::constant(omega));
         let n = self.ndof;
-        let zero = vec![0.0; n];
         // Residual and tangent at u.
         let eval = |u: &[f64], tangent: bool| -> (Vec<f64>, Option<Mat<f64>>, f64) {
-            let mut r: Vec<f64> = (0..n)
-                .map(|i| (0..n).map(|j| ns.k[(i, j)] * u[j]).sum::<f64>() - ns.f_const[i])
-                .collect();
+            // The residual's scale: the largest load or internal force term (round-off in
+            // `K u` of a stiff shaft sets the floor of what can be resolved).
             let mut scale = ns.f_const.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            let mut r: Vec<f64> = (0..n)
+                .map(|i| {
+                    let mut s = -ns.f_const[i];
+                    for j in 0..n {
+                        let t = ns.k[(i, j)] * u[j];
+                        scale = scale.max(t.abs());
+                        s += t;
+                    }
+                    s
+                })
+                .collect();
             let mut jac = tangent.then(|| ns.k.clone());
             for e in &ns.elements {
                 let dofs = e.dofs();
@@ -142,14 +153,19 @@ impl Model {
                     }
                 }
             }
-            let norm = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            let _ = &zero;
+            let norm = r.iter().fold(0.0f64, |a, b| {
+                if a.is_nan() || b.is_nan() {
+                    f64::NAN
+                } else {
+                    a.max(b.abs())
+                }
+            });
             (r, jac, norm / scale.max(f64::MIN_POSITIVE))
         };
         let mut u = vec![0.0; n];
         let (mut res, _, mut rel) = eval(&u, false);
         for it in 0..MAX_ITER {
-            if rel < 1e-11 {
+            if rel < TOL {
                 return Ok(self.equilibrium_at(omega, u, it));
             }
             let (_, jac, _) = eval(&u, true);
@@ -168,7 +184,7 @@ impl Model {
             for _ in 0..30 {
                 let trial: Vec<f64> = u.iter().zip(&du).map(|(a, b)| a + t * b).collect();
                 let (r2, _, rel2) = eval(&trial, false);
-                if rel2.is_finite() && (rel2 < rel || rel2 < 1e-11) {
+                if rel2.is_finite() && (rel2 < rel || rel2 < TOL) {
                     u = trial;
                     res = r2;
                     rel = rel2;

@@ -31,15 +31,14 @@ pub fn row(length: f64, od: f64, n: usize, shear: bool, rotary: bool, gyro: bool
 pub fn bearing(node: usize, k: f64, c: f64) -> BearingSpec {
     BearingSpec {
         node,
-        kyy: k,
-        kzz: k,
-        kyz: 0.0,
-        kzy: 0.0,
-        cyy: c,
-        czz: c,
-        cyz: 0.0,
-        czy: 0.0,
         to: "ground".into(),
+        model: BearingModel::Linear(Coefficients {
+            kyy: k,
+            kzz: k,
+            cyy: c,
+            czz: c,
+            ..Default::default()
+        }),
     }
 }
 
