@@ -6,7 +6,7 @@
 //! safeguards: a step never takes a short bearing more than half-way from its position to the
 //! bearing wall (ε stays below 1), and a backtracking line search halves a step that does not
 //! reduce `‖R‖`. A clearance bearing inside its gap has no stiffness; there its tangent is
-//! taken as the contact coefficients (a predictor that moves the journal towards the load).
+//! taken as its contact stiffness `K` (a predictor that moves the journal towards the load).
 
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -115,7 +115,7 @@ impl Model {
                     q: &q,
                     qd: &qd,
                 };
-                let mut mode = e.initial_mode(&x);
+                let mode = e.initial_mode(&x);
                 let (mut f, mut jq, mut jv) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m * m]);
                 e.eval(
                     mode,
@@ -131,27 +131,15 @@ impl Model {
                     scale = scale.max(f[i].abs());
                 }
                 if let Some(jac) = jac.as_mut() {
-                    if jq.iter().all(|&v| v == 0.0) && e.n_events() > 0 {
-                        // Free inside a gap: predict with the contact tangent.
-                        mode = 1 - mode.min(1);
-                        jq.fill(0.0);
-                        f.fill(0.0);
-                        e.eval(
-                            mode,
-                            &x,
-                            &mut ForceOutput {
-                                f: &mut f,
-                                dfdq: &mut jq,
-                                dfdqd: &mut jv,
-                            },
-                        );
-                    }
                     for (i, &di) in dofs.iter().enumerate() {
                         for (j, &dj) in dofs.iter().enumerate() {
                             jac[(di, dj)] -= jq[i * m + j];
                         }
                     }
                 }
+            }
+            if let Some(jac) = jac.as_mut() {
+                self.free_journal_predictor(u, jac);
             }
             let norm = r.iter().fold(0.0f64, |a, b| {
                 if a.is_nan() || b.is_nan() {
@@ -211,6 +199,33 @@ impl Model {
              (relative residual {rel:.1e})",
             omega * 30.0 / std::f64::consts::PI
         )))
+    }
+
+    /// Adds the contact stiffness of every clearance bearing whose journal is free inside its
+    /// gap (zero tangent there) to `jac`: the predictor that moves it towards the load.
+    fn free_journal_predictor(&self, u: &[f64], jac: &mut Mat<f64>) {
+        use super::nonlinear_bearing::NonlinearKind;
+        let zero = vec![0.0; self.ndof];
+        for b in &self.nonlinear_bearings {
+            let NonlinearKind::Clearance(c) = &b.kind else {
+                continue;
+            };
+            let (r, _) = b.relative(u, &zero);
+            if c.radial_clearance == 0.0 || r[0].hypot(r[1]) > c.radial_clearance {
+                continue;
+            }
+            let kb = c.coefficients.k();
+            let j = b.journal();
+            for (ci, &i) in j.l.iter().zip(&j.dofs) {
+                for (cj, &jj) in j.l.iter().zip(&j.dofs) {
+                    for a in 0..2 {
+                        for bb in 0..2 {
+                            jac[(i, jj)] += ci[a] * kb[a][bb] * cj[bb];
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// The largest step fraction `t ≤ 1` keeping every short bearing at most half-way from
