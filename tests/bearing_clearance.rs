@@ -154,3 +154,32 @@ fn orbit_inside_the_gap_is_free_and_contact_bounds_it() {
         "{r:e} vs gap {gap:e}, free {r_free:e}"
     );
 }
+
+/// Under gravity each journal of `cases/jeffcott_clearance.toml` sinks `W/k` into its gap (W
+/// half the weight): `ρ/δ = 1 + W/(kδ)`, and the tangent is radial `k`, tangential
+/// `k (1 − δ/ρ)`.
+#[test]
+fn static_journal_sinks_load_over_stiffness_into_the_gap() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_clearance.toml");
+    let case = rotorfault::model::load::load_case(&path, &[]).unwrap();
+    let m = Model::from_case(&case).unwrap();
+    let w = -0.5 * m.gravity_force().iter().sum::<f64>();
+    let (k, delta) = (2e6, 2e-5);
+    let eq = m.equilibrium(2400.0 * std::f64::consts::PI / 30.0).unwrap();
+    for b in &eq.bearings {
+        let ratio = b.eccentricity_ratio.unwrap();
+        let expect = 1.0 + w / (k * delta);
+        let kt = k * (1.0 - 1.0 / ratio);
+        eprintln!(
+            "ρ/δ {ratio:.12} (closed form {expect:.12}, diff {:e}), kzz {:.6e} ({kt:.6e})",
+            ratio - expect,
+            b.coefficients.kzz
+        );
+        // Measured 2.2e-16 (one rounding; the law is linear in contact along y).
+        assert!((ratio - expect).abs() < 1e-14, "{ratio} vs {expect}");
+        assert!((b.coefficients.kyy - k).abs() < 1e-6 * k);
+        assert!((b.coefficients.kzz - kt).abs() < 1e-6 * kt);
+        assert!(b.attitude_deg.abs() < 1e-6);
+    }
+}
