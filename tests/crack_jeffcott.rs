@@ -73,7 +73,7 @@ fn jeffcott(case: &Case, depth: f64) -> Jeffcott {
     let mat = &case.material[0];
     let ei = mat.e * PI * row.od.powi(4) / 64.0;
     let span = row.length * row.n as f64;
-    let kb = case.bearing[0].kyy;
+    let kb = case.bearing[0].linear().expect("a linear bearing").kyy;
     let (x1, x2) = (row.length, 2.0 * row.length);
     Jeffcott {
         m: case.disc[0].mass.unwrap(),

@@ -5,6 +5,7 @@
 mod analyze;
 pub mod args;
 mod continuation;
+mod equilibrium;
 mod figures;
 mod fit;
 pub mod linear_cmds;
@@ -103,6 +104,7 @@ pub fn main() -> ExitCode {
         Command::Runup(a) => runup::runup(a),
         Command::Fit(a) => fit::fit(a),
         Command::Analyze(a) => analyze::analyze(a),
+        Command::Equilibrium(a) => equilibrium::equilibrium(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

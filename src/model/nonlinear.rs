@@ -154,8 +154,12 @@ impl Model {
     /// linear supports), `Ω(t)·G`, unbalance with its centripetal and angular-acceleration
     /// terms, gravity, the looseness laws and the faults as force elements.
     pub fn nonlinear_system(&self, speed: SpeedProfile) -> NonlinearSystem {
-        let sys0 = self.system(0.0);
-        let has_gyro = self.g.norm_max() > 0.0;
+        // At constant speed the matrices are those of that speed (`Ω G` in the damping, the
+        // speed-dependent bearings at Ω); otherwise `Ω(t) G` is applied by the integrator and
+        // the bearing tables are at rest ([`crate::runup::run_runup`] refuses them).
+        let constant = speed.is_constant().then(|| speed.omega(0.0));
+        let sys0 = self.system(constant.unwrap_or(0.0));
+        let has_gyro = constant.is_none() && self.g.norm_max() > 0.0;
         let mut elements: Vec<Arc<dyn ForceElement>> = sys0
             .laws
             .into_iter()
