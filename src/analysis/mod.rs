@@ -24,6 +24,7 @@ pub mod measured;
 pub mod order_tracking;
 pub mod poincare;
 pub mod resample;
+pub mod runup_waterfall;
 pub mod shooting;
 pub mod signatures;
 pub mod spectrum;

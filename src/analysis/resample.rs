@@ -300,6 +300,21 @@ pub fn resample(
             (0, last, Box::new(f))
         }
     };
+    on_grid(t, signals, n, (k0, k1), &*time_at)
+}
+
+/// Resample `signals` at `n` equal angles per revolution over revolutions `k0..k1`, where
+/// `time_at(rev)` is the instant the shaft reaches `rev` revolutions (any monotone angle law:
+/// constant speed, keyphasor marks, a prescribed speed profile).
+pub fn on_grid(
+    t: &[f64],
+    signals: &[&[f64]],
+    n: usize,
+    (k0, k1): (i64, i64),
+    time_at: &dyn Fn(f64) -> f64,
+) -> Result<AngleRecord> {
+    check_record(t, signals)?;
+    let (t0, t1) = (t[0], t[t.len() - 1]);
     let revs = (k1 - k0).max(0) as usize;
     if revs < MIN_REVS {
         return Err(Error::input(format!(

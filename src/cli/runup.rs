@@ -5,6 +5,7 @@ use super::args::RunupArgs;
 use super::linear_cmds::build;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
+use crate::analysis::runup_waterfall::runup_waterfall;
 use crate::io::{self, NpyArray};
 use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
 use crate::runup::{run_runup, RunupResult, RunupSpec};
@@ -295,6 +296,27 @@ fn write_figures(
         )],
     );
     plot::orbit(&out.path("polar"), &polar)?;
+    // Waterfall: order spectra of 8-revolution windows along the ramp (at most 30 lines).
+    let spr = spec.samples_per_rev.clamp(16, 64);
+    let slices = runup_waterfall(&r.t, &r.y, &r.profile, 8, spr, 30)?;
+    let lines = slices
+        .iter()
+        .map(|s| plot::WaterfallLine {
+            label: format!("{:.0}", s.speed_rpm),
+            order: s.order.clone(),
+            amplitude: um(&s.amplitude),
+        })
+        .collect();
+    let mut wf = plot::WaterfallPlot::new(
+        format!(
+            "Waterfall of y at node {} (8-revolution windows)",
+            spec.node
+        ),
+        "speed (r/min)",
+        lines,
+    );
+    wf.max_order = Some((spr / 2).min(6) as f64);
+    plot::waterfall(&out.path("waterfall"), &wf)?;
     // Orbits over one revolution around chosen speeds (default: the peaks).
     let speeds: Vec<f64> = if orbit_at.is_empty() {
         r.peaks.iter().map(|p| p.speed_rpm).collect()
@@ -342,6 +364,10 @@ fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()>
     let mut figures = vec![
         FigureRef::new("bode", "Bode plot: 1X amplitude and phase vs speed"),
         FigureRef::new("polar", "Polar (Nyquist) plot of the 1X vector of y"),
+        FigureRef::new(
+            "waterfall",
+            "Waterfall: order spectra of y along the speed ramp",
+        ),
     ];
     if out.path("orders.png").exists() {
         figures.push(FigureRef::new(
