@@ -278,9 +278,13 @@ pub struct Line {
 /// Shape of the whole orbit and of its 1X part.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct OrbitShape {
-    /// Of the 1X ellipse.
+    /// The order whose ellipse the shape describes: the largest line of [`ORDERS`] (1X for an
+    /// unbalance response, 2X for a misalignment), so that a vanishing 1X does not report a
+    /// meaningless precession.
+    pub order: f64,
+    /// Of that order's ellipse.
     pub ellipticity: f64,
-    /// Of the 1X ellipse.
+    /// Of that order's ellipse.
     pub precession: Precession,
     pub semi_major: f64,
     pub semi_minor: f64,
@@ -370,9 +374,18 @@ impl Signatures {
         let period = period_revs.filter(|&p| p >= 1 && p <= n_revs.min(MAX_LOOP_PERIOD));
         let span = period.unwrap_or(1) * samples_per_rev;
         let (ty, tz) = (&y[y.len() - span..], &z[z.len() - span..]);
-        let e = one.ellipse;
+        // The dominant order (1X on ties: it comes first among equals by the ≥ below).
+        let dom = harmonics.iter().fold(one, |best, h| {
+            if h.ellipse.semi_major > best.ellipse.semi_major {
+                h
+            } else {
+                best
+            }
+        });
+        let e = dom.ellipse;
         let cross = crossings(ty, tz, period.is_some());
         let orbit = OrbitShape {
+            order: dom.order,
             ellipticity: e.ellipticity,
             precession: e.precession,
             semi_major: e.semi_major,
@@ -403,7 +416,7 @@ impl Signatures {
     }
 
     /// One line for a text summary: 1X, 2X, 1/2X semi-major axes (in µm for a signal in m)
-    /// and the 1X precession.
+    /// and the precession of the largest order.
     pub fn summary_line(&self, to_um: f64) -> String {
         let a = |o: f64| {
             self.harmonic(o)
@@ -411,14 +424,31 @@ impl Signatures {
                 .unwrap_or_else(|| "n/a".into())
         };
         format!(
-            "1X {} µm, 2X {} µm, 1X/2 {} µm (semi-major axes); 1X {} precession, ellipticity {:.3}{}",
+            "1X {} µm, 2X {} µm, 1X/2 {} µm (semi-major axes); {} (largest) {} precession, ellipticity {:.3}{}",
             a(1.0),
             a(2.0),
             a(0.5),
+            order_name(self.orbit.order),
             self.orbit.precession.as_str(),
             self.orbit.ellipticity,
             if self.orbit.loops { "; orbit loops" } else { "" }
         )
+    }
+}
+
+/// `1X`, `2X`, `1X/2`, `3X/2` for a summary line.
+fn order_name(o: f64) -> String {
+    let (p, q) = ORDERS
+        .iter()
+        .copied()
+        .find(|&(p, q)| p as f64 / q as f64 == o)
+        .unwrap_or((0, 1));
+    match (p, q) {
+        (0, _) => format!("{o:.3}X"),
+        (1, 1) => "1X".into(),
+        (p, 1) => format!("{p}X"),
+        (1, q) => format!("1X/{q}"),
+        (p, q) => format!("{p}X/{q}"),
     }
 }
 
@@ -560,6 +590,21 @@ mod tests {
         let s = Signatures::compute(&y, &z, 64, 0.0, Some(1)).unwrap();
         assert_eq!(s.orbit.precession, Precession::Backward);
         assert_eq!(s.orbit.turning_number, Some(-1));
+    }
+
+    /// Without 1X (a misalignment's 2X alone) the shape is that of the largest order, not the
+    /// meaningless precession of a zero 1X ellipse.
+    #[test]
+    fn the_shape_follows_the_largest_order() {
+        let (y, z) = orbit(&[(2.0, c64::new(1.0, 0.0), c64::new(0.0, 0.0))], 64, 3, 0.0);
+        let s = Signatures::compute(&y, &z, 64, 0.0, Some(1)).unwrap();
+        assert_eq!(s.orbit.order, 2.0);
+        assert_eq!(s.orbit.precession, Precession::Forward);
+        assert!(
+            s.summary_line(1.0).contains("2X (largest) forward"),
+            "{}",
+            s.summary_line(1.0)
+        );
     }
 
     #[test]
