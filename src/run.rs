@@ -383,18 +383,11 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     }
     // Samples are at t0 + (discard + 1 + k)·dt; the section is taken every spr samples from the
     // last sample of each revolution (phase 0 of the forcing).
-    let poincare: Vec<[f64; 2]> = (0..spec.revs)
-        .map(|r| [y[(r + 1) * spr - 1], z[(r + 1) * spr - 1]])
-        .collect();
-    let ptp = |v: &[f64]| {
-        let (lo, hi) = v
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                (a.min(x), b.max(x))
-            });
-        hi - lo
-    };
-    let peak_to_peak = [ptp(&y), ptp(&z)];
+    let poincare = analysis::poincare::once_per_rev(&y, &z, spr);
+    let peak_to_peak = [
+        analysis::poincare::peak_to_peak(&y),
+        analysis::poincare::peak_to_peak(&z),
+    ];
     let spectrum_y = analysis::amplitude_spectrum(&y, spr, analysis::Window::Rectangular)?;
     let spectrum_z = analysis::amplitude_spectrum(&z, spr, analysis::Window::Rectangular)?;
 

@@ -78,18 +78,11 @@ pub fn analyse_measured(
     }
     let spr = record.samples_per_rev;
     let (ys, zs) = (&record.signals[0], &record.signals[1]);
-    let poincare: Vec<[f64; 2]> = (0..record.n_revs)
-        .map(|r| [ys[(r + 1) * spr - 1], zs[(r + 1) * spr - 1]])
-        .collect();
-    let ptp = |v: &[f64]| {
-        let (lo, hi) = v
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                (a.min(x), b.max(x))
-            });
-        hi - lo
-    };
-    let peak_to_peak = [ptp(ys), ptp(zs)];
+    let poincare = super::poincare::once_per_rev(ys, zs, spr);
+    let peak_to_peak = [
+        super::poincare::peak_to_peak(ys),
+        super::poincare::peak_to_peak(zs),
+    ];
     let spectrum_y = amplitude_spectrum(ys, spr, Window::Rectangular)?;
     let spectrum_z = amplitude_spectrum(zs, spr, Window::Rectangular)?;
     let full_spectrum = FullSpectrum::from_spectra(&spectrum_y, &spectrum_z)?;

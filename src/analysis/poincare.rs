@@ -225,6 +225,28 @@ fn centroid_spread<P: AsRef<[f64]>>(points: &[P], dim: usize) -> (Vec<f64>, f64)
     (c, s2.sqrt())
 }
 
+/// The once-per-revolution section of a record sampled `spr` times per revolution whose last
+/// sample of each revolution sits on the keyphasor (φ = 2πk): `(y, z)` at those samples.
+pub fn once_per_rev(y: &[f64], z: &[f64], spr: usize) -> Vec<[f64; 2]> {
+    (0..y.len().min(z.len()) / spr)
+        .map(|r| [y[(r + 1) * spr - 1], z[(r + 1) * spr - 1]])
+        .collect()
+}
+
+/// Peak-to-peak value of a signal (0 for an empty one).
+pub fn peak_to_peak(v: &[f64]) -> f64 {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if v.is_empty() {
+        0.0
+    } else {
+        hi - lo
+    }
+}
+
 /// Analyse a Poincaré sequence. Accepts `&[[f64; 2]]`, `&[Vec<f64>]`, or any slice of points
 /// viewable as `&[f64]`. Errors on an empty sequence, inconsistent or zero dimensions, or
 /// non-finite values.

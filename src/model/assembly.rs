@@ -14,7 +14,7 @@
 
 use super::bearing::BearingModel;
 use super::bearing_table::BearingTable;
-use super::case::{Case, Direction, LoosenessForm, SupportLawKind};
+use super::case::{Case, Direction, LoosenessForm, MaterialSpec, ShaftRow, SupportLawKind};
 use super::element::{shaft_element, BeamSection, DiscProps};
 use super::nonlinear_bearing::{nonlinear_bearing, NonlinearBearing};
 use crate::error::{Error, Result};
@@ -302,18 +302,7 @@ fn assemble(case: &Case) -> Result<Model> {
     let mut node = 0usize; // 0-based left node of the next element
     for row in &case.shaft {
         let mat = material(&row.material)?;
-        let sec = BeamSection {
-            length: row.length,
-            od: row.od,
-            id: row.id,
-            e: mat.e,
-            g: mat.g.unwrap_or(mat.e / (2.0 * (1.0 + mat.nu))),
-            rho: mat.rho,
-            nu: mat.nu,
-            shear: row.shear,
-            rotary_inertia: row.rotary_inertia,
-            gyroscopic: row.gyroscopic,
-        };
+        let sec = beam_section(row, mat);
         let el = shaft_element(&sec);
         for _ in 0..row.n {
             let dofs: [usize; 8] = std::array::from_fn(|i| 4 * node + i);
@@ -513,6 +502,23 @@ fn assemble(case: &Case) -> Result<Model> {
         m_rotor,
         k_shaft,
     })
+}
+
+/// The section of the elements of shaft row `row` in material `mat` (`G = E/(2(1+ν))` unless
+/// given).
+pub(crate) fn beam_section(row: &ShaftRow, mat: &MaterialSpec) -> BeamSection {
+    BeamSection {
+        length: row.length,
+        od: row.od,
+        id: row.id,
+        e: mat.e,
+        g: mat.g.unwrap_or(mat.e / (2.0 * (1.0 + mat.nu))),
+        rho: mat.rho,
+        nu: mat.nu,
+        shear: row.shear,
+        rotary_inertia: row.rotary_inertia,
+        gyroscopic: row.gyroscopic,
+    }
 }
 
 fn rayleigh_matrix(model: &Model, alpha: f64, beta: f64) -> Mat<f64> {

@@ -65,18 +65,7 @@ fn shaft_section(case: &Case, element: usize) -> Result<BeamSection> {
                 .iter()
                 .find(|m| m.name == row.material)
                 .ok_or_else(|| Error::input(format!("unknown material \"{}\"", row.material)))?;
-            return Ok(BeamSection {
-                length: row.length,
-                od: row.od,
-                id: row.id,
-                e: mat.e,
-                g: mat.g.unwrap_or(mat.e / (2.0 * (1.0 + mat.nu))),
-                rho: mat.rho,
-                nu: mat.nu,
-                shear: row.shear,
-                rotary_inertia: row.rotary_inertia,
-                gyroscopic: row.gyroscopic,
-            });
+            return Ok(super::assembly::beam_section(row, mat));
         }
         first += row.n;
     }
