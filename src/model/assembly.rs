@@ -115,6 +115,10 @@ pub struct Model {
     /// The nonlinear bearings' and the `[[fault]]` entries' force elements (not in the linear
     /// matrices; the implicit integrator runs them, [`Model::nonlinear_system`]).
     pub faults: Vec<std::sync::Arc<dyn crate::fault::ForceElement>>,
+    /// The flexible stators of the rub entries: two DOFs each, numbered from [`Model::ndof`]
+    /// on (they are in the nonlinear system only, [`Model::nonlinear_system`]; uncoupled
+    /// from the rotor without contact, they are not part of the linear matrices).
+    pub stators: Vec<crate::fault::rub::Stator>,
     m_rotor: Mat<f64>,
     k_shaft: Mat<f64>,
 }
@@ -155,6 +159,7 @@ impl Model {
         rayleigh: impl FnOnce(&Model) -> Result<Rayleigh>,
     ) -> Result<Model> {
         let mut model = assemble(case)?;
+        model.stators = super::nonlinear::stators_of(case, &model);
         let faults = super::nonlinear::build_faults(case, &model)?;
         model.faults.extend(faults);
         model.rayleigh = rayleigh(&model)?;
@@ -494,6 +499,7 @@ fn assemble(case: &Case) -> Result<Model> {
             .map(NonlinearBearing::element)
             .collect(),
         nonlinear_bearings,
+        stators: Vec::new(),
         rayleigh: Rayleigh {
             alpha: 0.0,
             beta: 0.0,

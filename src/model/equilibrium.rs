@@ -85,7 +85,8 @@ impl Model {
     /// with [`Error::Numerical`] if Newton's method does not converge.
     pub fn equilibrium(&self, omega: f64) -> Result<Equilibrium> {
         let ns = self.nonlinear_system(SpeedProfile::constant(omega));
-        let n = self.ndof;
+        // The flexible stators' DOFs included.
+        let n = ns.k.nrows();
         // Residual and tangent at u.
         let eval = |u: &[f64], tangent: bool| -> (Vec<f64>, Option<Mat<f64>>, f64) {
             // The residual's scale: the largest load or internal force term (round-off in
@@ -318,13 +319,16 @@ impl Model {
     ) -> Result<Vec<f64>> {
         use crate::solve::Initial;
         if self.nonlinear_bearings.is_empty() {
-            return crate::solve::initial_state(&self.system(omega), initial);
+            return Ok(self.state_with_stators(crate::solve::initial_state(
+                &self.system(omega),
+                initial,
+            )?));
         }
-        let n = self.ndof;
+        let n = self.ndof_with_stators();
         match initial {
-            Initial::Zero | Initial::Given { .. } => {
-                crate::solve::initial_state(&self.system(omega), initial)
-            }
+            Initial::Zero | Initial::Given { .. } => Ok(self.state_with_stators(
+                crate::solve::initial_state(&self.system(omega), initial)?,
+            )),
             Initial::Equilibrium => {
                 let mut u = self.equilibrium(omega)?.u;
                 u.resize(2 * n, 0.0);
@@ -333,7 +337,7 @@ impl Model {
             Initial::LinearSteadyState => {
                 let u = self.equilibrium(omega)?.u;
                 let (d, k) = self.try_linear_matrices(omega, super::LinearSupport::Contact)?;
-                let uh = crate::solve::modal::harmonic_amplitude(
+                let mut uh = crate::solve::modal::harmonic_amplitude(
                     &self.m,
                     &d,
                     &k,
@@ -341,6 +345,8 @@ impl Model {
                     &self.unbalance_force(omega),
                     "the model linearised at its equilibrium",
                 )?;
+                // The stators (uncoupled without contact) have no harmonic response.
+                uh.resize(n, faer::c64::new(0.0, 0.0));
                 let mut x: Vec<f64> = u.iter().zip(&uh).map(|(a, h)| a + h.re).collect();
                 x.extend(uh.iter().map(|h| -omega * h.im));
                 Ok(x)

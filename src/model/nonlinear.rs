@@ -9,6 +9,7 @@ use super::{Model, NodeDof};
 use crate::error::{Error, Result};
 use crate::fault::crack::{compliance, CrackElement, CrackSpec};
 use crate::fault::misalignment::{MisalignmentElement, MisalignmentKind, MisalignmentSpec};
+use crate::fault::rub::Stator;
 use crate::fault::{FaultSpec, ForceElement, SwitchingElement};
 use crate::solve::implicit::{NonlinearSystem, UnbalanceLoad};
 use crate::solve::speed::SpeedProfile;
@@ -44,15 +45,44 @@ fn build_fault(spec: &FaultSpec, case: &Case, model: &Model) -> Result<Arc<dyn F
                 ))
             })?;
             let dofs = [model.dof(r.node, NodeDof::Y), model.dof(r.node, NodeDof::Z)];
+            let stator = model
+                .stators
+                .iter()
+                .find(|s| std::ptr::eq(&case.fault[s.fault], spec))
+                .map(|s| s.dofs);
             Ok(Arc::new(r.element(
                 format!("rub at node {}", r.node),
                 dofs,
+                stator,
                 radius,
             )))
         }
         FaultSpec::Crack(c) => Ok(Arc::new(build_crack(c, case, model)?)),
         FaultSpec::Misalignment(m) => Ok(Arc::new(build_misalignment(m, model)?)),
     }
+}
+
+/// The flexible stators of the case's rub entries, their DOFs numbered from `model.ndof` on in
+/// fault order (two each).
+pub(crate) fn stators_of(case: &Case, model: &Model) -> Vec<Stator> {
+    let mut next = model.ndof;
+    let mut out = Vec::new();
+    for (i, f) in case.fault.iter().enumerate() {
+        let FaultSpec::Rub(r) = f else { continue };
+        let Some((mass, stiffness, damping)) = r.stator() else {
+            continue;
+        };
+        out.push(Stator {
+            fault: i,
+            node: r.node,
+            dofs: [next, next + 1],
+            mass,
+            stiffness,
+            damping,
+        });
+        next += 2;
+    }
+    out
 }
 
 /// The section of 1-based shaft element `element` of `case` (the same rows as the assembly).
@@ -155,11 +185,15 @@ impl Model {
             .map(|l| Arc::new(SwitchingElement::new(l)) as Arc<dyn ForceElement>)
             .collect();
         elements.extend(self.faults.iter().cloned());
+        let (m, c, k, f_const) = self.with_stators(sys0.m, sys0.d, sys0.k, sys0.f_const);
         NonlinearSystem {
-            m: sys0.m,
-            c: sys0.d,
-            k: sys0.k,
-            gyro: has_gyro.then(|| self.g.clone()),
+            m,
+            c,
+            k,
+            gyro: has_gyro.then(|| {
+                let z = faer::Mat::zeros(0, 0);
+                self.with_stators(self.g.clone(), z.clone(), z, Vec::new()).0
+            }),
             speed,
             unbalances: self
                 .unbalances
@@ -172,8 +206,63 @@ impl Model {
                 })
                 .collect(),
             harmonic: None,
-            f_const: sys0.f_const,
+            f_const,
             elements,
         }
+    }
+
+    /// Number of DOFs of the nonlinear system: the linear model's and two per flexible
+    /// stator.
+    pub fn ndof_with_stators(&self) -> usize {
+        self.ndof + 2 * self.stators.len()
+    }
+
+    /// `(M, C, K, f)` of the linear model extended by the flexible stators' blocks
+    /// (`m_s`, `c_s`, `k_s` on each stator DOF; no load: gravity is carried by the stator's
+    /// mounting, [`Stator`]).
+    pub(crate) fn with_stators(
+        &self,
+        m: faer::Mat<f64>,
+        c: faer::Mat<f64>,
+        k: faer::Mat<f64>,
+        f: Vec<f64>,
+    ) -> (faer::Mat<f64>, faer::Mat<f64>, faer::Mat<f64>, Vec<f64>) {
+        if self.stators.is_empty() {
+            return (m, c, k, f);
+        }
+        let n = self.ndof_with_stators();
+        let grow = |a: &faer::Mat<f64>| {
+            faer::Mat::from_fn(n, n, |i, j| {
+                if i < a.nrows() && j < a.ncols() {
+                    a[(i, j)]
+                } else {
+                    0.0
+                }
+            })
+        };
+        let (mut m, mut c, mut k) = (grow(&m), grow(&c), grow(&k));
+        for s in &self.stators {
+            for &d in &s.dofs {
+                m[(d, d)] += s.mass;
+                c[(d, d)] += s.damping;
+                k[(d, d)] += s.stiffness;
+            }
+        }
+        let mut f = f;
+        f.resize(n, 0.0);
+        (m, c, k, f)
+    }
+
+    /// A state `[u; v]` of the linear model (length `2·ndof`) with the flexible stators at
+    /// rest appended to `u` and `v` (length `2·`[`Model::ndof_with_stators`]).
+    pub(crate) fn state_with_stators(&self, x: Vec<f64>) -> Vec<f64> {
+        let (n, s) = (self.ndof, self.ndof_with_stators());
+        if n == s || x.len() != 2 * n {
+            return x;
+        }
+        let mut out = vec![0.0; 2 * s];
+        out[..n].copy_from_slice(&x[..n]);
+        out[s..s + n].copy_from_slice(&x[n..]);
+        out
     }
 }

@@ -56,6 +56,23 @@ pub fn system(omega: f64, c: f64, e: Arc<dyn ForceElement>) -> NonlinearSystem {
     }
 }
 
+/// The Jeffcott rotor (DOFs 0, 1) and a flexible stator (DOFs 2, 3: mass `ms`, stiffness
+/// `ks`, damping `cs` to ground) with the element `e`.
+pub fn system_with_stator(
+    omega: f64,
+    c: f64,
+    (ms, ks, cs): (f64, f64, f64),
+    e: Arc<dyn ForceElement>,
+) -> NonlinearSystem {
+    let d4 = |a: f64, b: f64| Mat::from_fn(4, 4, |i, j| if i != j { 0.0 } else if i < 2 { a } else { b });
+    let mut s = system(omega, c, e);
+    s.m = d4(M, ms);
+    s.c = d4(c, cs);
+    s.k = d4(K, ks);
+    s.f_const = vec![0.0; 4];
+    s
+}
+
 /// Run `revs` revolutions (after `transient`) at `spr` samples per revolution from `x0`.
 pub fn run(
     sys: &NonlinearSystem,
@@ -74,7 +91,7 @@ pub fn run(
         },
         n_samples: revs * spr,
         discard_samples: transient * spr,
-        record: vec![0, 1],
+        record: (0..x0.len() / 2).collect(),
         ..Default::default()
     };
     let io = ImplicitOptions {

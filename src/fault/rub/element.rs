@@ -38,6 +38,13 @@
 //! ∂f/∂ḋ = −(n + μ s t) c_c nᵀ − μ N s' t tᵀ
 //! ```
 //!
+//! **Flexible stator** ([`RubElement::with_stator`], [`super::Stator`]): the element reads the
+//! stator's `(y_s, z_s)` too, `d = (y − y_s − y_0, z − z_s − z_0)` with `(y_0, z_0)` the
+//! offset, and the slip velocity is that of the rotor surface relative to the (non-spinning)
+//! stator, `t·ḋ + Ω R`. The stator carries the reaction `−f`; with `d = q_r − q_s` the
+//! Jacobian blocks are `∂f/∂q_r = J`, `∂f/∂q_s = −J` on the rotor and their negatives on the
+//! stator (the same for `q̇`).
+//!
 //! Sources: the model is that of Muszynska, *Rotordynamics* (CRC 2005), ch. 5 (rotor-to-stator
 //! rub), and Choy & Padovan, "Non-linear transient analysis of rotor-casing rub events", J.
 //! Sound Vib. 113 (1987) 529–545; the friction regularisation is the usual smooth Coulomb law
@@ -59,8 +66,8 @@ pub const LIFTING: usize = 2;
 #[derive(Debug, Clone)]
 pub struct RubElement {
     name: String,
-    /// Global DOFs `[y, z]` of the node.
-    dofs: [usize; 2],
+    /// Global DOFs `[y, z]` of the node, then `[y_s, z_s]` of a flexible stator.
+    dofs: Vec<usize>,
     /// Radial clearance δ (m).
     pub clearance: f64,
     /// Contact stiffness `k_c` (N/m) and damping `c_c` (N·s/m).
@@ -68,7 +75,7 @@ pub struct RubElement {
     pub damping: f64,
     /// Coulomb coefficient μ.
     pub friction: f64,
-    /// Stator centre `(y_s, z_s)` (m).
+    /// Stator centre `(y_0, z_0)` at rest (m).
     pub offset: [f64; 2],
     /// Contact radius `R` (m).
     pub radius: f64,
@@ -109,7 +116,7 @@ impl RubElement {
     ) -> Self {
         RubElement {
             name: name.into(),
-            dofs,
+            dofs: dofs.to_vec(),
             clearance,
             stiffness,
             damping,
@@ -120,10 +127,32 @@ impl RubElement {
         }
     }
 
-    /// The contact kinematics at `x` (`q = [y, z]`, `q̇ = [ẏ, ż]`).
+    /// The same rub on a flexible stator whose global DOFs are `stator = [y_s, z_s]`
+    /// (module documentation).
+    pub fn with_stator(mut self, stator: [usize; 2]) -> Self {
+        self.dofs.truncate(2);
+        self.dofs.extend_from_slice(&stator);
+        self
+    }
+
+    /// True when the element reads a flexible stator's DOFs.
+    pub fn has_stator(&self) -> bool {
+        self.dofs.len() == 4
+    }
+
+    /// The contact kinematics at `x` (`q = [y, z]`, `q̇ = [ẏ, ż]`, then `[y_s, z_s]` and
+    /// their rates with a flexible stator).
     pub fn kinematics(&self, x: &ForceInput) -> Kinematics {
-        let dy = x.q[0] - self.offset[0];
-        let dz = x.q[1] - self.offset[1];
+        let (qr, vr) = if self.has_stator() {
+            (
+                [x.q[0] - x.q[2], x.q[1] - x.q[3]],
+                [x.qd[0] - x.qd[2], x.qd[1] - x.qd[3]],
+            )
+        } else {
+            ([x.q[0], x.q[1]], [x.qd[0], x.qd[1]])
+        };
+        let dy = qr[0] - self.offset[0];
+        let dz = qr[1] - self.offset[1];
         let r = dy.hypot(dz);
         // At the stator centre the normal is undefined and no contact is possible (δ > 0).
         let n = if r > 0.0 {
@@ -132,8 +161,8 @@ impl RubElement {
             [1.0, 0.0]
         };
         let t = [-n[1], n[0]];
-        let rdot = n[0] * x.qd[0] + n[1] * x.qd[1];
-        let vt = t[0] * x.qd[0] + t[1] * x.qd[1];
+        let rdot = n[0] * vr[0] + n[1] * vr[1];
+        let vt = t[0] * vr[0] + t[1] * vr[1];
         let e = r - self.clearance;
         Kinematics {
             r,
@@ -202,9 +231,7 @@ impl ForceElement for RubElement {
         let sp = (1.0 - s * s) / self.slip_velocity;
         // Force direction per unit N: a = n + μ s t.
         let a = [n[0] + mu * s * t[0], n[1] + mu * s * t[1]];
-        for i in 0..2 {
-            out.f[i] -= nf * a[i];
-        }
+        let f = [-nf * a[0], -nf * a[1]];
         let r = r.max(f64::MIN_POSITIVE);
         // ∂N/∂d and ∂N/∂ḋ.
         let dn_dq = [
@@ -212,13 +239,26 @@ impl ForceElement for RubElement {
             kc * n[1] + cc * vt * t[1] / r,
         ];
         let dn_dv = [cc * n[0], cc * n[1]];
+        let (mut jq, mut jv) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
         for i in 0..2 {
             for j in 0..2 {
                 let tt = t[i] * t[j];
-                out.dfdq[i * 2 + j] += -a[i] * dn_dq[j] - nf / r * tt
+                jq[i][j] = -a[i] * dn_dq[j] - nf / r * tt
                     + mu * nf * s / r * n[i] * t[j]
                     + mu * nf * sp * rdot / r * tt;
-                out.dfdqd[i * 2 + j] += -a[i] * dn_dv[j] - mu * nf * sp * tt;
+                jv[i][j] = -a[i] * dn_dv[j] - mu * nf * sp * tt;
+            }
+        }
+        // Rotor block (+1) and, with a stator, its DOFs (−1) in d = q_r − q_s; the stator
+        // carries −f.
+        let m = self.dofs.len();
+        let sign = |i: usize| if i < 2 { 1.0 } else { -1.0 };
+        for i in 0..m {
+            out.f[i] += sign(i) * f[i % 2];
+            for j in 0..m {
+                let sg = sign(i) * sign(j);
+                out.dfdq[i * m + j] += sg * jq[i % 2][j % 2];
+                out.dfdqd[i * m + j] += sg * jv[i % 2][j % 2];
             }
         }
     }
@@ -272,7 +312,7 @@ impl ForceElement for RubElement {
 
     fn clearance_circle(&self) -> Option<ClearanceCircle> {
         Some(ClearanceCircle {
-            dofs: self.dofs,
+            dofs: [self.dofs[0], self.dofs[1]],
             centre: self.offset,
             radius: self.clearance,
         })

@@ -2,8 +2,10 @@
 //! entry ([`RubSpec`]) and the force element ([`RubElement`], the model and its equations).
 
 mod element;
+mod stator;
 
 pub use element::{Kinematics, RubElement, CLOSED, DEFAULT_SLIP_VELOCITY, LIFTING, OPEN};
+pub use stator::Stator;
 
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +41,11 @@ pub struct RubSpec {
     /// Regularisation velocity `v_ε` of the friction law `tanh(v_slip/v_ε)` (m/s); default
     /// [`DEFAULT_SLIP_VELOCITY`].
     pub slip_velocity: Option<f64>,
+    /// Flexible stator ([`Stator`]): its mass (kg), isotropic stiffness to ground (N/m) and
+    /// damping to ground (N·s/m). Mass and stiffness together, or none (rigid stator).
+    pub stator_mass: Option<f64>,
+    pub stator_stiffness: Option<f64>,
+    pub stator_damping: Option<f64>,
 }
 
 /// The keys of a rub entry.
@@ -53,6 +60,9 @@ pub static SCHEMA: &[Field] = &[
     Field::opt("offset_z", Kind::Number),
     Field::opt("radius", Kind::Number),
     Field::opt("slip_velocity", Kind::Number),
+    Field::opt("stator_mass", Kind::Number),
+    Field::opt("stator_stiffness", Kind::Number),
+    Field::opt("stator_damping", Kind::Number),
 ];
 
 impl RubSpec {
@@ -69,6 +79,37 @@ impl RubSpec {
         }
         if let Some(v) = self.slip_velocity {
             positive(&mut out, p.key("slip_velocity"), v);
+        }
+        match (self.stator_mass, self.stator_stiffness) {
+            (Some(m), Some(k)) => {
+                positive(&mut out, p.key("stator_mass"), m);
+                positive(&mut out, p.key("stator_stiffness"), k);
+                if let Some(c) = self.stator_damping {
+                    non_negative(&mut out, p.key("stator_damping"), c);
+                }
+            }
+            (None, None) => {
+                if self.stator_damping.is_some() {
+                    out.push((
+                        p.key("stator_damping"),
+                        "a flexible stator needs `stator_mass` and `stator_stiffness` too \
+                         (without them the stator is rigid)"
+                            .to_string(),
+                    ));
+                }
+            }
+            (Some(_), None) => out.push((
+                p.key("stator_mass"),
+                "a flexible stator needs `stator_stiffness` too (a stator free of ground \
+                 drifts away)"
+                    .to_string(),
+            )),
+            (None, Some(_)) => out.push((
+                p.key("stator_stiffness"),
+                "a flexible stator needs `stator_mass` too (a massless stator is not \
+                 modelled: give its ring's mass)"
+                    .to_string(),
+            )),
         }
         for (key, v) in [("offset_y", self.offset_y), ("offset_z", self.offset_z)] {
             if !v.is_finite() {
@@ -93,9 +134,24 @@ impl RubSpec {
             .or_else(|| crate::model::plausibility::shaft_od_at(case, self.node).map(|od| od / 2.0))
     }
 
-    /// The force element of the entry; `dofs` are the node's global `[y, z]` DOFs and
-    /// `radius` the contact radius ([`RubSpec::contact_radius`]).
-    pub fn element(&self, name: impl Into<String>, dofs: [usize; 2], radius: f64) -> RubElement {
+    /// The flexible stator's `(m_s, k_s, c_s)`, when the entry has one.
+    pub fn stator(&self) -> Option<(f64, f64, f64)> {
+        match (self.stator_mass, self.stator_stiffness) {
+            (Some(m), Some(k)) => Some((m, k, self.stator_damping.unwrap_or(0.0))),
+            _ => None,
+        }
+    }
+
+    /// The force element of the entry; `dofs` are the node's global `[y, z]` DOFs, `stator`
+    /// the flexible stator's `[y_s, z_s]` DOFs if it has one, and `radius` the contact
+    /// radius ([`RubSpec::contact_radius`]).
+    pub fn element(
+        &self,
+        name: impl Into<String>,
+        dofs: [usize; 2],
+        stator: Option<[usize; 2]>,
+        radius: f64,
+    ) -> RubElement {
         let mut e = RubElement::new(
             name,
             dofs,
@@ -108,6 +164,9 @@ impl RubSpec {
         );
         if let Some(v) = self.slip_velocity {
             e.slip_velocity = v;
+        }
+        if let Some(s) = stator {
+            e = e.with_stator(s);
         }
         e
     }
