@@ -215,8 +215,8 @@ fn full_for_faults(
     );
     match opts.choice {
         reduce::ReduceChoice::Modes(m) => Err(Error::input(format!("--reduce {m}: {why}"))),
-        reduce::ReduceChoice::Auto => Ok((None, ModelInfo::full(model.ndof, Some(why)))),
-        reduce::ReduceChoice::Off => Ok((None, ModelInfo::full(model.ndof, None))),
+        reduce::ReduceChoice::Auto => Ok((None, ModelInfo::full(model.ndof_with_stators(), Some(why)))),
+        reduce::ReduceChoice::Off => Ok((None, ModelInfo::full(model.ndof_with_stators(), None))),
     }
 }
 

@@ -303,3 +303,58 @@ fn stator_element_reaction_and_jacobian() {
     eprintln!("stator Jacobian vs central differences: {worst:e}");
     assert!(worst < TOL_JACOBIAN, "{worst:e}");
 }
+
+fn case_model(sets: &[&str]) -> rotorfault::model::Model {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = rotorfault::model::load::load_case(&path, &sets).unwrap();
+    rotorfault::model::Model::from_case(&case).unwrap()
+}
+
+fn case_run(m: &rotorfault::model::Model) -> rotorfault::run::RunResult {
+    let mut s = rotorfault::run::RunSpec::new(2600.0);
+    s.node = 3;
+    s.transient = 200;
+    s.revs = 20;
+    s.samples_per_rev = 64;
+    s.initial = rotorfault::solve::Initial::Zero;
+    s.lyapunov = false;
+    s.floquet = false;
+    s.method = rotorfault::solve::Method::Auto(rotorfault::solve::ImplicitOptions::default());
+    rotorfault::run::run_point(m, &s).unwrap()
+}
+
+/// Through the case file: the stator keys give two DOFs after the shaft's 20, the element
+/// reads node 3 and them, the linear model is unchanged (same critical speed), and a very stiff
+/// stator (k_s = 1e11 N/m, 1e5 k_c) reproduces the rigid rub's full annular contact force at
+/// 2600 r/min: measured relative difference 3.6e-8 (2026-12-15, default rtol 1e-6 of both
+/// runs; the series compliance alone would allow k_c/k_s = 8e-6); 3x.
+#[test]
+fn the_case_file_builds_a_flexible_stator_and_its_stiff_limit_is_the_rigid_rub() {
+    let stiff = [
+        "fault[0].stator_mass=2.0",
+        "fault[0].stator_stiffness=1e11",
+        "fault[0].stator_damping=50.0",
+    ];
+    let m = case_model(&stiff);
+    assert_eq!(m.ndof, 20);
+    assert_eq!(m.ndof_with_stators(), 22);
+    assert_eq!(m.stators.len(), 1);
+    assert_eq!(m.stators[0].dofs, [20, 21]);
+    assert_eq!(m.faults[0].dofs(), &[8, 9, 20, 21]);
+    let rigid = case_model(&[]);
+    let crit = |m: &rotorfault::model::Model| rotorfault::linear::critical_speeds(m, 100.0, 5000.0);
+    assert_eq!(crit(&m).unwrap(), crit(&rigid).unwrap());
+    let (a, b) = (case_run(&m), case_run(&rigid));
+    let (ca, cb) = (&a.contacts[0], &b.contacts[0]);
+    let diff = (ca.max_force_n - cb.max_force_n).abs() / cb.max_force_n;
+    eprintln!(
+        "stiff stator {} N vs rigid {} N: {diff:e}; {}",
+        ca.max_force_n,
+        cb.max_force_n,
+        a.model.describe()
+    );
+    assert_eq!((ca.fraction, cb.fraction), (1.0, 1.0));
+    assert!(diff < 1.1e-7, "{diff:e}");
+    assert!(a.model.describe().contains("22 DOF"));
+}
