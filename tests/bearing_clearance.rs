@@ -183,3 +183,67 @@ fn static_journal_sinks_load_over_stiffness_into_the_gap() {
         assert!(b.attitude_deg.abs() < 1e-6);
     }
 }
+
+/// A clearance bearing is a contact element: a run reports its contact fraction and force
+/// series and the gap circle of the recorded node (for the orbit figure). The force series is
+/// checked against the law written here from the recorded motion, `|K d + C ḋ|` with
+/// `d = r(1 − δ/ρ)`, `ḋ = ṙ(1 − δ/ρ) + r δ (r·ṙ)/ρ³` beyond the gap and 0 inside; measured
+/// 6.5e-14 of the largest force (2026-12-15: rounding of the same law evaluated another way,
+/// dual numbers there); 3x.
+#[test]
+fn the_clearance_bearing_reports_its_contact_and_circle() {
+    let bumper = |gap: f64| {
+        format!(
+            "[[bearing]]\nnode = 3\nmodel = \"clearance\"\nradial_clearance = {gap:e}\nkyy = 1e8\nkzz = 1e8\ncyy = 50.0\nczz = 50.0"
+        )
+    };
+    let free = run_point(&jeffcott(LINEAR, "", false), &spec(Method::Exact, 60)).unwrap();
+    assert!(free.contacts.is_empty());
+    let r_free = max_radius(&free);
+    let wide = run_point(
+        &jeffcott(LINEAR, &bumper(2.0 * r_free), false),
+        &spec(implicit(), 20),
+    )
+    .unwrap();
+    assert_eq!(wide.contacts.len(), 1);
+    assert_eq!(
+        (wide.contacts[0].fraction, wide.contacts[0].max_force_n),
+        (0.0, 0.0)
+    );
+    let gap = 0.5 * r_free;
+    let tight = run_point(
+        &jeffcott(LINEAR, &bumper(gap), false),
+        &spec(implicit(), 60),
+    )
+    .unwrap();
+    let c = &tight.contacts[0];
+    assert_eq!(c.name, "clearance bearing at node 3");
+    let circle = c.circle.expect("the bumper is at the recorded node");
+    assert_eq!((circle.centre, circle.radius), ([0.0; 2], gap));
+    let (k, cc) = (1e8, 50.0);
+    let mut worst = 0.0f64;
+    let mut touching = 0;
+    for i in 0..tight.t.len() {
+        let (y, z, vy, vz) = (tight.y[i], tight.z[i], tight.vy[i], tight.vz[i]);
+        let rho = y.hypot(z);
+        let f = if rho > gap {
+            touching += 1;
+            let s = 1.0 - gap / rho;
+            let rr = gap * (y * vy + z * vz) / rho.powi(3);
+            let (dy, dz) = (y * s, z * s);
+            let (ddy, ddz) = (vy * s + y * rr, vz * s + z * rr);
+            (k * dy + cc * ddy).hypot(k * dz + cc * ddz)
+        } else {
+            0.0
+        };
+        worst = worst.max((f - c.force_n[i]).abs());
+    }
+    let rel = worst / c.max_force_n;
+    eprintln!(
+        "bumper: in contact {:.3} ({touching} samples), largest force {} N, law vs series {rel:e}",
+        c.fraction, c.max_force_n
+    );
+    assert!(c.max_force_n > 0.0 && touching > 0);
+    assert_eq!(c.fraction, touching as f64 / tight.t.len() as f64);
+    assert!(rel < 2e-13, "{rel:e}");
+}

@@ -16,7 +16,7 @@
 //! is the linear bearing `F = −K r − C ṙ` exactly and has no event. Jacobians are the exact
 //! derivatives of `F` in its mode (dual numbers, [`super::dual`]).
 
-use super::force::{ForceElement, ForceInput, ForceOutput};
+use super::force::{ClearanceCircle, ForceElement, ForceInput, ForceOutput};
 use super::journal::{dual_inputs, Journal, Law2};
 use crate::model::case::Coefficients;
 
@@ -106,6 +106,27 @@ impl ForceElement for ClearanceBearing {
     }
     fn next_mode(&self, mode: usize, _event: usize, _x: &ForceInput) -> usize {
         1 - mode.min(1)
+    }
+
+    /// The magnitude of the bearing force `|K d + C ḋ|` beyond the gap (`ρ > δ`), zero inside
+    /// it: the load the worn bearing carries while the journal touches (with δ = 0, the linear
+    /// bearing's force, always in contact).
+    fn contact_force(&self, x: &ForceInput) -> Option<f64> {
+        let delta = self.radial_clearance;
+        let (r, v) = self.journal.relative(x);
+        let contact = delta == 0.0 || r[0].hypot(r[1]) > delta;
+        let law = clearance_force(&self.coefficients, delta, contact, r, v);
+        Some(law.f[0].hypot(law.f[1]))
+    }
+
+    /// The gap circle about the housing, when the housing is ground (a journal on a pedestal
+    /// moves relative to a moving housing: its absolute orbit has no fixed circle).
+    fn clearance_circle(&self) -> Option<ClearanceCircle> {
+        (self.journal.dofs.len() == 2 && self.radial_clearance > 0.0).then(|| ClearanceCircle {
+            dofs: [self.journal.dofs[0], self.journal.dofs[1]],
+            centre: [0.0; 2],
+            radius: self.radial_clearance,
+        })
     }
 }
 
