@@ -51,6 +51,32 @@ pub struct SweepPoint {
     /// The run's signatures (`simulate --json`'s `"signatures"`).
     #[serde(default)]
     pub signatures: Option<serde_json::Value>,
+    /// The contact elements (rub, clearance bearings; `simulate --json`'s `"contacts"`):
+    /// name, fraction of the recorded samples in contact, largest contact force.
+    #[serde(default)]
+    pub contacts: Vec<ContactSummary>,
+    /// Share of the full spectrum's power (Σ over the bins above 0X of the squared circle
+    /// radii) in backward whirl, `Σ R₋² / Σ (R₊² + R₋²)`: 0 for a forward orbit, 1 for pure
+    /// backward whirl (dry-friction whip), `None` for a motionless node.
+    #[serde(default)]
+    pub backward_fraction: Option<f64>,
+}
+
+/// One contact element of a sweep point.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ContactSummary {
+    pub name: String,
+    pub contact_fraction: f64,
+    pub max_contact_force_n: f64,
+}
+
+/// `Σ R₋² / Σ (R₊² + R₋²)` over the full spectrum's bins above 0X ([`SweepPoint`]).
+fn backward_fraction(r: &RunResult) -> Option<f64> {
+    let fs = crate::analysis::signatures::FullSpectrum::from_spectra(&r.spectrum_y, &r.spectrum_z)
+        .ok()?;
+    let back: f64 = fs.backward.iter().skip(1).map(|b| b * b).sum();
+    let all: f64 = back + fs.forward.iter().skip(1).map(|f| f * f).sum::<f64>();
+    (all > 0.0).then(|| back / all)
 }
 
 /// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
@@ -87,7 +113,39 @@ pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
         warnings: r.warnings.clone(),
         model: Some(r.model.clone()),
         signatures: Some(super::simulate::signatures_json(r)),
+        contacts: r
+            .contacts
+            .iter()
+            .map(|c| ContactSummary {
+                name: c.name.clone(),
+                contact_fraction: c.fraction,
+                max_contact_force_n: c.max_force_n,
+            })
+            .collect(),
+        backward_fraction: backward_fraction(r),
     }
+}
+
+/// The semi-major axis (m) of the orbit ellipse of order `order` in a point's signatures
+/// (NaN when absent, e.g. a point of a store written before the signatures were kept).
+fn harmonic_semi_major(r: &SweepPoint, order: f64) -> f64 {
+    r.signatures
+        .as_ref()
+        .and_then(|s| s["harmonics"].as_array())
+        .and_then(|h| {
+            h.iter()
+                .find(|x| x["order"].as_f64().is_some_and(|o| (o - order).abs() < 1e-9))
+        })
+        .and_then(|x| x["ellipse"]["semi_major"].as_f64())
+        .unwrap_or(f64::NAN)
+}
+
+/// A mean of the point's signatures (`"dc_y"`, `"dc_z"`), m.
+fn signature_number(r: &SweepPoint, key: &str) -> f64 {
+    r.signatures
+        .as_ref()
+        .and_then(|s| s[key].as_f64())
+        .unwrap_or(f64::NAN)
 }
 
 pub fn sweep(a: SweepArgs) -> CliResult<()> {
@@ -249,8 +307,46 @@ fn shard_summary(
     Ok(())
 }
 
-/// The CSV columns of a sweep's table.
-fn csv_columns() -> Vec<Col<'static, SweepPoint>> {
+/// The CSV columns of a sweep's table: the verdict's, then the signatures' (semi-major axes
+/// of the 1X, 2X and 1/2X orbit ellipses, backward fraction, means), then per contact element
+/// `contact_fraction`, `max_contact_force_n` (suffixed `_2`, `_3`, … for the second, third
+/// element, as `simulate`'s `contact_force_n` columns).
+fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
+    let mut cols = base_columns();
+    cols.extend([
+        Col::f64("amp_1x_m", |r: &SweepPoint| harmonic_semi_major(r, 1.0)),
+        Col::f64("amp_2x_m", |r: &SweepPoint| harmonic_semi_major(r, 2.0)),
+        Col::f64("amp_half_x_m", |r: &SweepPoint| harmonic_semi_major(r, 0.5)),
+        Col::f64("backward_fraction", |r: &SweepPoint| {
+            r.backward_fraction.unwrap_or(f64::NAN)
+        }),
+        Col::f64("dc_y_m", |r: &SweepPoint| signature_number(r, "dc_y")),
+        Col::f64("dc_z_m", |r: &SweepPoint| signature_number(r, "dc_z")),
+    ]);
+    for i in 0..n_contacts {
+        let suffix = if i == 0 {
+            String::new()
+        } else {
+            format!("_{}", i + 1)
+        };
+        cols.push(Col::f64(
+            format!("contact_fraction{suffix}"),
+            move |r: &SweepPoint| r.contacts.get(i).map_or(f64::NAN, |c| c.contact_fraction),
+        ));
+        cols.push(Col::f64(
+            format!("max_contact_force_n{suffix}"),
+            move |r: &SweepPoint| {
+                r.contacts
+                    .get(i)
+                    .map_or(f64::NAN, |c| c.max_contact_force_n)
+            },
+        ));
+    }
+    cols
+}
+
+/// The columns every sweep table had first (other tools read them by name).
+fn base_columns() -> Vec<Col<'static, SweepPoint>> {
     vec![
         Col::str("verdict", |r: &SweepPoint| r.verdict.clone()),
         Col::f64("period", |r: &SweepPoint| {
@@ -303,7 +399,17 @@ pub(super) fn publish(
         subject,
     } = *about;
     write_points_json(&out.path("points.json"), outcome)?;
-    write_results_csv(&out.path("points.csv"), outcome, &csv_columns())?;
+    let n_contacts = outcome
+        .points
+        .iter()
+        .map(|p| p.value.contacts.len())
+        .max()
+        .unwrap_or(0);
+    write_results_csv(
+        &out.path("points.csv"),
+        outcome,
+        &csv_columns(n_contacts),
+    )?;
     let figures = sweep_figures(&out, spec, outcome, revs, subject)?;
     let wall = start.elapsed().as_secs_f64();
     let page = IndexPage {
