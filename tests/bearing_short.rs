@@ -211,3 +211,69 @@ fn equilibrium_json_has_the_design_fields() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// Critical speeds on the soft, heavily damped film: each reported speed is a crossing of 1X
+/// by a forward mode's damped frequency (checked on the full modal analysis, every complex
+/// root listed), with its damping ratio, and every such crossing on a fine grid is reported.
+/// The former count on the resonant modes alone (ξ < 0.5) reported 3374.7, 5391.6 and
+/// 14628.2 r/min, the speeds where a forward mode's ξ fell through 0.5, with no mode on 1X.
+#[test]
+fn critical_speeds_on_the_film_are_forward_crossings_of_1x_not_damping_crossings() {
+    use rotorfault::linear::{critical_speeds_detailed, modal, Whirl};
+    let m = model(&[]);
+    let (lo, hi) = (100.0, 20000.0);
+    let crit = critical_speeds_detailed(&m, lo, hi, LinearSupport::Contact).unwrap();
+    eprintln!("critical speeds (r/min, ξ): {crit:?}");
+    assert!(!crit.is_empty());
+    // The forward frequencies (rad/s) and damping ratios of every complex mode at `w`.
+    let forward = |w: f64| -> Vec<(f64, f64)> {
+        modal(&m, w, LinearSupport::Contact)
+            .unwrap()
+            .modes
+            .iter()
+            .filter(|md| md.whirl == Whirl::Forward)
+            .map(|md| (md.eigenvalue.im, md.damping_ratio))
+            .collect()
+    };
+    for &(n, xi) in &crit {
+        let w = n * RPM;
+        let (f, z) = forward(w)
+            .into_iter()
+            .min_by(|a, b| (a.0 - w).abs().total_cmp(&(b.0 - w).abs()))
+            .unwrap();
+        eprintln!("  {n:.2} r/min: forward mode at {:.6} X, ξ {z:.4}", f / w);
+        // Measured within 1e-9 relative of 1X (the crossing is refined to 1e-9).
+        assert!((f - w).abs() < 1e-7 * w, "{n} r/min: nearest forward mode {f} rad/s");
+        assert!((z - xi).abs() < 1e-6, "{xi} vs {z}");
+    }
+    // Completeness, counted the other way: on a geometric grid of 400 speeds, the number of
+    // forward modes above 1X (every complex root; modes are born complex at Im λ ≈ 0, below
+    // 1X) falls by one at each crossing; each fall must lie within a grid cell of a reported
+    // critical speed.
+    let n_grid = 400;
+    let ratio = (hi / lo).powf(1.0 / n_grid as f64);
+    let above = |w: f64| forward(w).iter().filter(|x| x.0 > w).count();
+    let mut prev = (lo * RPM, above(lo * RPM));
+    let mut found = 0;
+    for i in 1..=n_grid {
+        let w = lo * ratio.powi(i) * RPM;
+        let n = above(w);
+        if n < prev.1 {
+            found += prev.1 - n;
+            eprintln!(
+                "  grid: {} forward mode(s) fall below 1X between {:.1} and {:.1} r/min",
+                prev.1 - n,
+                prev.0 / RPM,
+                w / RPM
+            );
+            let hit = crit
+                .iter()
+                .filter(|c| c.0 * RPM >= prev.0 && c.0 * RPM <= w)
+                .count();
+            assert_eq!(hit, prev.1 - n, "between {} and {} r/min", prev.0 / RPM, w / RPM);
+        }
+        prev = (w, n);
+    }
+    eprintln!("grid crossings: {found}");
+    assert_eq!(found, crit.len());
+}

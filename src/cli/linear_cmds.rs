@@ -53,9 +53,12 @@ pub fn modal_report(speed: f64, m: &linear::Modal, modes: &[linear::Mode]) -> Va
     })
 }
 
-/// The JSON report of `critical`.
-pub fn critical_report(c: &[f64], damping: &str) -> Value {
-    json!({ "critical_speeds_rpm": c, "damping": damping })
+/// The JSON report of `critical`: the speeds, and the damping ratio of the forward mode
+/// crossing 1X at each (`damping_ratios`, same order).
+pub fn critical_report(c: &[(f64, f64)], damping: &str) -> Value {
+    let speeds: Vec<f64> = c.iter().map(|x| x.0).collect();
+    let ratios: Vec<f64> = c.iter().map(|x| x.1).collect();
+    json!({ "critical_speeds_rpm": speeds, "damping_ratios": ratios, "damping": damping })
 }
 
 /// The JSON report of `campbell`.
@@ -155,12 +158,16 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
     } else {
         "Rayleigh and bearings"
     };
-    let c = linear::critical_speeds_with(&model, lo, hi, regime(&a.common))?;
-    let report = critical_report(&c, damping);
+    let cd = linear::critical_speeds_detailed(&model, lo, hi, regime(&a.common))?;
+    let report = critical_report(&cd, damping);
+    let c: Vec<f64> = cd.iter().map(|x| x.0).collect();
     if let Some(out) = out {
         out.csv(
             "critical_speeds.csv",
-            &[("critical_speed_rpm".into(), c.clone())],
+            &[
+                ("critical_speed_rpm".into(), c.clone()),
+                ("damping_ratio".into(), cd.iter().map(|x| x.1).collect()),
+            ],
         )?;
         out.finish(&report)?;
     }
@@ -171,8 +178,19 @@ pub fn critical(a: CriticalArgs) -> CliResult<()> {
             "Critical speeds of {} (forward whirl = 1X; damping: {damping}):",
             model.name
         );
-        for (i, n) in c.iter().enumerate() {
-            println!("  {}: {n:.1} r/min ({:.3} Hz)", i + 1, n / 60.0);
+        for (i, (n, xi)) in cd.iter().enumerate() {
+            // API 617 calls a mode with AF < 2.5 (ξ ≳ 0.2) critically damped; ξ ≥ 0.5 is not a
+            // resonance peak at all.
+            let note = if *xi >= linear::modal::RESONANT_DAMPING_MAX {
+                ", heavily damped: no resonance peak"
+            } else {
+                ""
+            };
+            println!(
+                "  {}: {n:.1} r/min ({:.3} Hz), damping ratio {xi:.3}{note}",
+                i + 1,
+                n / 60.0
+            );
         }
     }
     Ok(())

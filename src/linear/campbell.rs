@@ -87,7 +87,9 @@ fn crossings(
     let mut out = Vec::new();
     for i in 1..speeds_rpm.len() {
         if below(i) > below(i - 1) && speeds_rpm[i - 1] > 0.0 {
-            out.push(refine(basis, speeds_rpm[i - 1] * rad, speeds_rpm[i] * rad)? / rad);
+            if let Some(w) = refine(basis, speeds_rpm[i - 1] * rad, speeds_rpm[i] * rad)? {
+                out.push(w / rad);
+            }
         }
     }
     Ok(out)

@@ -8,7 +8,7 @@ mod stability;
 pub mod unbalance;
 
 pub use campbell::{campbell, Campbell};
-pub use critical::{critical_speeds, critical_speeds_with};
+pub use critical::{critical_speeds, critical_speeds_detailed, critical_speeds_with};
 pub use modal::{modal, Extent, Modal, ModalBasis, Mode, Whirl};
 pub use stability::{stability_threshold, Threshold};
 pub use unbalance::{response_at, unbalance_response, Peak, UnbalanceResponse};

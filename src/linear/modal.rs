@@ -84,6 +84,9 @@ pub enum Extent {
     Lowest(usize),
     /// Every resonant mode with `|λ|` at most this (rad/s).
     Below(f64),
+    /// Every complex mode, heavily damped ones included, with `|λ|` at most this (rad/s):
+    /// what critical speeds are counted on ([`crate::linear::critical_speeds`]).
+    ComplexBelow(f64),
 }
 
 /// Dropped coordinates lie at least this factor above every listed `|λ|`.
@@ -175,7 +178,7 @@ impl<'a> ModalBasis<'a> {
         let m = match extent {
             Extent::All => n,
             Extent::Lowest(k) => 2 * k + 8,
-            Extent::Below(w) => {
+            Extent::Below(w) | Extent::ComplexBelow(w) => {
                 let cut = 1.5 * BAND_SEPARATION * w;
                 b.full.s.iter().filter(|&&s| s <= cut).count() + 4
             }
@@ -369,7 +372,7 @@ fn choose(vals: &[c64], band: f64, extent: Extent) -> Option<Chosen> {
     }
     list.sort_by(|a, b| a.1.im.total_cmp(&b.1.im));
     let before = list.len();
-    if extent != Extent::All {
+    if !matches!(extent, Extent::All | Extent::ComplexBelow(_)) {
         list.retain(|(_, lam)| -lam.re / lam.norm() < RESONANT_DAMPING_MAX);
     }
     let heavily_damped = before - list.len();
@@ -379,8 +382,10 @@ fn choose(vals: &[c64], band: f64, extent: Extent) -> Option<Chosen> {
         // Fewer resonant modes than asked for: all of them, when nothing was dropped.
         Extent::Lowest(_) if band.is_finite() => return None,
         Extent::Lowest(_) => {}
-        Extent::Below(w) if w <= band => list.retain(|(_, lam)| lam.norm() <= w),
-        Extent::Below(_) => return None,
+        Extent::Below(w) | Extent::ComplexBelow(w) if w <= band => {
+            list.retain(|(_, lam)| lam.norm() <= w)
+        }
+        Extent::Below(_) | Extent::ComplexBelow(_) => return None,
     }
     Some(Chosen {
         list,
@@ -547,15 +552,24 @@ impl Modal {
     }
 }
 
-/// Forward-whirl damped frequencies (rad/s) of the resonant modes at spin `omega`, ascending:
-/// the kernel of critical-speed computations.
-pub fn forward_frequencies(basis: &ModalBasis, omega: f64) -> Result<Vec<f64>> {
+/// Forward-whirl damped frequencies (rad/s) and damping ratios of every complex mode below
+/// `2Ω` at spin `omega` (heavily damped ones included), ascending in frequency: the kernel of
+/// critical-speed computations. A mode's damping ratio crossing
+/// [`RESONANT_DAMPING_MAX`] is not a crossing of 1X, so the count of forward modes below 1X
+/// does not filter on it.
+pub fn forward_modes(basis: &ModalBasis, omega: f64) -> Result<Vec<(f64, f64)>> {
     Ok(basis
-        .modal(omega, Extent::Below(2.0 * omega))?
-        .resonant()
+        .modal(omega, Extent::ComplexBelow(2.0 * omega))?
+        .modes
+        .iter()
         .filter(|m| m.whirl == Whirl::Forward)
-        .map(|m| m.eigenvalue.im)
+        .map(|m| (m.eigenvalue.im, m.damping_ratio))
         .collect())
+}
+
+/// Forward-whirl damped frequencies (rad/s) of [`forward_modes`].
+pub fn forward_frequencies(basis: &ModalBasis, omega: f64) -> Result<Vec<f64>> {
+    Ok(forward_modes(basis, omega)?.into_iter().map(|m| m.0).collect())
 }
 
 /// Relative eigenvalue distance below which two modes are one degenerate pair.
