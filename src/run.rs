@@ -215,7 +215,9 @@ fn full_for_faults(
     );
     match opts.choice {
         reduce::ReduceChoice::Modes(m) => Err(Error::input(format!("--reduce {m}: {why}"))),
-        reduce::ReduceChoice::Auto => Ok((None, ModelInfo::full(model.ndof_with_stators(), Some(why)))),
+        reduce::ReduceChoice::Auto => {
+            Ok((None, ModelInfo::full(model.ndof_with_stators(), Some(why))))
+        }
         reduce::ReduceChoice::Off => Ok((None, ModelInfo::full(model.ndof_with_stators(), None))),
     }
 }

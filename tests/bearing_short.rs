@@ -243,7 +243,10 @@ fn critical_speeds_on_the_film_are_forward_crossings_of_1x_not_damping_crossings
             .unwrap();
         eprintln!("  {n:.2} r/min: forward mode at {:.6} X, ξ {z:.4}", f / w);
         // Measured within 1e-9 relative of 1X (the crossing is refined to 1e-9).
-        assert!((f - w).abs() < 1e-7 * w, "{n} r/min: nearest forward mode {f} rad/s");
+        assert!(
+            (f - w).abs() < 1e-7 * w,
+            "{n} r/min: nearest forward mode {f} rad/s"
+        );
         assert!((z - xi).abs() < 1e-6, "{xi} vs {z}");
     }
     // Completeness, counted the other way: on a geometric grid of 400 speeds, the number of
@@ -270,7 +273,13 @@ fn critical_speeds_on_the_film_are_forward_crossings_of_1x_not_damping_crossings
                 .iter()
                 .filter(|c| c.0 * RPM >= prev.0 && c.0 * RPM <= w)
                 .count();
-            assert_eq!(hit, prev.1 - n, "between {} and {} r/min", prev.0 / RPM, w / RPM);
+            assert_eq!(
+                hit,
+                prev.1 - n,
+                "between {} and {} r/min",
+                prev.0 / RPM,
+                w / RPM
+            );
         }
         prev = (w, n);
     }

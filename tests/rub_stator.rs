@@ -63,13 +63,7 @@ fn two_mass(
 }
 
 /// Roots in ρ of the residual of [`two_mass`] on `(δ, r_max)`, by a scan and bisection.
-fn two_mass_radii(
-    omega: f64,
-    c: f64,
-    mu: f64,
-    st: (f64, f64, f64),
-    r_max: f64,
-) -> Vec<f64> {
+fn two_mass_radii(omega: f64, c: f64, mu: f64, st: (f64, f64, f64), r_max: f64) -> Vec<f64> {
     let n = 20_000;
     let at = |i: usize| DELTA * (1.0 + 1e-12) + (r_max - DELTA) * i as f64 / n as f64;
     let res = |r: f64| two_mass(r, omega, c, mu, st).3;
@@ -140,7 +134,15 @@ fn synchronous_full_annular_rub_on_a_flexible_stator_matches_the_two_mass_closed
     let rho = roots[1];
     let (a, b, _, _) = two_mass(rho, w, c, mu, STATOR);
     let sys = system_with_stator(w, c, STATOR, Arc::new(flexible_rub(mu, [0.0; 2])));
-    let tr = run(&sys, w, &two_mass_start(rho, w, c, mu, STATOR, 1.05), 1000, 4, 64, 1e-8);
+    let tr = run(
+        &sys,
+        w,
+        &two_mass_start(rho, w, c, mu, STATOR, 1.05),
+        1000,
+        4,
+        64,
+        1e-8,
+    );
     let e_rel = radius_error(&tr, [0, 1], true, rho);
     let e_rot = radius_error(&tr, [0, 1], false, a.norm());
     let e_sta = radius_error(&tr, [2, 3], false, b.norm());
@@ -166,7 +168,15 @@ fn a_stiff_stator_tends_to_the_rigid_rub() {
     let roots = rub_radii(w, c, mu, 0.03);
     let r_rigid = roots[1];
     let rigid = system(w, c, Arc::new(rub(mu, 0.0)));
-    let tr = run(&rigid, w, &synchronous_start(r_rigid, w, c, mu, 1.0), 100, 2, 64, 1e-8);
+    let tr = run(
+        &rigid,
+        w,
+        &synchronous_start(r_rigid, w, c, mu, 1.0),
+        100,
+        2,
+        64,
+        1e-8,
+    );
     let r_run = tr.disp[0][0].hypot(tr.disp[1][0]);
     assert!((r_run - r_rigid).abs() < 1e-8 * r_rigid);
     let mut diffs = Vec::new();
@@ -174,7 +184,15 @@ fn a_stiff_stator_tends_to_the_rigid_rub() {
         let st = (0.05, ks, 0.0);
         let sys = system_with_stator(w, c, st, Arc::new(flexible_rub(mu, [0.0; 2])));
         let rho = two_mass_radii(w, c, mu, st, 0.03)[1];
-        let tr = run(&sys, w, &two_mass_start(rho, w, c, mu, st, 1.0), 100, 2, 64, 1e-8);
+        let tr = run(
+            &sys,
+            w,
+            &two_mass_start(rho, w, c, mu, st, 1.0),
+            100,
+            2,
+            64,
+            1e-8,
+        );
         let r = tr.disp[0][0].hypot(tr.disp[1][0]);
         diffs.push((r - r_run).abs() / r_run);
     }
@@ -272,12 +290,21 @@ fn stator_element_reaction_and_jacobian() {
     assert!(f[0] != 0.0 && (f[0] + f[2]).abs() < 1e-15 && (f[1] + f[3]).abs() < 1e-15);
     // Only the relative state matters: shift rotor and stator alike.
     let (qs, qds): (Vec<f64>, Vec<f64>) = (
-        q.iter().enumerate().map(|(i, v)| v + [5e-5, -5e-5][i % 2]).collect(),
-        qd.iter().enumerate().map(|(i, v)| v + [0.1, 0.2][i % 2]).collect(),
+        q.iter()
+            .enumerate()
+            .map(|(i, v)| v + [5e-5, -5e-5][i % 2])
+            .collect(),
+        qd.iter()
+            .enumerate()
+            .map(|(i, v)| v + [0.1, 0.2][i % 2])
+            .collect(),
     );
     let fs = &eval4(&e, &qs, &qds, om)[0];
     for i in 0..4 {
-        assert!((fs[i] - f[i]).abs() <= 1e-12 * f[i].abs().max(1e-300), "{fs:?} {f:?}");
+        assert!(
+            (fs[i] - f[i]).abs() <= 1e-12 * f[i].abs().max(1e-300),
+            "{fs:?} {f:?}"
+        );
     }
     let mut worst = 0.0f64;
     for (jac, scale, wrt_v) in [(&jq, 1e-4, false), (&jv, 1e-1, true)] {

@@ -23,14 +23,17 @@ fn sweep(name: &str, args: &[&str]) -> (Vec<String>, Vec<Vec<String>>, serde_jso
     let rows = lines
         .map(|l| l.split(',').map(String::from).collect())
         .collect();
-    let json = serde_json::from_str(&std::fs::read_to_string(out.join("points.json")).unwrap())
-        .unwrap();
+    let json =
+        serde_json::from_str(&std::fs::read_to_string(out.join("points.json")).unwrap()).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     (head, rows, json)
 }
 
 fn col(head: &[String], row: &[String], name: &str) -> f64 {
-    let i = head.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}: {head:?}"));
+    let i = head
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("{name}: {head:?}"));
     row[i].parse().unwrap()
 }
 
@@ -38,7 +41,14 @@ fn col(head: &[String], row: &[String], name: &str) -> f64 {
 fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
     let (head, rows, json) = sweep(
         "rub_sweep",
-        &["--param", "fault[0].friction=[0.0,0.1]", "--speed", "2600", "--revs", "20"],
+        &[
+            "--param",
+            "fault[0].friction=[0.0,0.1]",
+            "--speed",
+            "2600",
+            "--revs",
+            "20",
+        ],
     );
     let base = [
         "fault[0].friction",
@@ -52,7 +62,11 @@ fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
         "switches",
         "sliding_s",
     ];
-    assert_eq!(&head[..base.len()], &base, "the existing columns come first, unchanged");
+    assert_eq!(
+        &head[..base.len()],
+        &base,
+        "the existing columns come first, unchanged"
+    );
     let added = [
         "amp_1x_m",
         "amp_2x_m",
@@ -67,7 +81,14 @@ fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
     assert_eq!(&head[base.len()..], &added);
     // The μ = 0.1 point against simulate at the same settings.
     let o = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-        .args(["simulate", "cases/jeffcott_rub.toml", "--speed", "2600", "--revs", "20"])
+        .args([
+            "simulate",
+            "cases/jeffcott_rub.toml",
+            "--speed",
+            "2600",
+            "--revs",
+            "20",
+        ])
         .args(["--no-lyapunov", "--no-floquet", "--json"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
@@ -76,7 +97,10 @@ fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let c = &v["contacts"][0];
     let row = &rows[1];
-    assert_eq!(col(&head, row, "contact_fraction"), c["contact_fraction"].as_f64().unwrap());
+    assert_eq!(
+        col(&head, row, "contact_fraction"),
+        c["contact_fraction"].as_f64().unwrap()
+    );
     assert_eq!(
         col(&head, row, "max_contact_force_n"),
         c["max_contact_force_n"].as_f64().unwrap()
@@ -87,8 +111,14 @@ fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
         .iter()
         .find(|h| h["order"] == 1.0)
         .unwrap();
-    assert_eq!(col(&head, row, "amp_1x_m"), h1["ellipse"]["semi_major"].as_f64().unwrap());
-    assert_eq!(col(&head, row, "dc_y_m"), v["signatures"]["dc_y"].as_f64().unwrap());
+    assert_eq!(
+        col(&head, row, "amp_1x_m"),
+        h1["ellipse"]["semi_major"].as_f64().unwrap()
+    );
+    assert_eq!(
+        col(&head, row, "dc_y_m"),
+        v["signatures"]["dc_y"].as_f64().unwrap()
+    );
     let p = &json["points"][1];
     assert_eq!(p["contacts"][0]["name"], "rub at node 3");
     assert_eq!(p["contacts"][0]["contact_fraction"], 1.0);
@@ -125,7 +155,10 @@ fn the_backward_fraction_of_an_elliptic_orbit_is_that_of_its_1x_circles() {
         .iter()
         .find(|h| h["order"] == 1.0)
         .unwrap();
-    let (f, b) = (h1["forward"].as_f64().unwrap(), h1["backward"].as_f64().unwrap());
+    let (f, b) = (
+        h1["forward"].as_f64().unwrap(),
+        h1["backward"].as_f64().unwrap(),
+    );
     let expect = b * b / (f * f + b * b);
     let got = col(&head, &rows[0], "backward_fraction");
     eprintln!("backward fraction {got} vs 1X circles {expect}");

@@ -133,8 +133,11 @@ fn harmonic_semi_major(r: &SweepPoint, order: f64) -> f64 {
         .as_ref()
         .and_then(|s| s["harmonics"].as_array())
         .and_then(|h| {
-            h.iter()
-                .find(|x| x["order"].as_f64().is_some_and(|o| (o - order).abs() < 1e-9))
+            h.iter().find(|x| {
+                x["order"]
+                    .as_f64()
+                    .is_some_and(|o| (o - order).abs() < 1e-9)
+            })
         })
         .and_then(|x| x["ellipse"]["semi_major"].as_f64())
         .unwrap_or(f64::NAN)
@@ -405,11 +408,7 @@ pub(super) fn publish(
         .map(|p| p.value.contacts.len())
         .max()
         .unwrap_or(0);
-    write_results_csv(
-        &out.path("points.csv"),
-        outcome,
-        &csv_columns(n_contacts),
-    )?;
+    write_results_csv(&out.path("points.csv"), outcome, &csv_columns(n_contacts))?;
     let figures = sweep_figures(&out, spec, outcome, revs, subject)?;
     let wall = start.elapsed().as_secs_f64();
     let page = IndexPage {

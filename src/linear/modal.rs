@@ -569,7 +569,10 @@ pub fn forward_modes(basis: &ModalBasis, omega: f64) -> Result<Vec<(f64, f64)>> 
 
 /// Forward-whirl damped frequencies (rad/s) of [`forward_modes`].
 pub fn forward_frequencies(basis: &ModalBasis, omega: f64) -> Result<Vec<f64>> {
-    Ok(forward_modes(basis, omega)?.into_iter().map(|m| m.0).collect())
+    Ok(forward_modes(basis, omega)?
+        .into_iter()
+        .map(|m| m.0)
+        .collect())
 }
 
 /// Relative eigenvalue distance below which two modes are one degenerate pair.

@@ -319,16 +319,16 @@ impl Model {
     ) -> Result<Vec<f64>> {
         use crate::solve::Initial;
         if self.nonlinear_bearings.is_empty() {
-            return Ok(self.state_with_stators(crate::solve::initial_state(
-                &self.system(omega),
-                initial,
-            )?));
+            return Ok(
+                self.state_with_stators(crate::solve::initial_state(&self.system(omega), initial)?)
+            );
         }
         let n = self.ndof_with_stators();
         match initial {
-            Initial::Zero | Initial::Given { .. } => Ok(self.state_with_stators(
-                crate::solve::initial_state(&self.system(omega), initial)?,
-            )),
+            Initial::Zero | Initial::Given { .. } => {
+                Ok(self
+                    .state_with_stators(crate::solve::initial_state(&self.system(omega), initial)?))
+            }
             Initial::Equilibrium => {
                 let mut u = self.equilibrium(omega)?.u;
                 u.resize(2 * n, 0.0);

@@ -192,7 +192,8 @@ impl Model {
             k,
             gyro: has_gyro.then(|| {
                 let z = faer::Mat::zeros(0, 0);
-                self.with_stators(self.g.clone(), z.clone(), z, Vec::new()).0
+                self.with_stators(self.g.clone(), z.clone(), z, Vec::new())
+                    .0
             }),
             speed,
             unbalances: self

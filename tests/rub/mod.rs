@@ -64,7 +64,17 @@ pub fn system_with_stator(
     (ms, ks, cs): (f64, f64, f64),
     e: Arc<dyn ForceElement>,
 ) -> NonlinearSystem {
-    let d4 = |a: f64, b: f64| Mat::from_fn(4, 4, |i, j| if i != j { 0.0 } else if i < 2 { a } else { b });
+    let d4 = |a: f64, b: f64| {
+        Mat::from_fn(4, 4, |i, j| {
+            if i != j {
+                0.0
+            } else if i < 2 {
+                a
+            } else {
+                b
+            }
+        })
+    };
     let mut s = system(omega, c, e);
     s.m = d4(M, ms);
     s.c = d4(c, cs);
