@@ -71,7 +71,14 @@ pub fn content_max_order(orders: &[f64], amp: &[f64]) -> f64 {
 
 /// The four figures of one run: orbit, spectrum (y), Poincaré map, time history. The spectrum
 /// runs to `max_order` (default: from its content, [`content_max_order`]).
-pub fn run_figures(dir: &Path, r: &RunResult, title: &str, max_order: Option<f64>) -> Result<()> {
+/// The Poincaré map shows `section` ([`crate::analysis::poincare::SectionPlane`]).
+pub fn run_figures(
+    dir: &Path,
+    r: &RunResult,
+    title: &str,
+    max_order: Option<f64>,
+    section: crate::analysis::poincare::SectionPlane,
+) -> Result<()> {
     let node = r.spec_node;
     let o = OrbitPlot::new(
         format!("Orbit of node {node}, {title} (last {SHOWN_REVS} rev, • once per rev)"),
@@ -87,11 +94,14 @@ pub fn run_figures(dir: &Path, r: &RunResult, title: &str, max_order: Option<f64
     s.max_order = Some(shown);
     plot::spectrum(&dir.join("spectrum"), &s)?;
 
+    let (xl, yl) = section.labels();
+    let mut panel = poincare_panel(r, title);
+    (panel.x, panel.y) = section.points([&r.y, &r.z, &r.vy, &r.vz], r.samples_per_rev);
     let mut p = PoincarePlot::new(
         format!("Poincaré map of node {node}, {title}"),
-        "z (µm)",
-        "y (µm)",
-        vec![poincare_panel(r, title)],
+        xl,
+        yl,
+        vec![panel],
     );
     p.equal_aspect = false;
     plot::poincare(&dir.join("poincare"), &p)?;

@@ -67,6 +67,38 @@ impl RunSpec {
     }
 }
 
+/// What a run of `spec` will deliver short, known before it starts, one sentence each: the
+/// 0–1 test needs [`analysis::zero_one::MIN_SAMPLES`] recorded revolutions (with fewer, every
+/// chaotic motion is "undetermined"), and the Lyapunov exponent averages over the last
+/// alignment + `lyapunov_revs` revolutions of the run. The CLI prints these on stderr at the
+/// start, so that a long run does not keep them for its end (where [`RunResult::warnings`]
+/// repeats them as they came out).
+pub fn foreseen_warnings(spec: &RunSpec) -> Vec<String> {
+    let mut w = Vec::new();
+    let need = analysis::zero_one::MIN_SAMPLES;
+    if spec.revs < need {
+        w.push(format!(
+            "{} recorded revolutions: the 0–1 test needs at least {need} and will be skipped, \
+             so chaos cannot be confirmed and a chaotic motion reads \"undetermined\"",
+            spec.revs
+        ));
+    }
+    if spec.lyapunov && !matches!(spec.method, Method::Newmark { .. } | Method::Implicit(_)) {
+        let align = (spec.lyapunov_revs / 10).clamp(10, 50);
+        let want = spec.lyapunov_revs.max(10);
+        let have = spec.revs + spec.transient;
+        if have < align + want {
+            w.push(format!(
+                "the Lyapunov exponent will average fewer than {want} revolutions: the run \
+                 ({} transient + {} recorded) is shorter than the {align} alignment + {want} \
+                 averaged revolutions",
+                spec.transient, spec.revs
+            ));
+        }
+    }
+    w
+}
+
 /// Largest Lyapunov exponent with its uncertainty (standard error over 10 blocks of the
 /// per-revolution finite-time estimates).
 #[derive(Debug, Clone, Copy, Serialize, serde::Deserialize)]

@@ -388,3 +388,202 @@ fn a_resume_from_another_directory_is_accepted() {
         "{manifest}"
     );
 }
+
+fn jeffcott_loose() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml")
+}
+
+/// CSV columns by name.
+fn csv_columns(path: &Path) -> std::collections::HashMap<String, Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut cols: Vec<Vec<f64>> = vec![Vec::new(); head.len()];
+    for l in lines {
+        for (c, v) in cols.iter_mut().zip(l.split(',')) {
+            c.push(v.parse().unwrap());
+        }
+    }
+    head.into_iter().zip(cols).collect()
+}
+
+#[test]
+fn the_y_vy_section_draws_velocities_that_the_csv_holds() {
+    let dir = tmp("section");
+    let out = bin()
+        .env(rotorfault::plot::probe::LAYOUT_ENV, "1")
+        .args(["simulate"])
+        .arg(jeffcott_loose())
+        .args([
+            "--revs",
+            "40",
+            "--transient",
+            "20",
+            "--no-lyapunov",
+            "--no-floquet",
+        ])
+        .args(["--section", "y,vy", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let pc = csv_columns(&dir.join("poincare.csv"));
+    for c in ["rev", "y_m", "z_m", "vy_m_s", "vz_m_s"] {
+        assert!(pc.contains_key(c), "poincare.csv lacks {c}");
+    }
+    // The velocities are those of the record at each revolution's last sample: the last 40
+    // revolutions of timeseries_tail.csv end on the same samples.
+    let ts = csv_columns(&dir.join("timeseries_tail.csv"));
+    let spr = ts["t_s"].len() / 40;
+    for r in 0..40 {
+        let k = (r + 1) * spr - 1;
+        assert_eq!(pc["vy_m_s"][r], ts["vy_m_s"][k], "rev {r}");
+        assert_eq!(pc["vz_m_s"][r], ts["vz_m_s"][k], "rev {r}");
+        assert_eq!(pc["y_m"][r], ts["y_m"][k], "rev {r}");
+    }
+    // The figure is drawn in (y, ẏ), in µm and mm/s.
+    let l = rotorfault::plot::probe::read_layout(&dir.join("poincare")).unwrap();
+    assert!(l.text("ẏ (mm/s)").is_some() && l.text("y (µm)").is_some());
+    assert!(l.clipped_texts().is_empty(), "{:?}", l.clipped_texts());
+    // A plane that does not exist is an input error naming the choices.
+    let out = bin()
+        .arg("simulate")
+        .arg(jeffcott_loose())
+        .args(["--revs", "4", "--section", "y,vz"])
+        .output()
+        .unwrap();
+    input_error(&out, &["--section", "y,vy"]);
+}
+
+#[test]
+fn short_revs_warn_at_the_start_that_the_zero_one_test_is_skipped() {
+    let out = bin()
+        .arg("simulate")
+        .arg(jeffcott_loose())
+        .args(["--revs", "300", "--transient", "20", "--no-floquet"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let first = err
+        .lines()
+        .find(|l| l.starts_with("warning:"))
+        .unwrap_or_default();
+    assert!(
+        first.contains("300 recorded revolutions: the 0–1 test needs at least 1000")
+            && first.contains("raise --revs"),
+        "{err}"
+    );
+    // Lyapunov: 300 + 20 revolutions are shorter than 40 + 400.
+    assert!(
+        err.contains("Lyapunov exponent will average fewer than 400"),
+        "{err}"
+    );
+    // A long enough run says nothing of the sort.
+    let out = bin()
+        .arg("simulate")
+        .arg(jeffcott_loose())
+        .args([
+            "--revs",
+            "1000",
+            "--transient",
+            "20",
+            "--no-lyapunov",
+            "--no-floquet",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("0–1 test"), "{err}");
+}
+
+#[test]
+fn continue_into_a_fold_exits_1_with_a_sentence_and_keeps_the_branch() {
+    // Natural-parameter continuation of the Jeffcott loose case down in k_b1 meets a cyclic
+    // fold near 1.21e5 N/m (0.7 s CPU).
+    let dir = tmp("fold");
+    let out = bin()
+        .env(rotorfault::plot::probe::LAYOUT_ENV, "1")
+        .arg("continue")
+        .arg(jeffcott_loose())
+        .args([
+            "--param",
+            "pedestal[0].support.kb1=2e5:2e4",
+            "--method",
+            "natural",
+        ])
+        .args(["--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("did not reach 20000") && err.contains("cyclic fold"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("Failed {") && !err.contains("StopReason"),
+        "{err}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["failed"], true);
+    assert!(dir.join("branch.csv").exists());
+    // The figure: quantity and unit on the axis, not the TOML path; a |μ| axis with ticks.
+    let l = rotorfault::plot::probe::read_layout(&dir.join("branch")).unwrap();
+    assert!(l.text("k_b1 (N/m)").is_some(), "{:?}", l.texts);
+    assert!(!l.has_text_containing("pedestal[0]"));
+    for t in ["0.5", "1", "2"] {
+        assert!(l.text(t).is_some(), "|μ| tick {t} missing");
+    }
+    assert!(l.clipped_texts().is_empty() && l.overlapping_texts(2).is_empty());
+    assert_eq!(l.legend_boxes().len(), 1, "one legend");
+}
+
+#[test]
+fn campbell_names_the_planar_pedestal_mode_apart_so_pairs_match() {
+    let dir = tmp("campbell-bolts");
+    let out = bin()
+        .env(rotorfault::plot::probe::LAYOUT_ENV, "1")
+        .arg("campbell")
+        .arg(seed())
+        .args(["--speeds", "0:12000:500", "--regime", "bolts"])
+        .args(["--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let l = rotorfault::plot::probe::read_layout(&dir.join("campbell")).unwrap();
+    let names: Vec<String> = l.texts.iter().map(|t| t.text.trim().to_string()).collect();
+    assert!(names.contains(&"1P".to_string()), "{names:?}");
+    // Each forward mode has its backward partner, and the pair sits side by side at the
+    // right edge (the 15 Hz vertical pedestal mode, once called 1B, is 1P now).
+    for k in 1..=3 {
+        let f = l
+            .text(&format!("{k}F"))
+            .unwrap_or_else(|| panic!("{k}F in {names:?}"));
+        let b = l
+            .text(&format!("{k}B"))
+            .unwrap_or_else(|| panic!("{k}B in {names:?}"));
+        // (The third pair, a disc-tilt mode, splits by gyroscopics: 3F and 3B end 180 px
+        // apart at 12 000 r/min; the first two pairs end within 30 px.)
+        if k < 3 {
+            assert!(
+                (f.y0 - b.y0).abs() < 60,
+                "{k}F at {} and {k}B at {}",
+                f.y0,
+                b.y0
+            );
+        }
+    }
+    let p = l.text("1P").unwrap();
+    let b = l.text("1B").unwrap();
+    assert!(p.y0 > b.y0, "1P is the lowest curve");
+    assert!(l.clipped_texts().is_empty(), "{:?}", l.clipped_texts());
+}

@@ -233,6 +233,55 @@ pub fn once_per_rev(y: &[f64], z: &[f64], spr: usize) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// The plane a Poincaré figure shows of the once-per-revolution samples: the orbit plane
+/// `(z, y)` (the default, z horizontal as seen along the shaft) or a phase plane, `(y, ẏ)` or
+/// `(z, ż)`. The verdict is taken in `(y, z)` whatever is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SectionPlane {
+    #[default]
+    YZ,
+    YVy,
+    ZVz,
+}
+
+impl SectionPlane {
+    /// Parse `y,z`, `y,vy` or `z,vz` (spaces ignored); the error lists the choices.
+    pub fn parse(s: &str) -> std::result::Result<Self, String> {
+        let t: String = s.chars().filter(|c| !c.is_whitespace()).collect();
+        match t.to_ascii_lowercase().as_str() {
+            "y,z" | "z,y" => Ok(SectionPlane::YZ),
+            "y,vy" => Ok(SectionPlane::YVy),
+            "z,vz" => Ok(SectionPlane::ZVz),
+            _ => Err(format!(
+                "`{s}` is not a section plane: use y,z (the orbit plane), y,vy or z,vz (phase planes)"
+            )),
+        }
+    }
+
+    /// Horizontal and vertical axis labels, displacements in µm and velocities in mm/s.
+    pub fn labels(self) -> (&'static str, &'static str) {
+        match self {
+            SectionPlane::YZ => ("z (µm)", "y (µm)"),
+            SectionPlane::YVy => ("y (µm)", "ẏ (mm/s)"),
+            SectionPlane::ZVz => ("z (µm)", "ż (mm/s)"),
+        }
+    }
+
+    /// The drawn coordinates of the once-per-revolution samples of a record (m, m/s in; µm,
+    /// mm/s out), horizontal then vertical, sampled as [`once_per_rev`].
+    pub fn points(self, [y, z, vy, vz]: [&[f64]; 4], spr: usize) -> (Vec<f64>, Vec<f64>) {
+        let (h, v, kh, kv) = match self {
+            SectionPlane::YZ => (z, y, 1e6, 1e6),
+            SectionPlane::YVy => (y, vy, 1e6, 1e3),
+            SectionPlane::ZVz => (z, vz, 1e6, 1e3),
+        };
+        once_per_rev(h, v, spr)
+            .into_iter()
+            .map(|[a, b]| (a * kh, b * kv))
+            .unzip()
+    }
+}
+
 /// Peak-to-peak value of a signal (0 for an empty one).
 pub fn peak_to_peak(v: &[f64]) -> f64 {
     let (lo, hi) = v

@@ -434,6 +434,10 @@ pub struct SimulateArgs {
     /// Highest order drawn in spectrum.png (default: from the content, at least 4.5).
     #[arg(long = "max-order", value_name = "ORDER")]
     pub max_order: Option<f64>,
+    /// Plane of poincare.png: `y,z` (the orbit plane) or a phase plane `y,vy` / `z,vz`; the
+    /// verdict is taken in (y, z) either way, and poincare.csv holds all four.
+    #[arg(long, default_value = "y,z", value_name = "y,z|y,vy|z,vz")]
+    pub section: String,
 }
 
 /// Parse `A:B:STEP` (inclusive of B when it falls on the grid).

@@ -111,6 +111,20 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             ),
         });
     }
+    // Every reported number checked first: a NaN would print as `null` or `NaN`.
+    for (i, b) in branch.points.iter().enumerate() {
+        super::output::require_finite(
+            &format!("branch point {i} (p, arclength, amplitude, size, residual)"),
+            &[
+                b.p,
+                b.s,
+                b.dof_amplitude[dof],
+                b.amplitude,
+                b.size,
+                b.residual,
+            ],
+        )?;
+    }
     let pts: Vec<serde_json::Value> = branch
         .points
         .iter()
@@ -151,7 +165,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
                         "failed": branch.stop.is_failure()});
     if let Some(out) = out {
         let col = |f: &dyn Fn(&BranchPoint) -> f64| branch.points.iter().map(f).collect();
-        out.csv(
+        out.csv_checked(
             "branch.csv",
             &[
                 (path.to_string(), col(&|b| b.p)),
@@ -164,6 +178,8 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
                 ("max_modulus".into(), col(&|b| b.max_modulus)),
                 ("stable".into(), col(&|b| if b.stable { 1.0 } else { 0.0 })),
             ],
+            // The first point has no slope; |μ| is NaN where shooting gave no multipliers.
+            &["dp_ds", "max_modulus"],
         )?;
         plot::line_plot(
             &out.path("branch"),

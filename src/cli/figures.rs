@@ -7,23 +7,32 @@ use crate::plot::{
     self, Band, CampbellCurve, CampbellPlot, Crossing, LinePlot, Panel, Series, VMarker,
 };
 
-/// Campbell diagram: forward and backward modes sorted separately at each speed, so that a
-/// forward curve crossing a backward one does not swap labels.
+/// Campbell diagram: forward, backward and planar modes sorted separately at each speed, so
+/// that a forward curve crossing a backward one does not swap labels. Planar modes (a pedestal
+/// moving vertically only, [`crate::linear::Campbell::planar_flags`]) have no whirl sense: they
+/// are named `1P`, `2P`, … and drawn grey, so that `1F`/`1B` stay the pairs of one mode.
 pub fn campbell(out: &OutDir, c: &Campbell, case_name: &str) -> CliResult<()> {
+    let planar = c.planar_flags();
     let mut curves = Vec::new();
     for (sense, tag, style) in [
-        (Whirl::Forward, "F", plot::Whirl::Forward),
-        (Whirl::Backward, "B", plot::Whirl::Backward),
+        (Some(Whirl::Forward), "F", plot::Whirl::Forward),
+        (Some(Whirl::Backward), "B", plot::Whirl::Backward),
+        (None, "P", plot::Whirl::Other),
     ] {
         let per_speed: Vec<Vec<f64>> = c
             .frequencies_hz
             .iter()
             .zip(&c.whirl)
-            .map(|(f, w)| {
+            .zip(&planar)
+            .map(|((f, w), p)| {
                 f.iter()
                     .zip(w)
-                    .filter(|(_, w)| **w == sense)
-                    .map(|(f, _)| *f)
+                    .zip(p)
+                    .filter(|((_, w), p)| match sense {
+                        Some(s) => !**p && **w == s,
+                        None => **p,
+                    })
+                    .map(|((f, _), _)| *f)
                     .collect()
             })
             .collect();

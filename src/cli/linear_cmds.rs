@@ -64,6 +64,7 @@ pub fn campbell_report(c: &linear::Campbell) -> Value {
         "speeds_rpm": c.speeds_rpm,
         "frequencies_hz": c.frequencies_hz,
         "whirl": c.whirl,
+        "ellipticity": c.ellipticity,
         "critical_speeds_rpm": c.critical_speeds_rpm,
     })
 }

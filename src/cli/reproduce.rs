@@ -83,6 +83,14 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
         Some("ma2013"),
         &a.set,
     );
+    for (what, spec) in [
+        ("study runs", &fid.study),
+        ("bifurcation columns", &fid.bif),
+    ] {
+        for w in crate::run::foreseen_warnings(spec) {
+            eprintln!("warning: {what}: {w}");
+        }
+    }
     let mut timings = serde_json::Map::new();
     let mut sections = Vec::new();
 

@@ -173,6 +173,32 @@ fn floquet_json(r: &RunResult) -> Value {
     }
 }
 
+/// Every number `simulate` reports or writes, checked before anything is printed or written
+/// (issue #18: a NaN would become `null` in the JSON and `NaN` in the CSV).
+fn check_finite_result(r: &RunResult) -> CliResult<()> {
+    use super::output::require_finite;
+    for (what, v) in [
+        ("y", &r.y),
+        ("z", &r.z),
+        ("vy", &r.vy),
+        ("vz", &r.vz),
+        ("spectrum of y", &r.spectrum_y.amplitude),
+        ("spectrum of z", &r.spectrum_z.amplitude),
+    ] {
+        require_finite(what, v)?;
+    }
+    let flat: Vec<f64> = r.poincare.iter().flatten().copied().collect();
+    require_finite("Poincaré points", &flat)?;
+    require_finite("peak-to-peak", &r.peak_to_peak)?;
+    if let Some(l) = &r.lyapunov {
+        require_finite(
+            "Lyapunov exponent",
+            &[l.per_s, l.per_rev, l.uncertainty_per_rev],
+        )?;
+    }
+    Ok(())
+}
+
 pub fn simulate(a: SimulateArgs) -> CliResult<()> {
     let (case, model) = build(&a.common)?;
     let spec = run_spec(&case, &model, &a.run)?;
@@ -183,8 +209,14 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
             )));
         }
     }
+    let section = crate::analysis::poincare::SectionPlane::parse(&a.section)
+        .map_err(|e| CliError::usage(format!("--section {e}")))?;
     let out = OutDir::open(a.common.out.as_deref())?;
+    for w in crate::run::foreseen_warnings(&spec) {
+        eprintln!("warning: {w} (raise --revs)");
+    }
     let r = run_point(&model, &spec)?;
+    check_finite_result(&r)?;
     for w in &r.warnings {
         eprintln!("warning: {w}");
     }
@@ -192,7 +224,7 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
     if let Some(out) = out {
         write_run_files(&out, &r)?;
         let title = format!("{} r/min", spec.speed_rpm);
-        crate::figures::run_figures(out.dir(), &r, &title, a.max_order)?;
+        crate::figures::run_figures(out.dir(), &r, &title, a.max_order, section)?;
         write_index(&out, &r, &title)?;
         out.finish(&rep)?;
     }
@@ -272,6 +304,13 @@ pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
         cols.push((contact_column(i), tail(&c.force_n)));
     }
     out.csv("timeseries_tail.csv", &cols)?;
+    // Velocities at the same once-per-revolution samples as y, z (for the (y, ẏ) section).
+    let once = |v: &[f64]| -> Vec<f64> {
+        crate::analysis::poincare::once_per_rev(v, v, spr)
+            .iter()
+            .map(|p| p[0])
+            .collect()
+    };
     out.csv(
         "poincare.csv",
         &[
@@ -281,6 +320,8 @@ pub fn write_run_files(out: &OutDir, r: &RunResult) -> CliResult<()> {
             ),
             ("y_m".into(), r.poincare.iter().map(|p| p[0]).collect()),
             ("z_m".into(), r.poincare.iter().map(|p| p[1]).collect()),
+            ("vy_m_s".into(), once(&r.vy)),
+            ("vz_m_s".into(), once(&r.vz)),
         ],
     )?;
     out.csv(

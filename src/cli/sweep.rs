@@ -125,6 +125,9 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
         let (model, rs) = prepare(p)?;
         method_ran = rs.method.resolve(!model.has_faults()).name();
         node_ran = rs.node;
+        for w in crate::run::foreseen_warnings(&rs) {
+            eprintln!("warning: {w}, at every point (raise --revs)");
+        }
     }
     super::linear_cmds::warn_implausible(&source.case()?);
     let text = std::fs::read_to_string(&a.common.case).map_err(|e| crate::Error::Io {

@@ -14,6 +14,10 @@ pub struct Campbell {
     pub frequencies_hz: Vec<Vec<f64>>,
     pub whirl: Vec<Vec<Whirl>>,
     pub damping_ratio: Vec<Vec<f64>>,
+    /// Ellipticity of each mode's shape ([`super::modal::ellipticity`]): 1 circular whirl,
+    /// 0 planar; below [`PLANAR_ELLIPTICITY`] a mode is planar, its whirl sense a matter of
+    /// round-off (a pedestal moving vertically only).
+    pub ellipticity: Vec<Vec<f64>>,
     /// Forward-whirl crossings with 1X inside the speed range (r/min).
     pub critical_speeds_rpm: Vec<f64>,
 }
@@ -34,14 +38,21 @@ pub fn campbell(
         .map(|&n| {
             let m = basis.modal(n * std::f64::consts::PI / 30.0, Extent::Lowest(n_modes))?;
             let modes: Vec<_> = m.resonant().take(n_modes).collect();
+            let ell: Vec<f64> = modes
+                .iter()
+                .map(|m| super::modal::ellipticity(model, &m.shape))
+                .collect();
             Ok((
-                modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
-                modes.iter().map(|m| m.whirl).collect::<Vec<_>>(),
-                modes.iter().map(|m| m.damping_ratio).collect::<Vec<_>>(),
+                (
+                    modes.iter().map(|m| m.frequency_hz).collect::<Vec<_>>(),
+                    modes.iter().map(|m| m.whirl).collect::<Vec<_>>(),
+                    modes.iter().map(|m| m.damping_ratio).collect::<Vec<_>>(),
+                ),
+                ell,
             ))
         })
-        .collect::<Result<_>>()?;
-    let mut per = per;
+        .collect::<Result<Vec<_>>>()?;
+    let (mut per, ellipticity): (Vec<_>, Vec<_>) = per.into_iter().unzip();
     label_rest_by_continuity(speeds_rpm, &mut per);
     let critical_speeds_rpm = crossings(&basis, speeds_rpm, &per)?;
     let mut c = Campbell {
@@ -49,6 +60,7 @@ pub fn campbell(
         frequencies_hz: vec![],
         whirl: vec![],
         damping_ratio: vec![],
+        ellipticity,
         critical_speeds_rpm,
     };
     for (f, w, z) in per {
@@ -57,6 +69,40 @@ pub fn campbell(
         c.damping_ratio.push(z);
     }
     Ok(c)
+}
+
+/// Ellipticity below which a mode can count as planar ([`Campbell::planar_flags`]).
+pub const PLANAR_ELLIPTICITY: f64 = 0.05;
+/// A planar mode's ellipticity is also below this fraction of the median of its speed's
+/// modes: on anisotropic supports every mode starts planar at rest and gains ellipticity with
+/// speed (the seed with `bolts`: 0.066 for the first rotor mode at 3000 r/min, 0.004 for the
+/// pedestal's vertical mode, median 0.37), so an absolute threshold alone would call slow
+/// rotor modes planar.
+pub const PLANAR_FRACTION_OF_MEDIAN: f64 = 0.1;
+
+impl Campbell {
+    /// `planar[i][j]`: mode j at speed i is planar — its ellipticity below both
+    /// [`PLANAR_ELLIPTICITY`] and [`PLANAR_FRACTION_OF_MEDIAN`] × the median at that speed. At
+    /// rest every mode on anisotropic supports is planar; a speed-0 column takes the flags of
+    /// the next speed (the limit Ω → 0⁺, as the whirl labels do), so that a curve keeps one
+    /// name along the speed axis.
+    pub fn planar_flags(&self) -> Vec<Vec<bool>> {
+        let mut p: Vec<Vec<bool>> = self
+            .ellipticity
+            .iter()
+            .map(|e| {
+                let mut sorted = e.clone();
+                sorted.sort_by(f64::total_cmp);
+                let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+                let limit = PLANAR_ELLIPTICITY.min(PLANAR_FRACTION_OF_MEDIAN * median);
+                e.iter().map(|&k| k < limit).collect()
+            })
+            .collect();
+        if p.len() > 1 && self.speeds_rpm[0] == 0.0 && p[0].len() == p[1].len() {
+            p[0] = p[1].clone();
+        }
+        p
+    }
 }
 
 /// At rest a rotor on anisotropic supports has planar modes, whose whirl sense is the sign of

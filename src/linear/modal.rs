@@ -558,6 +558,31 @@ pub fn forward_frequencies(basis: &ModalBasis, omega: f64) -> Result<Vec<f64>> {
         .collect())
 }
 
+/// Ellipticity of a mode shape, `κ = |w(φ, φ)| / N` with the whirl form `w` of
+/// [`whirl_of`] and `N = ½ Σ (|φ_y|² + |φ_z|²) + ½ ℓ² Σ (|φ_y'|² + |φ_z'|²)`, the same
+/// weights: 1 for circular whirl, 0 for a planar mode (the shaft moving in one plane, as on a
+/// pedestal that moves vertically only), since `|Im(ā b)| ≤ (|a|² + |b|²)/2` at every node.
+pub fn ellipticity(model: &Model, shape: &[c64]) -> f64 {
+    let len = model.node_x.last().unwrap_or(&0.0) - model.node_x.first().unwrap_or(&0.0);
+    let l2 = (len / std::f64::consts::PI).powi(2);
+    let mut n = 0.0;
+    for node in 1..=model.n_nodes() {
+        for (d, wgt) in [
+            (NodeDof::Y, 1.0),
+            (NodeDof::Z, 1.0),
+            (NodeDof::ThetaY, l2),
+            (NodeDof::ThetaZ, l2),
+        ] {
+            n += 0.5 * wgt * shape[model.dof(node, d)].norm_sqr();
+        }
+    }
+    if n > 0.0 {
+        (whirl_form(model, shape, shape).re.abs() / n).min(1.0)
+    } else {
+        0.0
+    }
+}
+
 /// Relative eigenvalue distance below which two modes are one degenerate pair.
 const DEGENERATE_TOL: f64 = 1e-8;
 

@@ -18,7 +18,8 @@ use std::path::Path;
 pub enum Whirl {
     Forward,
     Backward,
-    /// Mixed or not classified (e.g. a pedestal mode): drawn in grey.
+    /// Planar (no whirl sense, e.g. a pedestal moving vertically only) or not classified:
+    /// drawn in grey.
     Other,
 }
 
@@ -155,7 +156,7 @@ fn whirl_style(w: Whirl) -> (RGBColor, bool, &'static str) {
     match w {
         Whirl::Forward => (BLUE, false, "Forward whirl"),
         Whirl::Backward => (VERMILLION, true, "Backward whirl"),
-        Whirl::Other => (GREY, false, "Other mode"),
+        Whirl::Other => (GREY, false, "Planar mode (no whirl)"),
     }
 }
 

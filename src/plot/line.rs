@@ -327,9 +327,11 @@ impl Figure for LinePlot {
             .zip(&self.panels)
             .map(|((a, b, d), p)| {
                 if p.log_y {
-                    let w = log_ticks(*a, *b)
+                    let t = log_tick_values(*a, *b);
+                    let plain = log_axis_plain(&t);
+                    let w = t
                         .iter()
-                        .map(|v| text_width(&fmt_log_tick(*v), s.tick))
+                        .map(|v| text_width(&fmt_log_tick_in(*v, plain), s.tick))
                         .max()
                         .unwrap_or(40);
                     w + s.label + 22
@@ -418,20 +420,6 @@ impl Figure for LinePlot {
     }
 }
 
-/// Decades (and 2, 5 multiples) inside a log range.
-fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let mut v = Vec::new();
-    let mut e = lo.log10().floor() as i32;
-    while (e as f64) <= hi.log10().ceil() {
-        let d = 10f64.powi(e);
-        if d >= lo * 0.999 && d <= hi * 1.001 {
-            v.push(d);
-        }
-        e += 1;
-    }
-    v
-}
-
 /// (lo, hi, decimals) of a panel's y axis.
 fn panel_range(p: &Panel) -> (f64, f64, usize) {
     if let Some((a, b)) = p.y_range {
@@ -472,13 +460,22 @@ impl LinePlot {
         let (ylo, yhi, ydec) = yr_full;
         let log = p.log_y;
         let xfmt = move |v: &f64| fmt_tick(*v, xdec);
+        // On a log axis plotters' own labels are blanked (its grid stays): ours are drawn below.
         let yfmt = move |v: &f64| {
             if log {
-                fmt_log_tick(*v)
+                String::new()
             } else {
                 fmt_tick(*v, ydec)
             }
         };
+        // A log axis gets its own ticks (plotters' may leave a short axis with one) and one
+        // label style for all of them.
+        let log_ticks = if log {
+            log_tick_values(ylo, yhi)
+        } else {
+            vec![]
+        };
+        let plain = log_axis_plain(&log_ticks);
         {
             let mut mesh = ch.configure_mesh();
             mesh.light_line_style(TRANSPARENT)
@@ -497,6 +494,27 @@ impl LinePlot {
                 mesh.x_label_formatter(&|_| String::new());
             }
             mesh.draw()?;
+        }
+        if log {
+            let (bx, by) = panel.get_base_pixel();
+            let (pw, _) = ch.plotting_area().dim_in_pixel();
+            for &v in &log_ticks {
+                let (x, y) = ch.backend_coord(&(xr.0, v));
+                let (x, y) = (x - bx, y - by);
+                panel.draw(&PathElement::new(
+                    vec![(x + 1, y), (x + pw as i32 - 1, y)],
+                    GRID.stroke_width(1),
+                ))?;
+                panel.draw(&PathElement::new(
+                    vec![(x - 5, y), (x, y)],
+                    BLACK.stroke_width(1),
+                ))?;
+                panel.draw(&Text::new(
+                    fmt_log_tick_in(v, plain),
+                    (x - 8, y),
+                    font_at(s.tick, HPos::Right, VPos::Center),
+                ))?;
+            }
         }
         // Bands under everything, then markers; their labels in the strip above panel 0.
         for b in &self.bands {

@@ -23,6 +23,7 @@
 
 pub mod line;
 mod pen;
+pub mod probe;
 pub mod render;
 pub mod style;
 

@@ -81,6 +81,9 @@ pub(crate) fn render<F: Figure>(stem: &Path, fig: &F) -> Result<FigureFiles> {
         return Err(e);
     }
     commit_temp(&tmp, &files.png)?;
+    if crate::plot::probe::active() {
+        crate::plot::probe::push(crate::plot::probe::record(stem, fig));
+    }
     Ok(files)
 }
 
@@ -229,7 +232,9 @@ pub(crate) fn title_band<DB: DrawingBackend>(
     let room = w.saturating_sub(2 * s.title).max(1);
     let need = super::style::text_width(title, s.title).max(1);
     let px = if need > room {
-        (s.title * room / need).max(s.title / 2)
+        // No floor at half size: a title that long would run off the canvas (the figure
+        // tests' text extents catch that); 9 px is the least that stays legible.
+        (s.title * room / need).max(9)
     } else {
         s.title
     };

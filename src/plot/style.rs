@@ -125,7 +125,61 @@ pub fn fmt_tick(v: f64, decimals: usize) -> String {
     }
 }
 
+/// Tick values of a log axis over `[lo, hi]`: the decades inside it; with fewer than three,
+/// also the 2× and 5× multiples; with still fewer than three, every 1…9× multiple — so a short
+/// axis (|μ| from 0.5 to 2) carries more than the one tick at 1.
+pub fn log_tick_values(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return vec![];
+    }
+    let inside = |v: f64| v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9);
+    let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    for mults in [
+        &[1.0][..],
+        &[1.0, 2.0, 5.0],
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+    ] {
+        let v: Vec<f64> = (e0..=e1)
+            .flat_map(|e| mults.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| inside(*v))
+            .collect();
+        if v.len() >= 3 || mults.len() == 9 {
+            return v;
+        }
+    }
+    vec![]
+}
+
+/// Whether a log axis with these ticks is labelled in plain decimals (every tick in
+/// [0.01, 10⁴)) rather than powers of ten: one style per axis, never `1000` beside `10⁴`.
+pub fn log_axis_plain(ticks: &[f64]) -> bool {
+    ticks
+        .iter()
+        .all(|&v| (1e-2 * (1.0 - 1e-9)..1e4 * (1.0 - 1e-9)).contains(&v))
+}
+
+/// Tick label on a log axis in the axis' style ([`log_axis_plain`]): plain (`0.02`, `500`)
+/// or powers of ten (`10⁻⁶`, `2·10⁴`).
+pub fn fmt_log_tick_in(v: f64, plain: bool) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let e = v.log10();
+    let n = (e + 1e-9).floor() as i64;
+    let m = v / 10f64.powi(n as i32);
+    if plain {
+        // Just enough decimals for the leading digit.
+        return fmt_tick(v, (-n).max(0) as usize);
+    }
+    if (m - 1.0).abs() < 1e-6 {
+        format!("10{}", superscript(n))
+    } else {
+        format!("{}·10{}", fmt_tick(m, 0), superscript(n))
+    }
+}
+
 /// Tick label for a log axis: `10⁻⁶`-style at decades, a short mantissa form elsewhere.
+/// Labels a lone value; an axis uses [`fmt_log_tick_in`] with one style for all its ticks.
 pub fn fmt_log_tick(v: f64) -> String {
     if v <= 0.0 || !v.is_finite() {
         return String::new();
@@ -163,4 +217,28 @@ fn superscript(n: i64) -> String {
 /// Approximate width in pixels of `text` at `px` (DejaVu Sans averages ~0.6 em).
 pub fn text_width(text: &str, px: u32) -> u32 {
     (text.chars().count() as f64 * px as f64 * 0.62).ceil() as u32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One style per axis: an axis reaching 10⁴ writes 1000 as 10³, and an axis inside
+    /// [0.01, 10⁴) writes plain numbers (the issue's `10⁴` beside `1000`).
+    #[test]
+    fn log_axis_labels_share_one_style() {
+        let t = log_tick_values(50.0, 2e5);
+        assert_eq!(t, vec![100.0, 1000.0, 1e4, 1e5]);
+        assert!(!log_axis_plain(&t));
+        let l: Vec<String> = t.iter().map(|v| fmt_log_tick_in(*v, false)).collect();
+        assert_eq!(l, ["10²", "10³", "10⁴", "10⁵"]);
+        let t = log_tick_values(0.3, 3.0);
+        assert_eq!(t, vec![0.5, 1.0, 2.0]);
+        assert!(log_axis_plain(&t));
+        let l: Vec<String> = t.iter().map(|v| fmt_log_tick_in(*v, true)).collect();
+        assert_eq!(l, ["0.5", "1", "2"]);
+        // A span under one octave still gets three ticks.
+        assert_eq!(log_tick_values(0.75, 1.4).len(), 3);
+        assert_eq!(fmt_log_tick_in(2e-6, false), "2·10⁻⁶");
+    }
 }

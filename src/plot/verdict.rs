@@ -126,6 +126,16 @@ impl Category {
     }
 }
 
+/// Rim colour of light markers.
+pub(crate) const OUTLINE: RGBColor = RGBColor(90, 90, 90);
+
+/// True for colours too light to read as small dots on white (luma above 180 of 255:
+/// Okabe–Ito yellow 213, light grey 215; sky blue 158 and orange 162 stay as they are).
+pub(crate) fn is_light(c: RGBColor) -> bool {
+    let RGBColor(r, g, b) = c;
+    0.299 * r as f64 + 0.587 * g as f64 + 0.114 * b as f64 > 180.0
+}
+
 /// A legend of category swatches, drawn at the top left of `area`.
 pub(crate) fn category_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -348,6 +358,14 @@ impl Figure for BifurcationPlot {
             } else {
                 BLACK
             };
+            // Light colours (yellow P4, the light-grey "undetermined") vanish on white: they
+            // get a dark rim, a disc one pixel larger drawn under them.
+            if is_light(color) {
+                ch.draw_series(
+                    list.iter()
+                        .map(move |&(x, y)| Circle::new((x, y), 3.0, OUTLINE.filled())),
+                )?;
+            }
             ch.draw_series(
                 list.iter()
                     .map(move |&(x, y)| Circle::new((x, y), 2.0, color.filled())),

@@ -1,0 +1,350 @@
+//! What a reader sees of each figure type (issue 19), from the text extents and marks the
+//! plotting layer reports (`plot::probe`): no text leaves the canvas, texts do not overlap,
+//! every axis carries tick labels of one style, the tick labels span the data, legends hold no
+//! data, light markers are outlined. Each figure is also rendered to PNG and was looked at.
+
+use rotorfault::plot::probe::{capture, parse_tick, Layout};
+use rotorfault::plot::{self, *};
+use std::path::PathBuf;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rotorfault-figlayout-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// The one layout `f` rendered.
+fn one(f: impl FnOnce() -> rotorfault::Result<FigureFiles>) -> Layout {
+    let (r, mut l) = capture(f);
+    r.unwrap();
+    assert_eq!(l.len(), 1);
+    l.remove(0)
+}
+
+/// Checks every figure passes: nothing clipped, nothing overlapping (2 px of slack for the
+/// font's ascent/descent boxes touching), and at least `ticks` numeric labels.
+fn readable(l: &Layout, ticks: usize) {
+    let clipped = l.clipped_texts();
+    assert!(
+        clipped.is_empty(),
+        "{}: clipped {clipped:?}",
+        l.stem.display()
+    );
+    let over = l.overlapping_texts(2);
+    assert!(
+        over.is_empty(),
+        "{}: overlapping {over:?}",
+        l.stem.display()
+    );
+    let n = l.numeric_texts().len();
+    assert!(n >= ticks, "{}: {n} tick labels", l.stem.display());
+}
+
+/// Numeric labels in a column (same right edge ± 2 px) or a row (same top ± 2 px), as axes
+/// place their ticks: the vertical axis labels are those right-aligned left of the plot.
+fn tick_values(l: &Layout, vertical: bool) -> Vec<Vec<f64>> {
+    let mut groups: Vec<(i32, Vec<f64>)> = Vec::new();
+    for t in l.numeric_texts() {
+        let key = if vertical { t.x1 } else { t.y0 };
+        let v = parse_tick(&t.text).unwrap();
+        match groups.iter_mut().find(|(k, _)| (k - key).abs() <= 2) {
+            Some(g) => g.1.push(v),
+            None => groups.push((key, vec![v])),
+        }
+    }
+    groups
+        .into_iter()
+        .map(|(_, v)| v)
+        .filter(|v| v.len() >= 3)
+        .collect()
+}
+
+#[test]
+fn line_plot_log_axis_has_several_ticks_of_one_style_and_a_free_legend() {
+    // |μ| of a branch: 0.6 … 1.7, where plotters alone put one tick (at 1).
+    let x: Vec<f64> = (0..50).map(|i| i as f64).collect();
+    let a: Vec<f64> = x.iter().map(|v| 20.0 + v).collect();
+    let mu: Vec<f64> = x.iter().map(|v| 0.6 + 1.1 * v / 49.0).collect();
+    let mut p = LinePlot::new(
+        "Branch",
+        "k_b1 (N/m)",
+        "y (µm)",
+        vec![Series::new("stable", x.clone(), a)],
+    );
+    let mut mp = Panel::new("largest |μ|", vec![Series::new("stable", x.clone(), mu)]);
+    mp.log_y = true;
+    p.panels.push(mp);
+    let l = one(|| line_plot(&dir("branch_like"), &p));
+    readable(&l, 8);
+    let mu_ticks: Vec<f64> = l
+        .numeric_texts()
+        .iter()
+        .filter_map(|t| parse_tick(&t.text))
+        .filter(|v| {
+            [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 2.0]
+                .iter()
+                .any(|w| (v - w).abs() < 1e-12)
+        })
+        .collect();
+    assert!(mu_ticks.len() >= 3, "log panel ticks: {mu_ticks:?}");
+    // One style: a log axis over 10⁻¹ … 10⁵ writes every tick as a power of ten.
+    let y: Vec<f64> = x
+        .iter()
+        .map(|v| 10f64.powf(-1.0 + v / 49.0 * 6.0))
+        .collect();
+    let mut p = LinePlot::new("Wide", "x", "", vec![]);
+    let mut lp = Panel::new("amplitude (µm)", vec![Series::new("a", x.clone(), y)]);
+    lp.log_y = true;
+    p.panels = vec![lp];
+    let l = one(|| line_plot(&dir("wide_log"), &p));
+    readable(&l, 5);
+    let powers: Vec<&str> = l
+        .texts
+        .iter()
+        .map(|t| t.text.as_str())
+        .filter(|t| t.starts_with("10"))
+        .collect();
+    assert!(powers.len() >= 5, "{powers:?}");
+    assert!(
+        l.text("1000").is_none() && l.text("100").is_none(),
+        "mixed styles"
+    );
+    // The legend box holds no point of the data curve.
+    let p = LinePlot::new(
+        "Rising",
+        "t (s)",
+        "y",
+        vec![Series::new(
+            "y",
+            x.clone(),
+            x.iter().map(|v| v * v).collect(),
+        )],
+    );
+    let l = one(|| line_plot(&dir("legend"), &p));
+    readable(&l, 6);
+    let boxes = l.legend_boxes();
+    assert_eq!(boxes.len(), 1);
+    let blue = (0, 114, 178);
+    assert_eq!(l.path_points_inside(boxes[0], blue), 0);
+}
+
+#[test]
+fn campbell_labels_fit_and_ticks_span_the_axes() {
+    let n: Vec<f64> = (0..=24).map(|i| i as f64 * 500.0).collect();
+    let curve = |label: &str, w, f0: f64, slope: f64| CampbellCurve {
+        label: label.into(),
+        whirl: w,
+        speed_rpm: n.clone(),
+        freq_hz: n.iter().map(|s| f0 + slope * s).collect(),
+    };
+    let p = CampbellPlot::new(
+        "Campbell diagram of test",
+        vec![
+            curve("1P", plot::Whirl::Other, 15.0, 0.0),
+            curve("1F", plot::Whirl::Forward, 30.0, 1e-4),
+            curve("1B", plot::Whirl::Backward, 25.0, -1e-4),
+            curve("2F", plot::Whirl::Forward, 400.0, 1e-2),
+            curve("2B", plot::Whirl::Backward, 400.0, -1e-2),
+        ],
+    );
+    let l = one(|| campbell(&dir("campbell"), &p));
+    readable(&l, 10);
+    for lab in ["1P", "1F", "1B", "2F", "2B", "Planar mode (no whirl)"] {
+        assert!(l.has_text_containing(lab), "{lab} missing");
+    }
+    // The speed ticks reach both ends of 0…12000 r/min.
+    let rows = tick_values(&l, false);
+    assert!(
+        rows.iter()
+            .any(|r| r.contains(&0.0) && r.iter().any(|v| *v >= 10000.0)),
+        "{rows:?}"
+    );
+}
+
+#[test]
+fn poincare_and_orbit_keep_their_tick_labels_inside() {
+    // Values whose right-most tick label is long (the issue's clipped Poincaré tick).
+    let k: Vec<f64> = (0..300).map(|i| i as f64 * 0.1).collect();
+    let panel = PoincarePanel {
+        label: "1200 r/min".into(),
+        verdict: "chaotic".into(),
+        x: k.iter().map(|t| -123.456 + 40.0 * t.sin()).collect(),
+        y: k.iter().map(|t| 1234.5 + 0.03 * (1.7 * t).cos()).collect(),
+    };
+    let p = PoincarePlot::new("Poincaré map of node 3", "y (µm)", "ẏ (mm/s)", vec![panel]);
+    let l = one(|| poincare(&dir("poincare"), &p));
+    readable(&l, 6);
+    let o = OrbitPlot::new(
+        "Orbit",
+        vec![OrbitData::new(
+            "P1",
+            k.iter().map(|t| 50.0 * t.cos()).collect(),
+            k.iter().map(|t| 0.2 * t.sin()).collect(),
+        )],
+    );
+    let l = one(|| orbit(&dir("orbit"), &o));
+    readable(&l, 6);
+}
+
+#[test]
+fn bifurcation_light_markers_are_outlined() {
+    let cols: Vec<BifurcationColumn> = (0..40)
+        .map(|i| {
+            let p = i as f64 * 0.1;
+            let (v, verdict) = if i < 20 {
+                (vec![1.0 + p], "P1")
+            } else {
+                (
+                    vec![1.0, 2.0, 3.0, 4.0].iter().map(|v| v + p).collect(),
+                    "P4",
+                )
+            };
+            BifurcationColumn {
+                param: p,
+                values: v,
+                verdict: Some(verdict.into()),
+            }
+        })
+        .collect();
+    let mut b = BifurcationPlot::new("Bifurcation of test, node 3", "λ", "y (µm)", cols);
+    b.color_by_verdict = true;
+    let l = one(|| bifurcation(&dir("bifurcation"), &b));
+    readable(&l, 8);
+    let yellow = (240, 228, 66);
+    let dots: Vec<_> = l
+        .circles
+        .iter()
+        .filter(|c| c.color == yellow && c.filled)
+        .collect();
+    assert!(!dots.is_empty());
+    for d in &dots {
+        let rim = l.circles.iter().any(|c| {
+            c.x == d.x
+                && c.y == d.y
+                && c.r > d.r
+                && c.filled
+                && (c.color.0 as u32 + c.color.1 as u32 + c.color.2 as u32) < 400
+        });
+        assert!(
+            rim,
+            "yellow marker at ({}, {}) without a dark rim",
+            d.x, d.y
+        );
+    }
+    // Blue P1 markers are drawn as they were, without a rim.
+    let blue = (0, 114, 178);
+    let p1 = l.circles.iter().find(|c| c.color == blue).unwrap();
+    assert!(!l
+        .circles
+        .iter()
+        .any(|c| c.x == p1.x && c.y == p1.y && c.r > p1.r));
+}
+
+#[test]
+fn spectra_maps_and_mode_shapes_are_readable() {
+    let order: Vec<f64> = (0..=400).map(|i| i as f64 * 0.025).collect();
+    let amp: Vec<f64> = order
+        .iter()
+        .map(|o| {
+            if (o - o.round()).abs() < 1e-9 && *o > 0.0 {
+                10.0 / o
+            } else {
+                0.01
+            }
+        })
+        .collect();
+    let l = one(|| {
+        spectrum(
+            &dir("spectrum"),
+            &SpectrumPlot::new("Spectrum", order.clone(), amp.clone()),
+        )
+    });
+    readable(&l, 6);
+    let lines: Vec<WaterfallLine> = (0..6)
+        .map(|k| WaterfallLine {
+            label: format!("{}", 1000 + 500 * k),
+            order: order.clone(),
+            amplitude: amp.iter().map(|a| a * (1.0 + k as f64 * 0.2)).collect(),
+        })
+        .collect();
+    let l = one(|| {
+        waterfall(
+            &dir("cascade"),
+            &WaterfallPlot::new("Cascade", "speed (r/min)", lines),
+        )
+    });
+    readable(&l, 4);
+    let fo: Vec<f64> = (-200..=200).map(|i| i as f64 * 0.025).collect();
+    let fa: Vec<f64> = fo
+        .iter()
+        .map(|o| {
+            if (o.abs() - 1.0).abs() < 1e-9 {
+                5.0
+            } else {
+                0.01
+            }
+        })
+        .collect();
+    let l = one(|| {
+        full_spectrum(
+            &dir("full"),
+            &FullSpectrumPlot::new("Full spectrum", fo, fa),
+        )
+    });
+    readable(&l, 4);
+    let x: Vec<f64> = (0..=6).map(|i| i as f64).collect();
+    let y: Vec<f64> = (0..=6).map(|i| i as f64 * 1000.0).collect();
+    let v: Vec<Vec<String>> = y
+        .iter()
+        .map(|yy| {
+            x.iter()
+                .map(|xx| if xx * 1000.0 < *yy { "P1" } else { "chaotic" }.to_string())
+                .collect()
+        })
+        .collect();
+    let l = one(|| {
+        verdict_map(
+            &dir("map"),
+            &VerdictMap::new("Map", "λ", "k (N/m)", x, y, v),
+        )
+    });
+    readable(&l, 8);
+    let xs: Vec<f64> = (0..=20).map(|i| i as f64 * 0.05).collect();
+    let m = ModeShapePlot::new(
+        "Mode shapes",
+        vec![ModeShapeData {
+            label: "Mode 1 (forward, y)".into(),
+            frequency_hz: 30.0,
+            x_m: xs.clone(),
+            amplitude: xs
+                .iter()
+                .map(|x| (std::f64::consts::PI * x).sin())
+                .collect(),
+        }],
+    );
+    let l = one(|| mode_shape(&dir("modes"), &m));
+    readable(&l, 5);
+}
+
+/// The helper itself: a text past the canvas edge is reported, one inside is not.
+#[test]
+fn the_probe_sees_a_clipped_title() {
+    // 44 characters on a 300-pixel canvas: too long at the 30-pixel title size.
+    let long = "A title too long for the width of the canvas";
+    let mut p = LinePlot::new(
+        long,
+        "x",
+        "y",
+        vec![Series::new("", vec![0.0, 1.0], vec![0.0, 1.0])],
+    );
+    p.size = (300, 300);
+    let l = one(|| line_plot(&dir("narrow"), &p));
+    // The title shrinks to fit (title_band; it used to stop at half size and run off the
+    // edges), so it is not clipped …
+    assert!(l.clipped_texts().iter().all(|t| t.text != long));
+    // … and a layout with a text moved off the canvas is caught.
+    let mut bad = l.clone();
+    let t = bad.texts.iter_mut().find(|t| t.text == long).unwrap();
+    t.x1 = bad.size.0 as i32 + 5;
+    assert_eq!(bad.clipped_texts().len(), 1);
+}
