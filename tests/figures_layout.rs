@@ -194,10 +194,7 @@ fn bifurcation_light_markers_are_outlined() {
             let (v, verdict) = if i < 20 {
                 (vec![1.0 + p], "P1")
             } else {
-                (
-                    vec![1.0, 2.0, 3.0, 4.0].iter().map(|v| v + p).collect(),
-                    "P4",
-                )
+                ([1.0, 2.0, 3.0, 4.0].iter().map(|v| v + p).collect(), "P4")
             };
             BifurcationColumn {
                 param: p,

@@ -1,8 +1,9 @@
 //! Energy and structure of the assembled matrices (issue 18), against closed forms that share
-//! no code with the assembly: the kinetic energy of rigid-body motions (total mass ρAL + discs
-//! + pedestal, rotary inertia ρAL³/3 + ρIL), zero strain energy of rigid motions of a free
-//! shaft, no gyroscopic force from a translation, non-negative dissipation, and the Rayleigh
-//! matrix as α·(mass) + β·(shaft stiffness) on chosen motions (so swapping α and β fails).
+//! no code with the assembly: the kinetic energy of rigid-body motions (total mass ρAL plus the
+//! discs and the pedestal, rotary inertia ρAL³/3 + ρIL), zero strain energy of rigid motions of
+//! a free shaft, no gyroscopic force from a translation, non-negative dissipation, and the
+//! Rayleigh matrix as α·(mass) + β·(shaft stiffness) on chosen motions (so swapping α and β
+//! fails).
 mod common;
 
 use common::*;

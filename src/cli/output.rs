@@ -44,7 +44,7 @@ impl OutDir {
             if let Some((i, v)) = c
                 .iter()
                 .enumerate()
-                .find(|(_, v)| !v.is_finite() && !(nan_ok && v.is_nan()))
+                .find(|(_, v)| !(v.is_finite() || (nan_ok && v.is_nan())))
             {
                 return Err(nonfinite(
                     &format!("{name}: column `{n}`, row {}", i + 1),
