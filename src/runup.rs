@@ -12,6 +12,7 @@ use crate::analysis::order_tracking::{bode_peaks, track_order, BodePeak, Tracked
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::implicit::{ImplicitStepper, StepperStats};
+use crate::solve::reduce::{self, ModelInfo, NonlinearReduceSpec, ReduceOptions};
 use crate::solve::speed::{SpeedProfile, RPM};
 use crate::solve::{ImplicitOptions, Initial, StepEvent, StepOptions};
 
@@ -58,13 +59,31 @@ pub struct RunupResult {
     pub dt: f64,
     pub profile: SpeedProfile,
     pub stats: StepperStats,
+    /// The model that ran (full or reduced, with its certificate).
+    pub model: ModelInfo,
     pub wall_s: f64,
 }
 
-/// Run the run-up; `progress(fraction)` is called now and then.
-pub fn run_runup(
+/// Run the run-up on the full model; `progress(fraction)` is called now and then.
+pub fn run_runup(model: &Model, spec: &RunupSpec, progress: impl FnMut(f64)) -> Result<RunupResult> {
+    let off = ReduceOptions {
+        choice: reduce::ReduceChoice::Off,
+        ..Default::default()
+    };
+    run_runup_with(model, spec, &off, progress)
+}
+
+/// Speeds (fractions of the ramp) at which a reduced run-up is certified.
+const CERTIFIED_AT: [f64; 3] = [0.0, 0.5, 1.0];
+
+/// [`run_runup`] on the model `reduce` chooses: a reduction keeps the DOFs of every force
+/// element, of the unbalances and of the tracked node physical, with `Ω(t)G` projected, and is
+/// certified at the start, middle and end speeds up to the Nyquist frequency of the largest
+/// ([`reduce::nonlinear`]).
+pub fn run_runup_with(
     model: &Model,
     spec: &RunupSpec,
+    reduce: &ReduceOptions,
     mut progress: impl FnMut(f64),
 ) -> Result<RunupResult> {
     let start = std::time::Instant::now();
@@ -109,7 +128,29 @@ pub fn run_runup(
         model.dof(spec.node, NodeDof::Z),
     );
     let n_samples = (duration / dt).floor() as usize;
-    let mut st = ImplicitStepper::new(&sys, &spec.implicit, &step, 0.0, &x0)?;
+    let laws = model.system(0.0).laws;
+    let speeds: Vec<f64> = CERTIFIED_AT.iter().map(|f| (a + f * (b - a)) * RPM).collect();
+    let (reduced, model_info) = reduce::choose_nonlinear(
+        &sys,
+        &NonlinearReduceSpec {
+            laws: &laws,
+            record: &[dy, dz],
+            speeds: &speeds,
+            samples_per_rev: spr,
+            x0: &x0,
+        },
+        reduce,
+    )?;
+    let (sys, x0, dy, dz) = match &reduced {
+        Some(r) => (
+            &r.system,
+            r.state(&x0),
+            r.coordinate(dy).unwrap(),
+            r.coordinate(dz).unwrap(),
+        ),
+        None => (&sys, x0, dy, dz),
+    };
+    let mut st = ImplicitStepper::new(sys, &spec.implicit, &step, 0.0, &x0)?;
     let cap = n_samples + 1;
     let mut r = RunupResult {
         t: Vec::with_capacity(cap),
@@ -125,6 +166,7 @@ pub fn run_runup(
         dt,
         profile: profile.clone(),
         stats: StepperStats::default(),
+        model: model_info,
         wall_s: 0.0,
     };
     let push = |r: &mut RunupResult, t: f64, st: &ImplicitStepper| {

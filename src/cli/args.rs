@@ -142,6 +142,8 @@ pub struct RunupArgs {
     /// a critical speed); reported under "orders" in the JSON and drawn in orders.png.
     #[arg(long, value_name = "ORDER", value_delimiter = ',')]
     pub orders: Vec<f64>,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
 }
 
 #[derive(Args, Debug)]
@@ -192,6 +194,8 @@ pub struct ContinueArgs {
     /// where it turns back) or `natural` (steps in the parameter, stops at a fold).
     #[arg(long, default_value = "arclength", value_parser = ["arclength", "natural"])]
     pub method: String,
+    #[command(flatten)]
+    pub reduce: ReduceArgs,
 }
 
 #[derive(Args, Debug)]

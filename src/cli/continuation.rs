@@ -70,10 +70,39 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             model0.n_nodes()
         )));
     }
-    let dof = model0.dof(node, NodeDof::Y);
+    let dof_full = model0.dof(node, NodeDof::Y);
     let out = OutDir::open(a.common.out.as_deref())?;
     let omega0 = speed0 * std::f64::consts::PI / 30.0;
-    let sys0 = model0.system(omega0);
+    let full_family = |p: f64| -> crate::Result<_> {
+        let (m, s) = build(p)?;
+        Ok(m.system(s * std::f64::consts::PI / 30.0))
+    };
+    let sys0_full = model0.system(omega0);
+    // One basis for the whole branch (the state is the continuation's unknown, so its
+    // coordinates must not change along it): chosen and certified at both ends of the range.
+    let record = [dof_full, model0.dof(node, NodeDof::Z)];
+    let reduced = reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?;
+    let model_info = match &reduced {
+        Some((_, _, info)) => info.clone(),
+        None => crate::solve::reduce::ModelInfo::full(
+            model0.ndof,
+            (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
+                "no reduction is certified below --reduce-tol at both ends of the range".into()
+            }),
+        ),
+    };
+    let family = |p: f64| -> crate::Result<_> {
+        let sys = full_family(p)?;
+        Ok(match &reduced {
+            Some((t, boundary, _)) => crate::solve::reduce::project_system(&sys, t, boundary),
+            None => sys,
+        })
+    };
+    let dof = match &reduced {
+        Some((_, boundary, _)) => boundary.binary_search(&dof_full).unwrap(),
+        None => dof_full,
+    };
+    let sys0 = family(p0)?;
     let period = 2.0 * std::f64::consts::PI / omega0;
     let opts = RunOptions {
         step: StepOptions {
@@ -86,10 +115,6 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         ..Default::default()
     };
     let tr = solve::simulate(&sys0, Method::Exact, &Initial::LinearSteadyState, &opts)?;
-    let family = |p: f64| -> crate::Result<_> {
-        let (m, s) = build(p)?;
-        Ok(m.system(s * std::f64::consts::PI / 30.0))
-    };
     let mut copts = ContinuationOptions::new(p0, p1);
     copts.method = match a.method.as_str() {
         "natural" => ContinuationMethod::Natural,
@@ -146,6 +171,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         })
         .collect();
     let report = json!({"param": path, "periods": a.periods, "method": a.method, "node": node,
+                        "model": model_info,
                         "points": pts, "bifurcations": bifs, "segments": segs,
                         "stop": branch.stop.name(), "stop_reason": branch.stop.describe(),
                         "failed": branch.stop.is_failure()});
@@ -181,6 +207,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             branch.points.len(),
             branch.stop.describe()
         );
+        println!("  model: {}", model_info.describe());
         for s in branch.segments() {
             println!(
                 "  {} .. {} (arclength {:.4e} .. {:.4e}): {}",
@@ -302,4 +329,54 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
         })
         .collect();
     lp
+}
+
+/// Samples per revolution whose Nyquist band the branch's reduction is certified over (the
+/// resolution of the time run that starts the branch).
+const BRANCH_SAMPLES_PER_REV: usize = 64;
+
+/// The basis of a reduced branch: chosen by `opts` at the start of the range (`sys0`) and
+/// certified there and at its end (`sys1`) with the same basis; `None` for the full model.
+/// Returns `T`, the boundary DOFs and what ran.
+#[allow(clippy::type_complexity)]
+fn reduce_for_branch(
+    sys0: &crate::solve::PiecewiseSystem,
+    sys1: &crate::solve::PiecewiseSystem,
+    record: &[usize],
+    opts: &crate::solve::reduce::ReduceOptions,
+) -> CliResult<Option<(faer::Mat<f64>, Vec<usize>, crate::solve::reduce::ModelInfo)>> {
+    use crate::solve::reduce::{ReduceChoice, Reducer};
+    let spr = BRANCH_SAMPLES_PER_REV;
+    let modes = match opts.choice {
+        ReduceChoice::Off => return Ok(None),
+        ReduceChoice::Modes(m) => m,
+        ReduceChoice::Auto => {
+            let (r, _) = crate::solve::reduce::choose(sys0, record, spr, opts)?;
+            match r {
+                Some(r) => r.modes,
+                None => return Ok(None),
+            }
+        }
+    };
+    let r0 = Reducer::new(sys0, record, spr)?;
+    if modes > r0.basis.n_interior() {
+        return Err(CliError::usage(format!(
+            "--reduce {modes}: the model has only {} interior DOFs",
+            r0.basis.n_interior()
+        )));
+    }
+    let red = r0.reduce(modes)?;
+    let r1 = Reducer::new(sys1, record, spr)?;
+    let e1 = r1.certificate_of(&red.t, false)?.error;
+    let mut info = red.info();
+    info.certified_error = info.certified_error.max(e1);
+    info.certifies = Some(format!(
+        "one basis for the branch, certified at both ends of the range up to {} harmonics; \
+         amplitude and size are in the reduced coordinates",
+        spr / 2
+    ));
+    if opts.choice == ReduceChoice::Auto && info.certified_error > opts.tol {
+        return Ok(None);
+    }
+    Ok(Some((red.t.clone(), red.boundary.clone(), info)))
 }

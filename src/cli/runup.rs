@@ -8,7 +8,7 @@ use super::{CliError, CliResult};
 use crate::analysis::runup_waterfall::runup_waterfall;
 use crate::io::{self, NpyArray};
 use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
-use crate::runup::{run_runup, RunupResult, RunupSpec};
+use crate::runup::{run_runup_with, RunupResult, RunupSpec};
 use crate::solve::ImplicitOptions;
 use serde_json::{json, Value};
 
@@ -119,6 +119,7 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
         "peaks": peaks,
         "orders": orders,
         "method": "implicit",
+        "model": r.model,
         "steps": r.stats.steps,
         "rejected_steps": r.stats.rejected,
         "switches": r.stats.switches,
@@ -131,7 +132,9 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
     let spec = runup_spec(&a, model.n_nodes(), case.default_record_node())?;
     let out = OutDir::open(a.common.out.as_deref())?;
     let bar = progress_bar(a.common.json);
-    let r = run_runup(&model, &spec, |f| bar.set_position((f * 1000.0) as u64))?;
+    let r = run_runup_with(&model, &spec, &a.reduce.options(), |f| {
+        bar.set_position((f * 1000.0) as u64)
+    })?;
     bar.finish_and_clear();
     let rep = report(&spec, &r);
     if let Some(out) = out {
@@ -158,6 +161,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
             r.stats.steps,
             r.wall_s
         );
+        println!("  model: {}", r.model.describe());
         for p in &r.peaks {
             println!(
                 "  peak at {:.0} r/min: 1X {:.3} um, AF {}",

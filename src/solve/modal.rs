@@ -61,6 +61,9 @@ pub(crate) struct RegimeModal {
     pub lambda: Vec<c64>,
     /// Weighted eigenvector columns, 2n × nk.
     pub vw: Mat<c64>,
+    /// The same, row-major (`vw_rows[i·nk + j] = vw[(i, j)]`): one DOF's row is contiguous for
+    /// the per-sample output of recorded DOFs.
+    pub vw_rows: Vec<c64>,
     /// Rows of `V⁻¹` of the kept modes, nk × 2n.
     pub w: Mat<c64>,
     /// `β = V⁻¹ b_r` (kept modes).
@@ -71,6 +74,15 @@ pub(crate) struct RegimeModal {
     pub laws: Vec<LawModal>,
     /// `‖V‖_F ‖V⁻¹‖_F` of the column-normalised eigenvector matrix.
     pub condition: f64,
+}
+
+/// [`phi1`] given `e = e^z` already computed (the same value, one exponential fewer).
+pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
+    if z.norm() < 0.25 {
+        phi1(z)
+    } else {
+        (e - c64::new(1.0, 0.0)) / z
+    }
 }
 
 /// `φ₁(z) = (e^z − 1)/z`, accurate for all `z` (Taylor series near 0).
@@ -286,10 +298,15 @@ impl RegimeModal {
                 }
             })
             .collect();
+        let vw_rows = (0..vw.nrows())
+            .flat_map(|i| (0..nk).map(move |j| (i, j)))
+            .map(|(i, j)| vw[(i, j)])
+            .collect();
         Ok(RegimeModal {
             regime: regime.to_vec(),
             lambda,
             vw,
+            vw_rows,
             w,
             beta,
             xh,

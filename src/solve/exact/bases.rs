@@ -14,7 +14,7 @@
 //! law, `y_p = 0` of the simplified one) the force is continuous in the state, and only its
 //! velocity part jumps, by `Δc·ṡ`.
 
-use super::super::modal::{phi1, RegimeModal};
+use super::super::modal::{phi1_given_exp, RegimeModal};
 use super::{ExactPropagator, Side, MAX_LAWS};
 use crate::fault::{Regime, SwitchingLaw};
 use faer::c64;
@@ -51,7 +51,7 @@ impl LevelTable {
             let z = rm.lambda[j] * len;
             let e = z.exp();
             self.e[j] = e;
-            self.pb[j] = phi1(z) * len * rm.beta[j];
+            self.pb[j] = phi1_given_exp(z, e) * len * rm.beta[j];
             growth = growth.max(e.norm());
         }
         self.len = len;

@@ -211,10 +211,10 @@ impl<'p> ExactStepper<'p> {
         let rot = c64::new(cs, sn);
         let mut u = (rm.xh[dof] * rot).re;
         let mut v = (rm.xh[n + dof] * rot).re;
-        let vw = rm.vw.as_ref();
-        for (j, z) in self.zeta[..nk].iter().enumerate() {
-            let a = vw[(dof, j)];
-            let b = vw[(n + dof, j)];
+        // Contiguous rows of the eigenvector matrix (the same products in the same order).
+        let ra = &rm.vw_rows[dof * nk..(dof + 1) * nk];
+        let rb = &rm.vw_rows[(n + dof) * nk..(n + dof + 1) * nk];
+        for ((a, b), z) in ra.iter().zip(rb).zip(&self.zeta[..nk]) {
             u += a.re * z.re - a.im * z.im;
             v += b.re * z.re - b.im * z.im;
         }

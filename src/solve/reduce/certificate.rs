@@ -49,6 +49,39 @@ pub struct BoundaryStiffness {
     /// Per load: its boundary part (n_b) and `Q f_i` (2n_i).
     loads_b: Vec<Vec<c64>>,
     loads_q: Vec<Vec<c64>>,
+    /// The same data laid out for [`BoundaryStiffness::eval_into`]: per interior mode `j`, the
+    /// contiguous rows `[X_bi P]_{·j}`, `[Q X_ib]_{j·}` (n_b each, X = K, M, D) and `[Q f_i]_j`
+    /// (one per load).
+    flat: Flat,
+}
+
+/// Mode-major copies of the modal data (the inner loops of the frequency sweep run over them).
+#[derive(Debug, Clone, Default)]
+struct Flat {
+    left: Vec<[c64; 3]>,
+    right: Vec<[c64; 3]>,
+    loads: Vec<c64>,
+}
+
+impl Flat {
+    fn new(bs: &BoundaryStiffness) -> Self {
+        let (nb, nm, nl) = (bs.nb, bs.lambda.len(), bs.loads_b.len());
+        let mut f = Flat {
+            left: Vec::with_capacity(nm * nb),
+            right: Vec::with_capacity(nm * nb),
+            loads: Vec::with_capacity(nm * nl),
+        };
+        for j in 0..nm {
+            for a in 0..nb {
+                f.left.push([bs.lk[(a, j)], bs.lm[(a, j)], bs.ld[(a, j)]]);
+                f.right.push([bs.rk[(j, a)], bs.rm[(j, a)], bs.rd[(j, a)]]);
+            }
+            for l in 0..nl {
+                f.loads.push(bs.loads_q[l][j]);
+            }
+        }
+        f
+    }
 }
 
 impl BoundaryStiffness {
@@ -93,6 +126,7 @@ impl BoundaryStiffness {
                 rd: z(0, nb),
                 loads_b,
                 loads_q: vec![vec![]; loads.len()],
+                flat: Flat::default(),
             });
         }
         let ss = ScaledStateSpace::new(
@@ -133,7 +167,7 @@ impl BoundaryStiffness {
                     .collect()
             })
             .collect();
-        let out = BoundaryStiffness {
+        let mut out = BoundaryStiffness {
             nb,
             lambda,
             kbb,
@@ -147,7 +181,9 @@ impl BoundaryStiffness {
             rd: right(d),
             loads_b,
             loads_q,
+            flat: Flat::default(),
         };
+        out.flat = Flat::new(&out);
         let finite = |a: &Mat<c64>| {
             (0..a.ncols()).all(|j| {
                 (0..a.nrows()).all(|i| a[(i, j)].re.is_finite() && a[(i, j)].im.is_finite())
@@ -163,31 +199,104 @@ impl BoundaryStiffness {
 
     /// `S(ω)` (n_b × n_b) and the condensed loads `f_b − Z_bi Z_ii⁻¹ f_i` (one column each).
     pub fn eval(&self, w: f64) -> (Mat<c64>, Mat<c64>) {
-        let nb = self.nb;
+        let (nb, nl) = (self.nb, self.loads_b.len());
+        let (mut s, mut g) = (vec![ZERO; nb * nb], vec![ZERO; nb * nl]);
+        self.eval_into(w, &mut s, &mut g);
+        (
+            Mat::from_fn(nb, nb, |i, j| s[i * nb + j]),
+            Mat::from_fn(nb, nl, |i, l| g[i * nl + l]),
+        )
+    }
+
+    /// [`BoundaryStiffness::eval`] into row-major buffers `s` (n_b²) and `g` (n_b·n_loads):
+    /// the same sums, over contiguous mode-major data and without allocation.
+    fn eval_into(&self, w: f64, s: &mut [c64], g: &mut [c64]) {
+        let (nb, nl) = (self.nb, self.loads_b.len());
         let jw = c64::new(0.0, w);
-        let zc = |k: f64, m: f64, d: f64| c64::new(k - w * w * m, w * d);
-        let mut s = Mat::<c64>::from_fn(nb, nb, |i, j| {
-            zc(self.kbb[(i, j)], self.mbb[(i, j)], self.dbb[(i, j)])
-        });
-        let nl = self.loads_b.len();
-        let mut g = Mat::<c64>::from_fn(nb, nl, |i, l| self.loads_b[l][i]);
-        let w2 = c64::new(w * w, 0.0);
+        let w2 = w * w;
+        for i in 0..nb {
+            for j in 0..nb {
+                s[i * nb + j] = c64::new(
+                    self.kbb[(i, j)] - w2 * self.mbb[(i, j)],
+                    w * self.dbb[(i, j)],
+                );
+            }
+            for l in 0..nl {
+                g[i * nl + l] = self.loads_b[l][i];
+            }
+        }
+        // x_k − ω² x_m + iω x_d for complex x (the modal coupling at ω).
+        let at = |x: &[c64; 3]| x[0] - x[1] * w2 + jw * x[2];
+        let mut rcol = vec![ZERO; nb];
+        let mut lq = vec![ZERO; nl];
         for (j, &lam) in self.lambda.iter().enumerate() {
             let inv = (jw - lam).inv();
-            let rcol: Vec<c64> = (0..nb)
-                .map(|c| (self.rk[(j, c)] - w2 * self.rm[(j, c)] + jw * self.rd[(j, c)]) * inv)
-                .collect();
-            for a in 0..nb {
-                let l = self.lk[(a, j)] - w2 * self.lm[(a, j)] + jw * self.ld[(a, j)];
-                for (c, rc) in rcol.iter().enumerate() {
-                    s[(a, c)] -= l * rc;
+            let right = &self.flat.right[j * nb..(j + 1) * nb];
+            for (rc, x) in rcol.iter_mut().zip(right) {
+                *rc = at(x) * inv;
+            }
+            for (q, &f) in lq.iter_mut().zip(&self.flat.loads[j * nl..(j + 1) * nl]) {
+                *q = f * inv;
+            }
+            let left = &self.flat.left[j * nb..(j + 1) * nb];
+            for (a, x) in left.iter().enumerate() {
+                let l = at(x);
+                for (sv, rc) in s[a * nb..(a + 1) * nb].iter_mut().zip(&rcol) {
+                    *sv -= l * rc;
                 }
-                for lo in 0..nl {
-                    g[(a, lo)] -= l * self.loads_q[lo][j] * inv;
+                for (gv, q) in g[a * nl..(a + 1) * nl].iter_mut().zip(&lq) {
+                    *gv -= l * q;
                 }
             }
         }
-        (s, g)
+    }
+}
+
+const ZERO: c64 = c64 { re: 0.0, im: 0.0 };
+
+/// The inverse of the row-major `n × n` matrix `a` into `inv` by Gauss–Jordan elimination with
+/// partial pivoting (`a` is overwritten). A zero pivot leaves non-finite entries in `inv`
+/// (the caller's singularity test). For the few boundary DOFs of a certificate this is far
+/// cheaper than a general factorisation.
+fn invert_small(a: &mut [c64], inv: &mut [c64], n: usize) {
+    inv.fill(ZERO);
+    for i in 0..n {
+        inv[i * n + i] = c64::new(1.0, 0.0);
+    }
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&x, &y| a[x * n + c].norm().total_cmp(&a[y * n + c].norm()))
+            .unwrap_or(c);
+        if p != c {
+            for j in 0..n {
+                a.swap(p * n + j, c * n + j);
+                inv.swap(p * n + j, c * n + j);
+            }
+        }
+        let d = a[c * n + c];
+        if d == ZERO {
+            inv.fill(c64::new(f64::NAN, f64::NAN));
+            return;
+        }
+        let di = d.inv();
+        for j in 0..n {
+            a[c * n + j] *= di;
+            inv[c * n + j] *= di;
+        }
+        for r in 0..n {
+            if r == c {
+                continue;
+            }
+            let f = a[r * n + c];
+            if f == ZERO {
+                continue;
+            }
+            for j in 0..n {
+                let (ac, ic) = (a[c * n + j], inv[c * n + j]);
+                a[r * n + j] -= f * ac;
+                inv[r * n + j] -= f * ic;
+            }
+        }
     }
 }
 
@@ -221,10 +330,22 @@ pub struct Certificate {
 /// frequency of a grid (the full model's side of a certificate, computed once).
 #[derive(Debug, Clone)]
 pub struct Responses {
-    /// `h[f][r]`: receptance at `grid[f]` in regime `r` (`None`: singular, static only).
-    h: Vec<Vec<Option<Mat<c64>>>>,
-    /// `u[f][r]`: boundary responses to the loads (one column each).
-    u: Vec<Vec<Option<Mat<c64>>>>,
+    nb: usize,
+    nl: usize,
+    /// `at[f][r]`: receptance at `grid[f]` in regime `r` (row-major n_b²) and the boundary
+    /// responses to the loads (row-major n_b × n_loads); `None`: singular, static only.
+    at: Vec<Vec<Option<(Vec<c64>, Vec<c64>)>>>,
+}
+
+impl Responses {
+    /// The responses at the grid indices `idx` (in that order).
+    pub fn subset(&self, idx: &[usize]) -> Responses {
+        Responses {
+            nb: self.nb,
+            nl: self.nl,
+            at: idx.iter().map(|&f| self.at[f].clone()).collect(),
+        }
+    }
 }
 
 /// Laws as boundary-local additions per regime combination: entries `(p, q, k, c)` adding
@@ -233,42 +354,44 @@ pub type RegimeLoad = Vec<Vec<(usize, usize, f64, f64)>>;
 
 /// The responses of `bs` on `grid` in every regime of `regimes`.
 pub fn responses(bs: &BoundaryStiffness, regimes: &RegimeLoad, grid: &[f64]) -> Result<Responses> {
-    let nb = bs.nb;
-    let eye = Mat::<c64>::identity(nb, nb);
-    let finite = |h: &Mat<c64>| {
-        (0..h.ncols())
-            .all(|j| (0..h.nrows()).all(|i| h[(i, j)].re.is_finite() && h[(i, j)].im.is_finite()))
-    };
+    let (nb, nl) = (bs.nb, bs.loads_b.len());
+    let finite = |h: &[c64]| h.iter().all(|z| z.re.is_finite() && z.im.is_finite());
     let mut out = Responses {
-        h: Vec::with_capacity(grid.len()),
-        u: Vec::with_capacity(grid.len()),
+        nb,
+        nl,
+        at: Vec::with_capacity(grid.len()),
     };
+    let (mut s, mut g) = (vec![ZERO; nb * nb], vec![ZERO; nb * nl]);
+    let mut z = vec![ZERO; nb * nb];
     for &w in grid {
-        let (s, g) = bs.eval(w);
-        let mut hs = Vec::with_capacity(regimes.len());
-        let mut us = Vec::with_capacity(regimes.len());
+        bs.eval_into(w, &mut s, &mut g);
+        let mut per = Vec::with_capacity(regimes.len());
         for reg in regimes {
-            let mut z = s.clone();
+            z.copy_from_slice(&s);
             for &(p, q, k, c) in reg {
-                z[(p, q)] += c64::new(k, w * c);
+                z[p * nb + q] += c64::new(k, w * c);
             }
-            let h = z.full_piv_lu().solve(&eye);
+            let mut h = vec![ZERO; nb * nb];
+            invert_small(&mut z, &mut h, nb);
             if !finite(&h) {
                 if w == 0.0 {
                     // No static receptance in a regime without stiffness (a free pedestal).
-                    hs.push(None);
-                    us.push(None);
+                    per.push(None);
                     continue;
                 }
                 return Err(Error::numerical(format!(
                     "reduction certificate: singular boundary dynamic stiffness at ω = {w} rad/s"
                 )));
             }
-            us.push(Some(&h * &g));
-            hs.push(Some(h));
+            let mut u = vec![ZERO; nb * nl];
+            for i in 0..nb {
+                for l in 0..nl {
+                    u[i * nl + l] = (0..nb).map(|k| h[i * nb + k] * g[k * nl + l]).sum();
+                }
+            }
+            per.push(Some((h, u)));
         }
-        out.h.push(hs);
-        out.u.push(us);
+        out.at.push(per);
     }
     Ok(out)
 }
@@ -290,19 +413,19 @@ pub fn certify(
         pointwise: 0.0,
     };
     let nan_inf = |e: f64| if e.is_nan() { f64::INFINITY } else { e };
+    let (nb, nl) = (full.nb, full.nl);
     for (f, &w) in grid.iter().enumerate() {
-        for (r, hf) in full.h[f].iter().enumerate() {
-            let (Some(hf), Some(hr)) = (hf, &reduced.h[f][r]) else {
+        for (r, pf) in full.at[f].iter().enumerate() {
+            let (Some((hf, uf)), Some((hr, ur))) = (pf, &reduced.at[f][r]) else {
                 continue;
             };
-            let nb = hf.nrows();
             let (mut e, mut big, mut pointwise) = (0.0f64, 0.0f64, 0.0f64);
             for p in 0..nb {
                 for q in 0..nb {
-                    let d = (hr[(p, q)] - hf[(p, q)]).norm();
+                    let d = (hr[p * nb + q] - hf[p * nb + q]).norm();
                     e = e.max(d);
-                    big = big.max(hf[(p, q)].norm());
-                    let scale = (hf[(p, p)].norm() * hf[(q, q)].norm()).sqrt();
+                    big = big.max(hf[p * nb + q].norm());
+                    let scale = (hf[p * nb + p].norm() * hf[q * nb + q].norm()).sqrt();
                     pointwise = pointwise.max(d / scale);
                 }
             }
@@ -312,20 +435,17 @@ pub fn certify(
                 cert.receptance = e;
                 cert.worst_omega = w;
             }
-            let (Some(uf), Some(ur)) = (&full.u[f][r], &reduced.u[f][r]) else {
-                continue;
-            };
-            for l in 0..uf.ncols() {
+            for l in 0..nl {
                 let at = if l < n_harmonic_loads { omega } else { 0.0 };
                 if w != at {
                     continue;
                 }
-                let top = (0..nb).map(|i| uf[(i, l)].norm()).fold(0.0, f64::max);
+                let top = (0..nb).map(|i| uf[i * nl + l].norm()).fold(0.0, f64::max);
                 if top == 0.0 {
                     continue;
                 }
                 let diff = (0..nb)
-                    .map(|i| (ur[(i, l)] - uf[(i, l)]).norm())
+                    .map(|i| (ur[i * nl + l] - uf[i * nl + l]).norm())
                     .fold(0.0, f64::max);
                 cert.load = cert.load.max(nan_inf(diff / top));
             }

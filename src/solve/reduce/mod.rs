@@ -27,9 +27,11 @@
 
 pub mod basis;
 pub mod certificate;
+pub mod nonlinear;
 
 pub use basis::CbBasis;
 pub use certificate::{BoundaryStiffness, Certificate};
+pub use nonlinear::{choose_nonlinear, NonlinearReduceSpec, ReducedNonlinear};
 
 use crate::error::{Error, Result};
 use crate::fault::{Functional, SwitchingLaw};
@@ -119,6 +121,10 @@ pub struct ModelInfo {
     /// Why `auto` ran the full model.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub reason: Option<String>,
+    /// What the certificate covers, when not only the laws of a constant-speed run (run-ups,
+    /// smooth fault elements: [`nonlinear`]).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub certifies: Option<String>,
 }
 
 impl ModelInfo {
@@ -130,6 +136,7 @@ impl ModelInfo {
             certified_error: 0.0,
             interior_modes: None,
             reason,
+            certifies: None,
         }
     }
 
@@ -208,6 +215,7 @@ impl ReducedSystem {
             certified_error: self.certificate.error,
             interior_modes: Some(self.modes),
             reason: None,
+            certifies: None,
         }
     }
 }
@@ -221,13 +229,33 @@ pub struct Reducer<'a> {
     grid: Vec<f64>,
     regimes: RegimeLoad,
     full: Responses,
+    /// The screening sub-grid and the full responses there.
+    coarse_grid: Vec<f64>,
+    full_coarse: Responses,
     n_harmonic_loads: usize,
 }
+
+/// Every `COARSE_STRIDE`-th frequency of the grid, the top `1/COARSE_TOP` of the band and the
+/// forcing frequency form the screening sub-grid of [`Reducer::smallest_certified`].
+const COARSE_STRIDE: usize = 8;
+const COARSE_TOP: usize = 16;
 
 impl<'a> Reducer<'a> {
     /// Boundary: every DOF of a law of `sys` and `record`; the certificate's grid resolves
     /// `samples_per_rev` samples per revolution of `sys.omega`.
     pub fn new(sys: &'a PiecewiseSystem, record: &[usize], samples_per_rev: usize) -> Result<Self> {
+        Self::new_with(sys, record, samples_per_rev, &[])
+    }
+
+    /// [`Reducer::new`] with further boundary dynamic stiffnesses certified: each entry of
+    /// `tangents` (`(dof_i, dof_j, k, c)` in physical boundary DOFs, adding `k + iωc`) is one
+    /// more state, combined with every regime combination of the laws.
+    pub fn new_with(
+        sys: &'a PiecewiseSystem,
+        record: &[usize],
+        samples_per_rev: usize,
+        tangents: &[Vec<(usize, usize, f64, f64)>],
+    ) -> Result<Self> {
         let mut boundary: Vec<usize> = sys
             .laws
             .iter()
@@ -247,125 +275,237 @@ impl<'a> Reducer<'a> {
             })
             .collect();
         let basis = CbBasis::new(&sys.m, &sys.k, &boundary, &real_loads, KRYLOV_BLOCKS)?;
-        let regimes = regime_loads(sys, &basis.boundary);
+        let mut regimes = regime_loads(sys, &basis.boundary);
+        let at = |d: usize| {
+            basis.boundary.binary_search(&d).map_err(|_| {
+                Error::input(format!("reduction: tangent DOF {d} is not a boundary DOF"))
+            })
+        };
+        let mut extra = Vec::new();
+        for tan in tangents {
+            let local = tan
+                .iter()
+                .map(|&(i, j, k, c)| Ok((at(i)?, at(j)?, k, c)))
+                .collect::<Result<Vec<_>>>()?;
+            for combo in &regimes {
+                extra.push(combo.iter().copied().chain(local.iter().copied()).collect());
+            }
+        }
+        regimes.extend(extra);
         let grid = frequency_grid(sys.omega, samples_per_rev.max(2));
         let full_bs = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
         let full = responses(&full_bs, &regimes, &grid)?;
+        let nf = grid.len();
+        let coarse: Vec<usize> = (0..nf)
+            .filter(|&f| f % COARSE_STRIDE == 0 || f == 2 || f + nf.div_ceil(COARSE_TOP) >= nf)
+            .collect();
+        let coarse_grid = coarse.iter().map(|&f| grid[f]).collect();
+        let full_coarse = full.subset(&coarse);
         Ok(Reducer {
             sys,
             basis,
             grid,
             regimes,
             full,
+            coarse_grid,
+            full_coarse,
             n_harmonic_loads,
         })
     }
 
-    /// The reduced system with `modes` fixed-interface modes, certified.
-    pub fn reduce(&self, modes: usize) -> Result<ReducedSystem> {
-        let sys = self.sys;
-        let t = self.basis.transformation(modes);
+    /// The boundary DOFs (physical, ascending), the first coordinates of every reduction.
+    pub fn boundary(&self) -> &[usize] {
+        &self.basis.boundary
+    }
+
+    /// `sys` projected on the basis `t` (its first columns the boundary DOFs) and its
+    /// certificate on the whole grid, or on the screening sub-grid when `coarse` (a lower
+    /// bound of the whole grid's: the sub-grid is part of it).
+    fn certified_projection(
+        &self,
+        t: &Mat<f64>,
+        coarse: bool,
+    ) -> Result<(PiecewiseSystem, Certificate)> {
+        let system = project_system(self.sys, t, &self.basis.boundary);
         let nb = self.basis.boundary.len();
-        let proj = |a: &Mat<f64>| t.transpose() * a * &t;
-        let mut m = proj(&sys.m);
-        let r = m.nrows();
-        // Round-off asymmetry would upset the Cholesky factor of the mass matrix.
-        for i in 0..r {
-            for j in 0..i {
-                let s = 0.5 * (m[(i, j)] + m[(j, i)]);
-                m[(i, j)] = s;
-                m[(j, i)] = s;
-            }
-        }
-        let proj_vec = |f: &[f64]| -> Vec<f64> {
-            (0..r)
-                .map(|j| (0..sys.n()).map(|i| t[(i, j)] * f[i]).sum())
-                .collect()
-        };
-        let re: Vec<f64> = sys.f_harmonic.iter().map(|z| z.re).collect();
-        let im: Vec<f64> = sys.f_harmonic.iter().map(|z| z.im).collect();
-        let (fr, fi) = (proj_vec(&re), proj_vec(&im));
-        let laws = sys
-            .laws
-            .iter()
-            .map(|l| SwitchingLaw {
-                functional: Functional {
-                    terms: l
-                        .functional
-                        .terms
-                        .iter()
-                        .map(|&(i, c)| (self.basis.boundary.binary_search(&i).unwrap(), c))
-                        .collect(),
-                },
-                ..l.clone()
-            })
-            .collect();
-        let system = PiecewiseSystem {
-            d: proj(&sys.d),
-            k: proj(&sys.k),
-            m,
-            laws,
-            omega: sys.omega,
-            f_harmonic: fr.iter().zip(&fi).map(|(&a, &b)| c64::new(a, b)).collect(),
-            f_const: proj_vec(&sys.f_const),
-        };
         let (loads, _) = loads_of(&system);
         let bidx: Vec<usize> = (0..nb).collect();
         let red_bs = BoundaryStiffness::new(&system.m, &system.d, &system.k, &bidx, &loads)?;
-        let red = responses(&red_bs, &self.regimes, &self.grid)?;
-        let certificate = certify(
-            &self.full,
-            &red,
-            &self.grid,
-            sys.omega,
-            self.n_harmonic_loads,
-        );
-        let mt = sys.m.as_ref() * &t;
+        let (grid, full) = if coarse {
+            (&self.coarse_grid, &self.full_coarse)
+        } else {
+            (&self.grid, &self.full)
+        };
+        let red = responses(&red_bs, &self.regimes, grid)?;
+        let certificate = certify(full, &red, grid, self.sys.omega, self.n_harmonic_loads);
+        Ok((system, certificate))
+    }
+
+    /// The certificate of the basis `t` (first columns the boundary DOFs) for this reducer's
+    /// system: on the whole grid, or on the screening sub-grid (a lower bound) when `coarse`.
+    pub fn certificate_of(&self, t: &Mat<f64>, coarse: bool) -> Result<Certificate> {
+        Ok(self.certified_projection(t, coarse)?.1)
+    }
+
+    /// The reduced system on the basis `t` (n × r, first columns the boundary DOFs), certified
+    /// on the whole grid; `modes` is reported as its fixed-interface mode count.
+    pub fn reduce_on(&self, t: Mat<f64>, modes: usize) -> Result<ReducedSystem> {
+        let (system, certificate) = self.certified_projection(&t, false)?;
+        let mt = self.sys.m.as_ref() * &t;
         let projector = system.m.partial_piv_lu().solve(mt.transpose().to_owned());
         Ok(ReducedSystem {
             system,
             t,
             boundary: self.basis.boundary.clone(),
-            modes: modes.min(self.basis.n_interior()),
+            modes,
             certificate,
             projector,
         })
     }
 
+    /// The reduced system with `modes` fixed-interface modes, certified.
+    pub fn reduce(&self, modes: usize) -> Result<ReducedSystem> {
+        let t = self.basis.transformation(modes);
+        self.reduce_on(t, modes.min(self.basis.n_interior()))
+    }
+
+    /// True when `modes` modes are certified below `tol`: screened on the sub-grid first (a
+    /// failure there is a failure on the whole grid), then on the whole grid; with the error
+    /// found (the sub-grid's when screened out).
+    fn passes(&self, modes: usize, tol: f64) -> Result<(bool, f64)> {
+        let t = self.basis.transformation(modes);
+        let (_, c) = self.certified_projection(&t, true)?;
+        if c.error > tol {
+            return Ok((false, c.error));
+        }
+        let (_, c) = self.certified_projection(&t, false)?;
+        Ok((c.error <= tol, c.error))
+    }
+
     /// The smallest certified reduction under `tol`, searching mode counts while the reduced
     /// model has at most half the full model's coordinates: `Ok(None)` when none is certified,
-    /// with the best certificate seen.
+    /// with the best certificate seen. The mode counts tried and the decisions are those of a
+    /// whole-grid certificate at each count (the screening only skips whole-grid evaluations
+    /// that would fail).
     pub fn smallest_certified(&self, tol: f64) -> Result<(Option<ReducedSystem>, Option<f64>)> {
-        let n = self.sys.n();
-        let nb = self.basis.boundary.len();
-        let ni = self.basis.n_interior();
-        let mut best: Option<f64> = None;
-        let mut last_fail = 0usize;
-        let mut m = 2usize;
-        while m <= ni && nb + m <= n / 2 {
-            let red = self.reduce(m)?;
-            let e = red.certificate.error;
-            best = Some(best.map_or(e, |b: f64| b.min(e)));
-            if e <= tol {
-                // Bisect down between the last failing count and this one.
-                let (mut lo, mut hi, mut keep) = (last_fail, m, red);
-                while hi - lo > 1 {
-                    let mid = (lo + hi) / 2;
-                    let r = self.reduce(mid)?;
-                    if r.certificate.error <= tol {
-                        hi = mid;
-                        keep = r;
-                    } else {
-                        lo = mid;
-                    }
-                }
-                return Ok((Some(keep), best));
+        let (n, nb, ni) = (self.sys.n(), self.basis.boundary.len(), self.basis.n_interior());
+        match smallest_passing(n, nb, ni, |m| Ok(self.passes(m, tol)?.0))? {
+            Some(m) => {
+                let keep = self.reduce(m)?;
+                let e = keep.certificate.error;
+                Ok((Some(keep), Some(e)))
             }
-            last_fail = m;
-            m = (m * 3).div_ceil(2).max(m + 2);
+            // None certified: the whole-grid certificate of the largest count tried (the best).
+            None => {
+                let best = largest_tried(n, nb, ni)
+                    .map(|m| {
+                        self.certificate_of(&self.basis.transformation(m), false)
+                            .map(|c| c.error)
+                    })
+                    .transpose()?;
+                Ok((None, best))
+            }
         }
-        Ok((None, best))
     }
+}
+
+/// The mode counts the search of [`smallest_passing`] tries before bisecting: 2, then ×1.5 (at
+/// least +2), while the reduced model has at most half the `n` coordinates of the full one.
+fn trial_counts(n: usize, nb: usize, ni: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut m = 2usize;
+    while m <= ni && nb + m <= n / 2 {
+        out.push(m);
+        m = (m * 3).div_ceil(2).max(m + 2);
+    }
+    out
+}
+
+/// The smallest mode count that `passes`, found by trying [`trial_counts`] and bisecting down
+/// between the last failing count and the first passing one (the certificate falls with the
+/// mode count); `None` when no trial count passes.
+pub(crate) fn smallest_passing(
+    n: usize,
+    nb: usize,
+    ni: usize,
+    mut passes: impl FnMut(usize) -> Result<bool>,
+) -> Result<Option<usize>> {
+    let mut last_fail = 0usize;
+    for m in trial_counts(n, nb, ni) {
+        if passes(m)? {
+            let (mut lo, mut hi) = (last_fail, m);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if passes(mid)? {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return Ok(Some(hi));
+        }
+        last_fail = m;
+    }
+    Ok(None)
+}
+
+/// The largest count [`smallest_passing`] tries.
+pub(crate) fn largest_tried(n: usize, nb: usize, ni: usize) -> Option<usize> {
+    trial_counts(n, nb, ni).last().copied()
+}
+
+/// `sys` projected on the basis `t` (n × r) whose first `boundary.len()` columns are the unit
+/// vectors of the physical DOFs `boundary` (ascending): `TᵀMT, TᵀDT, TᵀKT, Tᵀf`, the laws'
+/// functionals renumbered to the boundary coordinates.
+pub fn project_system(sys: &PiecewiseSystem, t: &Mat<f64>, boundary: &[usize]) -> PiecewiseSystem {
+    let proj = |a: &Mat<f64>| t.transpose() * a * t;
+    let mut m = proj(&sys.m);
+    symmetrise(&mut m);
+    let re: Vec<f64> = sys.f_harmonic.iter().map(|z| z.re).collect();
+    let im: Vec<f64> = sys.f_harmonic.iter().map(|z| z.im).collect();
+    let (fr, fi) = (project_vec(t, &re), project_vec(t, &im));
+    let laws = sys
+        .laws
+        .iter()
+        .map(|l| SwitchingLaw {
+            functional: Functional {
+                terms: l
+                    .functional
+                    .terms
+                    .iter()
+                    .map(|&(i, c)| (boundary.binary_search(&i).unwrap(), c))
+                    .collect(),
+            },
+            ..l.clone()
+        })
+        .collect();
+    PiecewiseSystem {
+        d: proj(&sys.d),
+        k: proj(&sys.k),
+        m,
+        laws,
+        omega: sys.omega,
+        f_harmonic: fr.iter().zip(&fi).map(|(&a, &b)| c64::new(a, b)).collect(),
+        f_const: project_vec(t, &sys.f_const),
+    }
+}
+
+/// Round-off asymmetry would upset the Cholesky factor of the mass matrix.
+fn symmetrise(m: &mut Mat<f64>) {
+    for i in 0..m.nrows() {
+        for j in 0..i {
+            let s = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = s;
+            m[(j, i)] = s;
+        }
+    }
+}
+
+/// `Tᵀ f`.
+fn project_vec(t: &Mat<f64>, f: &[f64]) -> Vec<f64> {
+    (0..t.ncols())
+        .map(|j| (0..t.nrows()).map(|i| t[(i, j)] * f[i]).sum())
+        .collect()
 }
 
 /// The loads of a system as complex vectors: the harmonic load (when non-zero) first, then the
@@ -406,11 +546,95 @@ fn regime_loads(sys: &PiecewiseSystem, boundary: &[usize]) -> RegimeLoad {
         .collect()
 }
 
+/// Reductions kept for reuse within one process (sweep points, study points and diagram
+/// columns that share the system, the recorded DOFs, the resolution and the options: e.g.
+/// points differing only in their start, revolutions or analyses). The key is the whole input
+/// of [`choose`] compared exactly, so a hit returns what the computation would.
+struct CacheEntry {
+    sys: PiecewiseSystem,
+    record: Vec<usize>,
+    samples_per_rev: usize,
+    opts: ReduceOptions,
+    out: (Option<ReducedSystem>, ModelInfo),
+}
+
+/// At most this many reductions are kept (oldest dropped first).
+const CACHE_SIZE: usize = 16;
+
+static CACHE: std::sync::Mutex<Vec<CacheEntry>> = std::sync::Mutex::new(Vec::new());
+
+fn same_system(a: &PiecewiseSystem, b: &PiecewiseSystem) -> bool {
+    a.omega.to_bits() == b.omega.to_bits()
+        && a.laws == b.laws
+        && a.f_harmonic == b.f_harmonic
+        && a.f_const == b.f_const
+        && a.m == b.m
+        && a.k == b.k
+        && a.d == b.d
+}
+
+fn cached(
+    sys: &PiecewiseSystem,
+    record: &[usize],
+    samples_per_rev: usize,
+    opts: &ReduceOptions,
+) -> Option<(Option<ReducedSystem>, ModelInfo)> {
+    let cache = CACHE.lock().ok()?;
+    cache
+        .iter()
+        .find(|e| {
+            e.samples_per_rev == samples_per_rev
+                && e.record == record
+                && e.opts == *opts
+                && same_system(&e.sys, sys)
+        })
+        .map(|e| e.out.clone())
+}
+
+fn remember(
+    sys: &PiecewiseSystem,
+    record: &[usize],
+    samples_per_rev: usize,
+    opts: &ReduceOptions,
+    out: &(Option<ReducedSystem>, ModelInfo),
+) {
+    if let Ok(mut cache) = CACHE.lock() {
+        if cache.len() >= CACHE_SIZE {
+            cache.remove(0);
+        }
+        cache.push(CacheEntry {
+            sys: sys.clone(),
+            record: record.to_vec(),
+            samples_per_rev,
+            opts: *opts,
+            out: out.clone(),
+        });
+    }
+}
+
 /// The model a run uses under `opts`: the reduced system (with its report) or `None` for the
 /// full one, and what ran. `record` are the DOFs the run records; `samples_per_rev` its
 /// resolution. A reduction that cannot be built (a singular interior) falls back to the full
-/// model under `Auto` and is an error under `Modes`.
+/// model under `Auto` and is an error under `Modes`. Results are cached per process (see
+/// [`CacheEntry`]): a sweep's points that share every input reduce once.
 pub fn choose(
+    sys: &PiecewiseSystem,
+    record: &[usize],
+    samples_per_rev: usize,
+    opts: &ReduceOptions,
+) -> Result<(Option<ReducedSystem>, ModelInfo)> {
+    if opts.choice == ReduceChoice::Off {
+        return Ok((None, ModelInfo::full(sys.n(), None)));
+    }
+    if let Some(hit) = cached(sys, record, samples_per_rev, opts) {
+        return Ok(hit);
+    }
+    let out = choose_uncached(sys, record, samples_per_rev, opts)?;
+    remember(sys, record, samples_per_rev, opts, &out);
+    Ok(out)
+}
+
+fn choose_uncached(
     sys: &PiecewiseSystem,
     record: &[usize],
     samples_per_rev: usize,
