@@ -65,7 +65,11 @@ pub struct RunupResult {
 }
 
 /// Run the run-up on the full model; `progress(fraction)` is called now and then.
-pub fn run_runup(model: &Model, spec: &RunupSpec, progress: impl FnMut(f64)) -> Result<RunupResult> {
+pub fn run_runup(
+    model: &Model,
+    spec: &RunupSpec,
+    progress: impl FnMut(f64),
+) -> Result<RunupResult> {
     let off = ReduceOptions {
         choice: reduce::ReduceChoice::Off,
         ..Default::default()
@@ -73,12 +77,15 @@ pub fn run_runup(model: &Model, spec: &RunupSpec, progress: impl FnMut(f64)) -> 
     run_runup_with(model, spec, &off, progress)
 }
 
-/// Speeds (fractions of the ramp) at which a reduced run-up is certified.
-const CERTIFIED_AT: [f64; 3] = [0.0, 0.5, 1.0];
+/// A reduced run-up is certified at speeds spaced at most this fraction of the top speed apart
+/// (the 1X forcing sweeps every speed between; a resonance's relative receptance error is
+/// sharp in frequency), at least 3 and at most [`MAX_CERTIFIED_SPEEDS`] of them.
+const CERTIFIED_SPACING: f64 = 0.01;
+const MAX_CERTIFIED_SPEEDS: usize = 33;
 
 /// [`run_runup`] on the model `reduce` chooses: a reduction keeps the DOFs of every force
 /// element, of the unbalances and of the tracked node physical, with `Ω(t)G` projected, and is
-/// certified at the start, middle and end speeds up to the Nyquist frequency of the largest
+/// certified at speeds across the ramp up to the Nyquist frequency of the largest
 /// ([`reduce::nonlinear`]).
 pub fn run_runup_with(
     model: &Model,
@@ -129,7 +136,35 @@ pub fn run_runup_with(
     );
     let n_samples = (duration / dt).floor() as usize;
     let laws = model.system(0.0).laws;
-    let speeds: Vec<f64> = CERTIFIED_AT.iter().map(|f| (a + f * (b - a)) * RPM).collect();
+    let ns = (((b - a).abs() / (CERTIFIED_SPACING * a.max(b))).ceil() as usize + 1)
+        .clamp(3, MAX_CERTIFIED_SPEEDS);
+    let speeds: Vec<f64> = (0..ns)
+        .map(|i| (a + (b - a) * i as f64 / (ns - 1) as f64) * RPM)
+        .collect();
+    // A switching law with distinct regimes keeps `auto` on the full model: on the seed rig's
+    // loose-pedestal run-up the reduced and full first resonances differ by 6 % although the
+    // certificate is 4.3e-8 (docs/validation.md, open); the linear limit agrees to 1.8e-7.
+    let switching = laws
+        .iter()
+        .any(|l| l.regimes.windows(2).any(|w| w[0] != w[1]));
+    if switching && reduce.choice == reduce::ReduceChoice::Auto {
+        let why = "a run-up with switching laws runs on the full model under --reduce auto: \
+                   reduced and full run-ups of the loose pedestal disagree beyond the \
+                   certificate (docs/validation.md); --reduce N forces a reduction";
+        return run_runup_with(
+            model,
+            spec,
+            &ReduceOptions {
+                choice: reduce::ReduceChoice::Off,
+                ..*reduce
+            },
+            progress,
+        )
+        .map(|mut r| {
+            r.model.reason = Some(why.to_string());
+            r
+        });
+    }
     let (reduced, model_info) = reduce::choose_nonlinear(
         &sys,
         &NonlinearReduceSpec {

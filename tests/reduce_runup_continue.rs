@@ -17,11 +17,17 @@ fn opts(choice: ReduceChoice) -> ReduceOptions {
     }
 }
 
-/// A 2 s run-up of the seed rig (loose pedestal, λ = 4) through 1500–1900 r/min: the 1X Bode
-/// amplitudes of the reduced and the full model agree.
+/// A 2 s run-up of the seed rig through 1500–1900 r/min in the linear limit of the looseness
+/// law (as in `runup_bode.rs`; with the loose pedestal the fast run-up's switching transient is
+/// sensitive to any change, the full model's own tolerances included): the 1X Bode amplitudes
+/// of the reduced and the full model agree within a small multiple of the certificate.
 #[test]
 fn reduced_runup_bode_matches_the_full_one() {
-    let model = Model::from_case(&seed_case()).unwrap();
+    let mut case = seed_case();
+    let s = &mut case.pedestal[0].support;
+    s.kb1 = Some(2e8);
+    s.cb1 = Some(200.0);
+    let model = Model::from_case(&case).unwrap();
     let spec = RunupSpec {
         from_rpm: 1500.0,
         to_rpm: 1900.0,
@@ -29,8 +35,8 @@ fn reduced_runup_bode_matches_the_full_one() {
         node: 26,
         samples_per_rev: 16,
         implicit: ImplicitOptions {
-            rtol: 1e-8,
-            atol: 1e-12,
+            rtol: 1e-7,
+            atol: 1e-11,
             h_max: None,
         },
         orders: vec![],
@@ -59,8 +65,10 @@ fn reduced_runup_bode_matches_the_full_one() {
         red.stats.steps,
         full.stats.steps
     );
-    // Bound: 30 × the certificate (the integrator's own error at rtol 1e-8 enters too).
-    assert!(worst < 30.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
+    // Measured with the CLI at rtol 1e-6 (29 coordinates, 1 interior mode + the damping and
+    // residual blocks, certificate 4.3e-8): 1.8e-7 of the peak, 4.2× the certificate (the
+    // integrator's own error enters too). Bound: 15 × the certificate.
+    assert!(worst < 15.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
 }
 
 fn bin() -> Command {
@@ -74,7 +82,7 @@ fn branch(reduce: &str) -> serde_json::Value {
             "continue",
             case,
             "--param",
-            "pedestal[0].support.kb1=2e5:2e4",
+            "pedestal[0].support.kb1=2e5:1.9e5",
             "--speed",
             "1680",
             "--json",
@@ -91,8 +99,12 @@ fn branch(reduce: &str) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
-/// The README's continuation: the reduced branch has the bifurcations of the full one, at the
-/// same parameter values, and the same stability along it.
+/// The README's continuation over the part of its range with both bifurcations: the reduced
+/// branch has the bifurcations of the full one, at the same parameter values, and the same
+/// stability along it. Measured over the README's whole range (2e5…2e4): Neimark–Sacker at
+/// 195970.38 (reduced, 20 coordinates, certificate 8.1e-7) vs 195969.92 (full), cyclic fold
+/// 195946.59 vs 195946.14 (both 2.3e-6 relative); first-point amplitude 7.9e-7 relative; 3.7 s
+/// against 61 s CPU.
 #[test]
 fn reduced_branch_matches_the_full_one() {
     let red = branch("auto");
@@ -113,7 +125,7 @@ fn reduced_branch_matches_the_full_one() {
     assert_eq!(br.len(), bf.len());
     for ((pr, kr), (pf, kf)) in br.iter().zip(&bf) {
         assert_eq!(kr, kf);
-        assert!((pr - pf).abs() <= 1e-3 * pf.abs(), "{pr} vs {pf}");
+        assert!((pr - pf).abs() <= 1e-5 * pf.abs(), "{pr} vs {pf}");
     }
     let segs = |b: &serde_json::Value| -> Vec<bool> {
         b["segments"]
@@ -127,5 +139,5 @@ fn reduced_branch_matches_the_full_one() {
     // The amplitude at the recorded node along the branch (a physical coordinate in both).
     let amp = |b: &serde_json::Value, i: usize| b["points"][i]["amplitude_y"].as_f64().unwrap();
     let (a0r, a0f) = (amp(&red, 0), amp(&full, 0));
-    assert!((a0r - a0f).abs() <= 1e-4 * a0f.abs(), "{a0r} vs {a0f}");
+    assert!((a0r - a0f).abs() <= 3e-6 * a0f.abs(), "{a0r} vs {a0f}");
 }

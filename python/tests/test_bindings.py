@@ -181,3 +181,23 @@ def test_gil_released_during_sweep(case):
     th.join()
     during = [t for t in ticks if t0 < t < t1]
     assert len(during) >= 0.2 * (t1 - t0) / 0.005, (len(during), t1 - t0)
+
+
+def test_reduce_keyword_names_the_model_and_agrees_within_the_certificate(case):
+    # `reduce=` and `reduce_tol=` are the flags of `simulate`/`sweep` (`--reduce`, `--reduce-tol`).
+    kw = dict(revs=60, transient=40, samples_per_rev=64, lyapunov=False, floquet=False)
+    red = case.simulate(1680.0, reduce="auto", **kw)
+    full = case.simulate(1680.0, reduce="off", **kw)
+    assert red["model"]["kind"] == "reduced" and full["model"]["kind"] == "full"
+    assert red["model"]["coordinates"] < full["model"]["coordinates"]
+    eps = red["model"]["certified_error"]
+    assert 0 < eps <= 1e-6
+    # P1 at λ = 4, 1680 r/min: the Poincaré points agree within 30 × the certificate of the
+    # orbit's size (docs/validation.md: observed ≤ 3 × on the periodic sample).
+    size = np.max(np.abs(full["poincare"]))
+    assert np.max(np.abs(red["poincare"] - full["poincare"])) <= 30 * eps * size
+    assert red["verdict"] == full["verdict"]
+    with pytest.raises(rf.CaseError):
+        case.simulate(1680.0, reduce="sometimes", **kw)
+    pts = rf.sweep(case, "speed_rpm=[1680]", threads=1, reduce="off", **kw)
+    assert pts[0]["model"]["kind"] == "full"

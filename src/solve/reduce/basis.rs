@@ -57,6 +57,21 @@ impl CbBasis {
         loads: &[Vec<f64>],
         krylov: usize,
     ) -> Result<Self> {
+        Self::new_damped(m, k, &[], boundary, loads, krylov)
+    }
+
+    /// [`CbBasis::new`] with one more residual block per matrix of `damping`: the interior's
+    /// static response `K_ii⁻¹ (D_ii Ψ + D_ib)` to the damping (or gyroscopic) force of a
+    /// boundary velocity, which the undamped fixed-interface modes represent only slowly when
+    /// `D` is large on the interior (bearings, discs' gyroscopic coupling).
+    pub fn new_damped(
+        m: &Mat<f64>,
+        k: &Mat<f64>,
+        damping: &[&Mat<f64>],
+        boundary: &[usize],
+        loads: &[Vec<f64>],
+        krylov: usize,
+    ) -> Result<Self> {
         let n = m.nrows();
         let mut boundary = boundary.to_vec();
         boundary.sort_unstable();
@@ -97,6 +112,15 @@ impl CbBasis {
         let m_ib = sub(m, &interior, &boundary);
         let mut block = &m_ii * &psi + &m_ib;
         let mut r = r;
+        for d in damping {
+            let x = lu.solve(sub(d, &interior, &interior) * &psi + sub(d, &interior, &boundary));
+            if all_finite(&x) {
+                let mut grown = Mat::<f64>::zeros(ni, r.ncols() + nb);
+                grown.subcols_mut(0, r.ncols()).copy_from(&r);
+                grown.subcols_mut(r.ncols(), nb).copy_from(&x);
+                r = grown;
+            }
+        }
         for _ in 0..krylov {
             let x = lu.solve(&block);
             if !all_finite(&x) {

@@ -244,17 +244,19 @@ impl<'a> Reducer<'a> {
     /// Boundary: every DOF of a law of `sys` and `record`; the certificate's grid resolves
     /// `samples_per_rev` samples per revolution of `sys.omega`.
     pub fn new(sys: &'a PiecewiseSystem, record: &[usize], samples_per_rev: usize) -> Result<Self> {
-        Self::new_with(sys, record, samples_per_rev, &[])
+        Self::new_with(sys, record, samples_per_rev, &[], &[])
     }
 
     /// [`Reducer::new`] with further boundary dynamic stiffnesses certified: each entry of
     /// `tangents` (`(dof_i, dof_j, k, c)` in physical boundary DOFs, adding `k + iωc`) is one
-    /// more state, combined with every regime combination of the laws.
+    /// more state, combined with every regime combination of the laws. Each matrix of
+    /// `damping` adds a damping residual block to the basis ([`CbBasis::new_damped`]).
     pub fn new_with(
         sys: &'a PiecewiseSystem,
         record: &[usize],
         samples_per_rev: usize,
         tangents: &[Vec<(usize, usize, f64, f64)>],
+        damping: &[&Mat<f64>],
     ) -> Result<Self> {
         let mut boundary: Vec<usize> = sys
             .laws
@@ -274,7 +276,14 @@ impl<'a> Reducer<'a> {
                 ]
             })
             .collect();
-        let basis = CbBasis::new(&sys.m, &sys.k, &boundary, &real_loads, KRYLOV_BLOCKS)?;
+        let basis = CbBasis::new_damped(
+            &sys.m,
+            &sys.k,
+            damping,
+            &boundary,
+            &real_loads,
+            KRYLOV_BLOCKS,
+        )?;
         let mut regimes = regime_loads(sys, &basis.boundary);
         let at = |d: usize| {
             basis.boundary.binary_search(&d).map_err(|_| {
@@ -388,7 +397,11 @@ impl<'a> Reducer<'a> {
     /// whole-grid certificate at each count (the screening only skips whole-grid evaluations
     /// that would fail).
     pub fn smallest_certified(&self, tol: f64) -> Result<(Option<ReducedSystem>, Option<f64>)> {
-        let (n, nb, ni) = (self.sys.n(), self.basis.boundary.len(), self.basis.n_interior());
+        let (n, nb, ni) = (
+            self.sys.n(),
+            self.basis.boundary.len(),
+            self.basis.n_interior(),
+        );
         match smallest_passing(n, nb, ni, |m| Ok(self.passes(m, tol)?.0))? {
             Some(m) => {
                 let keep = self.reduce(m)?;

@@ -147,7 +147,9 @@ pub fn choose_nonlinear(
     }
     let top = spec.speeds.iter().copied().fold(0.0, f64::max);
     if spec.speeds.is_empty() || spec.speeds.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
-        return Err(Error::input("reduction: the certificate needs positive speeds"));
+        return Err(Error::input(
+            "reduction: the certificate needs positive speeds",
+        ));
     }
     let mut keep: Vec<usize> = spec.record.to_vec();
     for e in &ns.elements {
@@ -164,12 +166,19 @@ pub fn choose_nonlinear(
         .iter()
         .map(|&w| certificate_system(ns, spec.laws, w))
         .collect();
+    // The damping residual blocks of C and G: with the discs' DOFs on the boundary (their
+    // unbalance loads), the undamped fixed-interface modes alone leave a certificate floor
+    // near 3e-6 that no mode count lowers; with the blocks it is 4e-8 (docs/validation.md).
+    let mut damping = vec![&ns.c];
+    if let Some(g) = &ns.gyro {
+        damping.push(g);
+    }
     // The grid of each speed reaches the band of the largest.
     let reducers = match systems
         .iter()
         .map(|sys| {
             let spr = (spec.samples_per_rev as f64 * top / sys.omega).ceil() as usize;
-            Reducer::new_with(sys, &keep, spr, &tangents)
+            Reducer::new_with(sys, &keep, spr, &tangents, &damping)
         })
         .collect::<Result<Vec<_>>>()
     {
@@ -315,7 +324,10 @@ fn tangent_samples(
     for e in ns.elements.iter().filter(|e| !e.piecewise_affine()) {
         let d = e.dofs();
         let m = d.len();
-        let q: Vec<f64> = d.iter().map(|&i| x0.get(i).copied().unwrap_or(0.0)).collect();
+        let q: Vec<f64> = d
+            .iter()
+            .map(|&i| x0.get(i).copied().unwrap_or(0.0))
+            .collect();
         let qd: Vec<f64> = d
             .iter()
             .map(|&i| x0.get(n + i).copied().unwrap_or(0.0))
@@ -360,8 +372,16 @@ fn tangent_samples(
 
 /// `ns` projected on `t` (first columns: the unit vectors of `boundary`), its elements and
 /// unbalances renumbered to the boundary coordinates.
-pub fn project_nonlinear(ns: &NonlinearSystem, t: &Mat<f64>, boundary: &[usize]) -> NonlinearSystem {
-    let coord = |d: usize| boundary.binary_search(&d).expect("element DOF on the boundary");
+pub fn project_nonlinear(
+    ns: &NonlinearSystem,
+    t: &Mat<f64>,
+    boundary: &[usize],
+) -> NonlinearSystem {
+    let coord = |d: usize| {
+        boundary
+            .binary_search(&d)
+            .expect("element DOF on the boundary")
+    };
     let proj = |a: &Mat<f64>| t.transpose() * a * t;
     // The matrices and loads through the piecewise projection (same symmetrisation of M).
     let ps = PiecewiseSystem {
