@@ -334,8 +334,12 @@ pub struct Responses {
     nl: usize,
     /// `at[f][r]`: receptance at `grid[f]` in regime `r` (row-major n_b²) and the boundary
     /// responses to the loads (row-major n_b × n_loads); `None`: singular, static only.
-    at: Vec<Vec<Option<(Vec<c64>, Vec<c64>)>>>,
+    at: Vec<Vec<RegimeResponse>>,
 }
+
+/// The receptance and load responses of one regime at one frequency (row-major), `None` where
+/// the regime has no static receptance.
+type RegimeResponse = Option<(Vec<c64>, Vec<c64>)>;
 
 impl Responses {
     /// The responses at the grid indices `idx` (in that order).
