@@ -12,6 +12,7 @@ use crate::analysis::order_tracking::{bode_peaks, track_order, BodePeak, Tracked
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::implicit::{ImplicitStepper, StepperStats};
+use crate::solve::reduce::{self, ModelInfo, NonlinearReduceSpec, ReduceOptions};
 use crate::solve::speed::{SpeedProfile, RPM};
 use crate::solve::{ImplicitOptions, Initial, StepEvent, StepOptions};
 
@@ -58,13 +59,38 @@ pub struct RunupResult {
     pub dt: f64,
     pub profile: SpeedProfile,
     pub stats: StepperStats,
+    /// The model that ran (full or reduced, with its certificate).
+    pub model: ModelInfo,
     pub wall_s: f64,
 }
 
-/// Run the run-up; `progress(fraction)` is called now and then.
+/// Run the run-up on the full model; `progress(fraction)` is called now and then.
 pub fn run_runup(
     model: &Model,
     spec: &RunupSpec,
+    progress: impl FnMut(f64),
+) -> Result<RunupResult> {
+    let off = ReduceOptions {
+        choice: reduce::ReduceChoice::Off,
+        ..Default::default()
+    };
+    run_runup_with(model, spec, &off, progress)
+}
+
+/// A reduced run-up is certified at speeds spaced at most this fraction of the top speed apart
+/// (the 1X forcing sweeps every speed between; a resonance's relative receptance error is
+/// sharp in frequency), at least 3 and at most [`MAX_CERTIFIED_SPEEDS`] of them.
+const CERTIFIED_SPACING: f64 = 0.01;
+const MAX_CERTIFIED_SPEEDS: usize = 33;
+
+/// [`run_runup`] on the model `reduce` chooses: a reduction keeps the DOFs of every force
+/// element, of the unbalances and of the tracked node physical, with `Ω(t)G` projected, and is
+/// certified at speeds across the ramp up to the Nyquist frequency of the largest
+/// ([`reduce::nonlinear`]).
+pub fn run_runup_with(
+    model: &Model,
+    spec: &RunupSpec,
+    reduce: &ReduceOptions,
     mut progress: impl FnMut(f64),
 ) -> Result<RunupResult> {
     let start = std::time::Instant::now();
@@ -109,7 +135,57 @@ pub fn run_runup(
         model.dof(spec.node, NodeDof::Z),
     );
     let n_samples = (duration / dt).floor() as usize;
-    let mut st = ImplicitStepper::new(&sys, &spec.implicit, &step, 0.0, &x0)?;
+    let laws = model.system(0.0).laws;
+    let ns = (((b - a).abs() / (CERTIFIED_SPACING * a.max(b))).ceil() as usize + 1)
+        .clamp(3, MAX_CERTIFIED_SPEEDS);
+    let speeds: Vec<f64> = (0..ns)
+        .map(|i| (a + (b - a) * i as f64 / (ns - 1) as f64) * RPM)
+        .collect();
+    // A switching law with distinct regimes keeps `auto` on the full model: on the seed rig's
+    // loose-pedestal run-up the reduced and full first resonances differ by 6 % although the
+    // certificate is 4.3e-8 (docs/validation.md, open); the linear limit agrees to 1.8e-7.
+    let switching = laws
+        .iter()
+        .any(|l| l.regimes.windows(2).any(|w| w[0] != w[1]));
+    if switching && reduce.choice == reduce::ReduceChoice::Auto {
+        let why = "a run-up with switching laws runs on the full model under --reduce auto: \
+                   reduced and full run-ups of the loose pedestal disagree beyond the \
+                   certificate (docs/validation.md); --reduce N forces a reduction";
+        return run_runup_with(
+            model,
+            spec,
+            &ReduceOptions {
+                choice: reduce::ReduceChoice::Off,
+                ..*reduce
+            },
+            progress,
+        )
+        .map(|mut r| {
+            r.model.reason = Some(why.to_string());
+            r
+        });
+    }
+    let (reduced, model_info) = reduce::choose_nonlinear(
+        &sys,
+        &NonlinearReduceSpec {
+            laws: &laws,
+            record: &[dy, dz],
+            speeds: &speeds,
+            samples_per_rev: spr,
+            x0: &x0,
+        },
+        reduce,
+    )?;
+    let (sys, x0, dy, dz) = match &reduced {
+        Some(r) => (
+            &r.system,
+            r.state(&x0),
+            r.coordinate(dy).unwrap(),
+            r.coordinate(dz).unwrap(),
+        ),
+        None => (&sys, x0, dy, dz),
+    };
+    let mut st = ImplicitStepper::new(sys, &spec.implicit, &step, 0.0, &x0)?;
     let cap = n_samples + 1;
     let mut r = RunupResult {
         t: Vec::with_capacity(cap),
@@ -125,6 +201,7 @@ pub fn run_runup(
         dt,
         profile: profile.clone(),
         stats: StepperStats::default(),
+        model: model_info,
         wall_s: 0.0,
     };
     let push = |r: &mut RunupResult, t: f64, st: &ImplicitStepper| {
