@@ -4,7 +4,8 @@
 //! integrate from the initial state through `transient` revolutions, record `revs` revolutions
 //! at `samples_per_rev` samples each, take the once-per-revolution Poincaré section (exact: the
 //! solver samples at the instants themselves), the amplitude spectrum in orders of 1X, the
-//! largest Lyapunov exponent from the exact tangent dynamics, and classify the motion.
+//! largest Lyapunov exponent from the tangent dynamics (exact propagator or the implicit
+//! integrator's discrete tangent), and classify the motion.
 
 use crate::analysis::{self, Classification, Evidence, PoincareOptions, SpectralEvidence};
 use crate::error::{Error, Result};
@@ -325,16 +326,34 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             None,
         ),
         None => match method {
-            Method::Implicit(io) if model.has_faults() => {
-                // Start from the linear state of the piecewise system (the faults' forces are
-                // not in it); the transient settles the rest.
-                let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
-                let x0 = model
-                    .fault_initial_state(omega, &spec.initial)
+            Method::Implicit(io) => {
+                let (ns, x0) = if model.has_faults() {
+                    // Start from the linear state of the piecewise system (the faults' forces
+                    // are not in it); the transient settles the rest.
+                    (
+                        model.nonlinear_system(solve::speed::SpeedProfile::constant(omega)),
+                        model
+                            .fault_initial_state(omega, &spec.initial)
+                            .map_err(at)?,
+                    )
+                } else {
+                    (
+                        solve::NonlinearSystem::from_piecewise(sys),
+                        solve::initial_state(sys, &initial).map_err(at)?,
+                    )
+                };
+                if spec.lyapunov {
+                    // The discrete tangent of the Radau step carries the perturbation.
+                    let (tr, _, l) = solve::implicit::simulate_implicit_with_lyapunov(
+                        &ns, &io, &x0, &opts, &lopts, omega,
+                    )
                     .map_err(at)?;
-                let (tr, _) =
-                    solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
-                (tr, None)
+                    (tr, Some(l))
+                } else {
+                    let (tr, _) =
+                        solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
+                    (tr, None)
+                }
             }
             _ => (
                 solve::simulate(sys, method, &initial, &opts).map_err(at)?,
@@ -344,10 +363,10 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
     };
     let mut warnings = Vec::new();
     if !matches!(method, Method::Exact) {
-        if spec.lyapunov {
+        if spec.lyapunov && !matches!(method, Method::Implicit(_)) {
             warnings.push(format!(
                 "no Lyapunov exponent: the {} integrator has no tangent dynamics (the exact \
-                 propagator has; it runs piecewise-affine laws at constant speed)",
+                 propagator and the implicit integrator have)",
                 method.name()
             ));
         }

@@ -117,6 +117,84 @@ impl ExactPropagator {
     }
 }
 
+/// A stepper that carries one perturbation vector alongside its trajectory: the exact
+/// propagator (exact tangent flow and saltation) and the implicit integrator (the discrete
+/// tangent of its Radau step and saltation at located switches).
+pub(crate) trait TangentCarrier {
+    fn sample_index(&self) -> u64;
+    fn time(&self) -> f64;
+    fn state_len(&self) -> usize;
+    fn state(&self, x: &mut [f64]);
+    /// Start carrying `y0` (length `state_len`).
+    fn start_tangent(&mut self, y0: &[f64]);
+    /// Euclidean norm of the perturbation at the last returned instant; `None` when dropped.
+    fn tangent_norm(&mut self) -> Option<f64>;
+    fn scale_tangent(&mut self, f: f64);
+    fn tangent_lost(&self) -> Option<&str>;
+}
+
+impl TangentCarrier for ExactStepper<'_> {
+    fn sample_index(&self) -> u64 {
+        ExactStepper::sample_index(self)
+    }
+    fn time(&self) -> f64 {
+        ExactStepper::time(self)
+    }
+    fn state_len(&self) -> usize {
+        ExactStepper::state_len(self)
+    }
+    fn state(&self, x: &mut [f64]) {
+        ExactStepper::state(self, x)
+    }
+    fn start_tangent(&mut self, y0: &[f64]) {
+        self.set_tangent(&Mat::<f64>::from_fn(y0.len(), 1, |i, _| y0[i]));
+    }
+    fn tangent_norm(&mut self) -> Option<f64> {
+        let y = self.tangent()?;
+        Some(
+            (0..y.nrows())
+                .map(|i| y[(i, 0)].powi(2))
+                .sum::<f64>()
+                .sqrt(),
+        )
+    }
+    fn scale_tangent(&mut self, f: f64) {
+        ExactStepper::scale_tangent(self, f)
+    }
+    fn tangent_lost(&self) -> Option<&str> {
+        ExactStepper::tangent_lost(self)
+    }
+}
+
+impl TangentCarrier for super::implicit::ImplicitStepper<'_> {
+    fn sample_index(&self) -> u64 {
+        super::implicit::ImplicitStepper::sample_index(self)
+    }
+    fn time(&self) -> f64 {
+        super::implicit::ImplicitStepper::time(self)
+    }
+    fn state_len(&self) -> usize {
+        2 * self.n_dof()
+    }
+    fn state(&self, x: &mut [f64]) {
+        super::implicit::ImplicitStepper::state(self, x)
+    }
+    fn start_tangent(&mut self, y0: &[f64]) {
+        self.set_tangent(y0);
+    }
+    fn tangent_norm(&mut self) -> Option<f64> {
+        let mut y = vec![0.0; 2 * self.n_dof()];
+        self.tangent_at_output(&mut y)
+            .then(|| y.iter().map(|x| x * x).sum::<f64>().sqrt())
+    }
+    fn scale_tangent(&mut self, f: f64) {
+        super::implicit::ImplicitStepper::scale_tangent(self, f)
+    }
+    fn tangent_lost(&self) -> Option<&str> {
+        super::implicit::ImplicitStepper::tangent_lost(self)
+    }
+}
+
 /// The running Benettin estimate carried by a stepper: one perturbation vector, renormalised
 /// every `renormalise_every` output steps; the first `discard_intervals` intervals align it
 /// with the most unstable direction, the next `intervals` are averaged. Shared by
@@ -136,7 +214,7 @@ pub(crate) struct Benettin {
 
 impl Benettin {
     /// Start carrying a fixed pseudo-random unit perturbation on `st` from now.
-    pub(crate) fn start(st: &mut ExactStepper, opts: &LyapunovOptions) -> Result<Self> {
+    pub(crate) fn start<S: TangentCarrier>(st: &mut S, opts: &LyapunovOptions) -> Result<Self> {
         if opts.renormalise_every == 0 || opts.intervals == 0 {
             return Err(Error::input(
                 "Lyapunov: renormalise_every and intervals must be positive",
@@ -145,18 +223,16 @@ impl Benettin {
         let nn = st.state_len();
         // Deterministic pseudo-random unit vector (LCG).
         let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut y0 = Mat::<f64>::zeros(nn, 1);
-        for i in 0..nn {
+        let mut y0 = vec![0.0; nn];
+        for y in y0.iter_mut() {
             seed = seed
                 .wrapping_mul(6_364_136_223_846_793_005)
                 .wrapping_add(1_442_695_040_888_963_407);
-            y0[(i, 0)] = ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+            *y = ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
         }
-        let nrm = (0..nn).map(|i| y0[(i, 0)].powi(2)).sum::<f64>().sqrt();
-        for i in 0..nn {
-            y0[(i, 0)] /= nrm;
-        }
-        st.set_tangent(&y0);
+        let nrm = y0.iter().map(|y| y * y).sum::<f64>().sqrt();
+        y0.iter_mut().for_each(|y| *y /= nrm);
+        st.start_tangent(&y0);
         Ok(Benettin {
             every: opts.renormalise_every as u64,
             discard: opts.discard_intervals,
@@ -177,11 +253,11 @@ impl Benettin {
     }
 
     /// Call after every step: renormalises at the end of each interval.
-    pub(crate) fn after_step(&mut self, st: &mut ExactStepper) -> Result<()> {
+    pub(crate) fn after_step<S: TangentCarrier>(&mut self, st: &mut S) -> Result<()> {
         if self.finished() || st.sample_index() < self.next {
             return Ok(());
         }
-        let Some(y) = st.tangent() else {
+        let Some(norm) = st.tangent_norm() else {
             self.lost = Some(
                 st.tangent_lost()
                     .unwrap_or("tangent not carried")
@@ -189,10 +265,6 @@ impl Benettin {
             );
             return Ok(());
         };
-        let norm = (0..y.nrows())
-            .map(|i| y[(i, 0)].powi(2))
-            .sum::<f64>()
-            .sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return Err(Error::numerical(format!(
                 "Lyapunov: perturbation norm {norm} at t = {} s",
@@ -212,7 +284,7 @@ impl Benettin {
     }
 
     /// The estimate over the averaged intervals run so far (at least one).
-    pub(crate) fn finish(self, st: &ExactStepper, omega: f64) -> Result<Lyapunov> {
+    pub(crate) fn finish<S: TangentCarrier>(self, st: &S, omega: f64) -> Result<Lyapunov> {
         let mut final_state = vec![0.0; st.state_len()];
         st.state(&mut final_state);
         if let Some(why) = self.lost.or_else(|| st.tangent_lost().map(str::to_string)) {

@@ -113,14 +113,19 @@ impl<'s> ImplicitStepper<'s> {
 }
 
 pub(super) fn interpolate(seg: &Segment, th: f64, d: usize) -> (f64, f64) {
+    hermite_vec(&seg.x, seg.h, th, d)
+}
+
+/// Value and time derivative at fraction `th` of a step of length `h` of the quintic Hermite
+/// interpolant of the data `x = (u₀, u̇₀, ü₀, u₁, u̇₁, ü₁)`, component `d`.
+pub(super) fn hermite_vec(x: &[Vec<f64>; 6], h: f64, th: f64, d: usize) -> (f64, f64) {
     let (b, db) = hermite5(th);
-    let h = seg.h;
     let w = [1.0, h, h * h, 1.0, h, h * h];
     let mut u = 0.0;
     let mut v = 0.0;
     for k in 0..6 {
-        u += b[k] * w[k] * seg.x[k][d];
-        v += db[k] * w[k] * seg.x[k][d];
+        u += b[k] * w[k] * x[k][d];
+        v += db[k] * w[k] * x[k][d];
     }
     (u, v / h)
 }

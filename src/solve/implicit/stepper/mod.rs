@@ -37,7 +37,9 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 mod events;
-use events::{interpolate, interpolate_all};
+mod tangent;
+use events::{hermite_vec, interpolate, interpolate_all};
+use tangent::TangentState;
 
 /// `out += alpha · a x` (column-major dense matrix).
 pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
@@ -129,6 +131,8 @@ pub struct ImplicitStepper<'s> {
     seg: Option<Segment>,
     spare: [Vec<f64>; 6],
     out_theta: f64,
+    /// The perturbation carried alongside (Lyapunov exponent), when asked for.
+    tan: Option<Box<TangentState>>,
     // Counters.
     switches: usize,
     switches_since_sample: usize,
@@ -237,6 +241,7 @@ impl<'s> ImplicitStepper<'s> {
             seg: None,
             spare: [z(), z(), z(), z(), z(), z()],
             out_theta: 0.0,
+            tan: None,
             switches: 0,
             switches_since_sample: 0,
             n_steps: 0,
@@ -614,9 +619,11 @@ impl<'s> ImplicitStepper<'s> {
                 x,
                 switch: None,
             };
+            self.tangent_step(h, &fac)?;
             let event = self.find_event(&seg);
             match event {
                 None => {
+                    self.tangent_to_end();
                     self.u.copy_from_slice(&seg.x[3]);
                     self.v.copy_from_slice(&seg.x[4]);
                     self.a.copy_from_slice(&seg.x[5]);
@@ -643,8 +650,14 @@ impl<'s> ImplicitStepper<'s> {
                     };
                     let from = self.modes[e];
                     let to = self.sys.elements[e].next_mode(from, j, &xin);
+                    if self.tan.is_some() {
+                        // The field before the switch at the switching point, then the jump.
+                        self.consistent_acceleration();
+                        self.tangent_at_switch(e, j, from, to, h, th);
+                    }
                     self.modes[e] = to;
                     self.consistent_acceleration();
+                    self.tangent_after_switch();
                     self.switches += 1;
                     self.switches_since_sample += 1;
                     seg.switch = Some((e, from, to, self.t));
@@ -734,6 +747,16 @@ impl<'s> ImplicitStepper<'s> {
             Some(seg) => seg.t + self.out_theta * seg.h,
             None => self.t,
         }
+    }
+
+    /// Index `k` of the last returned sample `t0 + k·dt` (0 before the first).
+    pub fn sample_index(&self) -> u64 {
+        self.k
+    }
+
+    /// Number of DOF.
+    pub fn n_dof(&self) -> usize {
+        self.n
     }
 
     /// Current modes, one per element.
