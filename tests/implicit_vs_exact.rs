@@ -271,3 +271,46 @@ fn implicit_follows_exact_over_the_first_revolutions_of_a_chaotic_case() {
     assert_eq!(exact.switches, tr.switches);
     assert!(err < 1e-6, "{err}");
 }
+
+/// `(verdict, λ per rev, its uncertainty)` of a default `run_point` at 1680 r/min.
+fn point(model: &Model, method: Method) -> (String, f64, f64) {
+    let mut spec = rotorfault::run::RunSpec::new(1680.0);
+    spec.method = method;
+    let r = rotorfault::run::run_point(model, &spec).unwrap();
+    let l = r.lyapunov.expect("a Lyapunov exponent");
+    assert!(
+        !r.warnings.iter().any(|w| w.contains("Lyapunov")),
+        "{:?}",
+        r.warnings
+    );
+    (
+        r.classification.verdict.to_string(),
+        l.per_rev,
+        l.uncertainty_per_rev,
+    )
+}
+
+/// The whole run (500 + 1200 revolutions, the last 400 averaged): the implicit integrator's
+/// Lyapunov exponent (discrete tangent of the Radau step, saltation at switches) and verdict
+/// against the exact propagator's, on the chaotic λ = 2 and the P1 λ = 4 cases of the seed.
+#[test]
+fn implicit_lyapunov_and_verdict_match_exact_on_the_seed() {
+    let io = Method::Implicit(ImplicitOptions::default());
+    let chaotic = seed(200.0, 31.25);
+    let (ve, le, se) = point(&chaotic, Method::Exact);
+    let (vi, li, si) = point(&chaotic, io);
+    let sigma = se.hypot(si);
+    eprintln!("λ=2: exact {ve} {le:.4} ± {se:.4}, implicit {vi} {li:.4} ± {si:.4} per rev");
+    assert_eq!((ve.as_str(), vi.as_str()), ("chaotic", "chaotic"));
+    // Measured (2026-12-15): exact 1.1606 ± 0.0491, implicit 1.0968 ± 0.0497 (0.92 σ; the
+    // CLI's `simulate cases/ma2013.toml` gives 1.0790 ± 0.0489 and 1.1389 ± 0.0515).
+    assert!((le - li).abs() < 3.0 * sigma, "{le} vs {li} (σ {sigma})");
+    let p1 = seed(2e4, 125.0);
+    let (ve, le, se) = point(&p1, Method::Exact);
+    let (vi, li, si) = point(&p1, io);
+    eprintln!("λ=4: exact {ve} {le:.5} ± {se:.5}, implicit {vi} {li:.5} ± {si:.5} per rev");
+    assert_eq!((ve.as_str(), vi.as_str()), ("P1", "P1"));
+    // Measured: exact −0.25564 ± 0.0095, implicit −0.25527 ± 0.0096 (3.7e-4 apart: a periodic
+    // orbit's exponent is a property of the orbit, both runs sit on the same one).
+    assert!((le - li).abs() < 1.5e-3, "{le} vs {li}");
+}
