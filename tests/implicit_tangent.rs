@@ -120,14 +120,22 @@ fn check_switching(sys: &PiecewiseSystem, what: &str, bounds: [f64; 2]) {
     let mut errs = [0.0; 2];
     for (e, steps) in errs.iter_mut().zip([64.0, 256.0]) {
         let (worst, sw) = tangent_vs_differences(sys, steps, 1e-5);
-        println!("{what}, h = T/{steps}: tangent vs central differences {worst:.3e} over {sw} crossings");
+        println!(
+            "{what}, h = T/{steps}: tangent vs central differences {worst:.3e} over {sw} crossings"
+        );
         assert!(sw >= 2, "{sw} crossings");
         *e = worst;
     }
     // Measured (2026-12-15), T/64 and T/256: identical regimes 6.4e-6, 9.8e-8; continuous
     // force 8.9e-6, 5.2e-8; force jump 3.8e-6, 2.8e-8.
-    assert!(errs[0] < bounds[0] && errs[1] < bounds[1], "{what}: {errs:?}");
-    assert!(errs[1] < errs[0] / 8.0, "{what}: the mismatch falls with the step: {errs:?}");
+    assert!(
+        errs[0] < bounds[0] && errs[1] < bounds[1],
+        "{what}: {errs:?}"
+    );
+    assert!(
+        errs[1] < errs[0] / 8.0,
+        "{what}: the mismatch falls with the step: {errs:?}"
+    );
 }
 
 #[test]
@@ -141,7 +149,11 @@ fn tangent_matches_differences_across_identical_regimes() {
 /// damping jumps 20 → 2 N·s/m).
 #[test]
 fn tangent_matches_differences_across_continuous_force_switches() {
-    check_switching(&ChainSpec::three_dof().build(), "continuous force", [3e-5, 3e-7]);
+    check_switching(
+        &ChainSpec::three_dof().build(),
+        "continuous force",
+        [3e-5, 3e-7],
+    );
 }
 
 /// The same chain with a force jump of 2 N at the threshold: the general saltation `Δf/ġ`.

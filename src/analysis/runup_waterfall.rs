@@ -76,6 +76,61 @@ pub fn runup_waterfall(
         .collect()
 }
 
+/// One spectrum of the waterfall in Hz.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaterfallSliceHz {
+    /// Mean speed over the window, `Δφ/Δt` (r/min).
+    pub speed_rpm: f64,
+    /// Frequency axis (bins `0..=N/2` at `1/T_w` Hz).
+    pub freq_hz: Vec<f64>,
+    /// One-sided amplitudes (same unit as the signal), Hann-corrected.
+    pub amplitude: Vec<f64>,
+}
+
+/// The waterfall in Hz of signal `x` sampled uniformly at `t` during `profile`: Hann-windowed
+/// spectra of consecutive windows of `window_s` seconds (rounded to an even number of samples;
+/// resolution `1/T_w` Hz), at most `max_slices` of them (evenly chosen). Unlike the order
+/// waterfall, a free vibration at a natural frequency stays on one frequency while the order
+/// lines fan out from the origin (`f = n·Ω/2π`).
+pub fn runup_waterfall_hz(
+    t: &[f64],
+    x: &[f64],
+    profile: &SpeedProfile,
+    window_s: f64,
+    max_slices: usize,
+) -> Result<Vec<WaterfallSliceHz>> {
+    if t.len() < 4 || t.len() != x.len() || max_slices == 0 || !(window_s > 0.0) {
+        return Err(Error::input(
+            "waterfall (Hz): a record of at least 4 samples and a positive window",
+        ));
+    }
+    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let n = (((window_s / dt).round() as usize) / 2 * 2).max(4);
+    let windows = t.len() / n;
+    if windows == 0 {
+        return Err(Error::input(format!(
+            "waterfall (Hz): the run lasts {:.3} s, shorter than one window of {window_s} s",
+            t[t.len() - 1] - t[0]
+        )));
+    }
+    let stride = windows.div_ceil(max_slices).max(1);
+    let t_w = n as f64 * dt;
+    (0..windows)
+        .step_by(stride)
+        .map(|w| {
+            // One "revolution" = the window: bin k is k cycles per window, k/T_w Hz.
+            let s = amplitude_spectrum(&x[w * n..(w + 1) * n], n, Window::Hann)?;
+            let (ta, tb) = (t[w * n], t[w * n] + t_w);
+            let speed = (profile.at(tb).2 - profile.at(ta).2) / t_w * 30.0 / PI;
+            Ok(WaterfallSliceHz {
+                speed_rpm: speed,
+                freq_hz: s.orders().iter().map(|k| k / t_w).collect(),
+                amplitude: s.amplitude,
+            })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,5 +168,39 @@ mod tests {
         eprintln!("worst 1X, 2X errors and 3X: {worst:?}");
         assert!(w.windows(2).all(|p| p[1].speed_rpm > p[0].speed_rpm));
         assert!(w[0].speed_rpm > 600.0 && w[w.len() - 1].speed_rpm < 1800.0);
+    }
+
+    /// In Hz: a fixed 38 Hz tone of amplitude 1 (on a bin of the 0.5 s windows) stays at 38 Hz
+    /// with its amplitude in every slice while the 1X line (amplitude 2) moves with the speed,
+    /// its peak bin within one bin (2 Hz) of `Ω/2π` of the slice's mean speed.
+    #[test]
+    fn fixed_tone_stays_and_1x_moves_in_hz() {
+        let p = SpeedProfile::ramp(0.0, 600.0 * RPM, 4.0, 1800.0 * RPM).unwrap();
+        let dt = 1e-4;
+        let t: Vec<f64> = (0..40_000).map(|k| k as f64 * dt).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&tt| 2.0 * p.at(tt).2.cos() + (2.0 * PI * 38.0 * tt).cos())
+            .collect();
+        let w = runup_waterfall_hz(&t, &x, &p, 0.5, 20).unwrap();
+        assert_eq!(w.len(), 8);
+        let (mut worst_f, mut worst_a) = (0.0f64, 0.0f64);
+        for s in &w {
+            assert!((s.freq_hz[19] - 38.0).abs() < 1e-9);
+            worst_a = worst_a.max((s.amplitude[19] - 1.0).abs());
+            let f1 = s.speed_rpm / 60.0;
+            let k1 = (1..s.freq_hz.len())
+                .filter(|&k| (s.freq_hz[k] - f1).abs() < 8.0)
+                .max_by(|&a, &b| s.amplitude[a].total_cmp(&s.amplitude[b]))
+                .unwrap();
+            worst_f = worst_f.max((s.freq_hz[k1] - f1).abs());
+        }
+        eprintln!("38 Hz tone amplitude error {worst_a:e}; 1X peak bin vs Ω/2π {worst_f} Hz");
+        // Measured (2026-12-15): tone 1.6e-3 (leakage of the moving 1X line, ≥ 8 Hz away);
+        // 1X peak bin 0.75 Hz from Ω/2π (the nearest bin, resolution 2 Hz).
+        assert!(worst_a < 5e-3, "{worst_a}");
+        assert!(worst_f <= 1.0, "{worst_f}");
+        assert!(w.windows(2).all(|p| p[1].speed_rpm > p[0].speed_rpm));
+        assert!((w[0].speed_rpm - 675.0).abs() < 1e-6, "{}", w[0].speed_rpm);
     }
 }

@@ -5,7 +5,7 @@ use super::args::RunupArgs;
 use super::linear_cmds::build;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
-use crate::analysis::runup_waterfall::runup_waterfall;
+use crate::analysis::runup_waterfall::{runup_waterfall, runup_waterfall_hz};
 use crate::io::{self, NpyArray};
 use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
 use crate::runup::{run_runup, RunupResult, RunupSpec};
@@ -284,18 +284,15 @@ fn write_figures(
         );
         plot::line_plot(&out.path("orders"), &plot)?;
     }
-    let polar = OrbitPlot::new(
-        format!(
-            "Polar plot of the 1X vector of y at node {}: horizontal Re, vertical Im",
-            spec.node
-        ),
-        vec![OrbitData::new(
-            "1X, y",
-            b.coeff.iter().map(|c| c.im * UM).collect(),
-            b.coeff.iter().map(|c| c.re * UM).collect(),
-        )],
+    let polar = plot::PolarPlot::new(
+        format!("Polar plot of the 1X vector of y at node {}", spec.node),
+        b.coeff.iter().map(|c| c.re * UM).collect(),
+        b.coeff.iter().map(|c| c.im * UM).collect(),
+        b.speed_rpm.clone(),
+        "Re 1X of y (µm)",
+        "Im 1X of y (µm)",
     );
-    plot::orbit(&out.path("polar"), &polar)?;
+    plot::polar(&out.path("polar"), &polar)?;
     // Waterfall: order spectra of 8-revolution windows along the ramp (at most 30 lines).
     let spr = spec.samples_per_rev.clamp(16, 64);
     let slices = runup_waterfall(&r.t, &r.y, &r.profile, 8, spr, 30)?;
@@ -317,6 +314,7 @@ fn write_figures(
     );
     wf.max_order = Some((spr / 2).min(6) as f64);
     plot::waterfall(&out.path("waterfall"), &wf)?;
+    write_waterfall_hz(out, spec, r)?;
     // Orbits over one revolution around chosen speeds (default: the peaks).
     let speeds: Vec<f64> = if orbit_at.is_empty() {
         r.peaks.iter().map(|p| p.speed_rpm).collect()
@@ -348,6 +346,37 @@ fn write_figures(
     Ok(())
 }
 
+/// The waterfall in Hz: spectra of fixed-time windows (16 revolutions at the geometric mean
+/// speed of the run), up to 6× the largest running frequency.
+fn write_waterfall_hz(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()> {
+    let (lo, hi) = (
+        spec.from_rpm.min(spec.to_rpm),
+        spec.from_rpm.max(spec.to_rpm),
+    );
+    let window_s = 16.0 * 60.0 / (lo.max(1.0) * hi).sqrt();
+    let slices = runup_waterfall_hz(&r.t, &r.y, &r.profile, window_s, 30)?;
+    let lines = slices
+        .iter()
+        .map(|s| plot::WaterfallLine {
+            label: format!("{:.0}", s.speed_rpm),
+            order: s.freq_hz.clone(),
+            amplitude: s.amplitude.iter().map(|a| a * UM).collect(),
+        })
+        .collect();
+    let mut wf = plot::WaterfallPlot::new(
+        format!(
+            "Waterfall of y at node {} in Hz ({:.2} s windows)",
+            spec.node, window_s
+        ),
+        "speed (r/min)",
+        lines,
+    );
+    wf.x_axis = Some("frequency (Hz)".into());
+    wf.max_order = Some(6.0 * hi / 60.0);
+    plot::waterfall(&out.path("waterfall_hz"), &wf)?;
+    Ok(())
+}
+
 fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()> {
     use crate::io::{FigureRef, FileLink, HtmlTable, IndexPage, Section};
     let rows = r
@@ -367,6 +396,11 @@ fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()>
         FigureRef::new(
             "waterfall",
             "Waterfall: order spectra of y along the speed ramp",
+        ),
+        FigureRef::new(
+            "waterfall_hz",
+            "Waterfall in Hz: spectra of y in fixed-time windows (natural frequencies stay, \
+             order lines fan out)",
         ),
     ];
     if out.path("orders.png").exists() {

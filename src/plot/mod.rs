@@ -20,6 +20,7 @@
 //! | [`bifurcation`] | Poincaré values vs a parameter |
 //! | [`verdict_map`] | verdict categories over two parameters |
 //! | [`mode_shape`] | normalised mode shapes along the shaft |
+//! | [`polar`] | polar (Nyquist) plot of a tracked order vector with speed marks |
 
 pub mod line;
 mod pen;
@@ -39,8 +40,10 @@ pub use spectrum::{
 pub mod xy;
 pub use xy::{orbit, poincare, OrbitData, OrbitPlot, PoincarePanel, PoincarePlot};
 pub mod mode_shape;
+pub mod polar;
 pub mod verdict;
 pub use mode_shape::{mode_shape, ModeShapeData, ModeShapePlot};
+pub use polar::{polar, PolarPlot};
 pub use verdict::{
     bifurcation, verdict_map, BifurcationColumn, BifurcationPlot, Category, VerdictMap,
 };

@@ -295,6 +295,9 @@ pub struct WaterfallPlot {
     pub z_label: String,
     /// Right end of the order axis (default: the largest order in the data).
     pub max_order: Option<f64>,
+    /// Name of the horizontal axis when it is not in orders (e.g. `"frequency (Hz)"`): the
+    /// `order` data are then plain values, ticked with numbers. Default `None` (orders).
+    pub x_axis: Option<String>,
     /// Amplitude ceiling; larger values are clipped (default: the largest amplitude).
     pub z_max: Option<f64>,
     pub size: (u32, u32),
@@ -312,6 +315,7 @@ impl WaterfallPlot {
             param_label: param_label.into(),
             z_label: "Amplitude (µm)".into(),
             max_order: None,
+            x_axis: None,
             z_max: None,
             size: (1200, 900),
         }
@@ -404,7 +408,9 @@ impl Figure for WaterfallPlot {
 
         // Floor: outline and order grid lines receding in depth.
         let span = o_hi - o_lo;
-        let step = if span <= 3.0 {
+        let step = if self.x_axis.is_some() {
+            nice_step(span / 8.0)
+        } else if span <= 3.0 {
             0.5
         } else if span <= 12.0 {
             1.0
@@ -509,7 +515,9 @@ impl Figure for WaterfallPlot {
                 vec![p(x, y0), p(x, y0 + 6.0)],
                 BLACK.stroke_width(1),
             ))?;
-            let txt = if (t - t.round()).abs() < 1e-9 || step < 1.0 {
+            let txt = if self.x_axis.is_some() {
+                fmt_tick(t, tick_decimals(step * 8.0))
+            } else if (t - t.round()).abs() < 1e-9 || step < 1.0 {
                 order_label(t)
             } else {
                 fmt_tick(t, 1)
@@ -521,7 +529,7 @@ impl Figure for WaterfallPlot {
             ))?;
         }
         body.draw(&Text::new(
-            ORDER_AXIS,
+            self.x_axis.as_deref().unwrap_or(ORDER_AXIS),
             p(left + front_w / 2.0, y0 + s.tick as f64 + 24.0),
             font_at(s.label, HPos::Center, VPos::Top),
         ))?;

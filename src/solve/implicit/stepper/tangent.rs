@@ -318,7 +318,15 @@ impl<'s> ImplicitStepper<'s> {
     /// saltation map. `self.t, self.u, self.v` are the switching point and `self.a` the
     /// acceleration in mode `from` there. The tangent acceleration is refreshed by
     /// [`Self::tangent_after_switch`] once the mode has changed.
-    pub(super) fn tangent_at_switch(&mut self, e: usize, j: usize, from: usize, to: usize, h: f64, th: f64) {
+    pub(super) fn tangent_at_switch(
+        &mut self,
+        e: usize,
+        j: usize,
+        from: usize,
+        to: usize,
+        h: f64,
+        th: f64,
+    ) {
         let Some(mut ts) = self.tan.take() else {
             return;
         };
