@@ -21,7 +21,7 @@ fn runup_out_writes_the_waterfall_and_lists_it() {
         String::from_utf8_lossy(&out.stderr)
     );
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
-    for fig in ["bode", "polar", "waterfall"] {
+    for fig in ["bode", "polar", "waterfall", "waterfall_hz"] {
         let png = dir.join(format!("{fig}.png"));
         let size = std::fs::metadata(&png).map(|m| m.len()).unwrap_or(0);
         assert!(size > 10_000, "{fig}.png missing or empty ({size} bytes)");

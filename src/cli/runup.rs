@@ -347,7 +347,7 @@ fn write_figures(
 }
 
 /// The waterfall in Hz: spectra of fixed-time windows (16 revolutions at the geometric mean
-/// speed of the run), up to 6× the largest running frequency.
+/// speed of the run), up to 3× the largest running frequency.
 fn write_waterfall_hz(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()> {
     let (lo, hi) = (
         spec.from_rpm.min(spec.to_rpm),
@@ -372,7 +372,7 @@ fn write_waterfall_hz(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliRes
         lines,
     );
     wf.x_axis = Some("frequency (Hz)".into());
-    wf.max_order = Some(6.0 * hi / 60.0);
+    wf.max_order = Some(3.0 * hi / 60.0);
     plot::waterfall(&out.path("waterfall_hz"), &wf)?;
     Ok(())
 }

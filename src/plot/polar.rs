@@ -69,9 +69,30 @@ pub fn polar(stem: &Path, plot: &PolarPlot) -> Result<FigureFiles> {
     render(stem, plot)
 }
 
-/// The indices of the points nearest to the mark speeds (within the run).
+/// The indices of the points nearest to the mark speeds (within the run). By default the marks
+/// are spread evenly along the curve's length (a resonance loop, where the vector moves fast,
+/// gets most of them; a long run near the origin few), at speeds rounded to 10 r/min.
 fn mark_points(p: &PolarPlot) -> Vec<(usize, f64)> {
     let (lo, hi) = min_max(&p.speed_rpm).unwrap_or((0.0, 1.0));
+    let arc: Vec<f64> = std::iter::once(0.0)
+        .chain((1..p.re.len()).scan(0.0, |acc, k| {
+            *acc += (p.re[k] - p.re[k - 1]).hypot(p.im[k] - p.im[k - 1]);
+            Some(*acc)
+        }))
+        .collect();
+    let total = arc[arc.len() - 1];
+    if p.marks_rpm.is_empty() && total > 0.0 {
+        const N: usize = 12;
+        let mut out: Vec<(usize, f64)> = Vec::new();
+        for m in 0..=N {
+            let target = total * m as f64 / N as f64;
+            let k = arc.partition_point(|&a| a < target).min(arc.len() - 1);
+            if out.last().is_none_or(|l| l.0 != k) {
+                out.push((k, (p.speed_rpm[k] / 10.0).round() * 10.0));
+            }
+        }
+        return out;
+    }
     let marks: Vec<f64> = if p.marks_rpm.is_empty() {
         let step = super::spectrum::nice_step((hi - lo) / 8.0);
         let mut m = Vec::new();
@@ -178,11 +199,20 @@ impl Figure for PolarPlot {
             [(end_px.0 - 6, end_px.1 - 6), (end_px.0 + 6, end_px.1 + 6)],
             BLACK.filled(),
         ))?;
-        // Speed marks, labelled outward from the centre of the box.
+        // Speed marks, labelled outward from the centre of the box; a label that would overlap
+        // one already written is left out (its mark stays).
+        let mut placed: Vec<(i32, i32)> = Vec::new();
         for (k, sp) in mark_points(self) {
             let (x, y) = pts[k];
             ch.draw_series(std::iter::once(Circle::new((x, y), 5, VERMILLION.filled())))?;
             let (px, py) = ch.backend_coord(&(x, y));
+            if placed
+                .iter()
+                .any(|&(qx, qy)| (qx - px).abs() < 110 && (qy - py).abs() < 2 * s.annotation as i32)
+            {
+                continue;
+            }
+            placed.push((px, py));
             let (ox, oy) = ch.backend_coord(&(cx, cy));
             let right = px >= ox;
             let below = py >= oy;
@@ -227,10 +257,35 @@ mod tests {
             "Im (µm)",
         );
         let m = mark_points(&p);
-        assert!(m.len() >= 5 && m.len() <= 12, "{m:?}");
+        assert!(m.len() >= 4 && m.len() <= 12, "{m:?}");
         for (k, s) in m {
             assert!((sp[k] - s).abs() <= 21.75 + 1e-9);
             assert_eq!(s % 1000.0, 0.0);
+        }
+    }
+
+    /// Along a curve traversed unevenly in speed (a quarter-turn per tenth of the run at the
+    /// end), the default marks fall at equal arc lengths.
+    #[test]
+    fn default_marks_are_even_along_the_curve() {
+        let n = 400;
+        let th: Vec<f64> = (0..n)
+            .map(|k| std::f64::consts::PI * (k as f64 / (n - 1) as f64).powi(4))
+            .collect();
+        let p = PolarPlot::new(
+            "t",
+            th.iter().map(|t| t.cos()).collect(),
+            th.iter().map(|t| t.sin()).collect(),
+            (0..n).map(|k| 1000.0 + 10.0 * k as f64).collect(),
+            "x",
+            "y",
+        );
+        let m = mark_points(&p);
+        assert_eq!(m.len(), 13);
+        let seg = th[n - 1] - th[n - 2];
+        for w in m.windows(2) {
+            let d = th[w[1].0] - th[w[0].0];
+            assert!((d - std::f64::consts::PI / 12.0).abs() <= seg, "{d}");
         }
     }
 
