@@ -99,7 +99,8 @@ pub fn runup_waterfall_hz(
     window_s: f64,
     max_slices: usize,
 ) -> Result<Vec<WaterfallSliceHz>> {
-    if t.len() < 4 || t.len() != x.len() || max_slices == 0 || !(window_s > 0.0) {
+    if t.len() < 4 || t.len() != x.len() || max_slices == 0 || window_s.is_nan() || window_s <= 0.0
+    {
         return Err(Error::input(
             "waterfall (Hz): a record of at least 4 samples and a positive window",
         ));

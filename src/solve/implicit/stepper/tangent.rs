@@ -58,6 +58,9 @@ pub(crate) struct TangentState {
     sr: Vec<f64>,
 }
 
+/// `(c, ∇_q g, ∇_q̇ g)` of a saltation `S δx = δx + [0; M⁻¹Pᵀ c] (∇g·δx)` (element-local).
+type Saltation = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Largest linear iterations of a tangent step (each one solve pair).
 const MAX_TANGENT_ITERATIONS: usize = 40;
 
@@ -389,7 +392,7 @@ impl<'s> ImplicitStepper<'s> {
         j: usize,
         from: usize,
         to: usize,
-    ) -> std::result::Result<Option<(Vec<f64>, Vec<f64>, Vec<f64>)>, String> {
+    ) -> std::result::Result<Option<Saltation>, String> {
         let el = self.sys.elements[e].clone();
         let dofs = self.elems[e].dofs.clone();
         let m = dofs.len();
@@ -495,7 +498,7 @@ impl<'s> ImplicitStepper<'s> {
                 return Ok(Some((c, gq, gv)));
             }
         }
-        if !(gdot.abs() > 1e-9 * gscale) {
+        if gdot.is_nan() || gdot.abs() <= 1e-9 * gscale {
             return Err(format!(
                 "grazing switch of {} at t = {t:.12} s (ġ = {gdot:.3e}, terms of size \
                  {gscale:.3e}) on a force jump: the saltation matrix is unbounded",
