@@ -12,6 +12,7 @@
 //! * SI units throughout the library; r/min only at the command line and in file names.
 
 pub mod analysis;
+pub mod atlas;
 pub mod cli;
 pub mod error;
 pub mod fault;

@@ -53,6 +53,33 @@ pub enum Command {
     /// Analyse two probe signals from a CSV file (a machine or another code): harmonics and
     /// phases, full spectrum, orbit shape, Poincaré section, verdict.
     Analyze(AnalyzeArgs),
+    /// Fault atlas: the healthy rig and each fault at three severities, steady and in a
+    /// run-up, with spectra, full spectra, orbits, Bode plots and the computed signature table.
+    Atlas(AtlasArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct AtlasArgs {
+    /// The case file (TOML): its rig carries the faults.
+    pub case: PathBuf,
+    /// Override a case value: dotted TOML path, e.g. `speed_rpm=2000`.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Write the page (index.html), figures, signature_table.csv and summary.json here.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Print the summary as JSON on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Running speed (r/min); default: the case's `speed_rpm`.
+    #[arg(long, value_name = "RPM")]
+    pub speed: Option<f64>,
+    /// Short runs for CI (24 revolutions, run-ups of 90): the signatures are rougher.
+    #[arg(long)]
+    pub quick: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
 }
 
 #[derive(Args, Debug)]

@@ -4,6 +4,7 @@
 
 mod analyze;
 pub mod args;
+mod atlas;
 mod continuation;
 mod equilibrium;
 mod figures;
@@ -105,6 +106,7 @@ pub fn main() -> ExitCode {
         Command::Fit(a) => fit::fit(a),
         Command::Analyze(a) => analyze::analyze(a),
         Command::Equilibrium(a) => equilibrium::equilibrium(a),
+        Command::Atlas(a) => atlas::atlas(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

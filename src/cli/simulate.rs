@@ -193,6 +193,7 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
         write_run_files(&out, &r)?;
         let title = format!("{} r/min", spec.speed_rpm);
         crate::figures::run_figures(out.dir(), &r, &title, a.max_order)?;
+        full_spectrum_figure(out.dir(), &r, &title, a.max_order)?;
         write_index(&out, &r, &title)?;
         out.finish(&rep)?;
     }
@@ -328,6 +329,10 @@ fn write_index(out: &OutDir, r: &RunResult, title: &str) -> CliResult<()> {
                     "spectrum",
                     "Amplitude spectrum of y in orders of running speed",
                 ),
+                FigureRef::new(
+                    "full_spectrum",
+                    "Full spectrum of y + iz: backward whirl left, forward right",
+                ),
                 FigureRef::new("poincare", "Poincaré map (once per revolution)"),
                 FigureRef::new("time_history", "Time history of the last revolutions"),
             ],
@@ -369,5 +374,29 @@ fn write_index(out: &OutDir, r: &RunResult, title: &str) -> CliResult<()> {
         }],
     };
     io::write_index(out.dir(), &page)?;
+    Ok(())
+}
+
+/// `full_spectrum.png`: the two-sided spectrum of `y + iz` (backward whirl at negative orders),
+/// drawn to the same order as the spectrum.
+fn full_spectrum_figure(
+    dir: &std::path::Path,
+    r: &crate::run::RunResult,
+    title: &str,
+    max_order: Option<f64>,
+) -> CliResult<()> {
+    let full =
+        crate::analysis::signatures::FullSpectrum::from_spectra(&r.spectrum_y, &r.spectrum_z)?;
+    let orders = r.spectrum_y.orders();
+    let amp: Vec<f64> = r.spectrum_y.amplitude.iter().map(|a| a * 1e6).collect();
+    let shown = max_order.unwrap_or_else(|| crate::figures::content_max_order(&orders, &amp));
+    let (fo, fa) = full.two_sided();
+    let mut f = crate::plot::FullSpectrumPlot::new(
+        format!("Full spectrum of y + iz, node {}, {title}", r.spec_node),
+        fo,
+        fa.iter().map(|a| a * 1e6).collect(),
+    );
+    f.max_order = Some(shown);
+    crate::plot::full_spectrum(&dir.join("full_spectrum"), &f)?;
     Ok(())
 }

@@ -1,0 +1,242 @@
+//! `rotorfault atlas`: the page and every image are written and listed, the computed signature
+//! table agrees with the handbook where the physics says it must, the characteristic order
+//! grows with the severity, faults a rig cannot carry are skipped with a reason, bad input is
+//! refused with exit 2.
+//!
+//! One `--quick` atlas of a Jeffcott rotor on a loose pedestal (`tests/cases/jeffcott_loose.toml`,
+//! gravity on, 4 elements) serves every check; it runs once (about 10 s of CPU).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+use serde_json::Value;
+
+fn atlas_dir() -> &'static (PathBuf, Value) {
+    static DIR: OnceLock<(PathBuf, Value)> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("rotorfault-atlas-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml");
+        let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+            .arg("atlas")
+            .arg(&case)
+            .args(["--quick", "--threads", "2", "--out"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let summary: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        (dir, summary)
+    })
+}
+
+fn fault<'a>(s: &'a Value, name: &str) -> &'a Value {
+    s["faults"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["fault"] == name)
+        .unwrap_or_else(|| panic!("no row {name}"))
+}
+
+#[test]
+fn the_page_shows_every_image_and_every_image_exists() {
+    let (dir, s) = atlas_dir();
+    assert_eq!(s["complete"], true);
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    // Every <img src> exists and is a real PNG.
+    let srcs: Vec<&str> = index
+        .split("<img src=\"")
+        .skip(1)
+        .map(|t| t.split('"').next().unwrap())
+        .collect();
+    assert!(srcs.len() >= 4, "only {} images", srcs.len());
+    for src in &srcs {
+        let size = std::fs::metadata(dir.join(src))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(size > 5_000, "{src} missing or empty ({size} bytes)");
+    }
+    // Every PNG written is shown, and summary.json lists the same figures.
+    let mut written: Vec<String> = std::fs::read_dir(dir.join("fig"))
+        .unwrap()
+        .map(|e| format!("fig/{}", e.unwrap().file_name().to_string_lossy()))
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    written.sort();
+    let mut shown: Vec<String> = srcs.iter().map(|s| s.to_string()).collect();
+    shown.sort();
+    assert_eq!(written, shown);
+    let mut listed: Vec<String> = s["faults"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|f| f["figures"].as_array().unwrap().iter())
+        .flat_map(|v| v.as_array().unwrap().iter())
+        .map(|v| v.as_str().unwrap().to_string())
+        .collect();
+    listed.sort();
+    assert_eq!(listed, shown);
+    // Four figures (spectrum, full spectrum, orbit, Bode) per severity that ran.
+    let h = fault(s, "healthy");
+    assert_eq!(h["figures"][0].as_array().unwrap().len(), 4);
+    // The table as CSV: a header and one line per fault and severity (or skipped fault).
+    let csv = std::fs::read_to_string(dir.join("signature_table.csv")).unwrap();
+    assert!(csv.starts_with("fault,severity,"));
+    assert!(csv.lines().count() >= 1 + 1 + 3 * 3, "{csv}");
+    assert!(index.contains("data-images-ok"), "no image self-check");
+}
+
+#[test]
+fn the_healthy_rig_is_1x() {
+    let (_, s) = atlas_dir();
+    let h = fault(s, "healthy");
+    assert_eq!(h["verdict"], "yes (1/1)", "{h}");
+    let m = &h["severities"][0]["measures"];
+    assert_eq!(m["dominant"][0]["order"], 1.0);
+    assert_eq!(m["precession"], "forward");
+}
+
+#[test]
+fn misalignment_is_2x_and_grows_with_the_offset() {
+    let (_, s) = atlas_dir();
+    let f = fault(s, "misalignment");
+    let sev = f["severities"].as_array().unwrap();
+    let ratio: Vec<f64> = sev
+        .iter()
+        .map(|v| {
+            v["measures"]["two_x_m"].as_f64().unwrap() / v["measures"]["one_x_m"].as_f64().unwrap()
+        })
+        .collect();
+    // The 2X force k_c δ/2 is linear in δ = 1, 2, 4 R₁ and the rotor linear but for it: the
+    // 2X/1X ratio doubles from one severity to the next.
+    assert!(ratio[2] >= 0.5, "2X/1X {ratio:?}");
+    for w in ratio.windows(2) {
+        assert!((w[1] / w[0] - 2.0).abs() < 0.2, "2X/1X {ratio:?}");
+    }
+    assert_eq!(f["monotone"], true);
+}
+
+#[test]
+fn the_crack_shows_its_2x_resonance_near_half_the_first_critical() {
+    let (_, s) = atlas_dir();
+    let n1 = s["n1_rpm"].as_f64().unwrap();
+    let f = fault(s, "crack");
+    let mut last = 0.0;
+    for v in f["severities"].as_array().unwrap() {
+        let two = v["runup"]["orders"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|o| o["order"] == 2.0)
+            .unwrap();
+        let at = two["window_peak_rpm"].as_f64().unwrap();
+        let amp = two["window_peak_m"].as_f64().unwrap();
+        assert!(
+            (at / (0.5 * n1) - 1.0).abs() < 0.2,
+            "2X peak at {at} r/min, N1 {n1}"
+        );
+        assert!(two["resonance_ratio"].as_f64().unwrap() >= 1.5, "{two}");
+        assert!(
+            amp > last,
+            "2X peak does not grow with depth: {amp} after {last}"
+        );
+        last = amp;
+    }
+    assert!(
+        f["verdict"].as_str().unwrap().starts_with("yes"),
+        "{}",
+        f["verdict"]
+    );
+}
+
+#[test]
+fn looseness_adds_harmonics_growing_as_the_bolts_loosen() {
+    let (_, s) = atlas_dir();
+    let f = fault(s, "looseness");
+    assert!(f["skipped"].is_null(), "{}", f["skipped"]);
+    let sev = f["severities"].as_array().unwrap();
+    let sup: Vec<f64> = sev
+        .iter()
+        .map(|v| v["measures"]["superharmonic_ratio"].as_f64().unwrap())
+        .collect();
+    assert!(sup[2] > sup[0], "super-harmonic ratios {sup:?}");
+    assert!(
+        f["verdict"].as_str().unwrap() != "no (0/3)",
+        "{}",
+        f["verdict"]
+    );
+}
+
+#[test]
+fn a_failed_or_skipped_fault_is_never_a_result() {
+    let (_, s) = atlas_dir();
+    for f in s["faults"].as_array().unwrap() {
+        if let Some(why) = f["skipped"].as_str() {
+            assert_eq!(f["verdict"], "skipped");
+            assert!(!why.is_empty());
+            assert!(f["severities"].as_array().unwrap().is_empty());
+        }
+        for v in f["severities"].as_array().unwrap() {
+            if !v["failed"].as_array().unwrap().is_empty() {
+                assert!(v["check"].is_null() || v["runup"].is_null(), "{v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_negative_speed_is_refused_with_exit_2() {
+    let dir = std::env::temp_dir().join(format!("rotorfault-atlas-bad-{}", std::process::id()));
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+        .arg("atlas")
+        .arg(&case)
+        .args(["--speed", "-5", "--quick", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--speed"));
+}
+
+/// `cases/jeffcott_rub.toml` has no pedestal and no gravity: looseness and oil whirl cannot be
+/// put on it, and the page and JSON say why instead of failing.
+#[test]
+fn a_case_without_pedestal_skips_the_looseness_with_its_reason() {
+    let dir = std::env::temp_dir().join(format!("rotorfault-atlas-skip-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+        .arg("atlas")
+        .arg(&case)
+        .args(["--quick", "--json", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let l = fault(&s, "looseness");
+    assert_eq!(l["verdict"], "skipped");
+    assert!(l["skipped"].as_str().unwrap().contains("pedestal"), "{l}");
+    let w = fault(&s, "oil_whirl");
+    assert!(w["skipped"].as_str().unwrap().contains("gravity"), "{w}");
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(index.contains("Skipped: the case has no [[pedestal]]"));
+    // The other faults ran: misalignment shows its 2X there too.
+    assert!(fault(&s, "misalignment")["verdict"]
+        .as_str()
+        .unwrap()
+        .starts_with("yes"));
+}
