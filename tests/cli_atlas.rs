@@ -199,7 +199,7 @@ fn a_negative_speed_is_refused_with_exit_2() {
     let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
         .arg("atlas")
         .arg(&case)
-        .args(["--speed", "-5", "--quick", "--out"])
+        .args(["--speed=-5", "--quick", "--out"])
         .arg(&dir)
         .output()
         .unwrap();

@@ -123,16 +123,16 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
         }
         let mut b = LinePlot::new(
             format!(
-                "Bode plot of y, node {}, run-up at {:.0} r/min/s",
+                "Bode plot of y (log amplitude), node {}, run-up at {:.0} r/min/s",
                 v.node, spec.rate_rpm_per_s
             ),
             "speed (r/min)",
-            "amplitude (µm, 0-peak, log)",
+            "0-peak (µm)",
             amp,
         );
         b.panels[0].log_y = true;
         b.panels.push(Panel::new(
-            "1X phase (deg)",
+            "1X phase (°)",
             vec![Series::new(
                 "1X",
                 r.bode_y.speed_rpm.clone(),
