@@ -5,7 +5,7 @@ Needs a real ROSS from PyPI, pinned (the fixtures are committed, so CI does not 
 
     python3 -m venv /tmp/rossvenv
     /tmp/rossvenv/bin/pip install ross-rotordynamics==2.3.0 plotly==5.24.1
-    /tmp/rossvenv/bin/python scripts/ross_fixtures.py
+    /tmp/rossvenv/bin/python scripts/ross_fixtures.py [NAME ...]
 
 (plotly 6+ removed a trace type ROSS 2.3.0's theme still names, so plotly is pinned too.)
 
@@ -111,8 +111,14 @@ def main():
         "rotor_example": rs.rotor_example(),
         "hollow_cross_coupled": hollow_cross_coupled(),
         "speed_dependent": speed_dependent(),
+        # Layered spans (a steel core and a 1-psi sleeve on the same element number) and
+        # seals tabulated over frequency.
+        "compressor_example": rs.compressor_example(),
     }
+    only = sys.argv[1:]  # regenerate only these rotors (all without arguments)
     for name, rotor in rotors.items():
+        if only and name not in only:
+            continue
         path = OUT / f"{name}.toml"
         rotor.save(path)
         again = rs.Rotor.load(path)  # what a user's file gives back

@@ -86,6 +86,7 @@ fn check_keys<T: serde::de::DeserializeOwned>(name: &str, fields: &[Field], tag:
 fn schema_matches_serde() {
     check::<MaterialSpec>("material", MATERIAL_SCHEMA);
     check::<ShaftRow>("shaft", SHAFT_SCHEMA);
+    check::<ShaftLayer>("layer", LAYER_SCHEMA);
     check::<DiscSpec>("disc", DISC_SCHEMA);
     check::<PedestalSpec>("pedestal", PEDESTAL_SCHEMA);
     check::<SupportSpec>("support", SUPPORT_SCHEMA);

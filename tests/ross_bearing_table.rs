@@ -1,8 +1,12 @@
-//! `[[bearing_table]]`: speed-dependent bearings reach every analysis. Oracle: at a speed of
-//! the table the interpolation returns the table's entry, so the case must give exactly what
-//! the same case with a constant `[[bearing]]` of those entries gives.
+//! `[[bearing_table]]`: speed-dependent bearings reach every analysis. Oracle: at each speed
+//! of the table the case must give exactly what the same case with a constant `[[bearing]]`
+//! of the curves' values there gives. The curves themselves (ROSS's smoothing spline, which
+//! does not pass through the entries) are checked against scipy's `UnivariateSpline`, the
+//! function ROSS calls, on values scripts/ross_spline_reference.py recorded.
 
 use rotorfault::linear;
+use rotorfault::model::bearing_table::Curve;
+use rotorfault::model::smoothing_spline::SmoothingSpline;
 use rotorfault::model::{load_case_str, LinearSupport, Model, NodeDof};
 
 const RPM: f64 = std::f64::consts::PI / 30.0;
@@ -58,10 +62,15 @@ fn table_case() -> Model {
     Model::from_case(&load_case_str(&text, "table.toml", &[]).unwrap()).unwrap()
 }
 
+/// The table's curve of `v` at the `i`-th speed.
+fn at(v: &[f64], i: usize) -> f64 {
+    Curve::new(&SPEEDS, v).at(SPEEDS[i])
+}
+
 fn constant_case(i: usize) -> Model {
     let text = format!(
         "{BASE}[[bearing]]\nnode = 1\nkyy = {:e}\nkzz = {:e}\nkyz = {:e}\nkzy = -2e5\ncyy = {:e}\nczz = 600.0\n",
-        KYY[i], KZZ[i], KYZ[i], CYY[i]
+        at(&KYY, i), at(&KZZ, i), at(&KYZ, i), at(&CYY, i)
     );
     Model::from_case(&load_case_str(&text, "constant.toml", &[]).unwrap()).unwrap()
 }
@@ -162,4 +171,73 @@ fn bad_tables_are_located() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("a number or an array of numbers"), "{e}");
+}
+
+/// ROSS's curves against scipy 1.17.1's `UnivariateSpline(x, y)` (k = 3, s = m), the call ROSS
+/// 2.3.0 makes for four or more frequencies: the knots FITPACK chose and the values inside
+/// and beyond the table (extrapolated), for tables where the smoothing ends at the least-squares
+/// cubic (no interior knot), at interpolation knots with F(p) = s, and in between.
+#[test]
+fn smoothing_spline_matches_scipy() {
+    let text = std::fs::read_to_string("tests/fixtures/ross/univariate_spline.json").unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let tables = doc["tables"].as_object().unwrap();
+    assert!(tables.len() >= 8);
+    let nums = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let mut worst = 0.0f64;
+    for (name, t) in tables {
+        let (x, y) = (nums(&t["x"]), nums(&t["y"]));
+        let sp = SmoothingSpline::fit(&x, &y, x.len() as f64);
+        let knots = nums(&t["knots"]);
+        assert_eq!(
+            sp.knots().len(),
+            knots.len(),
+            "{name}: knots {:?} vs {knots:?}",
+            sp.knots()
+        );
+        for (a, b) in sp.knots().iter().zip(&knots) {
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                "{name}: knot {a} vs {b}"
+            );
+        }
+        let r = t["residual"].as_f64().unwrap();
+        assert!(
+            (sp.residual - r).abs() <= 1e-6 * r.max(1.0),
+            "{name}: F {} vs {r}",
+            sp.residual
+        );
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (a, v) in nums(&t["at"]).iter().zip(nums(&t["value"])) {
+            let e = (sp.at(*a) - v).abs() / scale;
+            worst = worst.max(e);
+            // Measured: worst 2.5e-14 of the table's largest value over all tables.
+            assert!(e < 1e-11, "{name} at {a}: {} vs {v}", sp.at(*a));
+        }
+    }
+    eprintln!("worst relative deviation from scipy: {worst:e}");
+    // The smoothing is real: a seal's cross damping is ROSS's least-squares cubic, not the
+    // interpolant (measured residual 1.8e-3 against s = 6).
+    let cxy = &tables["seal1_cxy"];
+    let sp = SmoothingSpline::fit(&nums(&cxy["x"]), &nums(&cxy["y"]), 6.0);
+    assert_eq!(sp.knots().len(), 2);
+    assert!(sp.residual > 1e-4);
+}
+
+/// Curve over r/min is ROSS's spline over rad/s.
+#[test]
+fn curve_fits_in_rad_per_second() {
+    let w: Vec<f64> = SPEEDS.iter().map(|r| r * RPM).collect();
+    let sp = SmoothingSpline::fit(&w, &CYY, 5.0);
+    let c = Curve::new(&SPEEDS, &CYY);
+    for rpm in [0.0, 1000.0, 2222.0, 6000.0, 8000.0] {
+        // Measured: 0 to 1e-13 (unit conversion round-off).
+        assert!((c.at(rpm) - sp.at(rpm * RPM)).abs() < 1e-9, "{rpm}");
+    }
 }

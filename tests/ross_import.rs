@@ -57,10 +57,80 @@ fn hollow_cross_coupled_frequencies_match_ross() {
 
 #[test]
 fn speed_dependent_bearings_match_ross() {
-    // Bearing tables over seven frequencies, interpolated by a not-a-knot spline here and by
-    // ROSS's smoothing spline (s = m); these tables are low-order polynomials, which both
-    // reproduce exactly. Measured: 2.4e-12 (the issue allows 0.1 %).
+    // Bearing tables over seven frequencies, fitted by ROSS's smoothing spline (s = m) in
+    // both programs. Measured: 2.4e-12 (the issue allows 0.1 %).
     assert!(worst_frequency_error("speed_dependent") < 1e-3);
+}
+
+#[test]
+fn compressor_example_with_layered_spans_matches_ross() {
+    // ROSS's compressor_example: 91 shaft elements on 55 spans, 36 of them a steel core with
+    // a 1-psi sleeve on the same element number (each layer its own Timoshenko element, as
+    // ROSS assembles them), 7 disks, 2 bearings and 12 seals tabulated over six frequencies
+    // (ROSS's smoothing spline, extrapolated below 2000 r/min). Measured: 3.3e-9 (the issue
+    // allows 0.1 %).
+    assert!(worst_frequency_error("compressor_example") < 1e-3);
+}
+
+/// A layered row assembles to the sum of its layers as separate rotors on the same nodes:
+/// core alone plus sleeve alone give the layered model's M, K and G entry for entry (each
+/// layer keeps its own shear parameter; the sleeve's, with E = G, is far from the core's, so
+/// no single equivalent section could give these matrices).
+#[test]
+fn layered_row_is_the_sum_of_its_layers() {
+    let base = |rows: &str| {
+        format!(
+            "name = \"l\"\n[[material]]\nname = \"steel\"\nE = 2.1e11\nrho = 7800.0\n\
+             [[material]]\nname = \"sleeve\"\nE = 6894.75\nG = 6894.75\nnu = -0.5\n\
+             rho = 7800.0\n{rows}"
+        )
+    };
+    let model = |t: &str| Model::from_case(&load_case_str(t, "l.toml", &[]).unwrap()).unwrap();
+    let row = |od: f64, id: f64, mat: &str| {
+        format!("[[shaft]]\nlength = 0.05\nod = {od}\nid = {id}\nmaterial = \"{mat}\"\nn = 4\n")
+    };
+    let layered = model(&base(&format!(
+        "{}[[shaft.layer]]\nod = 0.18\nid = 0.1\nmaterial = \"sleeve\"\n",
+        row(0.1, 0.0, "steel")
+    )));
+    let core = model(&base(&row(0.1, 0.0, "steel")));
+    let sleeve = model(&base(&row(0.18, 0.1, "sleeve")));
+    for (name, a, b, c) in [
+        ("M", &layered.m, &core.m, &sleeve.m),
+        ("K", &layered.k, &core.k, &sleeve.k),
+        ("G", &layered.g, &core.g, &sleeve.g),
+    ] {
+        let d = max_rel_diff(a, &(b + c));
+        eprintln!("{name}: layered vs core + sleeve: {d:e}");
+        // Measured: 0 for M and G, 7e-19 for K (summation order).
+        assert!(d < 1e-14, "{name}: {d:e}");
+    }
+    // A layered row followed by a plain one: export → import keeps the layers and the nodes.
+    let text = base(&format!(
+        "{}[[shaft.layer]]\nod = 0.18\nid = 0.1\nmaterial = \"sleeve\"\n\
+         [[shaft]]\nlength = 0.08\nod = 0.09\nmaterial = \"steel\"\nn = 2\n",
+        row(0.1, 0.0, "steel")
+    ));
+    let case = load_case_str(&text, "l.toml", &[]).unwrap();
+    let m = Model::from_case(&case).unwrap();
+    assert_eq!(m.node_x.len(), 7);
+    let e = ross::export(&case, &m).unwrap();
+    let back_text = ross::import_str(&e.text, "exported.toml").unwrap();
+    assert_eq!(
+        back_text.matches("[[shaft.layer]]").count(),
+        4,
+        "{back_text}"
+    );
+    let back = Model::from_case(&load_case_str(&back_text, "back", &[]).unwrap()).unwrap();
+    for (name, a, b) in [
+        ("M", &m.m, &back.m),
+        ("K", &m.k, &back.k),
+        ("G", &m.g, &back.g),
+    ] {
+        let d = max_rel_diff(a, b);
+        // Measured: 0 (bit-identical).
+        assert!(d < 1e-13, "{name}: round trip {d:e}");
+    }
 }
 
 /// A case ROSS can hold: rows of several elements, hollow and solid, two materials, discs by
@@ -223,11 +293,21 @@ G_s = 8.12e10
         e.contains("PointMass_P1") && e.contains("point mass"),
         "{e}"
     );
-    let layered = format!("{tapered}\n[\"ShaftElement_S1\"]\nL = 0.1\nidl = 0.05\nodl = 0.06\nidr = 0.05\nodr = 0.06\nn = 0\n[\"ShaftElement_S1\".material]\nname = \"Steel\"\nrho = 7810.0\nE = 2.11e11\nG_s = 8.12e10\n").replace("odr = 0.04", "odr = 0.05");
+    // Layers of one span (same `n`) are imported; a layer with another length is refused,
+    // naming both elements.
+    let layered = format!("{tapered}\n[\"ShaftElement_S1\"]\nL = 0.12\nidl = 0.05\nodl = 0.06\nidr = 0.05\nodr = 0.06\nn = 0\n[\"ShaftElement_S1\".material]\nname = \"Steel\"\nrho = 7810.0\nE = 2.11e11\nG_s = 8.12e10\n").replace("odr = 0.04", "odr = 0.05");
     let e = ross::import_str(&layered, "l.toml")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("layered"), "{e}");
+    assert!(
+        e.contains("l.toml: element `ShaftElement_S")
+            && e.contains("`ShaftElement_S0`")
+            && e.contains("`ShaftElement_S1`")
+            && e.contains("one length"),
+        "{e}"
+    );
+    let ok = ross::import_str(&layered.replace("L = 0.12", "L = 0.1"), "l.toml").unwrap();
+    assert!(ok.contains("[[shaft.layer]]"), "{ok}");
     let magnetic = format!("{tapered}\n[\"MagneticBearingElement_M\"]\nn = 0\n")
         .replace("odr = 0.04", "odr = 0.05");
     let e = ross::import_str(&magnetic, "m.toml")

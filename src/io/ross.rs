@@ -22,7 +22,17 @@
 //!
 //! Anything rotorfault cannot represent (tapered elements, axial load or torque, Hutchinson's
 //! shear coefficient, added-mass coefficients, axial stiffness, point masses, links to point
-//! masses, layered sections, other element classes) is an error naming the element.
+//! masses, other element classes) is an error naming the element.
+//!
+//! # Layered spans
+//!
+//! ROSS lets several shaft elements share one element number `n` (ROSS's
+//! `compressor_example`: a steel core and a sleeve of E = G = 1 psi carrying the impellers'
+//! hub mass). It places them on the same two nodes and adds all their matrices. The import
+//! writes the stiffest as the `[[shaft]]` row and the others as its `[[shaft.layer]]`s, each
+//! assembled as its own Timoshenko element with its own shear parameter Φ, which is what ROSS
+//! computes. Layers must have the row's length and switches (otherwise an error naming both
+//! elements).
 //! Speed-dependent bearing and seal coefficients become `[[bearing_table]]` entries
 //! ([`crate::model::bearing_table`]), ROSS's `frequency` (rad/s) written as r/min.
 
@@ -79,32 +89,90 @@ pub fn import_str(text: &str, name: &str) -> Result<String> {
     let mut materials: Vec<(String, [f64; 3])> = Vec::new();
     let mut rows = String::new();
     let mut damping: Option<(f64, f64)> = None;
-    for (k, (n, key, t)) in shafts.iter().enumerate() {
-        let el = Element { file: name, key };
-        if k > 0 && *n == shafts[k - 1].0 {
+    // Elements sharing an element number `n` are the layers of one span: ROSS adds all
+    // their matrices on the same two nodes. The stiffest (largest E·I) becomes the row and
+    // the others its `[[shaft.layer]]`s, each keeping its own section and material.
+    let mut k = 0usize;
+    let mut span = 0i64;
+    while k < shafts.len() {
+        let n = shafts[k].0;
+        let el = Element {
+            file: name,
+            key: &shafts[k].1,
+        };
+        if n != span {
             return Err(el.err(&format!(
-                "a second element on span n = {n} (a layered section): rotorfault has one \
-                 element per span"
-            )));
-        }
-        if *n != k as i64 {
-            return Err(el.err(&format!(
-                "element number n = {n}, expected {k}: the shaft must be one line of \
+                "element number n = {n}, expected {span}: the shaft must be one line of \
                  consecutive elements"
             )));
         }
-        let row = shaft_row(&el, t, &mut materials)?;
-        let ab = (el.num_or(t, "alpha", 0.0)?, el.num_or(t, "beta", 0.0)?);
-        match damping {
-            None => damping = Some(ab),
-            Some(d) if d != ab => {
-                return Err(el.err(
-                    "alpha/beta differ from the first element's: rotorfault has one \
-                     proportional damping for the whole rotor",
-                ))
-            }
-            _ => {}
+        let mut group: Vec<usize> = (k..shafts.len())
+            .take_while(|&j| shafts[j].0 == n)
+            .collect();
+        k += group.len();
+        span += 1;
+        let stiffness = |j: usize| -> Result<f64> {
+            let (key, t) = (&shafts[j].1, shafts[j].2);
+            let el = Element { file: name, key };
+            let mt = el.get(t, "material")?.as_table();
+            let e = mt.and_then(|m| m.get("E")).and_then(as_f64).unwrap_or(0.0);
+            let (od, id) = (el.num(t, "odl")?, el.num(t, "idl")?);
+            Ok(e * (od.powi(4) - id.powi(4)))
+        };
+        let mut ei = Vec::new();
+        for &j in &group {
+            ei.push((stiffness(j)?, j));
         }
+        // Stable sort: among equal stiffness the first (in key order) stays the row.
+        ei.sort_by(|a, b| b.0.total_cmp(&a.0));
+        group = ei.into_iter().map(|(_, j)| j).collect();
+        let (_, core_key, core) = &shafts[group[0]];
+        let core_el = Element {
+            file: name,
+            key: core_key,
+        };
+        let mut row = shaft_row(&core_el, core, &mut materials)?;
+        let flags = |el: &Element, t: &Table| -> Result<[bool; 3]> {
+            Ok([
+                el.flag(t, "shear_effects")?,
+                el.flag(t, "rotary_inertia")?,
+                el.flag(t, "gyroscopic")?,
+            ])
+        };
+        let (core_l, core_flags) = (core_el.num(core, "L")?, flags(&core_el, core)?);
+        for &j in &group {
+            let (_, key, t) = &shafts[j];
+            let el = Element { file: name, key };
+            let ab = (el.num_or(t, "alpha", 0.0)?, el.num_or(t, "beta", 0.0)?);
+            match damping {
+                None => damping = Some(ab),
+                Some(d) if d != ab => {
+                    return Err(el.err(
+                        "alpha/beta differ from the first element's: rotorfault has one \
+                         proportional damping for the whole rotor",
+                    ))
+                }
+                _ => {}
+            }
+            if j == group[0] {
+                continue;
+            }
+            let l = el.num(t, "L")?;
+            if l != core_l {
+                return Err(el.err(&format!(
+                    "a layer of span n = {n} with L = {l}, but `{core_key}` on the same span \
+                     has L = {core_l}: the layers of a span must have one length"
+                )));
+            }
+            if flags(&el, t)? != core_flags {
+                return Err(el.err(&format!(
+                    "a layer of span n = {n} whose shear_effects/rotary_inertia/gyroscopic \
+                     switches differ from `{core_key}`'s: rotorfault's layers share the row's"
+                )));
+            }
+            row.push_str(&shaft_layer(&el, t, &mut materials)?);
+        }
+        row.push('\n');
         rows.push_str(&row);
     }
     for (m, [e, g, rho]) in &materials {
@@ -230,6 +298,29 @@ fn num(x: f64) -> String {
 }
 
 fn shaft_row(el: &Element, t: &Table, materials: &mut Vec<(String, [f64; 3])>) -> Result<String> {
+    let (odl, idl) = check_uniform(el, t)?;
+    let name = material_name(el, t, materials)?;
+    let mut row = format!(
+        "[[shaft]]  # {}\nlength = {}\nod = {}\nid = {}\nmaterial = {name:?}\nn = 1\n",
+        el.key,
+        num(el.num(t, "L")?),
+        num(odl),
+        num(idl)
+    );
+    for (ross, ours) in [
+        ("shear_effects", "shear"),
+        ("rotary_inertia", "rotary_inertia"),
+        ("gyroscopic", "gyroscopic"),
+    ] {
+        if !el.flag(t, ross)? {
+            let _ = writeln!(row, "{ours} = false");
+        }
+    }
+    Ok(row)
+}
+
+/// The checks shared by a row and a layer: uniform, unloaded, Cowper's shear coefficient.
+fn check_uniform(el: &Element, t: &Table) -> Result<(f64, f64)> {
     let (idl, odl, idr, odr) = (
         el.num(t, "idl")?,
         el.num(t, "odl")?,
@@ -254,25 +345,27 @@ fn shaft_row(el: &Element, t: &Table, materials: &mut Vec<(String, [f64; 3])>) -
             )));
         }
     }
+    Ok((odl, idl))
+}
+
+/// The name of an element's material, registered in `materials` (a new name when the same
+/// name comes with other properties).
+fn material_name(
+    el: &Element,
+    t: &Table,
+    materials: &mut Vec<(String, [f64; 3])>,
+) -> Result<String> {
     let mt = el
         .get(t, "material")?
         .as_table()
         .ok_or_else(|| el.err("`material` is not a table"))?;
-    let mat_el = Element {
-        file: el.file,
-        key: el.key,
-    };
-    let props = [
-        mat_el.num(mt, "E")?,
-        mat_el.num(mt, "G_s")?,
-        mat_el.num(mt, "rho")?,
-    ];
+    let props = [el.num(mt, "E")?, el.num(mt, "G_s")?, el.num(mt, "rho")?];
     let base = mt
         .get("name")
         .and_then(|v| v.as_str())
         .unwrap_or("material")
         .to_string();
-    let name = match materials.iter().find(|(_, p)| *p == props) {
+    Ok(match materials.iter().find(|(_, p)| *p == props) {
         Some((n, _)) => n.clone(),
         None => {
             let mut n = base.clone();
@@ -284,25 +377,19 @@ fn shaft_row(el: &Element, t: &Table, materials: &mut Vec<(String, [f64; 3])>) -
             materials.push((n.clone(), props));
             n
         }
-    };
-    let mut row = format!(
-        "[[shaft]]  # {}\nlength = {}\nod = {}\nid = {}\nmaterial = {name:?}\nn = 1\n",
+    })
+}
+
+/// A `[[shaft.layer]]` of the row written just before.
+fn shaft_layer(el: &Element, t: &Table, materials: &mut Vec<(String, [f64; 3])>) -> Result<String> {
+    let (od, id) = check_uniform(el, t)?;
+    let name = material_name(el, t, materials)?;
+    Ok(format!(
+        "[[shaft.layer]]  # {}\nod = {}\nid = {}\nmaterial = {name:?}\n",
         el.key,
-        num(el.num(t, "L")?),
-        num(odl),
-        num(idl)
-    );
-    for (ross, ours) in [
-        ("shear_effects", "shear"),
-        ("rotary_inertia", "rotary_inertia"),
-        ("gyroscopic", "gyroscopic"),
-    ] {
-        if !el.flag(t, ross)? {
-            let _ = writeln!(row, "{ours} = false");
-        }
-    }
-    row.push('\n');
-    Ok(row)
+        num(od),
+        num(id)
+    ))
 }
 
 fn bearing(el: &Element, t: &Table) -> Result<String> {
@@ -440,52 +527,65 @@ pub fn export(case: &Case, model: &Model) -> Result<Export> {
              only, rotorfault also to the discs; written on the shaft elements"
         ));
     }
-    let mut el = 0usize;
+    let mut el = 0usize; // element tag: counts layers too
+    let mut span = 0usize; // ROSS's element number `n`, shared by the layers of a span
     let mut mats = String::new();
-    for row in &case.shaft {
-        let m = case
-            .material
+    let material = |name: &str| {
+        case.material
             .iter()
-            .find(|m| m.name == row.material)
-            .ok_or_else(|| Error::input(format!("unknown material {:?}", row.material)))?;
-        let g = m.g.unwrap_or(m.e / (2.0 * (1.0 + m.nu)));
-        if (m.e / (2.0 * g) - 1.0 - m.nu).abs() > 1e-12 {
-            w.push(format!(
+            .find(|m| m.name == name)
+            .ok_or_else(|| Error::input(format!("unknown material {name:?}")))
+    };
+    for row in &case.shaft {
+        let mut sections = vec![(row.od, row.id, material(&row.material)?)];
+        for layer in &row.layer {
+            sections.push((layer.od, layer.id, material(&layer.material)?));
+        }
+        for (_, _, m) in &sections {
+            let g = m.g.unwrap_or(m.e / (2.0 * (1.0 + m.nu)));
+            let msg = format!(
                 "material {:?}: nu = {} differs from E/(2G) - 1 = {}, which ROSS uses for the \
                  shear coefficient",
                 m.name,
                 m.nu,
                 m.e / (2.0 * g) - 1.0
-            ));
+            );
+            if (m.e / (2.0 * g) - 1.0 - m.nu).abs() > 1e-12 && !w.contains(&msg) {
+                w.push(msg);
+            }
         }
         for _ in 0..row.n {
-            let tag = format!("ShaftElement {el}");
-            let _ = writeln!(
-                out,
-                "[\"ShaftElement_{tag}\"]\nL = {}\nidl = {}\nodl = {}\nidr = {}\nodr = {}\nn = {el}\n\
-                 axial_force = 0\ntorque = 0\nshear_effects = {}\nrotary_inertia = {}\n\
-                 gyroscopic = {}\nshear_method_calc = \"cowper\"\ntag = {tag:?}\nalpha = {}\n\
-                 beta = {}\n",
-                num(row.length),
-                num(row.id),
-                num(row.od),
-                num(row.id),
-                num(row.od),
-                row.shear,
-                row.rotary_inertia,
-                row.gyroscopic,
-                num(alpha),
-                num(beta)
-            );
-            let _ = writeln!(
-                mats,
-                "[\"ShaftElement_{tag}\".material]\nname = {:?}\nrho = {}\nE = {}\nG_s = {}\n",
-                m.name,
-                num(m.rho),
-                num(m.e),
-                num(g)
-            );
-            el += 1;
+            for &(od, id, m) in &sections {
+                let g = m.g.unwrap_or(m.e / (2.0 * (1.0 + m.nu)));
+                let tag = format!("ShaftElement {el}");
+                let _ = writeln!(
+                    out,
+                    "[\"ShaftElement_{tag}\"]\nL = {}\nidl = {}\nodl = {}\nidr = {}\nodr = {}\n\
+                     n = {span}\naxial_force = 0\ntorque = 0\nshear_effects = {}\n\
+                     rotary_inertia = {}\ngyroscopic = {}\nshear_method_calc = \"cowper\"\n\
+                     tag = {tag:?}\nalpha = {}\nbeta = {}\n",
+                    num(row.length),
+                    num(id),
+                    num(od),
+                    num(id),
+                    num(od),
+                    row.shear,
+                    row.rotary_inertia,
+                    row.gyroscopic,
+                    num(alpha),
+                    num(beta)
+                );
+                let _ = writeln!(
+                    mats,
+                    "[\"ShaftElement_{tag}\".material]\nname = {:?}\nrho = {}\nE = {}\nG_s = {}\n",
+                    m.name,
+                    num(m.rho),
+                    num(m.e),
+                    num(g)
+                );
+                el += 1;
+            }
+            span += 1;
         }
     }
     for (k, (node, d)) in model.discs.iter().enumerate() {

@@ -14,7 +14,9 @@
 
 use super::bearing::BearingModel;
 use super::bearing_table::BearingTable;
-use super::case::{Case, Direction, LoosenessForm, MaterialSpec, ShaftRow, SupportLawKind};
+use super::case::{
+    Case, Direction, LoosenessForm, MaterialSpec, ShaftLayer, ShaftRow, SupportLawKind,
+};
 use super::element::{shaft_element, BeamSection, DiscProps};
 use super::nonlinear_bearing::{nonlinear_bearing, NonlinearBearing};
 use crate::error::{Error, Result};
@@ -302,13 +304,21 @@ fn assemble(case: &Case) -> Result<Model> {
     let mut node = 0usize; // 0-based left node of the next element
     for row in &case.shaft {
         let mat = material(&row.material)?;
-        let sec = beam_section(row, mat);
-        let el = shaft_element(&sec);
+        // A layered row: every layer is its own element on the same nodes (ROSS sums the
+        // matrices of shaft elements sharing an element number), so each keeps its own shear
+        // parameter Φ; one equivalent section could not (Φ enters the matrices non-linearly).
+        let mut els = vec![shaft_element(&beam_section(row, mat))];
+        for layer in &row.layer {
+            let sec = layer_section(row, layer, material(&layer.material)?);
+            els.push(shaft_element(&sec));
+        }
         for _ in 0..row.n {
             let dofs: [usize; 8] = std::array::from_fn(|i| 4 * node + i);
-            add_block(&mut m, &dofs, &el.m, 1.0);
-            add_block(&mut k, &dofs, &el.k, 1.0);
-            add_block(&mut g, &dofs, &el.g, 1.0);
+            for el in &els {
+                add_block(&mut m, &dofs, &el.m, 1.0);
+                add_block(&mut k, &dofs, &el.k, 1.0);
+                add_block(&mut g, &dofs, &el.g, 1.0);
+            }
             node += 1;
             node_x.push(node_x[node - 1] + row.length);
         }
@@ -518,6 +528,16 @@ pub(crate) fn beam_section(row: &ShaftRow, mat: &MaterialSpec) -> BeamSection {
         shear: row.shear,
         rotary_inertia: row.rotary_inertia,
         gyroscopic: row.gyroscopic,
+    }
+}
+
+/// The section of one layer of a layered row: the layer's diameters and material over the
+/// row's length and switches.
+pub(crate) fn layer_section(row: &ShaftRow, layer: &ShaftLayer, mat: &MaterialSpec) -> BeamSection {
+    BeamSection {
+        od: layer.od,
+        id: layer.id,
+        ..beam_section(row, mat)
     }
 }
 

@@ -15,14 +15,17 @@
 //! system. Missing coefficients are zero; a coefficient may be one number (constant).
 //!
 //! Interpolation over `speed_rpm` follows ROSS's rules by table length: one point is a
-//! constant, two are a straight line, three a parabola, four or more a cubic spline with
-//! not-a-knot ends (the interpolating spline of FITPACK, de Boor 1978 ch. IV), extrapolated
-//! with the end pieces. ROSS fits four or more points with `scipy.interpolate.UnivariateSpline`
-//! at its default smoothing `s = m` (squared residuals summed up to the number of points, in SI
-//! units), which departs from interpolation by about √m N/m or N·s/m: nothing for the main
-//! coefficients, a few per cent for coefficients of order 100 (docs/validation.md).
+//! constant, two are a straight line, three a parabola (scipy's `interp1d` of kind 1 and 2,
+//! extrapolated), four or more ROSS's `scipy.interpolate.UnivariateSpline(frequency, y)`: the
+//! cubic smoothing spline of FITPACK at the default smoothing `s = m` (squared residuals in SI
+//! units summed up to the number of points), fitted over rad/s and extrapolated with its end
+//! polynomials ([`crate::model::smoothing_spline`], the same algorithm step by step; checked
+//! against scipy in tests/ross_bearing_table.rs). It departs from interpolation by about
+//! √m N/m or N·s/m: nothing for the main coefficients, a few per cent for coefficients of
+//! order 100, and a table whose least-squares cubic is within `s` is that cubic.
 
 use crate::model::overrides::KeyPath;
+use crate::model::smoothing_spline::SmoothingSpline;
 use crate::model::validate::{Field, Kind};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -170,95 +173,46 @@ pub fn check(t: &BearingTableSpec, p: &KeyPath) -> Vec<(KeyPath, String)> {
 pub struct Curve {
     x: Vec<f64>,
     y: Vec<f64>,
-    /// Second derivatives at the knots (cubic spline, ≥ 4 points).
-    m2: Vec<f64>,
+    /// ROSS's smoothing spline over rad/s (≥ 4 points).
+    spline: Option<SmoothingSpline>,
+}
+
+/// r/min to rad/s, the unit ROSS fits its splines in.
+fn rad_s(rpm: f64) -> f64 {
+    rpm * std::f64::consts::PI / 30.0
 }
 
 impl Curve {
     /// The curve through `(x, y)`; `x` strictly increasing, same length, at least one point.
     pub fn new(x: &[f64], y: &[f64]) -> Curve {
-        let m2 = if x.len() >= 4 {
-            not_a_knot_second_derivatives(x, y)
-        } else {
-            vec![]
-        };
+        let spline = (x.len() >= 4).then(|| {
+            let w: Vec<f64> = x.iter().map(|&r| rad_s(r)).collect();
+            SmoothingSpline::fit(&w, y, x.len() as f64)
+        });
         Curve {
             x: x.to_vec(),
             y: y.to_vec(),
-            m2,
+            spline,
         }
     }
 
-    /// Value at `s` (extrapolated beyond the table with the end pieces).
+    /// Value at `s` r/min (extrapolated beyond the table with the end pieces).
     pub fn at(&self, s: f64) -> f64 {
         let (x, y) = (&self.x, &self.y);
+        if let Some(sp) = &self.spline {
+            return sp.at(rad_s(s));
+        }
         match x.len() {
             1 => y[0],
             2 => y[0] + (y[1] - y[0]) * (s - x[0]) / (x[1] - x[0]),
-            3 => {
+            _ => {
                 let l = |i: usize, j: usize, k: usize| {
                     (s - x[j]) * (s - x[k]) / ((x[i] - x[j]) * (x[i] - x[k]))
                 };
                 y[0] * l(0, 1, 2) + y[1] * l(1, 0, 2) + y[2] * l(2, 0, 1)
             }
-            n => {
-                let i = x.partition_point(|&v| v <= s).clamp(1, n - 1) - 1;
-                let h = x[i + 1] - x[i];
-                let (a, b) = (x[i + 1] - s, s - x[i]);
-                let (mi, mj) = (self.m2[i], self.m2[i + 1]);
-                mi * a.powi(3) / (6.0 * h)
-                    + mj * b.powi(3) / (6.0 * h)
-                    + (y[i] / h - mi * h / 6.0) * a
-                    + (y[i + 1] / h - mj * h / 6.0) * b
-            }
         }
     }
-}
-
-/// Second derivatives `M` of the not-a-knot cubic spline through `(x, y)`, `n ≥ 4`: interior
-/// continuity of the first derivative,
-/// `h_{i−1} M_{i−1} + 2(h_{i−1} + h_i) M_i + h_i M_{i+1} = 6 (Δ_i − Δ_{i−1})`,
-/// and a continuous third derivative at the second and the last-but-one knot,
-/// `(M_1 − M_0)/h_0 = (M_2 − M_1)/h_1` and likewise at the other end. Solved densely (the
-/// tables are short) by Gaussian elimination with partial pivoting.
-fn not_a_knot_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    let h: Vec<f64> = (0..n - 1).map(|i| x[i + 1] - x[i]).collect();
-    let d: Vec<f64> = (0..n - 1).map(|i| (y[i + 1] - y[i]) / h[i]).collect();
-    let mut a = vec![vec![0.0; n + 1]; n];
-    a[0][0] = h[1];
-    a[0][1] = -(h[0] + h[1]);
-    a[0][2] = h[0];
-    for i in 1..n - 1 {
-        a[i][i - 1] = h[i - 1];
-        a[i][i] = 2.0 * (h[i - 1] + h[i]);
-        a[i][i + 1] = h[i];
-        a[i][n] = 6.0 * (d[i] - d[i - 1]);
-    }
-    let (p, q) = (h[n - 3], h[n - 2]);
-    a[n - 1][n - 3] = q;
-    a[n - 1][n - 2] = -(p + q);
-    a[n - 1][n - 1] = p;
-    for c in 0..n {
-        let piv = (c..n)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .expect("non-empty");
-        a.swap(c, piv);
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            if f != 0.0 {
-                for k in c..=n {
-                    a[r][k] -= f * a[c][k];
-                }
-            }
-        }
-    }
-    let mut m = vec![0.0; n];
-    for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|k| a[r][k] * m[k]).sum();
-        m[r] = (a[r][n] - s) / a[r][r];
-    }
-    m
 }
 
 /// A speed-dependent bearing of the model, ready to evaluate.

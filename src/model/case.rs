@@ -121,6 +121,24 @@ pub struct ShaftRow {
     pub rotary_inertia: bool,
     #[serde(default = "default_true")]
     pub gyroscopic: bool,
+    /// Further concentric sections on the same elements (`[[shaft.layer]]`): each adds its own
+    /// Timoshenko element matrices to this row's, as ROSS does for shaft elements that share
+    /// an element number (a sleeve or an impeller hub's mass). Empty for a plain shaft.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub layer: Vec<ShaftLayer>,
+}
+
+/// One layer of a layered shaft row: its own section and material over the row's length,
+/// element count and switches (shear, rotary inertia, gyroscopic).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ShaftLayer {
+    /// Outer diameter (m).
+    pub od: f64,
+    /// Inner diameter (m).
+    #[serde(default)]
+    pub id: f64,
+    pub material: String,
 }
 
 /// A rigid disc at a node, given by mass properties or by geometry and material.

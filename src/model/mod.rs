@@ -12,6 +12,7 @@ mod nonlinear;
 pub mod nonlinear_bearing;
 pub mod overrides;
 pub mod plausibility;
+pub mod smoothing_spline;
 pub mod validate;
 
 pub use assembly::{

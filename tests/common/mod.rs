@@ -25,6 +25,7 @@ pub fn row(length: f64, od: f64, n: usize, shear: bool, rotary: bool, gyro: bool
         shear,
         rotary_inertia: rotary,
         gyroscopic: gyro,
+        layer: vec![],
     }
 }
 

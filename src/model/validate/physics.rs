@@ -113,6 +113,11 @@ pub fn check_case(case: &Case) -> Vec<Issue> {
         let p = root.key("shaft").index(i);
         check_shaft(&mut c, &p, row);
         known_material(&mut c, p.key("material"), &row.material);
+        for (j, layer) in row.layer.iter().enumerate() {
+            let q = p.key("layer").index(j);
+            check_section(&mut c, &q, layer.od, layer.id);
+            known_material(&mut c, q.key("material"), &layer.material);
+        }
         elements = elements.saturating_add(row.n);
     }
     if elements > MAX_ELEMENTS {
@@ -232,22 +237,27 @@ pub fn check_case(case: &Case) -> Vec<Issue> {
 
 fn check_shaft(c: &mut Checker, p: &KeyPath, row: &ShaftRow) {
     c.positive(p.key("length"), row.length);
-    c.positive(p.key("od"), row.od);
-    c.non_negative(p.key("id"), row.id);
-    if row.od > 0.0 && row.id >= 0.0 && row.id >= row.od {
-        c.push(
-            p.key("id"),
-            format!(
-                "inner diameter {} must be smaller than od = {}",
-                fmt_num(row.id),
-                fmt_num(row.od)
-            ),
-        );
-    }
+    check_section(c, p, row.od, row.id);
     if row.n < 1 {
         c.push(
             p.key("n"),
             "must be at least 1 (the number of elements of this row)",
+        );
+    }
+}
+
+/// An annulus `od > id ≥ 0` (a shaft row or one of its layers).
+fn check_section(c: &mut Checker, p: &KeyPath, od: f64, id: f64) {
+    c.positive(p.key("od"), od);
+    c.non_negative(p.key("id"), id);
+    if od > 0.0 && id >= 0.0 && id >= od {
+        c.push(
+            p.key("id"),
+            format!(
+                "inner diameter {} must be smaller than od = {}",
+                fmt_num(id),
+                fmt_num(od)
+            ),
         );
     }
 }

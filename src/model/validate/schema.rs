@@ -145,7 +145,10 @@ pub static SHAFT_SCHEMA: &[Field] = &[
     opt("shear", Bool),
     opt("rotary_inertia", Bool),
     opt("gyroscopic", Bool),
+    opt("layer", Tables(LAYER_SCHEMA)),
 ];
+/// `[[shaft.layer]]` ([`crate::model::case::ShaftLayer`]).
+pub static LAYER_SCHEMA: &[Field] = &[req("od", Number), opt("id", Number), req("material", Text)];
 /// `[[disc]]` ([`DiscSpec`]).
 pub static DISC_SCHEMA: &[Field] = &[
     req("node", Count),
