@@ -15,14 +15,18 @@
 //! Table 4 rows of each run) and `DIR/family.png` (agreement over the family).
 //! `--grid small`: the shipped rig plus one-at-a-time changes (5 rigs, 11 runs);
 //! `--grid full`: shaft 9/10/11 mm × disc Ø70/75/80 mm × width 20/25/30 mm (27 rigs, 55 runs).
+//! `--grid overhang`: the shipped rig and overhangs of 30 and 60 mm beyond the right journal.
+//! `--starts`: the shipped rig only, from three starts (linear steady state, rest at the static
+//! equilibrium, u = v = 0), gravity on and off. `--only TAG,…` runs just those jobs (tags as in
+//! `runs/`, e.g. `d10_D75_w30_nog_linear`), `--append` adds rows to an existing `family.csv`.
 //! `--plot-only` redraws the figure from an existing `family.csv`.
 
 use plotters::prelude::*;
 use rotorfault::fit::{self, lm, Evaluation, Problem};
 use rotorfault::model::case::Direction;
-use rotorfault::model::{CaseSource, LinearSupport};
-use rotorfault::reproduce::ma2013::{self, Variant};
-use rotorfault::run::RunSpec;
+use rotorfault::model::{load_case_str, CaseSource, LinearSupport, Model};
+use rotorfault::reproduce::ma2013;
+use rotorfault::run::{run_point, RunSpec};
 use rotorfault::solve::Initial;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -34,26 +38,54 @@ struct Rig {
     shaft_od: f64,
     disc_od: f64,
     disc_width: f64,
+    /// Shaft beyond the right journal (node 26), m; 0 for none. Three elements appended as a
+    /// fourth shaft row (nodes 27–29), so the seed's node numbers are kept: the free end of a
+    /// rig's drive side. A left overhang would renumber every node and is not parametrised.
+    overhang: f64,
 }
 
 const SHIPPED: Rig = Rig {
     shaft_od: 0.010,
     disc_od: 0.075,
     disc_width: 0.025,
+    overhang: 0.0,
 };
+
+/// Elements of the overhang row.
+const OVERHANG_ELEMENTS: usize = 3;
 
 impl Rig {
     fn label(&self) -> String {
+        let o = if self.overhang > 0.0 {
+            format!("_o{:.0}", self.overhang * 1e3)
+        } else {
+            String::new()
+        };
         format!(
-            "d{:.0}_D{:.0}_w{:.0}",
+            "d{:.0}_D{:.0}_w{:.0}{o}",
             self.shaft_od * 1e3,
             self.disc_od * 1e3,
             self.disc_width * 1e3
         )
     }
+    /// The shipped case text, with the overhang row appended when there is one.
+    fn case_text(&self) -> String {
+        let mut t = ma2013::CASE_TEXT.to_string();
+        if self.overhang > 0.0 {
+            let _ = write!(
+                t,
+                "\n# Overhang beyond the right journal (rig_family)\n[[shaft]]\nlength = {:e}\n\
+                 od = {:e}\nmaterial = \"steel\"\nn = {OVERHANG_ELEMENTS}\n",
+                self.overhang / OVERHANG_ELEMENTS as f64,
+                self.shaft_od
+            );
+        }
+        t
+    }
     fn geometry_sets(&self) -> Vec<String> {
         let mut s = Vec::new();
-        for i in 0..3 {
+        let rows = if self.overhang > 0.0 { 4 } else { 3 };
+        for i in 0..rows {
             s.push(format!("shaft[{i}].od={:e}", self.shaft_od));
         }
         for i in 0..2 {
@@ -95,23 +127,35 @@ fn grid(name: &str) -> Vec<Rig> {
                             shaft_od: d,
                             disc_od: od,
                             disc_width: w,
+                            overhang: 0.0,
                         });
                     }
                 }
             }
             v
         }
-        other => panic!("--grid {other}: small or full"),
+        "overhang" => vec![
+            SHIPPED,
+            Rig {
+                overhang: 0.030,
+                ..SHIPPED
+            },
+            Rig {
+                overhang: 0.060,
+                ..SHIPPED
+            },
+        ],
+        other => panic!("--grid {other}: small, full or overhang"),
     }
 }
 
-fn seed_source() -> CaseSource {
-    CaseSource::from_str(ma2013::CASE_TEXT, "cases/ma2013.toml").expect("shipped case")
+fn seed_source(rig: &Rig) -> CaseSource {
+    CaseSource::from_str(&rig.case_text(), "cases/ma2013.toml").expect("shipped case")
 }
 
 /// Fits the two spans of `rig` to the seed's undamped critical speeds; returns the sets.
 fn fit_spans(rig: &Rig) -> (Vec<String>, [f64; 2], f64) {
-    let mut source = seed_source();
+    let mut source = seed_source(rig);
     for s in rig.geometry_sets() {
         source.set(&s).expect("geometry override");
     }
@@ -152,7 +196,34 @@ struct Count {
     by_study: Vec<(String, usize, usize)>,
 }
 
-fn run_table4(sets: &[String], initial: Initial, quick: bool) -> (Count, String) {
+/// `ma2013::run_study` on the rig's own case text (the overhang row is not an override).
+fn run_study(
+    text: &str,
+    study: &ma2013::Study,
+    sets: &[String],
+    base: &RunSpec,
+) -> Vec<ma2013::PointOutcome> {
+    use rayon::prelude::*;
+    study
+        .points
+        .par_iter()
+        .map(|&(value, _)| {
+            let (mut s, speed) = study.overrides(value);
+            s.extend(sets.iter().cloned());
+            let built =
+                load_case_str(text, "cases/ma2013.toml", &s).and_then(|c| Model::from_case(&c));
+            let mut spec = base.clone();
+            spec.speed_rpm = speed;
+            ma2013::PointOutcome {
+                value,
+                speed_rpm: speed,
+                result: built.and_then(|m| run_point(&m, &spec)),
+            }
+        })
+        .collect()
+}
+
+fn run_table4(rig: &Rig, sets: &[String], initial: Initial, quick: bool) -> (Count, String) {
     let mut spec = RunSpec::new(ma2013::N1);
     spec.initial = initial;
     if quick {
@@ -164,14 +235,12 @@ fn run_table4(sets: &[String], initial: Initial, quick: bool) -> (Count, String)
         spec.revs = 1200;
         spec.lyapunov_revs = 400;
     }
-    let variant = Variant {
-        sets: sets.to_vec(),
-    };
     use rayon::prelude::*;
+    let text = rig.case_text();
     let studies = ma2013::studies();
     let rows: Vec<Vec<ma2013::Table4Row>> = studies
         .par_iter()
-        .map(|s| ma2013::table4_rows(s, &ma2013::run_study(s, &variant, &spec)))
+        .map(|s| ma2013::table4_rows(s, &run_study(&text, s, sets, &spec)))
         .collect();
     let mut count = Count {
         agreed: 0,
@@ -210,22 +279,64 @@ fn main() {
         plot(&csv, &out.join("family.png"));
         return;
     }
-    let mut f = std::fs::File::create(&csv).expect("family.csv");
-    writeln!(
-        f,
-        "rig,shaft_od_mm,disc_od_mm,disc_width_mm,outer_elem_mm,inner_elem_mm,outer_to_inner,\
-         gravity,initial,agreed,compared,by_study,fit_s,run_s"
-    )
-    .unwrap();
+    let append = args.iter().any(|a| a == "--append");
+    let mut f = if append {
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&csv)
+            .expect("--append: family.csv")
+    } else {
+        let mut f = std::fs::File::create(&csv).expect("family.csv");
+        writeln!(
+            f,
+            "rig,shaft_od_mm,disc_od_mm,disc_width_mm,outer_elem_mm,inner_elem_mm,outer_to_inner,\
+             gravity,initial,agreed,compared,by_study,fit_s,run_s"
+        )
+        .unwrap();
+        f
+    };
     let total = Instant::now();
     // Jobs in order of value: the shipped case as it is (no fit: its lengths are its own
     // calibration, 22.8/15.0 mm) with gravity on and off, the other rigs, the start at rest last.
     let mut jobs: Vec<(Rig, bool, Initial)> = Vec::new();
-    for rig in grid(&grid_name) {
-        jobs.push((rig, true, Initial::LinearSteadyState));
-        jobs.push((rig, false, Initial::LinearSteadyState));
+    if args.iter().any(|a| a == "--starts") {
+        // The start alone, on the shipped rig: the linear steady state (reproduce's), the
+        // static equilibrium at rest, and u = v = 0, with gravity on and off.
+        for gravity in [true, false] {
+            for initial in [
+                Initial::LinearSteadyState,
+                Initial::Equilibrium,
+                Initial::Zero,
+            ] {
+                jobs.push((SHIPPED, gravity, initial));
+            }
+        }
+    } else {
+        for rig in grid(&grid_name) {
+            jobs.push((rig, true, Initial::LinearSteadyState));
+            jobs.push((rig, false, Initial::LinearSteadyState));
+        }
+        jobs.push((SHIPPED, true, Initial::Equilibrium));
     }
-    jobs.push((SHIPPED, true, Initial::Equilibrium));
+    let init_name = |i: &Initial| match i {
+        Initial::Equilibrium => "rest",
+        Initial::Zero => "zero",
+        _ => "linear",
+    };
+    let tag_of = |rig: &Rig, gravity: bool, i: &Initial| {
+        format!(
+            "{}_{}_{}",
+            rig.label(),
+            if gravity { "g" } else { "nog" },
+            init_name(i)
+        )
+    };
+    // `--only TAG,TAG`: just these jobs (e.g. the ones a previous run did not reach).
+    if let Some(only) = flag("--only") {
+        let keep: Vec<&str> = only.split(',').collect();
+        jobs.retain(|(r, g, i)| keep.contains(&tag_of(r, *g, i).as_str()));
+        assert!(!jobs.is_empty(), "--only {only}: no such job");
+    }
     let mut fitted: Vec<(String, Vec<String>, [f64; 2], f64)> = Vec::new();
     for (rig, gravity, initial) in jobs {
         let label = rig.label();
@@ -245,14 +356,11 @@ fn main() {
         };
         let mut s = sets.clone();
         s.push(format!("gravity.enabled={gravity}"));
-        let init = match &initial {
-            Initial::Equilibrium => "rest",
-            _ => "linear",
-        };
+        let init = init_name(&initial);
+        let tag = tag_of(&rig, gravity, &initial);
         let t = Instant::now();
-        let (count, json) = run_table4(&s, initial, quick);
+        let (count, json) = run_table4(&rig, &s, initial, quick);
         let run_s = t.elapsed().as_secs_f64();
-        let tag = format!("{label}_{}_{init}", if gravity { "g" } else { "nog" });
         std::fs::write(out.join("runs").join(format!("{tag}.json")), json).unwrap();
         let mut by = String::new();
         for (name, a, c) in &count.by_study {
@@ -337,9 +445,12 @@ fn plot(csv: &Path, png: &Path) {
         .draw()
         .unwrap();
     let kinds = [
-        ("gravity on, linear start", RGBColor(31, 119, 180), -0.15),
-        ("gravity off, linear start", RGBColor(214, 39, 40), 0.15),
-        ("gravity on, rest start", RGBColor(44, 160, 44), 0.0),
+        ("gravity on, linear start", RGBColor(31, 119, 180), -0.25),
+        ("gravity off, linear start", RGBColor(214, 39, 40), -0.15),
+        ("gravity on, rest start", RGBColor(44, 160, 44), -0.05),
+        ("gravity off, rest start", RGBColor(255, 127, 14), 0.05),
+        ("gravity on, zero start", RGBColor(148, 103, 189), 0.15),
+        ("gravity off, zero start", RGBColor(140, 86, 75), 0.25),
     ];
     for (kind, color, dx) in kinds {
         let series: Vec<(f64, f64)> = pts
@@ -347,10 +458,13 @@ fn plot(csv: &Path, png: &Path) {
             .filter(|p| p.1 == kind)
             .map(|p| (p.0 as f64 + dx, p.2 as f64))
             .collect();
+        if series.is_empty() {
+            continue;
+        }
         chart
             .draw_series(
                 series.iter().map(|&(x, y)| {
-                    Rectangle::new([(x - 0.07, 0.0), (x + 0.07, y)], color.filled())
+                    Rectangle::new([(x - 0.045, 0.0), (x + 0.045, y)], color.filled())
                 }),
             )
             .unwrap()

@@ -233,7 +233,10 @@ impl Case {
         let c = py
             .detach(|| linear::critical_speeds_with(&self.model, lo, hi, sup))
             .map_err(to_py)?;
-        convert::to_py_arrays(py, &linear_cmds::critical_report(&c, "Rayleigh and bearings"))
+        convert::to_py_arrays(
+            py,
+            &linear_cmds::critical_report(&c, "Rayleigh and bearings"),
+        )
     }
 
     /// Damped modes at `speed_rpm`: the CLI's `modal --json` (`speed_rpm`, `modes` with
