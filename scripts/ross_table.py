@@ -8,12 +8,14 @@ tests/fixtures/ross/NAME.json (written by scripts/ross_fixtures.py with ROSS 2.3
 import json
 import math
 import pathlib
+import sys
 
 import rotorfault as rf
 
 FIX = pathlib.Path(__file__).resolve().parent.parent / "tests" / "fixtures" / "ross"
 
-for name in ["rotor_example", "hollow_cross_coupled", "speed_dependent"]:
+for name in sys.argv[1:] or ["rotor_example", "hollow_cross_coupled", "speed_dependent",
+                            "compressor_example"]:
     case = rf.from_ross(FIX / f"{name}.toml")
     ref = json.loads((FIX / f"{name}.json").read_text())
     print(f"\n**{name}** (ROSS {ref['ross_version']}):\n")
