@@ -119,15 +119,14 @@ fn jumps(t: &[f64], n: usize) -> Vec<[f64; K2]> {
         }
         let lmk = l - K1;
         let mut row = [0.0; K2];
-        let mut lp = lmk;
         for (j, r) in row.iter_mut().enumerate() {
+            let lp = lmk + j;
             let mut prod = h[j];
             for i in 1..=K {
                 prod *= h[j + i] * fac;
             }
             let lk = lp + K1;
             *r = (t[lk - 1] - t[lp - 1]) / prod;
-            lp += 1;
         }
         b.push(row);
     }
@@ -178,8 +177,8 @@ fn least_squares(x: &[f64], y: &[f64], t: &[f64], n: usize) -> LeastSquares {
         }
         let mut h = bsplines(t, l - 1, xi);
         q.push(h);
-        let mut j = l - K1; // 0-based row of the first non-zero B-spline
         for i in 0..K1 {
+            let j = l - K1 + i; // 0-based row of the i-th non-zero B-spline
             let piv = h[i];
             if piv != 0.0 {
                 let (cos, sin) = givens(piv, &mut a[j][0]);
@@ -193,7 +192,6 @@ fn least_squares(x: &[f64], y: &[f64], t: &[f64], n: usize) -> LeastSquares {
                     h[i1] = hv;
                 }
             }
-            j += 1;
         }
         fp += yi * yi;
     }
