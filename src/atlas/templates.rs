@@ -472,6 +472,9 @@ impl Rig {
                 offset_z: mean[1],
                 radius: None,
                 slip_velocity: None,
+                stator_mass: None,
+                stator_stiffness: None,
+                stator_damping: None,
             }));
             checked(&c, "rub")?;
             variants.push(self.variant(
