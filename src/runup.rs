@@ -31,6 +31,11 @@ pub struct RunupSpec {
     /// Further orders tracked besides 1X (e.g. `[2.0, 3.0]` for a crack's 2X and 3X
     /// resonances at 1/2 and 1/3 of a critical speed); default none.
     pub orders: Vec<f64>,
+    /// A measured or planned speed table `(t s, r/min)` instead of the constant-rate ramp:
+    /// linear between its points ([`SpeedProfile::table_rpm`]), shifted to start at t = 0,
+    /// monotone in speed (order tracking reads the response against speed). `from_rpm` and
+    /// `to_rpm` are then its first and last speeds and `rate_rpm_per_s` its mean rate.
+    pub profile_rpm: Option<Vec<(f64, f64)>>,
 }
 
 /// One further tracked order of a run-up: its Bode data in y and z and the peaks of the larger.
@@ -77,6 +82,46 @@ pub fn run_runup(
     run_runup_with(model, spec, &off, progress)
 }
 
+/// The run's Ω(t) and duration: the constant-rate ramp from `from_rpm` to `to_rpm`, or the
+/// table of [`RunupSpec::profile_rpm`] shifted to start at t = 0, whose speeds must run
+/// monotonically from `from_rpm` to `to_rpm`.
+fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64)> {
+    let (a, b) = (spec.from_rpm, spec.to_rpm);
+    let Some(table) = &spec.profile_rpm else {
+        let duration = (b - a).abs() / spec.rate_rpm_per_s;
+        return Ok((
+            SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?,
+            duration,
+        ));
+    };
+    let (Some(first), Some(last)) = (table.first(), table.last()) else {
+        return Err(Error::input("speed profile: no points"));
+    };
+    if table.len() < 2 || first.1 != a || last.1 != b {
+        return Err(Error::input(format!(
+            "speed profile: at least two points, from {a} to {b} r/min"
+        )));
+    }
+    let up = b > a;
+    if let Some(k) = (1..table.len()).find(|&k| {
+        let d = table[k].1 - table[k - 1].1;
+        if up {
+            d < 0.0
+        } else {
+            d > 0.0
+        }
+    }) {
+        return Err(Error::input(format!(
+            "speed profile point {k}: {} r/min after {} r/min; a run-up's speeds may only rise \
+             (a coast-down's only fall), since the response is tracked against speed",
+            table[k].1,
+            table[k - 1].1
+        )));
+    }
+    let shifted: Vec<(f64, f64)> = table.iter().map(|&(t, n)| (t - first.0, n)).collect();
+    Ok((SpeedProfile::table_rpm(&shifted)?, last.0 - first.0))
+}
+
 /// A reduced run-up is certified at speeds spaced at most this fraction of the top speed apart
 /// (the 1X forcing sweeps every speed between; a resonance's relative receptance error is
 /// sharp in frequency), at least 3 and at most [`MAX_CERTIFIED_SPEEDS`] of them.
@@ -119,8 +164,7 @@ pub fn run_runup_with(
              coefficients would be frozen at one speed; give fixed [[bearing]] coefficients",
         ));
     }
-    let duration = (b - a).abs() / spec.rate_rpm_per_s;
-    let profile = SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?;
+    let (profile, duration) = speed_profile(spec)?;
     let sys = model.nonlinear_system(profile.clone());
     // Start: the linear steady state at the start speed.
     let x0 = model.fault_initial_state(a * RPM, &Initial::LinearSteadyState)?;

@@ -31,3 +31,85 @@ fn runup_out_writes_the_waterfall_and_lists_it() {
         );
     }
 }
+
+fn runup_json(args: &[&str]) -> serde_json::Value {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+        .arg("runup")
+        .arg(&case)
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn profile_file(name: &str, text: &str) -> std::path::PathBuf {
+    let p = std::env::temp_dir().join(format!("rotorfault-{name}-{}.csv", std::process::id()));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// `--profile`: a two-row table is the `--rate` ramp itself (the same Ω(t), so bit-identical
+/// peaks), and a collinear third row changes only where the integrator stops on the knot:
+/// measured 2.4e-11 relative on the peak amplitudes and 1.3e-10 r/min on their speeds.
+#[test]
+fn a_speed_table_reproduces_the_ramp_it_describes() {
+    let ramp = runup_json(&["--from", "1500", "--to", "4000", "--rate", "2000"]);
+    let two = profile_file("two", "0,1500\n1.25,4000\n");
+    let three = profile_file(
+        "three",
+        "t_s,rpm\n# collinear knot\n0,1500\n0.5,2500\n1.25,4000\n",
+    );
+    let t2 = runup_json(&["--profile", two.to_str().unwrap()]);
+    let t3 = runup_json(&["--profile", three.to_str().unwrap()]);
+    assert_eq!(t2["peaks"], ramp["peaks"]);
+    assert_eq!(t2["rate_rpm_per_s"], 2000.0);
+    assert_eq!(t3["profile"].as_array().unwrap().len(), 3);
+    let peaks = ramp["peaks"].as_array().unwrap();
+    assert_eq!(peaks.len(), 2, "{}", ramp["peaks"]);
+    for (p, q) in peaks.iter().zip(t3["peaks"].as_array().unwrap()) {
+        let (a, b) = (
+            p["amplitude"].as_f64().unwrap(),
+            q["amplitude"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-10 * a, "{a} vs {b}");
+        let (s, u) = (
+            p["speed_rpm"].as_f64().unwrap(),
+            q["speed_rpm"].as_f64().unwrap(),
+        );
+        assert!((s - u).abs() <= 1e-8, "{s} vs {u}");
+    }
+}
+
+/// A profile that reverses, or a row that is not two numbers, is bad input: exit 2 naming the
+/// file and line.
+#[test]
+fn a_bad_speed_table_is_refused_with_its_line() {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml");
+    for (name, text, line) in [
+        ("reverse", "0,1500\n1,2500\n2,2000\n", ":3:"),
+        ("garbled", "0,1500\n1,25OO\n", ":2:"),
+        ("first", "0,15OO\n1,2500\n", ":1:"),
+    ] {
+        let p = profile_file(name, text);
+        let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+            .arg("runup")
+            .arg(&case)
+            .arg("--profile")
+            .arg(&p)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(&format!("{}{line}", p.display())),
+            "{name}: {err}"
+        );
+    }
+}

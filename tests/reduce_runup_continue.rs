@@ -40,6 +40,7 @@ fn reduced_runup_bode_matches_the_full_one() {
             h_max: None,
         },
         orders: vec![],
+        profile_rpm: None,
     };
     let red = run_runup_with(&model, &spec, &opts(ReduceChoice::Auto), |_| {}).unwrap();
     let full = run_runup_with(&model, &spec, &opts(ReduceChoice::Off), |_| {}).unwrap();

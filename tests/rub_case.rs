@@ -91,6 +91,7 @@ fn a_run_up_through_the_critical_is_held_by_the_stator() {
         samples_per_rev: 32,
         implicit: ImplicitOptions::default(),
         orders: vec![],
+        profile_rpm: None,
     };
     let peak = |m: &Model| {
         let r = run_runup(m, &spec, |_| {}).unwrap();

@@ -29,6 +29,7 @@ fn slow_runup_bode_equals_the_unbalance_response() {
             h_max: None,
         },
         orders: vec![],
+        profile_rpm: None,
     };
     let r = run_runup(&model, &spec, |_| {}).unwrap();
     let (dy, dz) = (model.dof(node, NodeDof::Y), model.dof(node, NodeDof::Z));

@@ -127,6 +127,7 @@ pub fn runup_spec(v: &Variant, b: &Budget) -> RunupSpec {
         samples_per_rev: b.runup_samples_per_rev,
         implicit: b.implicit(),
         orders: TRACKED.to_vec(),
+        profile_rpm: None,
     }
 }
 

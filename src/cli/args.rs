@@ -138,17 +138,22 @@ pub struct RunupArgs {
     #[command(flatten)]
     pub common: CaseArgs,
     /// Start speed (r/min).
-    #[arg(long, value_name = "RPM")]
-    pub from: f64,
+    #[arg(long, value_name = "RPM", required_unless_present = "profile")]
+    pub from: Option<f64>,
     /// End speed (r/min); below --from for a coast-down.
-    #[arg(long, value_name = "RPM")]
-    pub to: f64,
+    #[arg(long, value_name = "RPM", required_unless_present = "profile")]
+    pub to: Option<f64>,
     /// Acceleration (r/min per s).
     #[arg(long, value_name = "RPM_PER_S")]
     pub rate: Option<f64>,
     /// Duration of the ramp (s), instead of --rate.
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
+    /// A speed table instead of the ramp: a CSV file of `t_s,rpm` rows (a header line and `#`
+    /// comments allowed), linear between rows, speeds monotone (a measured start-up with dwells,
+    /// a coast-down); excludes --from, --to, --rate and --duration.
+    #[arg(long, value_name = "CSV", conflicts_with_all = ["from", "to", "rate", "duration"])]
+    pub profile: Option<std::path::PathBuf>,
     /// Node (1-based) recorded and tracked; default: the case's `record_node` (else the journal
     /// on the loosened pedestal, else the last node), as for `simulate`.
     #[arg(long)]

@@ -15,25 +15,24 @@ use serde_json::{json, Value};
 /// Parse and check the flags into a run specification.
 /// The run-up asked for; `default_node` is the case's recorded node ([`crate::model::Case::default_record_node`]).
 pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResult<RunupSpec> {
-    let (from, to) = (a.from, a.to);
-    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0) || from == to {
-        return Err(CliError::usage(format!(
-            "--from {from} --to {to}: two different positive speeds (r/min) are needed"
-        )));
-    }
-    let rate = match (a.rate, a.duration) {
-        (Some(r), None) if r.is_finite() && r > 0.0 => r,
-        (None, Some(d)) if d.is_finite() && d > 0.0 => (to - from).abs() / d,
-        (Some(_), Some(_)) => {
-            return Err(CliError::usage("give --rate or --duration, not both"));
+    let (from, to, rate, profile_rpm) = match &a.profile {
+        Some(path) => {
+            let table = read_profile(path)?;
+            let (t0, n0) = table[0];
+            let (t1, n1) = table[table.len() - 1];
+            if n0 == n1 {
+                return Err(CliError::usage(format!(
+                    "{}: the profile starts and ends at {n0} r/min; a run-up or coast-down must \
+                     change speed",
+                    path.display()
+                )));
+            }
+            (n0, n1, (n1 - n0).abs() / (t1 - t0), Some(table))
         }
-        (None, None) => {
-            return Err(CliError::usage(
-                "give --rate RPM_PER_S or --duration S (the ramp from --from to --to)",
-            ))
+        None => {
+            let (from, to) = (a.from.unwrap_or(f64::NAN), a.to.unwrap_or(f64::NAN));
+            (from, to, ramp_rate(a, from, to)?, None)
         }
-        (Some(r), _) => return Err(CliError::usage(format!("--rate {r}: must be positive"))),
-        (_, Some(d)) => return Err(CliError::usage(format!("--duration {d}: must be positive"))),
     };
     let node = a.node.unwrap_or(default_node);
     if node == 0 || node > n_nodes {
@@ -71,7 +70,90 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResu
             h_max: None,
         },
         orders: a.orders.clone(),
+        profile_rpm,
     })
+}
+
+/// The rate of the `--from`/`--to` ramp, from `--rate` or `--duration`.
+fn ramp_rate(a: &RunupArgs, from: f64, to: f64) -> CliResult<f64> {
+    if !(from.is_finite() && to.is_finite() && from > 0.0 && to > 0.0) || from == to {
+        return Err(CliError::usage(format!(
+            "--from {from} --to {to}: two different positive speeds (r/min) are needed"
+        )));
+    }
+    match (a.rate, a.duration) {
+        (Some(r), None) if r.is_finite() && r > 0.0 => Ok(r),
+        (None, Some(d)) if d.is_finite() && d > 0.0 => Ok((to - from).abs() / d),
+        (Some(_), Some(_)) => Err(CliError::usage("give --rate or --duration, not both")),
+        (None, None) => Err(CliError::usage(
+            "give --rate RPM_PER_S or --duration S (the ramp from --from to --to), or --profile CSV",
+        )),
+        (Some(r), _) => Err(CliError::usage(format!("--rate {r}: must be positive"))),
+        (_, Some(d)) => Err(CliError::usage(format!("--duration {d}: must be positive"))),
+    }
+}
+
+/// Read a `--profile` table: rows `t_s,rpm`, an optional header line, `#` comments and blank
+/// lines skipped; times strictly increasing, speeds positive and monotone (checked here with the
+/// file and line named, and again by the run-up).
+fn read_profile(path: &std::path::Path) -> CliResult<Vec<(f64, f64)>> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::usage(format!("--profile {name}: {e}")))?;
+    let mut rows: Vec<(f64, f64)> = Vec::new();
+    let mut past_first_line = false;
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let nums: Option<Vec<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
+        let Some(nums) = nums.filter(|v| v.len() == 2) else {
+            // A header names its columns: no cell of it is a number.
+            let header = cells.iter().all(|c| c.parse::<f64>().is_err());
+            if !past_first_line && cells.len() == 2 && header {
+                past_first_line = true; // the header line
+                continue;
+            }
+            return Err(CliError::usage(format!(
+                "{name}:{}: expected two numbers `t_s,rpm`, found `{line}`",
+                i + 1
+            )));
+        };
+        past_first_line = true;
+        let (t, n) = (nums[0], nums[1]);
+        if !(t.is_finite() && n.is_finite() && n > 0.0) {
+            return Err(CliError::usage(format!(
+                "{name}:{}: time {t} s and speed {n} r/min must be finite, the speed positive",
+                i + 1
+            )));
+        }
+        if let Some(&(tp, np)) = rows.last() {
+            if t <= tp {
+                return Err(CliError::usage(format!(
+                    "{name}:{}: times must increase ({tp} s, then {t} s)",
+                    i + 1
+                )));
+            }
+            let first_dir = rows.windows(2).map(|w| w[1].1 - w[0].1).find(|d| *d != 0.0);
+            if first_dir.is_some_and(|d0| d0 * (n - np) < 0.0) {
+                return Err(CliError::usage(format!(
+                    "{name}:{}: {n} r/min after {np} r/min reverses the profile; a run-up's \
+                     speeds may only rise and a coast-down's only fall (the response is tracked \
+                     against speed)",
+                    i + 1
+                )));
+            }
+        }
+        rows.push((t, n));
+    }
+    if rows.len() < 2 {
+        return Err(CliError::usage(format!(
+            "{name}: a speed profile needs at least two rows `t_s,rpm`"
+        )));
+    }
+    Ok(rows)
 }
 
 /// The JSON report (DESIGN.md "Round 2 interfaces", `runup --json`), plus `method` and the
@@ -109,6 +191,9 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
         "from_rpm": spec.from_rpm,
         "to_rpm": spec.to_rpm,
         "rate_rpm_per_s": spec.rate_rpm_per_s,
+        "profile": spec.profile_rpm.as_ref().map(|p| {
+            p.iter().map(|&(t, n)| json!({"t_s": t, "rpm": n})).collect::<Vec<_>>()
+        }),
         "bode": {
             "speed_rpm": r.bode_y.speed_rpm,
             "amplitude_y": r.bode_y.amplitude,
@@ -418,8 +503,15 @@ fn write_index(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()>
     }
     let page = IndexPage {
         title: format!(
-            "rotorfault runup — {} → {} r/min at {:.1} r/min/s",
-            spec.from_rpm, spec.to_rpm, spec.rate_rpm_per_s
+            "rotorfault runup — {} → {} r/min at {}{:.1} r/min/s",
+            spec.from_rpm,
+            spec.to_rpm,
+            if spec.profile_rpm.is_some() {
+                "a mean "
+            } else {
+                ""
+            },
+            spec.rate_rpm_per_s
         ),
         intro: Some(format!(
             "Node {}; implicit Radau IIA, {} steps, {} switches, {:.1} s.",
