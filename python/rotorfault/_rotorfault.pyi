@@ -36,7 +36,7 @@ class Case:
     def critical_speeds(
         self, range: Tuple[float, float] = (100.0, 30000.0), regime: str = "contact"
     ) -> dict[str, Any]:
-        """`critical --json`: {"critical_speeds_rpm": array (r/min)}."""
+        """`critical --json`: {"critical_speeds_rpm": array (r/min), "damping": str, "damping_ratios": array}."""
     def modal(self, speed_rpm: float, modes: int = 10, regime: str = "contact") -> dict[str, Any]:
         """`modal --json`: speed_rpm, modes [{frequency_hz, natural_frequency_hz,
         damping_ratio, log_decrement, whirl}], overdamped, heavily_damped."""

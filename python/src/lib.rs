@@ -231,7 +231,7 @@ impl Case {
             )));
         }
         let c = py
-            .detach(|| linear::critical_speeds_with(&self.model, lo, hi, sup))
+            .detach(|| linear::critical_speeds_detailed(&self.model, lo, hi, sup))
             .map_err(to_py)?;
         convert::to_py_arrays(
             py,
