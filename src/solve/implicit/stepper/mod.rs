@@ -278,6 +278,45 @@ impl<'s> ImplicitStepper<'s> {
         }
     }
 
+    /// Evaluate element `e` in its current mode at `(t, u, v)`, with `(Ω, φ)` at `t`: its local
+    /// forces and Jacobians into `loc.f`, `loc.jq`, `loc.jv`. Returns its DOF count.
+    fn eval_element(
+        &mut self,
+        e: usize,
+        t: f64,
+        (om, phi): (f64, f64),
+        u: &[f64],
+        v: &[f64],
+    ) -> usize {
+        let info = &self.elems[e];
+        let m = info.dofs.len();
+        let loc = &mut self.loc;
+        for (l, &d) in info.dofs.iter().enumerate() {
+            loc.q[l] = u[d];
+            loc.qd[l] = v[d];
+        }
+        loc.f[..m].fill(0.0);
+        loc.jq[..m * m].fill(0.0);
+        loc.jv[..m * m].fill(0.0);
+        let x = ForceInput {
+            t,
+            phi,
+            omega: om,
+            q: &loc.q[..m],
+            qd: &loc.qd[..m],
+        };
+        self.sys.elements[e].eval(
+            self.modes[e],
+            &x,
+            &mut ForceOutput {
+                f: &mut loc.f[..m],
+                dfdq: &mut loc.jq[..m * m],
+                dfdqd: &mut loc.jv[..m * m],
+            },
+        );
+        m
+    }
+
     /// Add the element forces at `(t, u, v)` in the current modes to `out`; with `jac`, add
     /// `−∂f/∂u` to `kt` and `−∂f/∂v` to `ct` too.
     fn add_element_forces(
@@ -289,32 +328,9 @@ impl<'s> ImplicitStepper<'s> {
         mut jac: Option<(&mut Mat<f64>, &mut Mat<f64>)>,
     ) {
         let (om, _, phi) = self.sys.speed.at(t);
-        for (e, info) in self.elems.iter().enumerate() {
-            let m = info.dofs.len();
-            let loc = &mut self.loc;
-            for (l, &d) in info.dofs.iter().enumerate() {
-                loc.q[l] = u[d];
-                loc.qd[l] = v[d];
-            }
-            loc.f[..m].fill(0.0);
-            loc.jq[..m * m].fill(0.0);
-            loc.jv[..m * m].fill(0.0);
-            let x = ForceInput {
-                t,
-                phi,
-                omega: om,
-                q: &loc.q[..m],
-                qd: &loc.qd[..m],
-            };
-            self.sys.elements[e].eval(
-                self.modes[e],
-                &x,
-                &mut ForceOutput {
-                    f: &mut loc.f[..m],
-                    dfdq: &mut loc.jq[..m * m],
-                    dfdqd: &mut loc.jv[..m * m],
-                },
-            );
+        for e in 0..self.elems.len() {
+            let m = self.eval_element(e, t, (om, phi), u, v);
+            let (info, loc) = (&self.elems[e], &self.loc);
             for (l, &d) in info.dofs.iter().enumerate() {
                 out[d] += loc.f[l];
             }

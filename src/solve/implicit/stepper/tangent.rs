@@ -142,32 +142,9 @@ impl<'s> ImplicitStepper<'s> {
             super::gemv_add(g, dv, -self.sys.speed.omega(t), &mut out);
         }
         let (om, _, phi) = self.sys.speed.at(t);
-        for (e, info) in self.elems.iter().enumerate() {
-            let m = info.dofs.len();
-            let loc = &mut self.loc;
-            for (l, &d) in info.dofs.iter().enumerate() {
-                loc.q[l] = u[d];
-                loc.qd[l] = v[d];
-            }
-            loc.f[..m].fill(0.0);
-            loc.jq[..m * m].fill(0.0);
-            loc.jv[..m * m].fill(0.0);
-            let x = ForceInput {
-                t,
-                phi,
-                omega: om,
-                q: &loc.q[..m],
-                qd: &loc.qd[..m],
-            };
-            self.sys.elements[e].eval(
-                self.modes[e],
-                &x,
-                &mut ForceOutput {
-                    f: &mut loc.f[..m],
-                    dfdq: &mut loc.jq[..m * m],
-                    dfdqd: &mut loc.jv[..m * m],
-                },
-            );
+        for e in 0..self.elems.len() {
+            let m = self.eval_element(e, t, (om, phi), u, v);
+            let (info, loc) = (&self.elems[e], &self.loc);
             for (i, &di) in info.dofs.iter().enumerate() {
                 let mut s = 0.0;
                 for (j, &dj) in info.dofs.iter().enumerate() {
