@@ -161,6 +161,75 @@ fn campbell_labels_fit_and_ticks_span_the_axes() {
     );
 }
 
+/// Stroked-path pixels (any colour) inside text box `t`, sampling each segment every pixel:
+/// a straight excitation line has only its two end vertices.
+fn strokes_through(l: &Layout, t: &rotorfault::plot::probe::TextBox) -> usize {
+    let inside =
+        |x: f64, y: f64| x > t.x0 as f64 && x < t.x1 as f64 && y > t.y0 as f64 && y < t.y1 as f64;
+    let mut n = 0;
+    for p in &l.paths {
+        for w in p.points.windows(2) {
+            let (a, b) = (
+                (w[0].0 as f64, w[0].1 as f64),
+                (w[1].0 as f64, w[1].1 as f64),
+            );
+            let k = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
+            n += (0..=k)
+                .map(|i| i as f64 / k as f64)
+                .filter(|s| inside(a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1)))
+                .count();
+        }
+    }
+    n
+}
+
+/// The Campbell with `--regime bolts`: the low critical sits among three close
+/// low modes (1P, 1B, 1F), where a label right-below the marker lay on the lines. Every
+/// crossing label must lie clear of every drawn line.
+#[test]
+fn campbell_crossing_labels_keep_clear_of_the_lines() {
+    let n: Vec<f64> = (0..=100).map(|i| i as f64 * 100.0).collect();
+    let curve = |label: &str, w, f0: f64, slope: f64| CampbellCurve {
+        label: label.into(),
+        whirl: w,
+        speed_rpm: n.clone(),
+        freq_hz: n.iter().map(|s| f0 + slope * s).collect(),
+    };
+    let p = CampbellPlot::new(
+        "Campbell diagram of ma2013",
+        vec![
+            curve("1P", plot::Whirl::Other, 12.0, 0.0),
+            curve("1B", plot::Whirl::Backward, 25.0, -1e-5),
+            curve("1F", plot::Whirl::Forward, 33.4, 1e-5),
+            curve("2B", plot::Whirl::Backward, 104.0, -1e-4),
+            curve("2F", plot::Whirl::Forward, 106.0, 1e-4),
+            curve("3B", plot::Whirl::Backward, 415.0, -9.5e-3),
+            curve("3F", plot::Whirl::Forward, 415.0, 1.2e-2),
+        ],
+    );
+    // As the CLI does: the crossings of the critical report, forward modes only.
+    let mut p = p;
+    p.crossings = Some(
+        campbell_crossings(&p.curves, 1.0)
+            .into_iter()
+            .filter(|c| c.whirl == plot::Whirl::Forward)
+            .collect(),
+    );
+    let l = one(|| campbell(&dir("campbell_bolts"), &p));
+    readable(&l, 10);
+    let labels: Vec<_> = l
+        .texts
+        .iter()
+        .filter(|t| t.text.ends_with("r/min") && t.text != "Speed (r/min)")
+        .collect();
+    assert_eq!(labels.len(), 2, "{labels:?}");
+    for t in labels {
+        let hits = strokes_through(&l, t);
+        // Measured: 0 for both labels (the old right-below rule put 2006 r/min on 1B and 1P).
+        assert_eq!(hits, 0, "{} lies on {hits} line pixels", t.text);
+    }
+}
+
 #[test]
 fn poincare_and_orbit_keep_their_tick_labels_inside() {
     // Values whose right-most tick label is long (the clipped Poincaré tick).

@@ -331,6 +331,34 @@ impl Figure for CampbellPlot {
             10.0 * (n_hi - n_lo) / pw.max(1) as f64,
             8.0 * (f_hi - f_lo) / ph.max(1) as f64,
         );
+        // What a crossing label must not cover: every curve and excitation line, densified
+        // per line (finer than the label's height).
+        let step = 0.4 * s.annotation as f64 / ph.max(1) as f64;
+        let mut obstacles: Vec<(f64, f64)> = Vec::new();
+        for c in &self.curves {
+            let pts: Vec<(f64, f64)> = c
+                .speed_rpm
+                .iter()
+                .zip(&c.freq_hz)
+                .map(|(&x, &y)| nrm(x, y))
+                .collect();
+            obstacles.extend(crate::plot::line::densify_fine(&pts, step));
+        }
+        for &o in self.orders.iter().filter(|&&o| o > 0.0) {
+            let n0 = n_lo.max(0.0);
+            let ends = [nrm(n0, o * n0 / 60.0), nrm(n_hi, o * n_hi / 60.0)];
+            obstacles.extend(crate::plot::line::densify_fine(&ends, step));
+        }
+        // Label boxes placed so far, normalised (x0, y0, x1, y1), plus every marker as a
+        // point box, so no label covers another crossing's marker.
+        let mut placed: Vec<(f64, f64, f64, f64)> = crossings
+            .iter()
+            .map(|c| {
+                let (x, y) = nrm(c.speed_rpm, c.freq_hz);
+                let (rx, ry) = (7.0 / pw.max(1) as f64, 7.0 / ph.max(1) as f64);
+                (x - rx, y - ry, x + rx, y + ry)
+            })
+            .collect();
         for c in crossings.iter() {
             if c.freq_hz > f_hi || c.freq_hz < f_lo {
                 continue;
@@ -358,14 +386,27 @@ impl Figure for CampbellPlot {
                         .legend(|(x, y)| Circle::new((x + 14, y), 7, BLACK.filled()));
                 }
             }
-            // Label forward crossings (the ones unbalance excites), right of and below the
-            // marker, where the rising excitation line leaves room.
+            // Label forward crossings (the ones unbalance excites) in the free quadrant
+            // around the marker: the one whose box meets the fewest drawn curves, markers
+            // and earlier labels (below-right first, where the rising 1X leaves room).
             if !backward || !any_forward {
+                let (ax, ay) = nrm(c.speed_rpm, c.freq_hz);
+                let bw = text_width(&c.label, s.annotation) as f64 / pw.max(1) as f64;
+                let bh = 1.3 * s.annotation as f64 / ph.max(1) as f64;
+                let (ox, oy) = (dx / (n_hi - n_lo), dy / (f_hi - f_lo));
+                let q = free_quadrant((ax, ay), (ox, oy), (bw, bh), &obstacles, &placed);
+                let (hp, vp) = q.anchor();
+                let (sx, sy) = q.signs();
                 ch.draw_series(std::iter::once(Text::new(
                     c.label.clone(),
-                    (c.speed_rpm + dx, c.freq_hz - dy),
-                    font_at(s.annotation, HPos::Left, VPos::Top),
+                    (c.speed_rpm + sx * dx, c.freq_hz + sy * dy),
+                    font_at(s.annotation, hp, vp),
                 )))?;
+                let b = q.label_box((ax, ay), (ox, oy), (bw, bh));
+                placed.push(b);
+                // The legend keeps clear of the label too.
+                norm.extend([(b.0, b.1), (b.2, b.1), (b.0, b.3), (b.2, b.3)]);
+                norm.push(((b.0 + b.2) / 2.0, (b.1 + b.3) / 2.0));
             }
         }
         let corner =
@@ -380,4 +421,82 @@ impl Figure for CampbellPlot {
             .draw()?;
         Ok(())
     }
+}
+
+/// A label's side of its marker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quadrant {
+    BelowRight,
+    AboveLeft,
+    BelowLeft,
+    AboveRight,
+}
+
+impl Quadrant {
+    const ALL: [Quadrant; 4] = [
+        Quadrant::BelowRight,
+        Quadrant::AboveLeft,
+        Quadrant::BelowLeft,
+        Quadrant::AboveRight,
+    ];
+
+    /// Signs of the offset from the marker, (x, y) with y up.
+    fn signs(self) -> (f64, f64) {
+        match self {
+            Quadrant::BelowRight => (1.0, -1.0),
+            Quadrant::AboveLeft => (-1.0, 1.0),
+            Quadrant::BelowLeft => (-1.0, -1.0),
+            Quadrant::AboveRight => (1.0, 1.0),
+        }
+    }
+
+    /// The text anchor that grows the text away from the marker.
+    fn anchor(self) -> (HPos, VPos) {
+        let (sx, sy) = self.signs();
+        (
+            if sx > 0.0 { HPos::Left } else { HPos::Right },
+            if sy > 0.0 { VPos::Bottom } else { VPos::Top },
+        )
+    }
+
+    /// The label's box (x0, y0, x1, y1) in normalised plot units for a marker at `a`,
+    /// offset `o` and box size `b`.
+    fn label_box(self, a: (f64, f64), o: (f64, f64), b: (f64, f64)) -> (f64, f64, f64, f64) {
+        let (sx, sy) = self.signs();
+        let (x, y) = (a.0 + sx * o.0, a.1 + sy * o.1);
+        let (x0, x1) = if sx > 0.0 { (x, x + b.0) } else { (x - b.0, x) };
+        let (y0, y1) = if sy > 0.0 { (y, y + b.1) } else { (y - b.1, y) };
+        (x0, y0, x1, y1)
+    }
+}
+
+/// The quadrant around a marker at `a` whose label box meets the fewest `obstacles`
+/// (normalised curve points) and earlier `placed` boxes; a box leaving the plot counts as
+/// blocked. Ties keep the order of [`Quadrant::ALL`].
+fn free_quadrant(
+    a: (f64, f64),
+    o: (f64, f64),
+    b: (f64, f64),
+    obstacles: &[(f64, f64)],
+    placed: &[(f64, f64, f64, f64)],
+) -> Quadrant {
+    let cost = |q: Quadrant| -> usize {
+        let (x0, y0, x1, y1) = q.label_box(a, o, b);
+        if x0 < 0.0 || y0 < 0.0 || x1 > 1.0 || y1 > 1.0 {
+            return usize::MAX / 2;
+        }
+        let hits = obstacles
+            .iter()
+            .filter(|(x, y)| *x >= x0 && *x <= x1 && *y >= y0 && *y <= y1)
+            .count();
+        let clash = placed
+            .iter()
+            .filter(|p| p.0 < x1 && x0 < p.2 && p.1 < y1 && y0 < p.3)
+            .count();
+        hits + 1000 * clash
+    };
+    Quadrant::ALL
+        .into_iter()
+        .min_by_key(|&q| cost(q))
+        .unwrap_or(Quadrant::BelowRight)
 }

@@ -149,11 +149,18 @@ impl Corner {
 /// Points along a normalised polyline at most 0.01 apart (so that occupancy tests see the
 /// segments between sparse vertices).
 pub(crate) fn densify(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    densify_fine(pts, 0.01)
+}
+
+/// Like [`densify`] with a chosen spacing `step` (normalised units), for tests against
+/// boxes smaller than the default spacing (a label beside a marker).
+pub(crate) fn densify_fine(pts: &[(f64, f64)], step: f64) -> Vec<(f64, f64)> {
+    let step = step.max(1e-4);
     let mut out = Vec::with_capacity(pts.len());
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         let d = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-        let k = ((d / 0.01).ceil() as usize).clamp(1, 200);
+        let k = ((d / step).ceil() as usize).clamp(1, 2000);
         for i in 0..k {
             let t = i as f64 / k as f64;
             out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
