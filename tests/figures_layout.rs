@@ -255,6 +255,68 @@ fn poincare_and_orbit_keep_their_tick_labels_inside() {
     readable(&l, 6);
 }
 
+/// A `:log` sweep (k_b1 = 2 … 2e8 N/m) is drawn on a log axis labelled in the values: ticks
+/// 10¹ … 10⁸ at log₁₀ positions, equally spaced, none of plotters' linear labels (the
+/// exponents 1 … 8) left; the verdict map labels both log axes the same way.
+#[test]
+fn log_sweeps_are_labelled_in_the_values() {
+    let e: Vec<f64> = (0..41)
+        .map(|i| 2f64.log10() + 8.0 * i as f64 / 40.0)
+        .collect();
+    let cols: Vec<BifurcationColumn> = e
+        .iter()
+        .map(|&p| BifurcationColumn {
+            param: p,
+            values: vec![p * 10.0],
+            verdict: Some("P1".into()),
+        })
+        .collect();
+    let mut b = BifurcationPlot::new("Bifurcation (test)", "k_b1 (N/m)", "y (µm)", cols);
+    b.color_by_verdict = true;
+    b.x_log = true;
+    let l = one(|| bifurcation(&dir("bifurcation_log"), &b));
+    readable(&l, 8);
+    let rows = tick_values(&l, false);
+    let want: Vec<f64> = (1..=8).map(|n| 10f64.powi(n)).collect();
+    let xs = rows
+        .iter()
+        .find(|r| r.len() == want.len())
+        .expect("x ticks");
+    for (a, b) in xs.iter().zip(&want) {
+        assert!((a / b - 1.0).abs() < 1e-12, "{xs:?}");
+    }
+    // Equally spaced decades.
+    let px: Vec<i32> = (1..=8)
+        .map(|n| {
+            let t = l.text(&rotorfault::plot::style::fmt_log_tick_in(
+                10f64.powi(n),
+                false,
+            ));
+            let t = t.expect("decade label");
+            (t.x0 + t.x1) / 2
+        })
+        .collect();
+    let d: Vec<i32> = px.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(d.iter().all(|v| (v - d[0]).abs() <= 2), "{px:?}");
+    let mut m = VerdictMap::new(
+        "Map",
+        "k_b1 (N/m)",
+        "c_b1 (N·s/m)",
+        e[..9].to_vec(),
+        (0..7).map(|i| 1.0 + 0.5 * i as f64).collect(),
+        vec![vec!["P1".to_string(); 9]; 7],
+    );
+    m.x_log = true;
+    m.y_log = true;
+    let l = one(|| verdict_map(&dir("map_log"), &m));
+    readable(&l, 4);
+    assert!(
+        l.text("10²").is_some() && l.text("10⁴").is_some(),
+        "{:?}",
+        l.texts
+    );
+}
+
 #[test]
 fn bifurcation_light_markers_are_outlined() {
     let cols: Vec<BifurcationColumn> = (0..40)

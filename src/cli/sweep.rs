@@ -480,14 +480,10 @@ fn scaled(v: f64, log: bool) -> f64 {
     }
 }
 
-/// The axis label: quantity and unit of the first parameter, `log₁₀` on a log axis.
+/// The axis label: quantity and unit of the first parameter (a log axis is labelled in the
+/// values, so the label stays the quantity's).
 fn axis_label(axis: &sweep::spec::Axis) -> String {
-    let q = crate::model::case::quantity_label(&axis.params[0].path);
-    if is_log(axis) {
-        format!("log₁₀ {q}")
-    } else {
-        q
-    }
+    crate::model::case::quantity_label(&axis.params[0].path)
 }
 
 fn sweep_figures(
@@ -522,6 +518,7 @@ fn sweep_figures(
             columns,
         );
         b.color_by_verdict = true;
+        b.x_log = log0;
         plot::bifurcation(&out.path("bifurcation"), &b)?;
         figs.push(FigureRef::new(
             "bifurcation",
@@ -529,12 +526,20 @@ fn sweep_figures(
         ));
         // Cascade: at most 40 evenly chosen lines stay legible.
         let step = o.points.len().div_ceil(40);
+        let values: Vec<f64> = o
+            .points
+            .iter()
+            .step_by(step)
+            .map(|r| r.point.params[0].1)
+            .collect();
+        let labels = row_labels(&values);
         let lines = o
             .points
             .iter()
             .step_by(step)
-            .map(|r| WaterfallLine {
-                label: row_label(r.point.params[0].1),
+            .zip(labels)
+            .map(|(r, label)| WaterfallLine {
+                label,
                 order: (0..r.value.spectrum_y.len())
                     .map(|k| k as f64 / revs as f64)
                     .collect(),
@@ -581,6 +586,8 @@ fn sweep_figures(
                 y: ys,
                 verdicts: grid,
                 annotate: true,
+                x_log: log0,
+                y_log: log1,
                 size: (1200, 900),
             };
             plot::verdict_map(&out.path("verdict_map"), &m)?;
@@ -591,6 +598,23 @@ fn sweep_figures(
         }
     }
     Ok(figs)
+}
+
+/// The cascade's row labels in one style: over more than three decades (a `:log` sweep of a
+/// stiffness) three significant digits with powers of ten (`5.02`, `1.26·10⁵`, `2·10⁸`),
+/// else [`row_label`] (`1680`, `10.67`).
+fn row_labels(values: &[f64]) -> Vec<String> {
+    let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), v| {
+        (a.min(v.abs()), b.max(v.abs()))
+    });
+    if lo > 0.0 && hi / lo > 1e3 {
+        values
+            .iter()
+            .map(|v| crate::plot::style::fmt_sig3_pow10(*v))
+            .collect()
+    } else {
+        values.iter().map(|v| row_label(*v)).collect()
+    }
 }
 
 /// A cascade row's parameter value to 4 significant digits, trailing zeros dropped

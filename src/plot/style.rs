@@ -202,6 +202,37 @@ pub fn fmt_log_tick(v: f64) -> String {
     }
 }
 
+/// `v` to three significant digits as `m·10ⁿ` (`1.26·10⁴`, `10⁸`), plain where
+/// `10⁻² ≤ |v| < 10³` (`5.02`, `126`): the row labels of a cascade over decades.
+pub fn fmt_sig3_pow10(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mut n = v.abs().log10().floor() as i64;
+    let mut m = (v / 10f64.powi(n as i32) * 100.0).round() / 100.0;
+    if m.abs() >= 10.0 {
+        m /= 10.0;
+        n += 1;
+    }
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if (-2..=2).contains(&n) {
+        let dec = (2 - n).max(0) as usize;
+        return trim(format!("{:.dec$}", m * 10f64.powi(n as i32)));
+    }
+    let ms = trim(format!("{m:.2}"));
+    match ms.as_str() {
+        "1" => format!("10{}", superscript(n)),
+        "-1" => format!("−10{}", superscript(n)),
+        _ => format!("{}·10{}", ms.replace('-', "−"), superscript(n)),
+    }
+}
+
 fn superscript(n: i64) -> String {
     let digits = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     let mut s = String::new();
@@ -222,6 +253,30 @@ pub fn text_width(text: &str, px: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sig3_labels_over_decades() {
+        let l: Vec<String> = [
+            2.0, 5.024, 12.62, 200.0, 1262.0, 126_191.0, 2e8, 9.996e3, 0.05,
+        ]
+        .iter()
+        .map(|v| fmt_sig3_pow10(*v))
+        .collect();
+        assert_eq!(
+            l,
+            [
+                "2",
+                "5.02",
+                "12.6",
+                "200",
+                "1.26·10³",
+                "1.26·10⁵",
+                "2·10⁸",
+                "10⁴",
+                "0.05"
+            ]
+        );
+    }
 
     /// One style per axis: an axis reaching 10⁴ writes 1000 as 10³, and an axis inside
     /// [0.01, 10⁴) writes plain numbers (the issue's `10⁴` beside `1000`).

@@ -196,6 +196,9 @@ pub struct BifurcationPlot {
     pub marks: Vec<VMarker>,
     /// Colour points by verdict (legend of categories) instead of one colour.
     pub color_by_verdict: bool,
+    /// The parameters are log₁₀ of the swept values (a `:log` sweep): the x axis is labelled
+    /// in the values themselves (`10³`, `2·10⁴`), at decades or 1-2-5 steps.
+    pub x_log: bool,
     pub size: (u32, u32),
 }
 
@@ -213,6 +216,7 @@ impl BifurcationPlot {
             columns,
             marks: vec![],
             color_by_verdict: false,
+            x_log: false,
             size: (1200, 800),
         }
     }
@@ -313,15 +317,18 @@ impl Figure for BifurcationPlot {
             .light_line_style(TRANSPARENT)
             .bold_line_style(GRID)
             .axis_style(BLACK.stroke_width(1))
-            .x_label_formatter(&|v| fmt_tick(*v, xdec))
+            .x_label_formatter(&|v| log_blank(*v, xdec, self.x_log))
             .y_label_formatter(&|v| fmt_tick(*v, ydec))
-            .x_labels(10)
+            .x_labels(if self.x_log { 0 } else { 10 })
             .y_labels(8)
             .label_style(font(s.tick))
             .axis_desc_style(font(s.label))
             .x_desc(self.x_label.clone())
             .y_desc(self.y_label.clone())
             .draw()?;
+        if self.x_log {
+            log_ticks(&plot_area, &ch, LogAxis::X, (x0, x1), (y0, y1), true)?;
+        }
         let (bx, by) = plot_area.get_base_pixel();
         let (_, top) = ch.plotting_area().get_base_pixel();
         for (m, &r) in self.marks.iter().zip(&rows) {
@@ -392,6 +399,10 @@ pub struct VerdictMap {
     pub verdicts: Vec<Vec<String>>,
     /// Write the short verdict in each cell (when cells are big enough).
     pub annotate: bool,
+    /// `x` (`y`) holds log₁₀ of the swept values: that axis is labelled in the values
+    /// themselves, as on [`BifurcationPlot::x_log`].
+    pub x_log: bool,
+    pub y_log: bool,
     pub size: (u32, u32),
 }
 
@@ -412,6 +423,8 @@ impl VerdictMap {
             y,
             verdicts,
             annotate: true,
+            x_log: false,
+            y_log: false,
             size: (1200, 850),
         }
     }
@@ -512,15 +525,21 @@ impl Figure for VerdictMap {
         ch.configure_mesh()
             .disable_mesh()
             .axis_style(BLACK.stroke_width(1))
-            .x_label_formatter(&|v| fmt_tick(*v, xdec))
-            .y_label_formatter(&|v| fmt_tick(*v, ydec))
-            .x_labels(10)
-            .y_labels(8)
+            .x_label_formatter(&|v| log_blank(*v, xdec, self.x_log))
+            .y_label_formatter(&|v| log_blank(*v, ydec, self.y_log))
+            .x_labels(if self.x_log { 0 } else { 10 })
+            .y_labels(if self.y_log { 0 } else { 8 })
             .label_style(font(s.tick))
             .axis_desc_style(font(s.label))
             .x_desc(self.x_label.clone())
             .y_desc(self.y_label.clone())
             .draw()?;
+        if self.x_log {
+            log_ticks(&plot_area, &ch, LogAxis::X, (x0, x1), (y0, y1), false)?;
+        }
+        if self.y_log {
+            log_ticks(&plot_area, &ch, LogAxis::Y, (x0, x1), (y0, y1), false)?;
+        }
         let (pw, ph) = ch.plotting_area().dim_in_pixel();
         let cell_w = pw as f64 / self.x.len() as f64;
         let cell_h = ph as f64 / self.y.len() as f64;
@@ -570,4 +589,81 @@ impl Figure for VerdictMap {
         category_legend(&legend_area, &present, &s)?;
         Ok(())
     }
+}
+
+/// plotters' own tick label, blanked on a log axis (ours are drawn by [`log_ticks`]).
+fn log_blank(v: f64, dec: usize, log: bool) -> String {
+    if log {
+        String::new()
+    } else {
+        fmt_tick(v, dec)
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum LogAxis {
+    X,
+    Y,
+}
+
+/// Ticks of a log axis whose data are log₁₀ of the values: marks at `log₁₀ t` for the ticks
+/// `t` of [`log_tick_values`], labelled `t` in one style ([`fmt_log_tick_in`]), with grid
+/// lines when `grid`.
+fn log_ticks<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    ch: &ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    axis: LogAxis,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    grid: bool,
+) -> DResult<DB> {
+    let s = SIZES;
+    let (lo, hi) = match axis {
+        LogAxis::X => (x0, x1),
+        LogAxis::Y => (y0, y1),
+    };
+    let ticks = log_tick_values(10f64.powf(lo), 10f64.powf(hi));
+    let plain = log_axis_plain(&ticks);
+    let (bx, by) = area.get_base_pixel();
+    for t in ticks {
+        let e = t.log10();
+        let (a, b) = match axis {
+            LogAxis::X => ((e, y0), (e, y1)),
+            LogAxis::Y => ((x0, e), (x1, e)),
+        };
+        let (pa, pb) = (ch.backend_coord(&a), ch.backend_coord(&b));
+        let (pa, pb) = ((pa.0 - bx, pa.1 - by), (pb.0 - bx, pb.1 - by));
+        if grid {
+            area.draw(&PathElement::new(vec![pa, pb], GRID.stroke_width(1)))?;
+        }
+        let label = fmt_log_tick_in(t, plain);
+        match axis {
+            LogAxis::X => {
+                area.draw(&PathElement::new(
+                    vec![pa, (pa.0, pa.1 + 5)],
+                    BLACK.stroke_width(1),
+                ))?;
+                area.draw(&Text::new(
+                    label,
+                    (pa.0, pa.1 + 8),
+                    font_at(s.tick, HPos::Center, VPos::Top),
+                ))?;
+            }
+            LogAxis::Y => {
+                area.draw(&PathElement::new(
+                    vec![(pa.0 - 5, pa.1), pa],
+                    BLACK.stroke_width(1),
+                ))?;
+                area.draw(&Text::new(
+                    label,
+                    (pa.0 - 8, pa.1),
+                    font_at(s.tick, HPos::Right, VPos::Center),
+                ))?;
+            }
+        }
+    }
+    Ok(())
 }
