@@ -158,20 +158,67 @@ pub struct Harmonic {
 /// The complex amplitude `X_o = (2/M) Σ x_n e^{−i o φ_n}` of order `order` over `x` (module
 /// documentation), `φ_n = phi0 + 2π n / samples_per_rev`.
 pub fn order_coefficient(x: &[f64], samples_per_rev: usize, phi0: f64, order: f64) -> c64 {
+    order_coefficients(&[x], samples_per_rev, phi0, order)[0]
+}
+
+/// Largest denominator `q` of an order `p/q` whose phase factors are tabulated over one period.
+const TABLE_MAX_DENOMINATOR: usize = 6;
+
+/// [`order_coefficient`] of several records of equal length, sharing the phase factors. For a
+/// rational order `p/q` (`q ≤ 6`) the factor `e^{−i o φ_n}` repeats every `q·samples_per_rev`
+/// samples, so it is evaluated over one period only and reused (one `sin_cos` per tabulated
+/// sample instead of one per sample and record: this was a quarter of a 1000-revolution
+/// `simulate`). The first period's factors are bitwise those of the direct formula; later
+/// ones are the same values with the argument reduced exactly (the direct formula's argument
+/// `o·(φ₀ + step·n)` carries a round-off growing with `n`), so results differ at round-off.
+pub fn order_coefficients(
+    xs: &[&[f64]],
+    samples_per_rev: usize,
+    phi0: f64,
+    order: f64,
+) -> Vec<c64> {
     let step = 2.0 * PI / samples_per_rev as f64;
-    let mut acc = c64::new(0.0, 0.0);
-    for (n, &v) in x.iter().enumerate() {
+    let len = xs.first().map_or(0, |x| x.len());
+    let factor = |n: usize| {
         let a = -order * (phi0 + step * n as f64);
-        acc += c64::new(a.cos(), a.sin()) * v;
+        c64::new(a.cos(), a.sin())
+    };
+    let period = (1..=TABLE_MAX_DENOMINATOR)
+        .find(|&q| {
+            let pq = order * q as f64;
+            pq > 0.0 && (pq - pq.round()).abs() <= 1e-12 * pq
+        })
+        .map(|q| q * samples_per_rev);
+    let mut acc = vec![c64::new(0.0, 0.0); xs.len()];
+    match period {
+        Some(np) => {
+            let table: Vec<c64> = (0..np.min(len)).map(factor).collect();
+            for (acc, x) in acc.iter_mut().zip(xs) {
+                for chunk in x.chunks(np) {
+                    for (w, &v) in table.iter().zip(chunk) {
+                        *acc += w * v;
+                    }
+                }
+            }
+        }
+        None => {
+            for n in 0..len {
+                let w = factor(n);
+                for (acc, x) in acc.iter_mut().zip(xs) {
+                    *acc += w * x[n];
+                }
+            }
+        }
     }
-    acc * (2.0 / x.len().max(1) as f64)
+    let scale = 2.0 / len.max(1) as f64;
+    acc.into_iter().map(|a| a * scale).collect()
 }
 
 impl Harmonic {
     /// Order `order` of `y`, `z` (whole revolutions, first sample at angle `phi0`).
     pub fn compute(y: &[f64], z: &[f64], samples_per_rev: usize, phi0: f64, order: f64) -> Self {
-        let cy = order_coefficient(y, samples_per_rev, phi0, order);
-        let cz = order_coefficient(z, samples_per_rev, phi0, order);
+        let c = order_coefficients(&[y, z], samples_per_rev, phi0, order);
+        let (cy, cz) = (c[0], c[1]);
         let (rp, rm) = circles(cy, cz);
         Harmonic {
             order,

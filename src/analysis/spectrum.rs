@@ -167,6 +167,33 @@ impl Spectrum {
     }
 }
 
+/// Forward plans kept for reuse within one process, by length (most recent last).
+static PLANS: std::sync::Mutex<Vec<(usize, Arc<dyn RealToComplex<f64>>)>> =
+    std::sync::Mutex::new(Vec::new());
+
+/// At most this many plans are kept.
+const PLAN_CACHE: usize = 8;
+
+/// The forward real FFT plan of length `n`, planned once per process: planning a 256 000-point
+/// transform (its twiddle factors) cost about a quarter of the analyses of a 1000-revolution
+/// `simulate`, which plans the same length four times. A plan is a pure function of `n`, so a
+/// cached one gives bitwise the same spectra.
+fn forward_plan(n: usize) -> Arc<dyn RealToComplex<f64>> {
+    if let Ok(cache) = PLANS.lock() {
+        if let Some((_, p)) = cache.iter().find(|(len, _)| *len == n) {
+            return Arc::clone(p);
+        }
+    }
+    let plan = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    if let Ok(mut cache) = PLANS.lock() {
+        if cache.len() >= PLAN_CACHE {
+            cache.remove(0);
+        }
+        cache.push((n, Arc::clone(&plan)));
+    }
+    plan
+}
+
 /// A reusable spectrum analyser for one record length: holds the FFT plan and buffers, so that
 /// many records of the same length are analysed without re-planning or reallocating buffers.
 pub struct SpectrumAnalyzer {
@@ -193,7 +220,7 @@ impl SpectrumAnalyzer {
             return Err(Error::input("spectrum: n_revs must be at least 1"));
         }
         let n = samples_per_rev * n_revs;
-        let fft = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+        let fft = forward_plan(n);
         let weights: Vec<f64> = (0..n).map(|i| window.value(i, n)).collect();
         let weight_sum = weights.iter().sum();
         Ok(Self {

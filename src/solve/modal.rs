@@ -78,7 +78,7 @@ pub(crate) struct RegimeModal {
 
 /// [`phi1`] given `e = e^z` already computed (the same value, one exponential fewer).
 pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
-    if z.norm() < 0.25 {
+    if z.norm_sqr() < 0.0625 {
         phi1(z)
     } else {
         (e - c64::new(1.0, 0.0)) / z
@@ -87,7 +87,8 @@ pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
 
 /// `φ₁(z) = (e^z − 1)/z`, accurate for all `z` (Taylor series near 0).
 pub(crate) fn phi1(z: c64) -> c64 {
-    if z.norm() < 0.25 {
+    // |z| < 1/4 as |z|² < 1/16: no hypot on the propagator's hot path.
+    if z.norm_sqr() < 0.0625 {
         // Σ z^k/(k+1)!, 16 terms: truncation < 0.25^16/17! ≈ 1e-24.
         let mut term = c64::new(1.0, 0.0);
         let mut sum = term;

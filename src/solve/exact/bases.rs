@@ -168,6 +168,12 @@ pub(crate) struct Pt {
 
 pub(crate) type Pts = [Pt; MAX_LAWS];
 
+/// `e^{iΩt}`, the phasor of the harmonic parts at time `t`.
+pub(crate) fn rotation(omega: f64, t: f64) -> c64 {
+    let (sn, cs) = (omega * t).sin_cos();
+    c64::new(cs, sn)
+}
+
 /// Signed distance to a bound and its rate: positive inside the band.
 pub(crate) fn dist(p: &Pt, tau: f64, side: Side) -> (f64, f64) {
     match side {
@@ -179,10 +185,15 @@ pub(crate) fn dist(p: &Pt, tau: f64, side: Side) -> (f64, f64) {
 impl ExactPropagator {
     /// Evaluate `(s, ṡ, q)` of every law at modal state `z` (regime `reg`) and time `t`.
     pub(crate) fn eval(&self, reg: usize, z: &[c64], t: f64) -> Pts {
+        self.eval_rot(reg, z, t).0
+    }
+
+    /// [`Self::eval`] and the harmonic phasor `e^{iΩt}` it used (reused by the recorded DOFs
+    /// at an output instant: one `sin_cos` per sample instead of one per DOF).
+    pub(crate) fn eval_rot(&self, reg: usize, z: &[c64], t: f64) -> (Pts, c64) {
         let rm = &self.regimes[reg];
         let nk = rm.nk();
-        let (sn, cs) = (self.omega * t).sin_cos();
-        let rot = c64::new(cs, sn);
+        let rot = rotation(self.omega, t);
         let mut out = [Pt::default(); MAX_LAWS];
         for (l, lm) in rm.laws.iter().enumerate() {
             let (mut s, mut sd, mut q) = (0.0, 0.0, 0.0);
@@ -206,7 +217,7 @@ impl ExactPropagator {
                 q: q + lm.qh,
             };
         }
-        out
+        (out, rot)
     }
 
     /// Sizes of the terms of `s` and `ṡ` of law `l` at modal state `z` (regime `reg`): the

@@ -5,7 +5,7 @@
 use super::bases::{dist, fill_level, Bound, Pts};
 use super::{ExactPropagator, Side, MAXDEPTH, NLEV};
 use crate::error::{Error, Result};
-use crate::solve::modal::phi1;
+use crate::solve::modal::phi1_given_exp;
 use faer::c64;
 
 /// A located crossing.
@@ -199,7 +199,9 @@ fn eval_at(ctx: &Ctx, start: &[c64], a: f64, tau: f64, l: usize, out: &mut [c64]
     let nk = rm.nk();
     for j in 0..nk {
         let z = rm.lambda[j] * tau;
-        out[j] = z.exp() * start[j] + phi1(z) * tau * rm.beta[j];
+        // One exponential per mode (φ₁ from it: the same value as `phi1(z)`).
+        let e = z.exp();
+        out[j] = e * start[j] + phi1_given_exp(z, e) * tau * rm.beta[j];
     }
     let p = ctx.prop.eval(ctx.reg, out, a + tau);
     (p[l].s, p[l].sd)

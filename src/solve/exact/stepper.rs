@@ -1,7 +1,7 @@
 //! [`ExactStepper`]: the state of an exact run and its step to the next output instant or
 //! switch.
 
-use super::bases::{fill_level, Pts, ZERO};
+use super::bases::{fill_level, rotation, Pts, ZERO};
 use super::saltation::Tangent;
 use super::search::{search, Ctx, Root, Scratch};
 use super::sliding::SlidingBase;
@@ -39,6 +39,8 @@ pub struct ExactStepper<'p> {
     forced: Option<(usize, Side)>,
     zeta: Vec<c64>,
     last: Option<Pts>,
+    /// `(t, e^{iΩt})` of the last evaluation at an output instant, for [`Self::dof`].
+    rot: (f64, c64),
     sc: Scratch,
     switches: usize,
     switches_in_step: usize,
@@ -118,6 +120,7 @@ impl<'p> ExactStepper<'p> {
             forced: None,
             zeta: vec![ZERO; nn],
             last: None,
+            rot: (f64::NAN, ZERO),
             sc: Scratch::new(nn),
             switches: 0,
             switches_in_step: 0,
@@ -207,8 +210,12 @@ impl<'p> ExactStepper<'p> {
         let rm = &self.prop.regimes[self.reg];
         let n = self.prop.n;
         let nk = rm.nk();
-        let (sn, cs) = (self.prop.omega * self.t).sin_cos();
-        let rot = c64::new(cs, sn);
+        // The phasor of the last sample's evaluation when at that sample (the same value).
+        let rot = if self.rot.0 == self.t {
+            self.rot.1
+        } else {
+            rotation(self.prop.omega, self.t)
+        };
         let mut u = (rm.xh[dof] * rot).re;
         let mut v = (rm.xh[n + dof] * rot).re;
         // Contiguous rows of the eigenvector matrix (the same products in the same order).
@@ -296,7 +303,7 @@ impl<'p> ExactStepper<'p> {
                 (true, Some(p)) => p,
                 _ => prop.eval(reg, &self.zeta, self.t),
             };
-            let fb = prop.eval(reg, &self.sc.end, t_next);
+            let (fb, rot_b) = prop.eval_rot(reg, &self.sc.end, t_next);
             self.sc.start[0][..nk].copy_from_slice(&self.zeta[..nk]);
             let ctx = Ctx {
                 prop,
@@ -311,6 +318,7 @@ impl<'p> ExactStepper<'p> {
                         tg.age += h;
                     }
                     self.check_state(t_next, &fb)?;
+                    self.rot = (t_next, rot_b);
                     return Ok(self.finish_sample(t_next, Some(fb)));
                 }
                 Some(r) if self.exit_only => {
