@@ -9,9 +9,15 @@ use rotorfault::solve::reduce::{ModelKind, ReduceChoice, ReduceOptions};
 /// Observed Poincaré error ≤ FACTOR × certified error. Measured (certificate, error, ratio):
 /// c1 λ=8 1.2e-7, 6.6e-8, 0.54; λ=6 2.5e-7, 2.6e-7, 1.02; λ=4 6.4e-7, 2.1e-7, 0.33;
 /// c2 λ=8 9.1e-6, 3.2e-6, 0.36; λ=6 9.1e-6, 6.9e-6, 0.76; λ=5 9.1e-6, 8.5e-7, 0.09; the
-/// clearance points as their λ (δ1 = 1 mm is not reached by these P1 orbits). The largest ratio
-/// is 1.02: the certificate is the error's size, not a loose bound; the stated factor is 3.
-/// (λ = 1, 0 and condition 2 at λ ≤ 4 are not periodic after 300 revolutions: not used.)
+/// clearance points as their λ (δ1 = 1 mm is not reached by these P1 orbits); c2 with δ1 at
+/// λ = 3, 2 (P2), 1, 0: 9.1e-6 and 9.7e-7, 1.9e-5, 7.1e-7, 1.3e-6 (ratios 0.11, **2.06**,
+/// 0.08, 0.15). The largest ratio, 2.06, is the P2 point; a likely reason (not measured): a
+/// periodic orbit's error is the per-period model error amplified by `(I − J)⁻¹` of its
+/// Poincaré map, large where a multiplier nears −1 (the period doubling that made the P2).
+/// Elsewhere ≤ 1.02: the certificate is the error's size, not a loose bound. The stated
+/// factor is 3.
+/// (λ ≤ 3 without the clearance and condition 2 at λ ≤ 4 are not periodic after 300
+/// revolutions: not used.)
 const FACTOR: f64 = 3.0;
 
 fn spec(speed: f64, choice: ReduceChoice) -> RunSpec {
@@ -40,6 +46,13 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         ("c1-lambda-clearance", 8.0),
         ("c1-lambda-clearance", 6.0),
         ("c2-lambda-clearance", 8.0),
+        // Low λ: the periodic points of `reproduce` down to λ = 0 (condition 2 with the
+        // clearance stays periodic there, P2 at λ = 2; c1 λ = 3 is P1 only after 1200
+        // revolutions, not yet after 300: not used).
+        ("c2-lambda-clearance", 3.0),
+        ("c2-lambda-clearance", 2.0),
+        ("c2-lambda-clearance", 1.0),
+        ("c2-lambda-clearance", 0.0),
     ];
     let all = studies();
     let mut table = Vec::new();
@@ -73,4 +86,66 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         assert!(*cert > 0.0 && *cert <= 1e-5, "{fmt}");
         assert!(*err <= FACTOR * cert, "{fmt}");
     }
+}
+
+/// Why condition 2 (6450 r/min) is not certified below 1e-6 by `auto` (best 1.3e-6 within 52
+/// coordinates): not the receptances but the **load term**, the boundary response to the
+/// harmonic (unbalance) load at Ω. The basis carries the load's *static* interior response
+/// `K_ii⁻¹ f_i`; at Ω = 675 rad/s the interior's dynamic response to that load is reached only
+/// slowly through the fixed-interface modes. Measured (c2 λ = 4, 30 modes, 38 coordinates):
+/// receptance term 6.8e-7, load term 3.35e-6 (3.1e-6 at 34 modes, 1.3e-6 at 50). Adding the
+/// exact fixed-interface response `Z_ii(Ω)⁻¹ f_i`, `Z = K − Ω²M + iΩD` (real and imaginary
+/// parts, 2 vectors) drops the load term to 9.9e-10 and the certificate to 6.7e-7 at 40
+/// coordinates (6.0e-8 at 48). The basis does not carry these vectors yet (a change of every
+/// reduced run; left for a session with time to re-measure them); this test pins the
+/// diagnosis.
+#[test]
+fn condition_2_certificate_is_the_harmonic_load_term() {
+    use faer::linalg::solvers::Solve;
+    use faer::{c64, Mat};
+    use rotorfault::model::NodeDof;
+    use rotorfault::solve::reduce::Reducer;
+    let all = studies();
+    let study = all.iter().find(|s| s.id == "c2-lambda").unwrap();
+    let (model, speed) = model_for(study, 4.0, &Variant::default()).unwrap();
+    let omega = speed * std::f64::consts::PI / 30.0;
+    let sys = model.system(omega);
+    let mut record = vec![model.dof(26, NodeDof::Y), model.dof(26, NodeDof::Z)];
+    if let Some(p) = model.pedestals.first() {
+        record.push(p.dof);
+    }
+    let red = Reducer::new(&sys, &record, 256).unwrap();
+    let b = red.boundary().to_vec();
+    let n = sys.n();
+    let interior: Vec<usize> = (0..n).filter(|i| b.binary_search(i).is_err()).collect();
+    let ni = interior.len();
+    let z = Mat::<c64>::from_fn(ni, ni, |i, j| {
+        let (p, q) = (interior[i], interior[j]);
+        c64::new(
+            sys.k[(p, q)] - omega * omega * sys.m[(p, q)],
+            omega * sys.d[(p, q)],
+        )
+    });
+    let f = Mat::<c64>::from_fn(ni, 1, |i, _| sys.f_harmonic[interior[i]]);
+    let u = z.partial_piv_lu().solve(&f);
+    let t = red.basis.transformation(30);
+    let r = t.ncols();
+    let mut t2 = Mat::<f64>::zeros(n, r + 2);
+    t2.subcols_mut(0, r).copy_from(&t);
+    for (i, &p) in interior.iter().enumerate() {
+        t2[(p, r)] = u[(i, 0)].re;
+        t2[(p, r + 1)] = u[(i, 0)].im;
+    }
+    let plain = red.certificate_of(&t, false).unwrap();
+    let enriched = red.certificate_of(&t2, false).unwrap();
+    eprintln!("plain {plain:?}\nenriched {enriched:?}");
+    // Without: the load term dominates and exceeds the default tolerance (measured 3.35e-6
+    // against a receptance term of 6.8e-7).
+    assert!(
+        plain.load > 1e-6 && plain.load > 3.0 * plain.receptance,
+        "{plain:?}"
+    );
+    // With: the load term vanishes (9.9e-10) and the certificate is below 1e-6 (6.7e-7).
+    assert!(enriched.load < 3e-9, "{enriched:?}");
+    assert!(enriched.error < 1e-6, "{enriched:?}");
 }

@@ -92,3 +92,56 @@ fn where_verdicts_differ_the_full_model_is_not_robust_either() {
     eprintln!("{verdicts:?}");
     assert!(verdicts.iter().any(|v| v != &verdicts[0]), "{verdicts:?}");
 }
+
+/// The other two points where `reproduce ma2013 --quick` differs between `auto` and `off`
+/// (session 6, release binaries of 398bf3a): condition 1, λ = 1 (auto `chaotic`, off `P1`;
+/// seed P1) and condition 2, γ = 5 (auto `transient`, off `undetermined`; seed P16). They are
+/// **borderline**: the full model's own verdict moves under a relative change of 1e-12 of the
+/// start, a million times smaller than the reduction's certified error (~7e-7), so no model
+/// accurate to 1e-7 can be expected to give the full model's verdict there.
+/// - c1 λ = 1: a stable P1 orbit (shooting: max |μ| = 0.7766, the same on both models)
+///   coexists with a chaotic attractor (λ ≈ 1.1–1.2 /rev on both), and the start lies on the
+///   fractal boundary of their basins. Measured, start × (1 + ε), ε = 0, +1e-12, −1e-12, +1e-10,
+///   −1e-10, +1e-8, −1e-8: full `transient, chaotic, P1, P1, P1, P1, P1`; reduced `chaotic,
+///   chaotic, P1, P1, P1, P1, P1`. (The unperturbed full verdict is `P1` in the CLI binary and
+///   `transient` in this test binary: the two builds differ at round-off, which is enough.)
+/// - c2 γ = 5 (8400 r/min): a weakly chaotic / quasi-periodic motion with λ within 0.01 /rev of
+///   0 (the zero band of the verdict) and 0–1 K ≈ 0.94–0.99. Full: `undetermined, transient,
+///   undetermined, quasi-periodic, undetermined, undetermined, transient`; reduced:
+///   `quasi-periodic, chaotic, chaotic, quasi-periodic, chaotic, undetermined, chaotic`.
+/// The test checks the first three starts of the full model at both points.
+#[test]
+fn the_other_differing_points_are_borderline_for_the_full_model() {
+    let all = studies();
+    let cases = [("c1-lambda", 1.0), ("c2-gamma", 5.0)];
+    let jobs: Vec<(&str, f64, f64)> = cases
+        .iter()
+        .flat_map(|&(id, v)| [0.0, 1e-12, -1e-12].map(move |e| (id, v, e)))
+        .collect();
+    let out: Vec<(&str, f64, f64, String)> = jobs
+        .par_iter()
+        .map(|&(id, value, eps)| {
+            let study = all.iter().find(|s| s.id == id).unwrap();
+            let (model, speed) = model_for(study, value, &Variant::default()).unwrap();
+            let mut spec = quick(speed, ReduceChoice::Off);
+            if eps != 0.0 {
+                let sys = model.system(speed * std::f64::consts::PI / 30.0);
+                let x0 =
+                    rotorfault::solve::initial_state(&sys, &Initial::LinearSteadyState).unwrap();
+                let n = sys.n();
+                let u: Vec<f64> = x0[..n].iter().map(|x| x * (1.0 + eps)).collect();
+                spec.initial = Initial::Given {
+                    u,
+                    v: x0[n..].to_vec(),
+                };
+            }
+            let r = run_point(&model, &spec).unwrap();
+            (id, value, eps, r.classification.verdict.to_string())
+        })
+        .collect();
+    eprintln!("{out:#?}");
+    for &(id, _) in &cases {
+        let v: Vec<&String> = out.iter().filter(|r| r.0 == id).map(|r| &r.3).collect();
+        assert!(v.iter().any(|x| x != &v[0]), "{id}: {v:?}");
+    }
+}

@@ -168,8 +168,10 @@ impl Spectrum {
 }
 
 /// Forward plans kept for reuse within one process, by length (most recent last).
-static PLANS: std::sync::Mutex<Vec<(usize, Arc<dyn RealToComplex<f64>>)>> =
-    std::sync::Mutex::new(Vec::new());
+static PLANS: std::sync::Mutex<Vec<(usize, Plan)>> = std::sync::Mutex::new(Vec::new());
+
+/// A forward real FFT plan.
+type Plan = Arc<dyn RealToComplex<f64>>;
 
 /// At most this many plans are kept.
 const PLAN_CACHE: usize = 8;
@@ -178,7 +180,7 @@ const PLAN_CACHE: usize = 8;
 /// transform (its twiddle factors) cost about a quarter of the analyses of a 1000-revolution
 /// `simulate`, which plans the same length four times. A plan is a pure function of `n`, so a
 /// cached one gives bitwise the same spectra.
-fn forward_plan(n: usize) -> Arc<dyn RealToComplex<f64>> {
+fn forward_plan(n: usize) -> Plan {
     if let Ok(cache) = PLANS.lock() {
         if let Some((_, p)) = cache.iter().find(|(len, _)| *len == n) {
             return Arc::clone(p);
