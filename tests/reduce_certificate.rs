@@ -96,9 +96,10 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
 /// receptance term 6.8e-7, load term 3.35e-6 (3.1e-6 at 34 modes, 1.3e-6 at 50). Adding the
 /// exact fixed-interface response `Z_ii(Ω)⁻¹ f_i`, `Z = K − Ω²M + iΩD` (real and imaginary
 /// parts, 2 vectors) drops the load term to 9.9e-10 and the certificate to 6.7e-7 at 40
-/// coordinates (6.0e-8 at 48). The basis does not carry these vectors yet (a change of every
-/// reduced run; left for a session with time to re-measure them); this test pins the
-/// diagnosis.
+/// coordinates (6.0e-8 at 48). Tried in `auto` (added only when no plain basis is certified):
+/// condition 2 at λ = 8 then ran on 40 coordinates, observed Poincaré error 1.7e-11; but c2
+/// with δ1 at λ = 2 read P1 (reduced) against P2 (full), both confirmed stable by shooting,
+/// not yet explained, so the vectors are not in the basis. This test pins the diagnosis.
 #[test]
 fn condition_2_certificate_is_the_harmonic_load_term() {
     use faer::linalg::solvers::Solve;

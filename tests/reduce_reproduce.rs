@@ -109,6 +109,7 @@ fn where_verdicts_differ_the_full_model_is_not_robust_either() {
 ///   0 (the zero band of the verdict) and 0–1 K ≈ 0.94–0.99. Full: `undetermined, transient,
 ///   undetermined, quasi-periodic, undetermined, undetermined, transient`; reduced:
 ///   `quasi-periodic, chaotic, chaotic, quasi-periodic, chaotic, undetermined, chaotic`.
+///
 /// The test checks the first three starts of the full model at both points.
 #[test]
 fn the_other_differing_points_are_borderline_for_the_full_model() {
