@@ -89,7 +89,7 @@ fn sticks_and_leaves_at_the_closed_form_instant() {
 
 /// From below at rest under a constant load inside the jump interval, the mass impacts the
 /// stop, the impacts accumulate and the motion ends sliding on it (it sticks, at rest, for
-/// good); the run does not fail, and its Lyapunov exponent is undefined with the reason.
+/// good); the run does not fail, and its Lyapunov exponent is the sliding motion's.
 #[test]
 fn chattering_ends_in_sliding() {
     // A well-damped stop (c₂ = 30): impacts lose energy fast enough to accumulate in 8 s.
@@ -116,14 +116,18 @@ fn chattering_ends_in_sliding() {
     };
     let (tr, l) = simulate_exact_with_lyapunov(&prop, &sys, &init, &opts, &lopts).unwrap();
     println!(
-        "switches {}, slid {} s of {} s, Lyapunov: {:?}",
-        tr.switches, tr.sliding_s, tr.final_time, l.undefined
+        "switches {}, slid {} s of {} s, Lyapunov: {} 1/s ({:?})",
+        tr.switches, tr.sliding_s, tr.final_time, l.per_s, l.undefined
     );
     assert!(tr.switches > 4, "it impacts before it sticks");
     assert!(tr.sliding_s > 0.5 * tr.final_time);
     let last = tr.disp[0].last().unwrap();
     assert_eq!(*last, 1.0);
     assert_eq!(tr.vel[0].last().copied(), Some(0.0));
-    assert!(l.per_s.is_nan());
-    assert!(l.undefined.as_deref().unwrap().contains("slides"));
+    // Session 6: the tangent is carried through sliding; the motion is held for good, so the
+    // exponent is the constrained system's, DOF 1 alone: −c/2m = −0.05 1/s, here estimated
+    // over 10 s only (the norm of an oscillator's perturbation oscillates: an O(1/T) error;
+    // `sliding_tangent` checks it to 6e-4 over 2000 s). Measured −0.05522.
+    assert!(l.undefined.is_none(), "{:?}", l.undefined);
+    assert!((l.per_s + 0.05).abs() < 0.016, "{}", l.per_s);
 }

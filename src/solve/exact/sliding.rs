@@ -207,6 +207,33 @@ impl SlidingBase {
         }
     }
 
+    /// The entry projection of perturbations: the rows of the reduced state of each column of
+    /// `y` (2n × p), i.e. `δu_p` and `δv_p` removed.
+    pub fn reduce_cols(&self, y: &Mat<f64>) -> Mat<f64> {
+        let n = y.nrows() / 2;
+        let full = |i: usize| {
+            let (half, j) = if i < n - 1 { (0, i) } else { (n, i - (n - 1)) };
+            half + if j < self.p { j } else { j + 1 }
+        };
+        Mat::from_fn(2 * (n - 1), y.ncols(), |i, c| y[(full(i), c)])
+    }
+
+    /// Reduced perturbations `yr` (2n_r × p) as full ones into `y` (2n × p): `δu_p = δv_p = 0`.
+    pub fn lift_cols(&self, yr: &Mat<f64>, y: &mut Mat<f64>) {
+        let nr = yr.nrows() / 2;
+        let n = nr + 1;
+        for c in 0..yr.ncols() {
+            for i in 0..n {
+                let (u, v) = match self.reduced_dof(i) {
+                    None => (0.0, 0.0),
+                    Some(j) => (yr[(j, c)], yr[(nr + j, c)]),
+                };
+                y[(i, c)] = u;
+                y[(n + i, c)] = v;
+            }
+        }
+    }
+
     /// The full state of the reduced state `xr` (`u_p = τ/c`, `v_p = 0`).
     pub fn lift(&self, xr: &[f64], out: &mut [f64]) {
         let nr = xr.len() / 2;

@@ -24,6 +24,8 @@ struct Slide<'p> {
     /// Regimes of the other laws (a combination index with this law's regime at `th`).
     reg: usize,
     since: f64,
+    /// The carried perturbations lifted to the full state (2n × p), for [`ExactStepper::tangent`].
+    y: Mat<f64>,
 }
 
 /// The state of an exact run: position in time, regime, modal coordinates, scratch.
@@ -178,8 +180,8 @@ impl<'p> ExactStepper<'p> {
     pub fn is_sliding(&self) -> bool {
         self.slide.is_some()
     }
-    /// Why the tangent dynamics stopped being carried (a force-jump grazing or a sliding
-    /// motion), if they did.
+    /// Why the tangent dynamics stopped being carried (a grazing of a force jump that the
+    /// motion crosses), if they did. A sliding motion carries them ([`super::sliding`]).
     pub fn tangent_lost(&self) -> Option<&str> {
         self.tangent_lost.as_deref()
     }
@@ -221,13 +223,13 @@ impl<'p> ExactStepper<'p> {
         (u, v)
     }
 
-    /// Start carrying `p` perturbation vectors, the columns of `y0` (2n × p), from now. Not
-    /// while sliding (the tangent is then lost, see [`Self::tangent_lost`]).
+    /// Start carrying `p` perturbation vectors, the columns of `y0` (2n × p), from now. While
+    /// sliding they are first mapped by the entry projection (their `δu_p`, `δv_p` removed, see
+    /// [`super::sliding`]).
     pub fn set_tangent(&mut self, y0: &Mat<f64>) {
-        if self.slide.is_some() {
-            if self.tangent_lost.is_none() {
-                self.tangent_lost = Some("the motion slides on a switching surface".into());
-            }
+        if let Some(sl) = self.slide.as_mut() {
+            sl.sub.set_tangent(&sl.base.reduce_cols(y0));
+            sl.y = Mat::zeros(y0.nrows(), y0.ncols());
             return;
         }
         self.tangent = Some(Tangent::new(self.prop, self.reg, y0));
@@ -236,6 +238,11 @@ impl<'p> ExactStepper<'p> {
     /// The perturbation vectors at the current time (2n × p), or `None` if none are carried
     /// (never set, or lost: [`Self::tangent_lost`]).
     pub fn tangent(&mut self) -> Option<&Mat<f64>> {
+        if let Some(sl) = self.slide.as_mut() {
+            let yr = sl.sub.tangent()?;
+            sl.base.lift_cols(yr, &mut sl.y);
+            return Some(&sl.y);
+        }
         let tg = self.tangent.as_mut()?;
         tg.materialise(self.prop, self.reg);
         Some(&tg.y)
@@ -243,6 +250,10 @@ impl<'p> ExactStepper<'p> {
 
     /// Scale every carried perturbation vector by `f` (renormalisation).
     pub fn scale_tangent(&mut self, f: f64) {
+        if let Some(sl) = self.slide.as_mut() {
+            sl.sub.scale_tangent(f);
+            return;
+        }
         if let Some(tg) = self.tangent.as_mut() {
             for j in 0..tg.z.ncols() {
                 for i in 0..tg.z.nrows() {
@@ -510,12 +521,13 @@ impl<'p> ExactStepper<'p> {
         let law = &prop.laws[l];
         let rcur = prop.regimes[self.reg].regime[l];
         let reg = self.reg - rcur * law.stride + th * law.stride;
-        self.lose_tangent(format!(
-            "the motion slides on the force jump of {} at {:.6e} (from t = {t:.9} s); \
-             the exponent through sliding is not computed",
-            law.name(),
-            law.thresholds()[th]
-        ));
+        // Tangent: the entry projection (δu_p, δv_p removed), then the reduced propagator's.
+        let mut y = Mat::zeros(0, 0);
+        if let Some(mut tg) = self.tangent.take() {
+            tg.materialise(prop, self.reg);
+            sub.set_tangent(&base.reduce_cols(&tg.y));
+            y = Mat::zeros(tg.y.nrows(), tg.y.ncols());
+        }
         self.slide = Some(Box::new(Slide {
             base,
             sub,
@@ -523,6 +535,7 @@ impl<'p> ExactStepper<'p> {
             th,
             reg,
             since: t,
+            y,
         }));
         self.t = t;
         self.switches += 1;
@@ -558,6 +571,15 @@ impl<'p> ExactStepper<'p> {
                 );
                 let mut x = vec![0.0; 2 * self.prop.n];
                 sl.base.lift(&xr, &mut x);
+                // Tangent at the exit instant, lifted with δu_p = δv_p = 0: the saltation of a
+                // sliding exit is the identity (the field is continuous there, F_* = F_a or F_b).
+                sl.sub.age_tangent(root.t);
+                let nn = 2 * self.prop.n;
+                let y_exit = sl.sub.tangent().map(|yr| {
+                    let mut y = Mat::zeros(nn, yr.ncols());
+                    sl.base.lift_cols(yr, &mut y);
+                    y
+                });
                 let (l, th, reg_below, since) = (sl.law, sl.th, sl.reg, sl.since);
                 let touches = sl.sub.sc.touches;
                 self.slide = None;
@@ -574,6 +596,9 @@ impl<'p> ExactStepper<'p> {
                 self.t = t;
                 self.at_sample = false;
                 self.place(&x);
+                if let Some(y) = y_exit {
+                    self.tangent = Some(Tangent::new(self.prop, self.reg, &y));
+                }
                 self.forced = Some((l, side));
                 self.switches += 1;
                 self.switches_in_step += 1;
