@@ -135,8 +135,8 @@ pub struct RunResult {
     pub switches: usize,
     /// Time spent sliding on a switching surface over the whole run (s; exact method).
     pub sliding_s: f64,
-    /// Why the Lyapunov exponent requested is undefined (a grazing on a force jump or a
-    /// sliding motion dropped the tangent dynamics); `lyapunov` is `None` then.
+    /// Why the Lyapunov exponent requested is undefined (a grazing that crosses a force jump
+    /// dropped the tangent dynamics; sliding carries them); `lyapunov` is `None` then.
     pub lyapunov_undefined: Option<String>,
     /// The contact elements of the model (rub), one report each, in fault order.
     pub contacts: Vec<ContactReport>,

@@ -24,6 +24,21 @@
 //! state and harmonic in time — as the event functional: sliding lasts while
 //! `F_a < F_* < F_b`; when `F_*` leaves through `F_a` the motion enters the regime below
 //! (`s̈_a < 0`), through `F_b` the regime above.
+//!
+//! # Tangent dynamics
+//! A perturbation `δx` is carried through a sliding episode by three maps (derivation and
+//! sources in `docs/theory.md`, "Tangent dynamics through sliding"):
+//!
+//! ```text
+//! entry:   δx_r = R δx                 (δu_p, δv_p removed: the limit of chattering, in which
+//!                                        the kept DOFs are continuous and see the sliding field)
+//! sliding: δx_r(t) = e^{A_s (t − t_e)} δx_r(t_e)   (the reduced modal propagator, exactly)
+//! exit:    δx⁺ = L₀ δx_r               (identity saltation: F_* = F_R at the exit, so the free
+//!                                        field of the regime entered equals the sliding field)
+//! ```
+//!
+//! with `L₀` the lift with `δu_p = δv_p = 0` ([`SlidingBase::reduce_cols`],
+//! [`SlidingBase::lift_cols`]; di Bernardo et al. 2008, ch. 7, for the saltation at exit).
 
 use super::bases::{LawInfo, ZERO};
 use super::{level_tables, ExactPropagator, StepOptions};
