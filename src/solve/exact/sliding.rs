@@ -24,6 +24,21 @@
 //! state and harmonic in time — as the event functional: sliding lasts while
 //! `F_a < F_* < F_b`; when `F_*` leaves through `F_a` the motion enters the regime below
 //! (`s̈_a < 0`), through `F_b` the regime above.
+//!
+//! # Tangent dynamics
+//! A perturbation `δx` is carried through a sliding episode by three maps (derivation and
+//! sources in `docs/theory.md`, "Tangent dynamics through sliding"):
+//!
+//! ```text
+//! entry:   δx_r = R δx                 (δu_p, δv_p removed: the limit of chattering, in which
+//!                                        the kept DOFs are continuous and see the sliding field)
+//! sliding: δx_r(t) = e^{A_s (t − t_e)} δx_r(t_e)   (the reduced modal propagator, exactly)
+//! exit:    δx⁺ = L₀ δx_r               (identity saltation: F_* = F_R at the exit, so the free
+//!                                        field of the regime entered equals the sliding field)
+//! ```
+//!
+//! with `L₀` the lift with `δu_p = δv_p = 0` ([`SlidingBase::reduce_cols`],
+//! [`SlidingBase::lift_cols`]; di Bernardo et al. 2008, ch. 7, for the saltation at exit).
 
 use super::bases::{LawInfo, ZERO};
 use super::{level_tables, ExactPropagator, StepOptions};
@@ -203,6 +218,33 @@ impl SlidingBase {
             if i != self.p && i != n + self.p {
                 out[k] = xi;
                 k += 1;
+            }
+        }
+    }
+
+    /// The entry projection of perturbations: the rows of the reduced state of each column of
+    /// `y` (2n × p), i.e. `δu_p` and `δv_p` removed.
+    pub fn reduce_cols(&self, y: &Mat<f64>) -> Mat<f64> {
+        let n = y.nrows() / 2;
+        let full = |i: usize| {
+            let (half, j) = if i < n - 1 { (0, i) } else { (n, i - (n - 1)) };
+            half + if j < self.p { j } else { j + 1 }
+        };
+        Mat::from_fn(2 * (n - 1), y.ncols(), |i, c| y[(full(i), c)])
+    }
+
+    /// Reduced perturbations `yr` (2n_r × p) as full ones into `y` (2n × p): `δu_p = δv_p = 0`.
+    pub fn lift_cols(&self, yr: &Mat<f64>, y: &mut Mat<f64>) {
+        let nr = yr.nrows() / 2;
+        let n = nr + 1;
+        for c in 0..yr.ncols() {
+            for i in 0..n {
+                let (u, v) = match self.reduced_dof(i) {
+                    None => (0.0, 0.0),
+                    Some(j) => (yr[(j, c)], yr[(nr + j, c)]),
+                };
+                y[(i, c)] = u;
+                y[(n + i, c)] = v;
             }
         }
     }
