@@ -165,7 +165,13 @@ pub struct ContactReport {
     /// Largest normal force over the recorded samples (N).
     pub max_force_n: f64,
     /// The clearance circle when the element acts on the recorded node (for its orbit figure).
+    /// A flexible stator's circle is centred at the ring's mean position over the recorded
+    /// samples (`centre` = rest position + mean ring displacement; `moves_with` kept).
     pub circle: Option<crate::fault::ClearanceCircle>,
+    /// A flexible stator ring's mean displacement `(y, z)` from its rest position over the
+    /// recorded samples, and the largest distance of the ring from that mean (m).
+    pub ring_mean: Option<[f64; 2]>,
+    pub ring_excursion_m: Option<f64>,
 }
 
 /// The indices in `model.faults` of the contact elements.
@@ -221,6 +227,25 @@ fn contact_reports(
                     el.contact_force(&x).unwrap_or(0.0)
                 })
                 .collect();
+            let circle = el.clearance_circle().filter(|c| c.dofs == node_dofs);
+            // A moving ring: its mean position and excursion over the recorded samples.
+            let ring = el.clearance_circle().and_then(|c| c.moves_with).map(|[a, b]| {
+                let k = tr.t.len().max(1) as f64;
+                let (ys, zs) = (&tr.disp[col + a], &tr.disp[col + b]);
+                let mean = [ys.iter().sum::<f64>() / k, zs.iter().sum::<f64>() / k];
+                let exc = ys
+                    .iter()
+                    .zip(zs)
+                    .map(|(y, z)| (y - mean[0]).hypot(z - mean[1]))
+                    .fold(0.0, f64::max);
+                (mean, exc)
+            });
+            let circle = circle.map(|mut c| {
+                if let Some((mean, _)) = ring {
+                    c.centre = [c.centre[0] + mean[0], c.centre[1] + mean[1]];
+                }
+                c
+            });
             col += m;
             let n = force_n.len().max(1) as f64;
             ContactReport {
@@ -228,7 +253,9 @@ fn contact_reports(
                 fraction: force_n.iter().filter(|&&f| f > 0.0).count() as f64 / n,
                 max_force_n: force_n.iter().copied().fold(0.0, f64::max),
                 force_n,
-                circle: el.clearance_circle().filter(|c| c.dofs == node_dofs),
+                circle,
+                ring_mean: ring.map(|r| r.0),
+                ring_excursion_m: ring.map(|r| r.1),
             }
         })
         .collect()

@@ -30,3 +30,52 @@ fn losses_grow_with_depth() {
         last = (x, e);
     }
 }
+
+/// Papadopoulos & Dimarogonas's dimensionless bending compliances of the cracked section
+/// (*J. Sound Vib.* 117 (1987) 81–93), as tabulated in the ROSS rotordynamics package
+/// (petrobras/ross, `ross/faults/data/PAPADOPOULOS.csv`, columns `c55`, `c44` against
+/// α = a/R, scaled there by `(1 − ν²)/(E R³)` as here): (a/D, c̄₅₅, c̄₄₄).
+const PAPADOPOULOS: [(f64, f64, f64); 10] = [
+    (0.05, 0.0277722, 0.000425851),
+    (0.10, 0.144614, 0.00474954),
+    (0.15, 0.372215, 0.019617),
+    (0.20, 0.72488, 0.0545213),
+    (0.25, 1.22153, 0.12323),
+    (0.30, 1.8922, 0.247011),
+    (0.35, 2.78458, 0.461042),
+    (0.40, 3.97355, 0.827564),
+    (0.45, 5.57764, 1.46565),
+    (0.50, 7.79039, 2.63318),
+];
+
+/// The crack-opening compliance `c̄_ξ` (bending in the ξ–x plane, `M_η`) against the published
+/// `c̄₅₅` from a/D = 0.05 to 0.5. Measured worst 0.36 % (at a/D = 0.05, where the table's
+/// four-digit values and our quadrature both lose relative accuracy); 1.2 %.
+///
+/// The edge-wise compliance `c̄_η` (`M_ξ`) is exactly twice the tabulated `c̄₄₄` at every depth
+/// (measured ratio 1.998–2.003). The strip method with the same 32/π prefactor for both gives,
+/// for a shallow crack, `c̄_η/c̄_ξ → 4d/7` (the strips' weight `u²` averaged over the crack's
+/// area; `v_m = 2d − u²/2`, `F_t(0) = F_b(0)`); ours follows that limit and the table's is half
+/// of it, so the factor is in the table's normalisation of c₄₄, not in the quadrature. Which
+/// is the paper's own we could not check (the paper is not at hand); the test pins the ratio
+/// so that a change on either side is seen.
+#[test]
+fn compliances_against_papadopoulos_and_dimarogonas() {
+    let mut worst = 0.0f64;
+    for (d, c55, c44) in PAPADOPOULOS {
+        let (cx, ce) = dimensionless_compliance(d);
+        let rel = (cx / c55 - 1.0).abs();
+        let ratio = ce / c44;
+        eprintln!("a/D {d}: c_xi {cx:.6} vs c55 {c55} ({rel:.2e}); c_eta {ce:.6} = {ratio:.4} c44");
+        worst = worst.max(rel);
+        assert!(rel < 1.2e-2, "a/D {d}: {cx} vs {c55}");
+        assert!((ratio - 2.0).abs() < 0.01, "a/D {d}: c_eta/c44 = {ratio}");
+    }
+    eprintln!("worst c_xi difference {worst:.2e}");
+    // The shallow limit of the ratio, 4d/7 (leading order; measured 1.03 at d = 1e-3).
+    let d = 1e-3;
+    let (cx, ce) = dimensionless_compliance(d);
+    let r = (ce / cx) / (4.0 * d / 7.0);
+    eprintln!("c_eta/c_xi at d = 1e-3: {r:.4} × 4d/7");
+    assert!((r - 1.0).abs() < 0.05, "{r}");
+}

@@ -66,6 +66,8 @@ struct Jeffcott {
     c0: f64,
     c_el: f64,
     dk: (f64, f64),
+    /// Gasch hinge on the angle (open while `cos ψ < 0`) instead of the Mayes cosine.
+    gasch: bool,
 }
 
 fn jeffcott(case: &Case, depth: f64) -> Jeffcott {
@@ -86,6 +88,7 @@ fn jeffcott(case: &Case, depth: f64) -> Jeffcott {
         c0: span.powi(3) / (48.0 * ei) + 1.0 / (2.0 * kb),
         c_el: (x2.powi(3) - x1.powi(3)) / (12.0 * ei),
         dk: loss_ratios(depth, row.od, row.length, mat.nu),
+        gasch: false,
     }
 }
 
@@ -96,7 +99,15 @@ impl Jeffcott {
 
     /// `ẍ` of the disc at rotor angle `psi`.
     fn accel(&self, psi: f64, x: [f64; 4]) -> [f64; 2] {
-        let h = 0.5 * (1.0 - psi.cos());
+        let h = if self.gasch {
+            if psi.cos() < 0.0 {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            0.5 * (1.0 - psi.cos())
+        };
         let (kx, ke) = (self.stiffness(self.dk.0 * h), self.stiffness(self.dk.1 * h));
         let (s, c) = psi.sin_cos();
         let xi = c * x[0] + s * x[1];
@@ -326,4 +337,64 @@ fn a_run_up_shows_2x_and_3x_at_half_and_a_third_of_the_critical() {
             top.amplitude
         );
     }
+}
+
+/// FE amplitudes (y, z) of order `o` at the disc at `speed_rpm`.
+fn fe_order(case: &Case, speed_rpm: f64, o: f64) -> (f64, f64) {
+    let model = Model::from_case(case).unwrap();
+    let r = run_point(&model, &run_spec(speed_rpm)).unwrap();
+    (order_amplitude(&r.y, 64, o), order_amplitude(&r.z, 64, o))
+}
+
+/// Jeffcott RK4 amplitudes (y, z) of order `o` at `omega` (4096 steps per revolution: the
+/// hinge's switches at ψ = ±π/2 fall on step boundaries).
+fn jeffcott_order(j: &Jeffcott, omega: f64, o: f64) -> (f64, f64) {
+    let xs = j.integrate(omega, 60, 40, 4096);
+    let ys: Vec<f64> = xs.iter().map(|x| x[0]).collect();
+    let zs: Vec<f64> = xs.iter().map(|x| x[1]).collect();
+    (order_amplitude(&ys, 4096, o), order_amplitude(&zs, 4096, o))
+}
+
+/// The 3X at Ω = ω1/3 of a Gasch hinge breathing under the weight is elliptic, far larger
+/// across the weight (z) than along it (y), on an isotropic rotor; the Mayes cosine's is
+/// circular. The same in the independent Jeffcott ODE, so it is the hinge's physics, not the
+/// FE crack element's: with `D(ψ) = Σ I + Δ [[cos 2ψ, sin 2ψ], [sin 2ψ, −cos 2ψ]]`
+/// (`Σ, Δ = (dk_ξ ± dk_η)/2`) acting on the sag `(−s, 0)`, the vertical force is
+/// `−s h (Σ + Δ cos 2ψ)` and the horizontal `−s h Δ sin 2ψ`. The hinge `h = 1/2 − (2/π)(cos ψ −
+/// cos 3ψ/3 + cos 5ψ/5 − …)` has a 3X of its own, which acts on Σ in y only and nearly cancels
+/// the 3X that the anisotropy Δ mixes out of h's 1X and 5X; in z only the latter is left. The
+/// cosine has no 3X, so its 3X is `Δ/4` in both directions: circular. With equal losses
+/// (Δ = 0) the hinge's 3X is purely vertical.
+///
+/// Measured (2026-12-15, a/D = 0.3): FE against the ODE 0.060 % in y, 0.083 % in z (tolerance
+/// 0.3 %, as the 2X's); z/y = 10.83 for the hinge in both, 1.0006 for the cosine (band 5 %);
+/// equal losses z/y = 7e-18 (bound 1e-2).
+#[test]
+fn the_hinges_3x_is_elliptic_across_the_weight_in_the_fe_model_and_the_ode() {
+    let case = with_fault(&["fault[0].law=gasch"]);
+    let n3 = 2.0 * half_critical(&case) / 3.0;
+    let omega = n3 * PI / 30.0;
+    let (fy, fz) = fe_order(&case, n3, 3.0);
+    let mut j = jeffcott(&case, 0.3);
+    j.gasch = true;
+    let (jy, jz) = jeffcott_order(&j, omega, 3.0);
+    let (ey, ez) = ((fy / jy - 1.0).abs(), (fz / jz - 1.0).abs());
+    eprintln!(
+        "hinge 3X at {n3:.1} r/min: FE y {fy:e} z {fz:e} (z/y {:.3}), ODE y {jy:e} z {jz:e} \
+         (z/y {:.3}); rel {ey:e} {ez:e}",
+        fz / fy,
+        jz / jy
+    );
+    assert!(ey < TOL_2X && ez < TOL_2X, "{ey:e} {ez:e}");
+    assert!(fz / fy > 2.0, "the hinge's 3X is wider across the weight: {}", fz / fy);
+    // The cosine: circular.
+    let (my, mz) = fe_order(&with_fault(&["fault[0].law=mayes"]), n3, 3.0);
+    eprintln!("cosine 3X: FE y {my:e} z {mz:e} (z/y {:.4})", mz / my);
+    assert!((mz / my - 1.0).abs() < 0.05, "{}", mz / my);
+    // Equal losses: the hinge's 3X is vertical.
+    let mean = 0.5 * (j.dk.0 + j.dk.1);
+    j.dk = (mean, mean);
+    let (iy, iz) = jeffcott_order(&j, omega, 3.0);
+    eprintln!("equal losses: ODE 3X y {iy:e} z {iz:e}");
+    assert!(iz < 1e-2 * iy, "{iz:e} vs {iy:e}");
 }

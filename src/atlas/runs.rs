@@ -32,7 +32,7 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// The atlas: 48 recorded revolutions after 48 (oil whirl: 144) at 128 samples, run-ups of
+    /// The atlas: 48 recorded revolutions after 48 (oil whirl: 96 after 144) at 128 samples, run-ups of
     /// 150 revolutions at 32 samples.
     pub fn full() -> Self {
         Budget {
@@ -104,7 +104,7 @@ pub struct Atlas {
 
 fn steady_spec(v: &Variant, b: &Budget) -> RunSpec {
     let mut s = RunSpec::new(v.speed_rpm);
-    s.revs = b.revs;
+    s.revs = b.revs * v.revs_factor;
     s.transient = b.transient * v.transient_factor;
     s.samples_per_rev = b.samples_per_rev;
     s.node = v.node;

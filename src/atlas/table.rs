@@ -5,7 +5,8 @@
 //! Diagnostics*, 2002; Goldman & Muszynska 1999 for the full spectrum; ISO 13373-3 annex
 //! tables): unbalance → 1X; misalignment → 2X; looseness → nX harmonics and 1/2X; rub →
 //! fractional orders and backward whirl; crack → 2X resonance at 1/2 of the first critical
-//! speed; oil whirl → a forward 0.42–0.49X line; bearing clearance → harmonics, truncated
+//! speed; oil whirl → a forward 0.42–0.49X line, oil whip → the line locked to the first critical
+//! speed; bearing clearance → harmonics, truncated
 //! orbit. Each is turned into one computed number with a stated threshold ([`check`]); the
 //! numbers come from the steady run's signatures ([`crate::analysis::signatures`]) and the
 //! run-up's order tracking ([`crate::analysis::order_tracking`]), never typed in.
@@ -223,7 +224,9 @@ pub fn expectation(f: FaultKind) -> &'static str {
         FaultKind::Rub => "rub → fractional orders (1/2X, 1/3X) and backward whirl",
         FaultKind::Crack => "crack → 2X resonance at 1/2 of the first critical speed",
         FaultKind::Misalignment => "misalignment → 2X (often above 1/2 of 1X)",
-        FaultKind::OilWhirl => "oil whirl → forward 0.42–0.49X, above 1X",
+        FaultKind::OilWhirl => {
+            "oil whirl → forward 0.42–0.49X, above 1X; oil whip → locked to the first critical"
+        }
         FaultKind::Clearance => "clearance → 1X with harmonics (2X, 3X), truncated orbit",
     }
 }
@@ -240,7 +243,10 @@ pub fn criterion(f: FaultKind) -> &'static str {
             "run-up: 2X peak within ±20 % of N₁/2 at least 1.5 × the 2X on its flanks"
         }
         FaultKind::Misalignment => "2X/1X ≥ 0.5 (semi-major axes)",
-        FaultKind::OilWhirl => "largest sub-synchronous line at 0.42–0.49X, forward, ≥ 1X",
+        FaultKind::OilWhirl => {
+            "largest sub-synchronous line forward, ≥ 1X, at 0.42–0.49X or (below 0.49X) locked \
+             between the first mode's frequency at the onset and 1.05 N₁"
+        }
         FaultKind::Clearance => "super-harmonic ratio ≥ 0.1, or 1/2X ≥ 5 % of 1X",
     }
 }
@@ -253,8 +259,15 @@ fn f3(x: f64) -> String {
     }
 }
 
+/// Where a run was made: its speed and, for a fault whose line locks to a mode, the band.
+#[derive(Debug, Clone, Copy)]
+pub struct At {
+    pub speed_rpm: f64,
+    pub lock_rpm: Option<(f64, f64)>,
+}
+
 /// The handbook check of one run (module documentation).
-pub fn check(f: FaultKind, m: &Measures, ru: Option<&RunupMeasures>) -> Check {
+pub fn check(f: FaultKind, m: &Measures, ru: Option<&RunupMeasures>, at: At) -> Check {
     let sub = m.subharmonic_ratio.unwrap_or(f64::INFINITY);
     let sup = m.superharmonic_ratio.unwrap_or(f64::INFINITY);
     let r = |a: f64| {
@@ -333,23 +346,45 @@ pub fn check(f: FaultKind, m: &Measures, ru: Option<&RunupMeasures>) -> Check {
             }
         }
         FaultKind::OilWhirl => match &m.largest_subsynchronous {
-            Some(l) => Check {
-                met: (0.42..=0.49).contains(&l.order)
-                    && l.backward_share < 0.5
-                    && l.ratio_to_1x >= 1.0,
-                value: l.ratio_to_1x,
-                text: format!(
-                    "largest sub-synchronous line {:.3}X, {}/1X = {}, {}",
-                    l.order,
-                    "semi-major",
-                    f3(l.ratio_to_1x),
-                    if l.backward_share < 0.5 {
-                        "forward"
-                    } else {
-                        "backward"
-                    }
-                ),
-            },
+            Some(l) => {
+                let forward = l.backward_share < 0.5;
+                let whirl = (0.42..=0.49).contains(&l.order);
+                let line_rpm = l.order * at.speed_rpm;
+                let locked = l.order < 0.49
+                    && at
+                        .lock_rpm
+                        .is_some_and(|(lo, hi)| (lo..=hi).contains(&line_rpm));
+                let kind = if whirl && locked {
+                    "in the whirl band, locked to the first mode (whip)"
+                } else if whirl {
+                    "in the whirl band"
+                } else if locked {
+                    "locked to the first mode (whip)"
+                } else if (l.order - 0.5).abs() < 0.01 {
+                    "half-speed whirl (the π-film's 0.5X, above the band)"
+                } else {
+                    "neither in the band nor locked"
+                };
+                Check {
+                    met: (whirl || locked) && forward && l.ratio_to_1x >= 1.0,
+                    value: l.ratio_to_1x,
+                    text: format!(
+                        "largest sub-synchronous line {:.3}X = {:.2} Hz{}, semi-major/1X = {}, \
+                         {}: {kind}",
+                        l.order,
+                        line_rpm / 60.0,
+                        at.lock_rpm
+                            .map(|(lo, hi)| format!(
+                                " (lock band {:.2}–{:.2} Hz)",
+                                lo / 60.0,
+                                hi / 60.0
+                            ))
+                            .unwrap_or_default(),
+                        f3(l.ratio_to_1x),
+                        if forward { "forward" } else { "backward" }
+                    ),
+                }
+            }
             None => Check {
                 met: false,
                 value: 0.0,
@@ -424,7 +459,13 @@ pub fn severity_result(o: &Outcome, n1: f64) -> SeverityResult {
             None
         }
     };
-    let check = measures.as_ref().map(|m| check(v.fault, m, runup.as_ref()));
+    let at = At {
+        speed_rpm: v.speed_rpm,
+        lock_rpm: v.lock_rpm,
+    };
+    let check = measures
+        .as_ref()
+        .map(|m| check(v.fault, m, runup.as_ref(), at));
     let (model, method) = match &o.steady {
         Ok(r) => (Some(r.model.clone()), Some(r.method)),
         Err(_) => (None, None),

@@ -21,7 +21,7 @@ use crate::fault::crack::CrackSpec;
 use crate::fault::misalignment::{MisalignmentKind, MisalignmentSpec};
 use crate::fault::rub::RubSpec;
 use crate::fault::FaultSpec;
-use crate::model::bearing::{BearingModel, Coefficients, ShortGeometry};
+use crate::model::bearing::{BearingModel, Coefficients};
 use crate::model::case::{GravitySpec, LoosenessForm, SupportLawKind, SupportSpec, UnbalanceSpec};
 use crate::model::validate::check_case;
 use crate::model::{Case, Model};
@@ -102,6 +102,13 @@ pub struct Variant {
     /// Steady transient revolutions relative to the budget's (sub-synchronous whirl settles
     /// slowly).
     pub transient_factor: usize,
+    /// Recorded revolutions relative to the budget's (oil whirl: 2, so that the whirl's order
+    /// is resolved to 1/96 and the band 0.42–0.49X can be told from 1/2X).
+    pub revs_factor: usize,
+    /// The band (r/min) a sub-synchronous line locks into, when the fault has one: oil whip
+    /// locks to the first mode, between its frequency on the film at the onset and `1.05 N₁`
+    /// (on rigid supports); the table checks it.
+    pub lock_rpm: Option<(f64, f64)>,
 }
 
 /// What a template gives for one fault: its variants, or why it is skipped.
@@ -199,8 +206,7 @@ pub fn healthy_case(case: &Case, model: &Model, speed_rpm: f64) -> Result<(Case,
     Ok((c, notes))
 }
 
-const RPM: f64 = std::f64::consts::PI / 30.0;
-const PI2: f64 = std::f64::consts::PI * std::f64::consts::PI;
+pub(super) const RPM: f64 = std::f64::consts::PI / 30.0;
 
 fn linear_support(k: f64, c: f64) -> SupportSpec {
     SupportSpec {
@@ -220,7 +226,7 @@ fn linear_support(k: f64, c: f64) -> SupportSpec {
 
 /// The case's physics checks on an edited case (a template that breaks them is a bug or a rig
 /// the template does not suit: the message names the template).
-fn checked(c: &Case, what: &str) -> Result<()> {
+pub(super) fn checked(c: &Case, what: &str) -> Result<()> {
     let issues = check_case(c);
     if issues.is_empty() {
         Ok(())
@@ -316,7 +322,7 @@ impl Rig {
         (0.3 * self.n1_rpm, (1.3 * self.n1_rpm).max(1.05 * speed))
     }
 
-    fn variant(&self, fault: FaultKind, severity: usize, label: String, case: Case) -> Variant {
+    pub(super) fn variant(&self, fault: FaultKind, severity: usize, label: String, case: Case) -> Variant {
         Variant {
             fault,
             severity,
@@ -326,6 +332,8 @@ impl Rig {
             node: self.main_disc,
             runup_rpm: self.runup(self.speed_rpm),
             transient_factor: 1,
+            revs_factor: 1,
+            lock_rpm: None,
         }
     }
 
@@ -618,113 +626,6 @@ impl Rig {
         })
     }
 
-    fn oil_whirl(&self, source: &Case) -> Result<Template> {
-        // The case's own short bearings when it has them, else short bearings derived from the
-        // journal (D = the shaft diameter there, L/D = 0.5, c = D/1000) with the viscosity that
-        // puts the journal at ε₀ = 0.3 under its share of the weight at N₁ (Ocvirk's load
-        // W = μ U L³ ε √(π²(1 − ε²) + 16 ε²) / (4 c² (1 − ε²)²), U = Ω D/2): a lightly loaded
-        // bearing, which whirls above a threshold.
-        let mut base = self.case.clone();
-        let mut derived = false;
-        let g = self
-            .case
-            .gravity
-            .as_ref()
-            .filter(|g| g.enabled)
-            .map(|g| g.g);
-        let nb = base.bearing.len().max(1) as f64;
-        for (i, b) in base.bearing.iter_mut().enumerate() {
-            let own = source
-                .bearing
-                .iter()
-                .find(|s| s.node == b.node && matches!(s.model, BearingModel::Short(_)))
-                .map(|s| s.model);
-            b.model = match own {
-                Some(m) => m,
-                None => {
-                    derived = true;
-                    let Some(g) = g else {
-                        return Err(Error::input(
-                            "gravity is off and the case has no short bearings: an unloaded \
-                             journal (ε = 0) is unstable at every speed, so no threshold exists \
-                             to set the severities by",
-                        ));
-                    };
-                    let d = journal_diameter(&self.case, b.node).ok_or_else(|| {
-                        Error::input(format!("bearing {i}: no shaft diameter at node {}", b.node))
-                    })?;
-                    let (l, c, e) = (0.5 * d, 1e-3 * d, 0.3f64);
-                    let w = self.mass * g / nb;
-                    let u = self.n1_rpm * RPM * d / 2.0;
-                    let shape =
-                        e * (PI2 * (1.0 - e * e) + 16.0 * e * e).sqrt() / (1.0 - e * e).powi(2);
-                    BearingModel::Short(ShortGeometry {
-                        diameter: d,
-                        length: l,
-                        radial_clearance: c,
-                        viscosity: 4.0 * c * c * w / (u * l.powi(3) * shape),
-                        allow_long: false,
-                    })
-                }
-            };
-        }
-        checked(&base, "oil whirl")?;
-        let model = Model::from_case(&base)?;
-        let th = crate::linear::stability_threshold(
-            &model,
-            0.3 * self.n1_rpm,
-            20.0 * self.n1_rpm.max(self.speed_rpm),
-            crate::model::LinearSupport::Contact,
-        )?
-        .ok_or_else(|| {
-            Error::input(format!(
-                "the short-bearing rig is stable from {:.0} to {:.0} r/min (or unstable from the \
-                 start): no oil whirl to show",
-                0.3 * self.n1_rpm,
-                20.0 * self.n1_rpm.max(self.speed_rpm)
-            ))
-        })?;
-        let mut variants = Vec::new();
-        for (s, f) in [(1, 1.15), (2, 1.35), (3, 1.6)] {
-            let speed = f * th.speed_rpm;
-            let mut v = self.variant(
-                FaultKind::OilWhirl,
-                s,
-                format!("N = {f} N_th = {speed:.0} r/min"),
-                base.clone(),
-            );
-            v.speed_rpm = speed;
-            v.runup_rpm = (0.3 * self.n1_rpm, speed);
-            v.transient_factor = 3;
-            variants.push(v);
-        }
-        let g = match base.bearing[0].model {
-            BearingModel::Short(g) => g,
-            _ => unreachable!("every bearing was made short above"),
-        };
-        Ok(Template::Variants {
-            how: format!(
-                "{} short (Ocvirk, π-film) bearings at every bearing node (D = {:.1} mm, L = {:.1} \
-                 mm, c = {:.1} µm, μ = {:.4} Pa·s at the first{}). The linearised model loses \
-                 stability at N_th = {:.0} r/min (whirl ratio {:.3}). Severity: the speed, 1.15, \
-                 1.35 and 1.6 N_th; the run-up goes from 0.3 N₁ to that speed.",
-                if derived { "Derived" } else { "The case's" },
-                g.diameter * 1e3,
-                g.length * 1e3,
-                g.radial_clearance * 1e6,
-                g.viscosity,
-                if derived {
-                    "; L/D = 0.5, c = D/1000, μ for ε₀ = 0.3 under the weight at N₁"
-                } else {
-                    ""
-                },
-                th.speed_rpm,
-                th.whirl_ratio
-            ),
-            variants,
-        })
-    }
-
     fn clearance(&self) -> Result<Template> {
         let Some(first) = self.case.bearing.first().map(|b| b.node) else {
             return Err(Error::input("the case has no bearing"));
@@ -786,7 +687,7 @@ pub fn coupling_node(case: &Case, model: &Model) -> usize {
 }
 
 /// The shaft's outer diameter at a node (the element to its right, or the last).
-fn journal_diameter(case: &Case, node: usize) -> Option<f64> {
+pub(super) fn journal_diameter(case: &Case, node: usize) -> Option<f64> {
     let el = node.min(case.n_nodes().saturating_sub(1)).max(1);
     section_of(case, el).map(|s| s.0)
 }

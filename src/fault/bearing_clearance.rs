@@ -126,6 +126,7 @@ impl ForceElement for ClearanceBearing {
             dofs: [self.journal.dofs[0], self.journal.dofs[1]],
             centre: [0.0; 2],
             radius: self.radial_clearance,
+            moves_with: None,
         })
     }
 }

@@ -116,4 +116,9 @@ pub struct ClearanceCircle {
     pub centre: [f64; 2],
     /// Radius (m).
     pub radius: f64,
+    /// When the circle moves (a flexible stator ring): the positions, in the element's own
+    /// [`ForceElement::dofs`], of the ring's `[y, z]`. `centre` is then the ring's rest
+    /// position, and a run draws the circle at the ring's mean position over the recorded
+    /// samples ([`crate::run::ContactReport`]).
+    pub moves_with: Option<[usize; 2]>,
 }

@@ -315,6 +315,7 @@ impl ForceElement for RubElement {
             dofs: [self.dofs[0], self.dofs[1]],
             centre: self.offset,
             radius: self.clearance,
+            moves_with: self.has_stator().then_some([2, 3]),
         })
     }
 }
