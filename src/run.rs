@@ -229,17 +229,20 @@ fn contact_reports(
                 .collect();
             let circle = el.clearance_circle().filter(|c| c.dofs == node_dofs);
             // A moving ring: its mean position and excursion over the recorded samples.
-            let ring = el.clearance_circle().and_then(|c| c.moves_with).map(|[a, b]| {
-                let k = tr.t.len().max(1) as f64;
-                let (ys, zs) = (&tr.disp[col + a], &tr.disp[col + b]);
-                let mean = [ys.iter().sum::<f64>() / k, zs.iter().sum::<f64>() / k];
-                let exc = ys
-                    .iter()
-                    .zip(zs)
-                    .map(|(y, z)| (y - mean[0]).hypot(z - mean[1]))
-                    .fold(0.0, f64::max);
-                (mean, exc)
-            });
+            let ring = el
+                .clearance_circle()
+                .and_then(|c| c.moves_with)
+                .map(|[a, b]| {
+                    let k = tr.t.len().max(1) as f64;
+                    let (ys, zs) = (&tr.disp[col + a], &tr.disp[col + b]);
+                    let mean = [ys.iter().sum::<f64>() / k, zs.iter().sum::<f64>() / k];
+                    let exc = ys
+                        .iter()
+                        .zip(zs)
+                        .map(|(y, z)| (y - mean[0]).hypot(z - mean[1]))
+                        .fold(0.0, f64::max);
+                    (mean, exc)
+                });
             let circle = circle.map(|mut c| {
                 if let Some((mean, _)) = ring {
                     c.centre = [c.centre[0] + mean[0], c.centre[1] + mean[1]];

@@ -49,11 +49,12 @@ const PAPADOPOULOS: [(f64, f64, f64); 10] = [
 ];
 
 /// The crack-opening compliance `c̄_ξ` (bending in the ξ–x plane, `M_η`) against the published
-/// `c̄₅₅` from a/D = 0.05 to 0.5. Measured worst 0.36 % (at a/D = 0.05, where the table's
-/// four-digit values and our quadrature both lose relative accuracy); 1.2 %.
+/// `c̄₅₅` from a/D = 0.05 to 0.5. Measured worst 3.7e-6 relative (the table's six digits): the
+/// table was evidently computed with the same strip functions, so this pins our quadrature to
+/// it rather than to an experiment; tolerance 1.2e-5.
 ///
 /// The edge-wise compliance `c̄_η` (`M_ξ`) is exactly twice the tabulated `c̄₄₄` at every depth
-/// (measured ratio 1.998–2.003). The strip method with the same 32/π prefactor for both gives,
+/// (measured ratio 2.0000 to the printed four decimals). The strip method with the same 32/π prefactor for both gives,
 /// for a shallow crack, `c̄_η/c̄_ξ → 4d/7` (the strips' weight `u²` averaged over the crack's
 /// area; `v_m = 2d − u²/2`, `F_t(0) = F_b(0)`); ours follows that limit and the table's is half
 /// of it, so the factor is in the table's normalisation of c₄₄, not in the quadrature. Which
@@ -68,14 +69,14 @@ fn compliances_against_papadopoulos_and_dimarogonas() {
         let ratio = ce / c44;
         eprintln!("a/D {d}: c_xi {cx:.6} vs c55 {c55} ({rel:.2e}); c_eta {ce:.6} = {ratio:.4} c44");
         worst = worst.max(rel);
-        assert!(rel < 1.2e-2, "a/D {d}: {cx} vs {c55}");
-        assert!((ratio - 2.0).abs() < 0.01, "a/D {d}: c_eta/c44 = {ratio}");
+        assert!(rel < 1.2e-5, "a/D {d}: {cx} vs {c55}");
+        assert!((ratio - 2.0).abs() < 2e-4, "a/D {d}: c_eta/c44 = {ratio}");
     }
     eprintln!("worst c_xi difference {worst:.2e}");
-    // The shallow limit of the ratio, 4d/7 (leading order; measured 1.03 at d = 1e-3).
+    // The shallow limit of the ratio, 4d/7 (leading order; measured 1.0014 × at d = 1e-3).
     let d = 1e-3;
     let (cx, ce) = dimensionless_compliance(d);
     let r = (ce / cx) / (4.0 * d / 7.0);
     eprintln!("c_eta/c_xi at d = 1e-3: {r:.4} × 4d/7");
-    assert!((r - 1.0).abs() < 0.05, "{r}");
+    assert!((r - 1.0).abs() < 5e-3, "{r}");
 }

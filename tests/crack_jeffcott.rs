@@ -386,7 +386,11 @@ fn the_hinges_3x_is_elliptic_across_the_weight_in_the_fe_model_and_the_ode() {
         jz / jy
     );
     assert!(ey < TOL_2X && ez < TOL_2X, "{ey:e} {ez:e}");
-    assert!(fz / fy > 2.0, "the hinge's 3X is wider across the weight: {}", fz / fy);
+    assert!(
+        fz / fy > 2.0,
+        "the hinge's 3X is wider across the weight: {}",
+        fz / fy
+    );
     // The cosine: circular.
     let (my, mz) = fe_order(&with_fault(&["fault[0].law=mayes"]), n3, 3.0);
     eprintln!("cosine 3X: FE y {my:e} z {mz:e} (z/y {:.4})", mz / my);

@@ -34,7 +34,10 @@ fn least_stable(m: &Model, rpm: f64) -> (f64, f64) {
         .iter()
         .filter(|x| x.whirl == Whirl::Forward)
         .map(|x| (x.eigenvalue.re, x.eigenvalue.im.abs()))
-        .fold((f64::NEG_INFINITY, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        )
 }
 
 /// Growth rate (1/s) and frequency (rad/s, refined) of the forward component at `wd`.

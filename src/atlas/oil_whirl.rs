@@ -108,12 +108,7 @@ impl Rig {
         let (lo, hi) = (0.3 * self.n1_rpm, 20.0 * self.n1_rpm.max(self.speed_rpm));
         let threshold = |c: &Case| -> Result<Option<crate::linear::Threshold>> {
             let model = Model::from_case(c)?;
-            crate::linear::stability_threshold(
-                &model,
-                lo,
-                hi,
-                crate::model::LinearSupport::Contact,
-            )
+            crate::linear::stability_threshold(&model, lo, hi, crate::model::LinearSupport::Contact)
         };
         let (plain, derived) = self.short_rig(source, g, |d| 1e-3 * d)?;
         let mut film = if derived { Film::Plain } else { Film::Own };

@@ -322,7 +322,13 @@ impl Rig {
         (0.3 * self.n1_rpm, (1.3 * self.n1_rpm).max(1.05 * speed))
     }
 
-    pub(super) fn variant(&self, fault: FaultKind, severity: usize, label: String, case: Case) -> Variant {
+    pub(super) fn variant(
+        &self,
+        fault: FaultKind,
+        severity: usize,
+        label: String,
+        case: Case,
+    ) -> Variant {
         Variant {
             fault,
             severity,

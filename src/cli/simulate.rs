@@ -260,6 +260,16 @@ pub fn simulate(a: SimulateArgs) -> CliResult<()> {
                 100.0 * c.fraction,
                 c.max_force_n
             );
+            if let (Some(m), Some(e)) = (c.ring_mean, c.ring_excursion_m) {
+                println!(
+                    "  {}: stator ring at ({:.3}, {:.3}) µm from rest on average (y, z), up to \
+                     {:.3} µm from there; the orbit figure draws its circle at that mean",
+                    c.name,
+                    m[0] * 1e6,
+                    m[1] * 1e6,
+                    e * 1e6
+                );
+            }
         }
         println!(
             "  peak-to-peak y {:.3} µm, z {:.3} µm; {} switches; {:.2} s",

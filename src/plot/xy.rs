@@ -24,7 +24,8 @@ pub struct OrbitData {
     pub mark_y: Vec<f64>,
     pub mark_z: Vec<f64>,
     /// Optional clearance circle `(centre y, centre z, radius)`, in the data's unit, drawn
-    /// dashed (a rub's stator).
+    /// dashed (a rub's stator; a flexible stator's at the ring's mean position over the
+    /// recorded samples, [`crate::run::ContactReport::circle`]).
     pub circle: Option<(f64, f64, f64)>,
 }
 
