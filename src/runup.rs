@@ -8,7 +8,9 @@
 //! elements. The run starts from the linear steady state at the start speed (in the regimes of
 //! the static equilibrium).
 
-use crate::analysis::order_tracking::{bode_peaks, track_order, BodePeak, Tracked};
+use crate::analysis::order_tracking::{
+    bode_peaks, judge_peaks, track_order, BodePeak, PeakRule, Tracked,
+};
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::implicit::{ImplicitStepper, StepperStats};
@@ -32,9 +34,11 @@ pub struct RunupSpec {
     /// resonances at 1/2 and 1/3 of a critical speed); default none.
     pub orders: Vec<f64>,
     /// A measured or planned speed table `(t s, r/min)` instead of the constant-rate ramp:
-    /// linear between its points ([`SpeedProfile::table_rpm`]), shifted to start at t = 0,
-    /// monotone in speed (order tracking reads the response against speed). `from_rpm` and
-    /// `to_rpm` are then its first and last speeds and `rate_rpm_per_s` its mean rate.
+    /// linear between its points ([`SpeedProfile::table_rpm`]), shifted to start at t = 0.
+    /// Its speed may reverse (a run-up then a coast-down): the run is split at the reversals
+    /// into monotone [`Segment`]s, each tracked against speed on its own. `from_rpm` and
+    /// `to_rpm` are then its first and last speeds and `rate_rpm_per_s` its mean rate
+    /// `Σ|ΔN|/T`.
     pub profile_rpm: Option<Vec<(f64, f64)>>,
 }
 
@@ -44,7 +48,32 @@ pub struct OrderTrack {
     pub order: f64,
     pub y: Tracked,
     pub z: Tracked,
+    /// The resonances: the maxima [`PeakRule`] accepts.
     pub peaks: Vec<BodePeak>,
+    /// The maxima it rejects, each with its reason.
+    pub unreliable_peaks: Vec<BodePeak>,
+    /// Per revolution, the power-weighted synchronous fraction of y and z together,
+    /// `(|X_y|² + |X_z|²)/(2(P_y + P_z))` ([`Tracked::sync_fraction`]).
+    pub sync_fraction: Vec<f64>,
+    /// The monotone parts, each with its own peaks (`peaks` is theirs concatenated).
+    pub segments: Vec<Segment>,
+}
+
+/// A monotone part of the run between speed reversals of the profile (the whole run for a
+/// ramp): its revolutions of the tracked series and the 1X resonances read off them alone.
+#[derive(Debug, Clone)]
+pub struct Segment {
+    /// Speed rising (a run-up) or falling (a coast-down).
+    pub up: bool,
+    pub from_rpm: f64,
+    pub to_rpm: f64,
+    /// Time span (s).
+    pub t0: f64,
+    pub t1: f64,
+    /// Its revolutions in [`RunupResult::bode_y`] (and every tracked series).
+    pub revs: std::ops::Range<usize>,
+    pub peaks: Vec<BodePeak>,
+    pub unreliable_peaks: Vec<BodePeak>,
 }
 
 /// The outcome of a run-up.
@@ -58,7 +87,16 @@ pub struct RunupResult {
     pub vz: Vec<f64>,
     pub bode_y: Tracked,
     pub bode_z: Tracked,
+    /// The 1X resonances ([`PeakRule`]).
     pub peaks: Vec<BodePeak>,
+    /// 1X maxima that are not resonances (jags of a non-stationary or non-synchronous
+    /// response), with their reasons.
+    pub unreliable_peaks: Vec<BodePeak>,
+    /// Per revolution, the fraction of the y and z power in the tracked 1X.
+    pub sync_fraction: Vec<f64>,
+    /// The monotone parts of the run, in time order (one for a ramp); `peaks` and
+    /// `unreliable_peaks` above are theirs concatenated.
+    pub segments: Vec<Segment>,
     /// The further orders of [`RunupSpec::orders`], in that order.
     pub orders: Vec<OrderTrack>,
     pub dt: f64,
@@ -82,16 +120,18 @@ pub fn run_runup(
     run_runup_with(model, spec, &off, progress)
 }
 
-/// The run's Ω(t) and duration: the constant-rate ramp from `from_rpm` to `to_rpm`, or the
-/// table of [`RunupSpec::profile_rpm`] shifted to start at t = 0, whose speeds must run
-/// monotonically from `from_rpm` to `to_rpm`.
-fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64)> {
+/// The run's Ω(t), duration and monotone parts `(t0, t1, up)`: the constant-rate ramp from
+/// `from_rpm` to `to_rpm`, or the table of [`RunupSpec::profile_rpm`] shifted to start at
+/// t = 0 (from `from_rpm` to `to_rpm`), split at the knots where its speed reverses (a flat
+/// stretch belongs to the part it ends).
+fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64, Vec<(f64, f64, bool)>)> {
     let (a, b) = (spec.from_rpm, spec.to_rpm);
     let Some(table) = &spec.profile_rpm else {
         let duration = (b - a).abs() / spec.rate_rpm_per_s;
         return Ok((
             SpeedProfile::ramp(0.0, a * RPM, duration, b * RPM)?,
             duration,
+            vec![(0.0, duration, b > a)],
         ));
     };
     let (Some(first), Some(last)) = (table.first(), table.last()) else {
@@ -102,24 +142,28 @@ fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64)> {
             "speed profile: at least two points, from {a} to {b} r/min"
         )));
     }
-    let up = b > a;
-    if let Some(k) = (1..table.len()).find(|&k| {
-        let d = table[k].1 - table[k - 1].1;
-        if up {
-            d < 0.0
-        } else {
-            d > 0.0
+    let shifted: Vec<(f64, f64)> = table.iter().map(|&(t, n)| (t - first.0, n)).collect();
+    let mut parts: Vec<(f64, f64, bool)> = Vec::new();
+    let (mut start, mut dir) = (0.0, 0.0f64);
+    for k in 1..shifted.len() {
+        let d = (shifted[k].1 - shifted[k - 1].1).signum();
+        if d != 0.0 && dir != 0.0 && d != dir {
+            let t = shifted[k - 1].0;
+            parts.push((start, t, dir > 0.0));
+            start = t;
         }
-    }) {
+        if d != 0.0 {
+            dir = d;
+        }
+    }
+    if dir == 0.0 {
         return Err(Error::input(format!(
-            "speed profile point {k}: {} r/min after {} r/min; a run-up's speeds may only rise \
-             (a coast-down's only fall), since the response is tracked against speed",
-            table[k].1,
-            table[k - 1].1
+            "speed profile: constant at {a} r/min; a run-up or coast-down must change speed"
         )));
     }
-    let shifted: Vec<(f64, f64)> = table.iter().map(|&(t, n)| (t - first.0, n)).collect();
-    Ok((SpeedProfile::table_rpm(&shifted)?, last.0 - first.0))
+    let duration = last.0 - first.0;
+    parts.push((start, duration, dir > 0.0));
+    Ok((SpeedProfile::table_rpm(&shifted)?, duration, parts))
 }
 
 /// A reduced run-up is certified at speeds spaced at most this fraction of the top speed apart
@@ -140,7 +184,8 @@ pub fn run_runup_with(
 ) -> Result<RunupResult> {
     let start = std::time::Instant::now();
     let (a, b) = (spec.from_rpm, spec.to_rpm);
-    if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0 && a != b) {
+    let ramp = spec.profile_rpm.is_none();
+    if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0 && (a != b || !ramp)) {
         return Err(Error::input(format!(
             "run-up from {a} to {b} r/min: both speeds must be positive and differ"
         )));
@@ -164,12 +209,19 @@ pub fn run_runup_with(
              coefficients would be frozen at one speed; give fixed [[bearing]] coefficients",
         ));
     }
-    let (profile, duration) = speed_profile(spec)?;
+    let (profile, duration, parts) = speed_profile(spec)?;
+    // The speed range the run covers (a reversing profile may overshoot both ends).
+    let (lo, hi) = match &spec.profile_rpm {
+        Some(t) => t.iter().fold((f64::INFINITY, 0.0f64), |(l, h), p| {
+            (l.min(p.1), h.max(p.1))
+        }),
+        None => (a.min(b), a.max(b)),
+    };
     let sys = model.nonlinear_system(profile.clone());
     // Start: the linear steady state at the start speed.
     let x0 = model.fault_initial_state(a * RPM, &Initial::LinearSteadyState)?;
     let spr = spec.samples_per_rev.max(8);
-    let dt = 2.0 * std::f64::consts::PI / (a.max(b) * RPM) / spr as f64;
+    let dt = 2.0 * std::f64::consts::PI / (hi * RPM) / spr as f64;
     let step = StepOptions {
         dt: Some(dt),
         ..Default::default()
@@ -180,10 +232,10 @@ pub fn run_runup_with(
     );
     let n_samples = (duration / dt).floor() as usize;
     let laws = model.system(0.0).laws;
-    let ns = (((b - a).abs() / (CERTIFIED_SPACING * a.max(b))).ceil() as usize + 1)
-        .clamp(3, MAX_CERTIFIED_SPEEDS);
+    let ns =
+        (((hi - lo) / (CERTIFIED_SPACING * hi)).ceil() as usize + 1).clamp(3, MAX_CERTIFIED_SPEEDS);
     let speeds: Vec<f64> = (0..ns)
-        .map(|i| (a + (b - a) * i as f64 / (ns - 1) as f64) * RPM)
+        .map(|i| (lo + (hi - lo) * i as f64 / (ns - 1) as f64) * RPM)
         .collect();
     // A switching law with distinct regimes keeps `auto` on the full model: on the seed rig's
     // loose-pedestal run-up the reduced and full first resonances differ by 6 % although the
@@ -241,6 +293,9 @@ pub fn run_runup_with(
         bode_y: Tracked::default(),
         bode_z: Tracked::default(),
         peaks: vec![],
+        unreliable_peaks: vec![],
+        sync_fraction: vec![],
+        segments: vec![],
         orders: vec![],
         dt,
         profile: profile.clone(),
@@ -271,23 +326,34 @@ pub fn run_runup_with(
         }
     }
     r.stats = st.stats();
-    let one = track(&profile, &r, 1.0)?;
+    let one = track(&profile, &r, 1.0, &parts)?;
     (r.bode_y, r.bode_z, r.peaks) = (one.y, one.z, one.peaks);
+    (r.unreliable_peaks, r.sync_fraction) = (one.unreliable_peaks, one.sync_fraction);
+    r.segments = one.segments;
     for &o in &spec.orders {
         if !(o.is_finite() && o > 0.0) {
             return Err(Error::input(format!(
                 "tracked order {o}: orders must be positive"
             )));
         }
-        r.orders.push(track(&profile, &r, o)?);
+        r.orders.push(track(&profile, &r, o, &parts)?);
     }
     r.wall_s = start.elapsed().as_secs_f64();
     Ok(r)
 }
 
-/// Track `order` in y and z (32 angles per revolution, enough for orders below 16) and find
-/// the peaks of the larger of the two amplitudes, within ±1 % of the speed span.
-fn track(profile: &SpeedProfile, r: &RunupResult, order: f64) -> Result<OrderTrack> {
+/// Track `order` in y and z (32 angles per revolution, enough for orders below 16) over the
+/// whole run, then in each monotone part `parts` find the maxima of the larger of the two
+/// amplitudes within ±1 % of the part's revolutions and sort them into resonances and
+/// unreliable maxima by [`PeakRule`] (its synchronous test for 1X only: a higher order is a
+/// small part of the signal by nature). The phase a peak is judged by is that of the
+/// direction larger at the peak. A revolution belongs to the part holding its middle time.
+fn track(
+    profile: &SpeedProfile,
+    r: &RunupResult,
+    order: f64,
+    parts: &[(f64, f64, bool)],
+) -> Result<OrderTrack> {
     let nrev = 32.max((4.0 * order).ceil() as usize);
     let y = track_order(profile, 0.0, r.dt, &r.y, &r.vy, order, nrev)?;
     let z = track_order(profile, 0.0, r.dt, &r.z, &r.vz, order, nrev)?;
@@ -297,7 +363,90 @@ fn track(profile: &SpeedProfile, r: &RunupResult, order: f64) -> Result<OrderTra
         .zip(&z.amplitude)
         .map(|(a, b)| a.max(*b))
         .collect();
-    let window = (amp.len() / 100).max(2);
-    let peaks = bode_peaks(&y.speed_rpm, &amp, window);
-    Ok(OrderTrack { order, y, z, peaks })
+    let x2: Vec<f64> = (0..amp.len())
+        .map(|k| 0.5 * (y.coeff[k].norm_sqr() + z.coeff[k].norm_sqr()))
+        .collect();
+    let pw: Vec<f64> = (0..amp.len()).map(|k| y.power[k] + z.power[k]).collect();
+    let sync_fraction = x2
+        .iter()
+        .zip(&pw)
+        .map(|(a, b)| if *b > 0.0 { (a / b).min(1.0) } else { 1.0 })
+        .collect();
+    let rule = PeakRule {
+        min_sync_fraction: (order == 1.0)
+            .then_some(PeakRule::default().min_sync_fraction)
+            .flatten(),
+        ..PeakRule::default()
+    };
+    // The sweep scale √(o|α|)/o of the forcing oΩ at each revolution, in r/min.
+    let sweep: Vec<f64> = y
+        .time_s
+        .iter()
+        .map(|&t| (order * profile.at(t).1.abs()).sqrt() / order / RPM)
+        .collect();
+    let mut segments = Vec::new();
+    let mut start = 0usize;
+    for (j, &(t0, t1, up)) in parts.iter().enumerate() {
+        let end = if j + 1 == parts.len() {
+            amp.len()
+        } else {
+            start + y.time_s[start..].partition_point(|&t| t < t1)
+        };
+        let rg = start..end;
+        start = end;
+        let (mut peaks, mut unreliable_peaks) = (Vec::new(), Vec::new());
+        if rg.len() >= 3 {
+            let window = (rg.len() / 100).max(2);
+            let mut candidates = bode_peaks(&y.speed_rpm[rg.clone()], &amp[rg.clone()], window);
+            judge_peaks(
+                &mut candidates,
+                &y.speed_rpm[rg.clone()],
+                |p| {
+                    let k = rg.start + p.index;
+                    let d = if y.amplitude[k] >= z.amplitude[k] {
+                        &y
+                    } else {
+                        &z
+                    };
+                    d.phase_deg[rg.clone()].to_vec()
+                },
+                Some((&x2[rg.clone()], &pw[rg.clone()])),
+                Some(&sweep[rg.clone()]),
+                &rule,
+            );
+            for mut p in candidates {
+                p.index += rg.start;
+                if p.reliable {
+                    peaks.push(p);
+                } else {
+                    unreliable_peaks.push(p);
+                }
+            }
+        }
+        let speed_at = |t: f64| profile.omega(t) / RPM;
+        segments.push(Segment {
+            up,
+            from_rpm: speed_at(t0),
+            to_rpm: speed_at(t1),
+            t0,
+            t1,
+            revs: rg,
+            peaks,
+            unreliable_peaks,
+        });
+    }
+    let peaks = segments.iter().flat_map(|s| s.peaks.clone()).collect();
+    let unreliable_peaks = segments
+        .iter()
+        .flat_map(|s| s.unreliable_peaks.clone())
+        .collect();
+    Ok(OrderTrack {
+        order,
+        y,
+        z,
+        peaks,
+        unreliable_peaks,
+        sync_fraction,
+        segments,
+    })
 }

@@ -58,6 +58,11 @@ fn profile_file(name: &str, text: &str) -> std::path::PathBuf {
 /// `--profile`: a two-row table is the `--rate` ramp itself (the same Ω(t), so bit-identical
 /// peaks), and a collinear third row changes only where the integrator stops on the knot:
 /// measured 2.4e-11 relative on the peak amplitudes and 1.3e-10 r/min on their speeds.
+///
+/// The two maxima of this fast, strongly loose run-up (2000 r/min/s, about 45 r/min per
+/// revolution) are jags of a switching response: their half-power bands hold 1 revolution, so
+/// the peak rule flags both as unreliable (they were reported as peaks before it); they are
+/// compared here all the same.
 #[test]
 fn a_speed_table_reproduces_the_ramp_it_describes() {
     let ramp = runup_json(&["--from", "1500", "--to", "4000", "--rate", "2000"]);
@@ -69,11 +74,22 @@ fn a_speed_table_reproduces_the_ramp_it_describes() {
     let t2 = runup_json(&["--profile", two.to_str().unwrap()]);
     let t3 = runup_json(&["--profile", three.to_str().unwrap()]);
     assert_eq!(t2["peaks"], ramp["peaks"]);
+    assert_eq!(t2["unreliable_peaks"], ramp["unreliable_peaks"]);
     assert_eq!(t2["rate_rpm_per_s"], 2000.0);
     assert_eq!(t3["profile"].as_array().unwrap().len(), 3);
-    let peaks = ramp["peaks"].as_array().unwrap();
-    assert_eq!(peaks.len(), 2, "{}", ramp["peaks"]);
-    for (p, q) in peaks.iter().zip(t3["peaks"].as_array().unwrap()) {
+    assert_eq!(
+        ramp["peaks"].as_array().unwrap().len(),
+        0,
+        "{}",
+        ramp["peaks"]
+    );
+    let peaks = ramp["unreliable_peaks"].as_array().unwrap();
+    assert_eq!(peaks.len(), 2, "{}", ramp["unreliable_peaks"]);
+    for p in peaks {
+        assert_eq!(p["band_revs"], 1, "{p}");
+        assert!(p["af"].is_null() && p["reason"].is_string(), "{p}");
+    }
+    for (p, q) in peaks.iter().zip(t3["unreliable_peaks"].as_array().unwrap()) {
         let (a, b) = (
             p["amplitude"].as_f64().unwrap(),
             q["amplitude"].as_f64().unwrap(),

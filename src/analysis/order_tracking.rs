@@ -23,10 +23,36 @@ use faer::c64;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Tracked {
     pub speed_rpm: Vec<f64>,
+    /// Time (s) at each revolution's middle angle, where its speed is read.
+    pub time_s: Vec<f64>,
     pub amplitude: Vec<f64>,
     pub phase_deg: Vec<f64>,
     /// The complex coefficients `X_k`.
     pub coeff: Vec<c64>,
+    /// The signal's power over the revolution about its mean, `P_k = (1/N) Σ_j (x_j − x̄)²`
+    /// (m²), the whole of which Parseval splits over the orders `1 … N/2`: a steady
+    /// response purely at order `o` has `|X_o|²/2 = P_k` ([`Tracked::sync_fraction`]).
+    pub power: Vec<f64>,
+}
+
+impl Tracked {
+    /// The fraction `|X_k|²/(2 P_k)` ∈ [0, 1] of each revolution's power (about its mean) in
+    /// the tracked order: 1 for a steady response at that order, small where the revolution
+    /// holds mostly other orders, non-synchronous vibration or a transient (which the
+    /// one-revolution DFT spreads over every bin). 1 where the revolution has no power.
+    pub fn sync_fraction(&self) -> Vec<f64> {
+        self.coeff
+            .iter()
+            .zip(&self.power)
+            .map(|(x, &p)| {
+                if p > 0.0 {
+                    (0.5 * x.norm_sqr() / p).min(1.0)
+                } else {
+                    1.0
+                }
+            })
+            .collect()
+    }
 }
 
 /// Cubic Hermite value at `t` from uniformly sampled `(x, ẋ)` (start `t0`, step `dt`).
@@ -69,8 +95,10 @@ pub fn track_order(
     let k0 = (phi0 / two_pi).ceil() as i64;
     let k1 = (phi1 / two_pi).floor() as i64;
     let mut out = Tracked::default();
+    let mut vals = Vec::with_capacity(n_per_rev);
     for k in k0..k1 {
         let mut acc = c64::new(0.0, 0.0);
+        vals.clear();
         let mut ok = true;
         for j in 0..n_per_rev {
             let phi = two_pi * (k as f64 + j as f64 / n_per_rev as f64);
@@ -84,6 +112,7 @@ pub fn track_order(
             };
             let a = -order * phi;
             acc += c64::new(a.cos(), a.sin()) * v;
+            vals.push(v);
         }
         if !ok {
             continue;
@@ -94,9 +123,15 @@ pub fn track_order(
             .unwrap_or(t0);
         out.speed_rpm
             .push(profile.omega(tm) * 30.0 / std::f64::consts::PI);
+        out.time_s.push(tm);
         out.amplitude.push(xk.norm());
         out.phase_deg.push(xk.arg().to_degrees());
         out.coeff.push(xk);
+        // Two passes: the static offset can be 10⁴ times the vibration.
+        let nn = n_per_rev as f64;
+        let mean = vals.iter().sum::<f64>() / nn;
+        out.power
+            .push(vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / nn);
     }
     if out.amplitude.is_empty() {
         return Err(Error::input(
@@ -106,22 +141,183 @@ pub fn track_order(
     Ok(out)
 }
 
-/// A resonance peak read off a tracked amplitude curve, with its API 617 amplification factor
-/// `AF = N_c/(N_2 − N_1)` from the half-power speeds where the amplitude is `peak/√2`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+/// A maximum of a tracked amplitude curve, with its API 617 amplification factor
+/// `AF = N_c/(N_2 − N_1)` from the half-power speeds where the amplitude is `peak/√2`, and the
+/// evidence [`judge_peaks`] weighs to call it a resonance.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BodePeak {
     pub speed_rpm: f64,
     /// m, 0-peak
     pub amplitude: f64,
-    /// `None` when the curve does not fall to peak/√2 on both sides inside the run.
+    /// `None` when the curve does not fall to peak/√2 on both sides inside the run, and for an
+    /// unreliable peak (its "AF" would be an artefact of the tracking).
     pub af: Option<f64>,
     pub half_power_rpm: Option<[f64; 2]>,
+    /// Tracked revolutions whose speed lies inside the half-power band.
+    pub band_revs: usize,
+    /// How much the phase lag grows across the half-power band, from its lower to its upper
+    /// speed (deg; a single-DOF resonance gives 90°, a ripple about 0 or either sign).
+    pub phase_lag_deg: Option<f64>,
+    /// The power-weighted [`Tracked::sync_fraction`] of the revolutions in the band (y and z).
+    pub sync_fraction: Option<f64>,
+    /// The half-power band in units of the sweep scale `√(o|α|)` of the forcing frequency
+    /// `oΩ` (o the order, α = Ω̇ at the peak): `o(N₂ − N₁)(π/30)/√(o|α|)`. A linear mode
+    /// passed at that rate shows at least 2.19 of them (the Fresnel passage width,
+    /// docs/theory.md); beats after a passage and jags fewer. `None` at constant speed.
+    pub passage_band: Option<f64>,
+    /// Read as a resonance: every test of [`PeakRule`] passed.
+    pub reliable: bool,
+    /// Why not, when not.
+    pub reason: Option<String>,
+    /// Index of the peak revolution in the tracked series.
+    #[serde(skip)]
+    pub index: usize,
+}
+
+/// When a maximum of a tracked Bode curve is a resonance (docs/theory.md, "Resonance peaks of
+/// a run-up"): its half-power band spans enough tracking windows (revolutions) to be a curve
+/// and not one window's noise, the phase lags across the band as through a mode, and the
+/// tracked order carries enough of the signal's power there to speak for the response.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakRule {
+    /// Fewest revolutions inside the half-power band.
+    pub min_band_revs: usize,
+    /// Least growth of the phase lag across the band (deg).
+    pub min_phase_lag_deg: f64,
+    /// Least power-weighted synchronous fraction over the band; `None` skips the test (a
+    /// higher order such as a crack's 2X is a small part of the signal by nature).
+    pub min_sync_fraction: Option<f64>,
+    /// Least [`BodePeak::passage_band`].
+    pub min_passage_band: f64,
+}
+
+impl Default for PeakRule {
+    /// 5 revolutions, 30°, 50 %, 1.5 sweep scales (the measured values they separate are in
+    /// docs/validation.md).
+    fn default() -> Self {
+        PeakRule {
+            min_band_revs: 5,
+            min_phase_lag_deg: 30.0,
+            min_sync_fraction: Some(0.5),
+            min_passage_band: 1.5,
+        }
+    }
+}
+
+/// Weigh each candidate of [`bode_peaks`] by `rule`: `phase_deg` is the phase (deg) of the
+/// tracked direction the peak is read in, `coeff_power` per revolution the tracked order's
+/// power `|X|²/2` and the signal's power `P` (summed over the directions), `None` to skip the
+/// synchronous test; `sweep_rpm` per revolution the sweep scale `√(o|α|)/o` in r/min (`None`
+/// or 0 skips the passage test). An unreliable peak keeps its speed, amplitude and half-power
+/// band but loses its AF, and says why.
+pub fn judge_peaks(
+    peaks: &mut [BodePeak],
+    speed: &[f64],
+    phase_of: impl Fn(&BodePeak) -> Vec<f64>,
+    coeff_power: Option<(&[f64], &[f64])>,
+    sweep_rpm: Option<&[f64]>,
+    rule: &PeakRule,
+) {
+    for p in peaks.iter_mut() {
+        let Some([n1, n2]) = p.half_power_rpm else {
+            continue;
+        };
+        let band: Vec<usize> = (0..speed.len())
+            .filter(|&k| speed[k] >= n1 && speed[k] <= n2)
+            .collect();
+        p.band_revs = band.len();
+        let phase = phase_of(p);
+        p.phase_lag_deg = phase_lag(speed, &phase, &band);
+        if let Some((x2, pw)) = coeff_power {
+            let (a, b) = band
+                .iter()
+                .fold((0.0, 0.0), |(a, b), &k| (a + x2[k], b + pw[k]));
+            p.sync_fraction = Some(if b > 0.0 { (a / b).min(1.0) } else { 1.0 });
+        }
+        p.passage_band = sweep_rpm
+            .map(|w| w[p.index])
+            .filter(|&w| w > 0.0)
+            .map(|w| (n2 - n1) / w);
+        let mut why = Vec::new();
+        if p.band_revs < rule.min_band_revs {
+            why.push(format!(
+                "its half-power band {n1:.1}–{n2:.1} r/min spans {} tracked revolutions \
+                 (fewer than {}): one window's scatter, not a curve",
+                p.band_revs, rule.min_band_revs
+            ));
+        }
+        match p.phase_lag_deg {
+            Some(lag) if lag >= rule.min_phase_lag_deg => {}
+            Some(lag) => why.push(format!(
+                "the phase lag grows by {lag:.0}° across its half-power band (less than {:.0}°): \
+                 no mode is passed",
+                rule.min_phase_lag_deg
+            )),
+            None => why.push("its half-power band holds no phase to compare".into()),
+        }
+        if let Some(b) = p.passage_band.filter(|&b| b < rule.min_passage_band) {
+            why.push(format!(
+                "its half-power band is {b:.2} sweep scales √(oα) wide (less than {:.1}; a mode \
+                 passed at this rate shows at least 2.2): a beat or a jag, not a passage",
+                rule.min_passage_band
+            ));
+        }
+        if let (Some(min), Some(f)) = (rule.min_sync_fraction, p.sync_fraction) {
+            if f < min {
+                why.push(format!(
+                    "the tracked order carries {:.0} % of the signal's power in its band \
+                     (less than {:.0} %): the response there is not synchronous",
+                    100.0 * f,
+                    100.0 * min
+                ));
+            }
+        }
+        p.reliable = why.is_empty();
+        if !p.reliable {
+            p.af = None;
+            p.reason = Some(why.join("; "));
+        }
+    }
+}
+
+/// Growth of the phase lag (deg) from the lowest to the highest speed of `band` (indices in
+/// time order), unwrapped along the band: `−(φ(N_hi) − φ(N_lo))`, the sign that a mode passed
+/// on a run-up or a coast-down gives alike. `None` for fewer than two revolutions.
+fn phase_lag(speed: &[f64], phase_deg: &[f64], band: &[usize]) -> Option<f64> {
+    if band.len() < 2 {
+        return None;
+    }
+    let mut un = Vec::with_capacity(band.len());
+    let mut prev = phase_deg[band[0]];
+    un.push(prev);
+    for &k in &band[1..] {
+        let mut v = phase_deg[k];
+        while v - prev > 180.0 {
+            v -= 360.0;
+        }
+        while v - prev < -180.0 {
+            v += 360.0;
+        }
+        un.push(v);
+        prev = v;
+    }
+    let (mut lo, mut hi) = (0, 0);
+    for (j, &k) in band.iter().enumerate() {
+        if speed[k] < speed[band[lo]] {
+            lo = j;
+        }
+        if speed[k] > speed[band[hi]] {
+            hi = j;
+        }
+    }
+    Some(-(un[hi] - un[lo]))
 }
 
 /// Peaks of `amp(speed)`: points that are the largest within ±`window` samples and that the
 /// curve falls below `peak/√2` on both sides of (a resonance, not a ripple); the peak speed is
 /// refined by a parabola through the three samples around it, the half-power speeds by linear
-/// interpolation. Works for falling speeds (coast-down) as well.
+/// interpolation. Works for falling speeds (coast-down) as well. The candidates come out
+/// `reliable` with the evidence unset; [`judge_peaks`] weighs them.
 pub fn bode_peaks(speed: &[f64], amp: &[f64], window: usize) -> Vec<BodePeak> {
     let n = amp.len();
     let mut out = Vec::new();
@@ -170,6 +366,13 @@ pub fn bode_peaks(speed: &[f64], amp: &[f64], window: usize) -> Vec<BodePeak> {
             amplitude: y1 - 0.25 * (y0 - y2) * off,
             af: (n2 > n1).then(|| nc / (n2 - n1)),
             half_power_rpm: Some([n1, n2]),
+            band_revs: 0,
+            phase_lag_deg: None,
+            sync_fraction: None,
+            passage_band: None,
+            reliable: true,
+            reason: None,
+            index: i,
         });
     }
     out
@@ -218,5 +421,114 @@ mod tests {
         let af = pk[0].af.unwrap();
         assert!((pk[0].speed_rpm / 1500.0 - 1.0).abs() < 0.01, "{:?}", pk[0]);
         assert!((af - 10.0).abs() < 0.5, "{af}");
+    }
+
+    /// A 1-DOF resonance (ζ = 0.05 at 1500 r/min) sampled once per revolution of a run-up at
+    /// 2 r/min per revolution, with a jag: at 1800 r/min one revolution jumps to 0.9 of the
+    /// peak with a scattered phase (as a window catching a regime switch does). The finder
+    /// returns both maxima; the rule keeps the resonance (band ~75 revolutions, lag ~90°) and
+    /// flags the jag (band of 1 revolution, no phase to compare).
+    #[test]
+    fn a_jag_is_flagged_and_the_resonance_kept() {
+        let speed: Vec<f64> = (0..751).map(|i| 1000.0 + 2.0 * i as f64).collect();
+        let h = |s: f64| {
+            let r = s / 1500.0;
+            c64::new(1.0 - r * r, 0.1 * r).inv() * (r * r)
+        };
+        let mut x: Vec<c64> = speed.iter().map(|&s| h(s)).collect();
+        let jag = 400; // 1800 r/min
+        let peak = h(1500.0 / (1.0f64 - 2.0 * 0.05 * 0.05).sqrt()).norm();
+        x[jag] = c64::from_polar(0.9 * peak, 2.0);
+        let amp: Vec<f64> = x.iter().map(|v| v.norm()).collect();
+        let phase: Vec<f64> = x.iter().map(|v| v.arg().to_degrees()).collect();
+        let mut pk = bode_peaks(&speed, &amp, 7);
+        assert_eq!(pk.len(), 2, "{pk:?}");
+        let x2: Vec<f64> = amp.iter().map(|a| 0.5 * a * a).collect();
+        judge_peaks(
+            &mut pk,
+            &speed,
+            |_| phase.clone(),
+            Some((&x2, &x2)),
+            None,
+            &PeakRule::default(),
+        );
+        let (good, bad) = (&pk[0], &pk[1]);
+        assert!(good.reliable, "{good:?}");
+        assert!((good.speed_rpm / 1500.0 - 1.0).abs() < 0.01, "{good:?}");
+        // 1/(2ζ) = 10 (the half-power AF of ζ = 0.05 is 9.9 to first order).
+        assert!((good.af.unwrap() - 10.0).abs() < 0.5, "{good:?}");
+        eprintln!("resonance {good:?}\njag {bad:?}");
+        assert!(good.band_revs > 60, "{good:?}");
+        // Measured 88.6°: the lag across the half-power band of one mode, 90° to O(ζ).
+        assert!((good.phase_lag_deg.unwrap() - 90.0).abs() < 5.0, "{good:?}");
+        assert!(!bad.reliable && bad.af.is_none(), "{bad:?}");
+        assert_eq!(bad.band_revs, 1, "{bad:?}");
+        assert!(bad
+            .reason
+            .as_deref()
+            .unwrap()
+            .contains("1 tracked revolutions"));
+    }
+
+    /// A smooth resonance where the tracked order carries only 30 % of the signal's power (the
+    /// rest non-synchronous) is flagged, with the fraction in the reason; at 60 % it stands.
+    #[test]
+    fn a_peak_of_a_non_synchronous_response_is_flagged() {
+        let speed: Vec<f64> = (0..751).map(|i| 1000.0 + 2.0 * i as f64).collect();
+        let x: Vec<c64> = speed
+            .iter()
+            .map(|&s| {
+                let r = s / 1500.0;
+                c64::new(1.0 - r * r, 0.1 * r).inv() * (r * r)
+            })
+            .collect();
+        let amp: Vec<f64> = x.iter().map(|v| v.norm()).collect();
+        let phase: Vec<f64> = x.iter().map(|v| v.arg().to_degrees()).collect();
+        let x2: Vec<f64> = amp.iter().map(|a| 0.5 * a * a).collect();
+        for (frac, reliable) in [(0.3, false), (0.6, true)] {
+            let pw: Vec<f64> = x2.iter().map(|p| p / frac).collect();
+            let mut pk = bode_peaks(&speed, &amp, 7);
+            judge_peaks(
+                &mut pk,
+                &speed,
+                |_| phase.clone(),
+                Some((&x2, &pw)),
+                None,
+                &PeakRule::default(),
+            );
+            assert_eq!(pk.len(), 1);
+            assert_eq!(pk[0].reliable, reliable, "{:?}", pk[0]);
+            assert!((pk[0].sync_fraction.unwrap() - frac).abs() < 1e-12);
+            if !reliable {
+                assert!(
+                    pk[0].reason.as_deref().unwrap().contains("30 %"),
+                    "{:?}",
+                    pk[0]
+                );
+            }
+        }
+    }
+
+    /// A signal of 1X and 2X of equal amplitude plus an offset: the 1X fraction of the
+    /// revolution's power about its mean is 1/2 (Parseval), whatever the offset.
+    #[test]
+    fn sync_fraction_is_the_share_of_the_order_in_the_power() {
+        let p = SpeedProfile::constant(100.0);
+        let dt = 1e-4;
+        let n = 20_001;
+        let (x, xd): (Vec<f64>, Vec<f64>) = (0..n)
+            .map(|k| {
+                let phi = 100.0 * k as f64 * dt;
+                (
+                    1e-3 + 1e-6 * (phi.cos() + (2.0 * phi + 0.3).cos()),
+                    -1e-4 * (phi.sin() + 2.0 * (2.0 * phi + 0.3).sin()),
+                )
+            })
+            .collect();
+        let tr = track_order(&p, 0.0, dt, &x, &xd, 1.0, 32).unwrap();
+        for f in tr.sync_fraction() {
+            // Measured within 2e-6 of 1/2 (the cubic Hermite resampling of the 2X part).
+            assert!((f - 0.5).abs() < 1e-5, "{f}");
+        }
     }
 }

@@ -20,14 +20,16 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResu
             let table = read_profile(path)?;
             let (t0, n0) = table[0];
             let (t1, n1) = table[table.len() - 1];
-            if n0 == n1 {
+            // The mean rate over the speed travelled, reversals included.
+            let travel: f64 = table.windows(2).map(|w| (w[1].1 - w[0].1).abs()).sum();
+            if travel == 0.0 {
                 return Err(CliError::usage(format!(
-                    "{}: the profile starts and ends at {n0} r/min; a run-up or coast-down must \
-                     change speed",
+                    "{}: the profile stays at {n0} r/min; a run-up or coast-down must change \
+                     speed",
                     path.display()
                 )));
             }
-            (n0, n1, (n1 - n0).abs() / (t1 - t0), Some(table))
+            (n0, n1, travel / (t1 - t0), Some(table))
         }
         None => {
             let (from, to) = (a.from.unwrap_or(f64::NAN), a.to.unwrap_or(f64::NAN));
@@ -94,8 +96,8 @@ fn ramp_rate(a: &RunupArgs, from: f64, to: f64) -> CliResult<f64> {
 }
 
 /// Read a `--profile` table: rows `t_s,rpm`, an optional header line, `#` comments and blank
-/// lines skipped; times strictly increasing, speeds positive and monotone (checked here with the
-/// file and line named, and again by the run-up).
+/// lines skipped; times strictly increasing and speeds positive (checked here with the file and
+/// line named). The speed may reverse: the run-up splits the run there into monotone parts.
 fn read_profile(path: &std::path::Path) -> CliResult<Vec<(f64, f64)>> {
     let name = path.display();
     let text = std::fs::read_to_string(path)
@@ -129,19 +131,10 @@ fn read_profile(path: &std::path::Path) -> CliResult<Vec<(f64, f64)>> {
                 i + 1
             )));
         }
-        if let Some(&(tp, np)) = rows.last() {
+        if let Some(&(tp, _)) = rows.last() {
             if t <= tp {
                 return Err(CliError::usage(format!(
                     "{name}:{}: times must increase ({tp} s, then {t} s)",
-                    i + 1
-                )));
-            }
-            let first_dir = rows.windows(2).map(|w| w[1].1 - w[0].1).find(|d| *d != 0.0);
-            if first_dir.is_some_and(|d0| d0 * (n - np) < 0.0) {
-                return Err(CliError::usage(format!(
-                    "{name}:{}: {n} r/min after {np} r/min reverses the profile; a run-up's \
-                     speeds may only rise and a coast-down's only fall (the response is tracked \
-                     against speed)",
                     i + 1
                 )));
             }
@@ -159,18 +152,11 @@ fn read_profile(path: &std::path::Path) -> CliResult<Vec<(f64, f64)>> {
 /// The JSON report (DESIGN.md "Round 2 interfaces", `runup --json`), plus `method` and the
 /// integrator's work counters.
 pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
-    let peaks: Vec<Value> = r
-        .peaks
-        .iter()
-        .map(|p| {
-            json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
-                        "half_power_rpm": p.half_power_rpm})
-        })
-        .collect();
+    // speed_rpm, amplitude, af, half_power_rpm, and the evidence of the peak rule.
     let peak_json = |p: &crate::analysis::order_tracking::BodePeak| {
-        json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
-               "half_power_rpm": p.half_power_rpm})
+        serde_json::to_value(p).unwrap_or(Value::Null)
     };
+    let peaks: Vec<Value> = r.peaks.iter().map(peak_json).collect();
     let orders: Vec<Value> = r
         .orders
         .iter()
@@ -183,6 +169,7 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
                 "amplitude_z": o.z.amplitude,
                 "phase_z_deg": o.z.phase_deg,
                 "peaks": o.peaks.iter().map(peak_json).collect::<Vec<_>>(),
+                "unreliable_peaks": o.unreliable_peaks.iter().map(peak_json).collect::<Vec<_>>(),
             })
         })
         .collect();
@@ -200,8 +187,20 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
             "phase_y_deg": r.bode_y.phase_deg,
             "amplitude_z": r.bode_z.amplitude,
             "phase_z_deg": r.bode_z.phase_deg,
+            "sync_fraction": r.sync_fraction,
         },
         "peaks": peaks,
+        "unreliable_peaks": r.unreliable_peaks.iter().map(peak_json).collect::<Vec<_>>(),
+        "segments": r.segments.iter().map(|g| json!({
+            "direction": if g.up { "up" } else { "down" },
+            "from_rpm": g.from_rpm,
+            "to_rpm": g.to_rpm,
+            "t0_s": g.t0,
+            "t1_s": g.t1,
+            "revolutions": [g.revs.start, g.revs.end],
+            "peaks": g.peaks.iter().map(peak_json).collect::<Vec<_>>(),
+            "unreliable_peaks": g.unreliable_peaks.iter().map(peak_json).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
         "orders": orders,
         "method": "implicit",
         "model": r.model,
@@ -234,7 +233,9 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         println!(
             "{}: {} {} → {} r/min at {:.1} r/min/s, node {}: {} steps, {:.1} s",
             model.name,
-            if spec.to_rpm > spec.from_rpm {
+            if r.segments.len() > 1 {
+                "reversing run"
+            } else if spec.to_rpm > spec.from_rpm {
                 "run-up"
             } else {
                 "coast-down"
@@ -247,12 +248,41 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
             r.wall_s
         );
         println!("  model: {}", r.model.describe());
+        if r.segments.len() > 1 {
+            for g in &r.segments {
+                println!(
+                    "  {} {:.0} → {:.0} r/min ({:.2}–{:.2} s): 1X peaks at {}",
+                    if g.up { "run-up" } else { "coast-down" },
+                    g.from_rpm,
+                    g.to_rpm,
+                    g.t0,
+                    g.t1,
+                    if g.peaks.is_empty() {
+                        "none".to_string()
+                    } else {
+                        g.peaks
+                            .iter()
+                            .map(|p| format!("{:.0}", p.speed_rpm))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                );
+            }
+        }
         for p in &r.peaks {
             println!(
                 "  peak at {:.0} r/min: 1X {:.3} um, AF {}",
                 p.speed_rpm,
                 p.amplitude * 1e6,
                 p.af.map_or("-".into(), |x| format!("{x:.2}"))
+            );
+        }
+        for p in &r.unreliable_peaks {
+            println!(
+                "  unreliable maximum at {:.0} r/min: 1X {:.3} um, no AF: {}",
+                p.speed_rpm,
+                p.amplitude * 1e6,
+                p.reason.as_deref().unwrap_or("")
             );
         }
         for o in &r.orders {
@@ -262,6 +292,15 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
                     p.speed_rpm,
                     o.order,
                     p.amplitude * 1e6
+                );
+            }
+            for p in &o.unreliable_peaks {
+                println!(
+                    "  unreliable maximum at {:.0} r/min: {}X {:.3} um: {}",
+                    p.speed_rpm,
+                    o.order,
+                    p.amplitude * 1e6,
+                    p.reason.as_deref().unwrap_or("")
                 );
             }
         }
@@ -306,6 +345,7 @@ fn write_files(out: &OutDir, r: &RunupResult) -> CliResult<()> {
             ("phase_y_deg".into(), r.bode_y.phase_deg.clone()),
             ("amplitude_z_m".into(), r.bode_z.amplitude.clone()),
             ("phase_z_deg".into(), r.bode_z.phase_deg.clone()),
+            ("sync_fraction".into(), r.sync_fraction.clone()),
         ],
     )?;
     out.csv(
@@ -330,6 +370,51 @@ fn write_files(out: &OutDir, r: &RunupResult) -> CliResult<()> {
 
 const UM: f64 = 1e6;
 
+/// The Bode amplitude and phase series: y solid, z dashed; for a reversing run one pair per
+/// monotone part, the run-up parts in one colour and the coast-down parts in another, each
+/// style named once in the legend.
+fn bode_series(r: &RunupResult) -> (Vec<Series>, Vec<Series>) {
+    let (b, bz) = (&r.bode_y, &r.bode_z);
+    let um = |v: &[f64]| v.iter().map(|x| x * UM).collect::<Vec<f64>>();
+    let one = r.segments.len() <= 1;
+    let (mut amp, mut phase) = (Vec::new(), Vec::new());
+    let mut named = [false; 2];
+    for g in &r.segments {
+        let rg = g.revs.clone();
+        if rg.is_empty() {
+            continue;
+        }
+        let c = usize::from(!g.up); // legend slot; colour: blue up, green down
+        let col = if g.up { 0 } else { 2 };
+        let label = |dir: &str| {
+            if one {
+                dir.to_string()
+            } else if named[c] {
+                String::new()
+            } else {
+                format!("{dir}, {}", if g.up { "run-up" } else { "coast-down" })
+            }
+        };
+        let (ly, lz) = (label("y"), label("z"));
+        named[c] = true;
+        let x = b.speed_rpm[rg.clone()].to_vec();
+        let (cy, cz) = if one { (0, 1) } else { (col, col) };
+        amp.push(Series::new(ly.clone(), x.clone(), um(&b.amplitude[rg.clone()])).color(cy));
+        amp.push(
+            Series::new(lz.clone(), x.clone(), um(&bz.amplitude[rg.clone()]))
+                .dashed()
+                .color(cz),
+        );
+        phase.push(Series::new(ly, x.clone(), b.phase_deg[rg.clone()].to_vec()).color(cy));
+        phase.push(
+            Series::new(lz, x, bz.phase_deg[rg].to_vec())
+                .dashed()
+                .color(cz),
+        );
+    }
+    (amp, phase)
+}
+
 fn write_figures(
     out: &OutDir,
     spec: &RunupSpec,
@@ -337,24 +422,16 @@ fn write_figures(
     orbit_at: &[f64],
 ) -> CliResult<()> {
     let b = &r.bode_y;
-    let bz = &r.bode_z;
     let um = |v: &[f64]| v.iter().map(|x| x * UM).collect::<Vec<f64>>();
+    let (amp_series, phase_series) = bode_series(r);
     let mut bode = LinePlot::new(
         format!("Bode plot, 1X at node {} (order tracking)", spec.node),
         "speed (r/min)",
         "1X amplitude (µm, 0-peak)",
-        vec![
-            Series::new("y", b.speed_rpm.clone(), um(&b.amplitude)),
-            Series::new("z", bz.speed_rpm.clone(), um(&bz.amplitude)).dashed(),
-        ],
+        amp_series,
     );
-    bode.panels.push(plot::Panel::new(
-        "1X phase (deg)",
-        vec![
-            Series::new("y", b.speed_rpm.clone(), b.phase_deg.clone()),
-            Series::new("z", bz.speed_rpm.clone(), bz.phase_deg.clone()).dashed(),
-        ],
-    ));
+    bode.panels
+        .push(plot::Panel::new("1X phase (deg)", phase_series));
     plot::line_plot(&out.path("bode"), &bode)?;
     if !r.orders.is_empty() {
         let mut series = vec![Series::new("1X", b.speed_rpm.clone(), um(&b.amplitude))];
@@ -373,7 +450,7 @@ fn write_figures(
         );
         plot::line_plot(&out.path("orders"), &plot)?;
     }
-    let polar = plot::PolarPlot::new(
+    let mut polar = plot::PolarPlot::new(
         format!("Polar plot of the 1X vector of y at node {}", spec.node),
         b.coeff.iter().map(|c| c.re * UM).collect(),
         b.coeff.iter().map(|c| c.im * UM).collect(),
@@ -381,6 +458,9 @@ fn write_figures(
         "Re 1X of y (µm)",
         "Im 1X of y (µm)",
     );
+    if r.segments.len() > 1 {
+        polar.segments = r.segments.iter().map(|g| (g.revs.start, !g.up)).collect();
+    }
     plot::polar(&out.path("polar"), &polar)?;
     // Waterfall: order spectra of 8-revolution windows along the ramp (at most 30 lines).
     let spr = spec.samples_per_rev.clamp(16, 64);
@@ -404,15 +484,19 @@ fn write_figures(
     wf.max_order = Some((spr / 2).min(6) as f64);
     plot::waterfall(&out.path("waterfall"), &wf)?;
     write_waterfall_hz(out, spec, r)?;
-    // Orbits over one revolution around chosen speeds (default: the peaks).
-    let speeds: Vec<f64> = if orbit_at.is_empty() {
-        r.peaks.iter().map(|p| p.speed_rpm).collect()
+    // Orbits over one revolution around chosen speeds (default: the peaks, at the time of each,
+    // which a reversing run needs: a speed is passed more than once).
+    let at: Vec<(f64, Option<f64>)> = if orbit_at.is_empty() {
+        r.peaks
+            .iter()
+            .map(|p| (p.speed_rpm, b.time_s.get(p.index).copied()))
+            .collect()
     } else {
-        orbit_at.to_vec()
+        orbit_at.iter().map(|&s| (s, None)).collect()
     };
     let mut orbits = Vec::new();
-    for &s in &speeds {
-        let Some(t) = r.profile.time_at_speed(s * crate::solve::speed::RPM) else {
+    for &(s, when) in &at {
+        let Some(t) = when.or_else(|| r.profile.time_at_speed(s * crate::solve::speed::RPM)) else {
             continue;
         };
         let period = 60.0 / s;
@@ -438,10 +522,10 @@ fn write_figures(
 /// The waterfall in Hz: spectra of fixed-time windows (16 revolutions at the geometric mean
 /// speed of the run), up to 3× the largest running frequency.
 fn write_waterfall_hz(out: &OutDir, spec: &RunupSpec, r: &RunupResult) -> CliResult<()> {
-    let (lo, hi) = (
-        spec.from_rpm.min(spec.to_rpm),
-        spec.from_rpm.max(spec.to_rpm),
-    );
+    let (lo, hi) = r
+        .speed_rpm
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), &n| (l.min(n), h.max(n)));
     let window_s = 16.0 * 60.0 / (lo.max(1.0) * hi).sqrt();
     let slices = runup_waterfall_hz(&r.t, &r.y, &r.profile, window_s, 30)?;
     let lines = slices

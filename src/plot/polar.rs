@@ -28,6 +28,10 @@ pub struct PolarPlot {
     /// Axis names, e.g. `"Re 1X of y (µm)"`.
     pub x_label: String,
     pub y_label: String,
+    /// Parts of a reversing run: `(first point, falling speed)`, in order, the first at 0.
+    /// Rising parts are drawn solid blue, falling parts dashed green, with a legend; default
+    /// (empty): one curve.
+    pub segments: Vec<(usize, bool)>,
     pub size: (u32, u32),
 }
 
@@ -48,6 +52,7 @@ impl PolarPlot {
             marks_rpm: Vec::new(),
             x_label: x_label.into(),
             y_label: y_label.into(),
+            segments: Vec::new(),
             size: (1100, 1000),
         }
     }
@@ -186,7 +191,25 @@ impl Figure for PolarPlot {
             .copied()
             .zip(self.im.iter().copied())
             .collect();
-        stroke_data(&ch, pts.clone(), BLUE, 2, None, tgt)?;
+        if self.segments.is_empty() {
+            stroke_data(&ch, pts.clone(), BLUE, 2, None, tgt)?;
+        } else {
+            for (j, &(k0, down)) in self.segments.iter().enumerate() {
+                // Each part starts on the last point of the one before, so the curve is unbroken.
+                let k1 = self.segments.get(j + 1).map_or(pts.len(), |s| s.0 + 1);
+                let k0 = k0.saturating_sub(1).min(pts.len());
+                let piece = pts[k0..k1.min(pts.len())].to_vec();
+                if piece.len() < 2 {
+                    continue;
+                }
+                let (col, dash) = if down {
+                    (BLUISH_GREEN, Some((10.0, 6.0)))
+                } else {
+                    (BLUE, None)
+                };
+                stroke_data(&ch, piece, col, 2, dash, tgt)?;
+            }
+        }
         // Start (open circle) and end (filled square) of the run.
         ch.draw_series(std::iter::once(Circle::new(
             pts[0],
@@ -236,6 +259,13 @@ impl Figure for PolarPlot {
             (bw as i32 - 40, 12),
             font_at(s.annotation, HPos::Right, VPos::Top),
         ))?;
+        if !self.segments.is_empty() {
+            body.draw(&Text::new(
+                "solid blue: run-up   dashed green: coast-down",
+                (bw as i32 - 40, 12 + 2 * s.annotation as i32),
+                font_at(s.annotation, HPos::Right, VPos::Top),
+            ))?;
+        }
         Ok(())
     }
 }
