@@ -457,9 +457,8 @@ mod tests {
         assert!((good.speed_rpm / 1500.0 - 1.0).abs() < 0.01, "{good:?}");
         // 1/(2ζ) = 10 (the half-power AF of ζ = 0.05 is 9.9 to first order).
         assert!((good.af.unwrap() - 10.0).abs() < 0.5, "{good:?}");
-        eprintln!("resonance {good:?}\njag {bad:?}");
         assert!(good.band_revs > 60, "{good:?}");
-        // Measured 88.6°: the lag across the half-power band of one mode, 90° to O(ζ).
+        // The lag across the half-power band of one mode: 90° to O(ζ).
         assert!((good.phase_lag_deg.unwrap() - 90.0).abs() < 5.0, "{good:?}");
         assert!(!bad.reliable && bad.af.is_none(), "{bad:?}");
         assert_eq!(bad.band_revs, 1, "{bad:?}");
