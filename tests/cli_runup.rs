@@ -103,13 +103,14 @@ fn a_speed_table_reproduces_the_ramp_it_describes() {
     }
 }
 
-/// A profile that reverses, or a row that is not two numbers, is bad input: exit 2 naming the
-/// file and line.
+/// A profile whose time stands still, or a row that is not two numbers, is bad input: exit 2
+/// naming the file and line (a profile that reverses speed is accepted since session 6: it is
+/// split into segments, `runup_segments.rs`).
 #[test]
 fn a_bad_speed_table_is_refused_with_its_line() {
     let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml");
     for (name, text, line) in [
-        ("reverse", "0,1500\n1,2500\n2,2000\n", ":3:"),
+        ("stall", "0,1500\n1,2500\n1,2000\n", ":3:"),
         ("garbled", "0,1500\n1,25OO\n", ":2:"),
         ("first", "0,15OO\n1,2500\n", ":1:"),
     ] {
