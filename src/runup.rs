@@ -120,11 +120,14 @@ pub fn run_runup(
     run_runup_with(model, spec, &off, progress)
 }
 
+/// A monotone part of the profile: `(t0, t1, speed rising)`.
+type Part = (f64, f64, bool);
+
 /// The run's Ω(t), duration and monotone parts `(t0, t1, up)`: the constant-rate ramp from
 /// `from_rpm` to `to_rpm`, or the table of [`RunupSpec::profile_rpm`] shifted to start at
 /// t = 0 (from `from_rpm` to `to_rpm`), split at the knots where its speed reverses (a flat
 /// stretch belongs to the part it ends).
-fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64, Vec<(f64, f64, bool)>)> {
+fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64, Vec<Part>)> {
     let (a, b) = (spec.from_rpm, spec.to_rpm);
     let Some(table) = &spec.profile_rpm else {
         let duration = (b - a).abs() / spec.rate_rpm_per_s;
@@ -143,7 +146,7 @@ fn speed_profile(spec: &RunupSpec) -> Result<(SpeedProfile, f64, Vec<(f64, f64, 
         )));
     }
     let shifted: Vec<(f64, f64)> = table.iter().map(|&(t, n)| (t - first.0, n)).collect();
-    let mut parts: Vec<(f64, f64, bool)> = Vec::new();
+    let mut parts: Vec<Part> = Vec::new();
     let (mut start, mut dir) = (0.0, 0.0f64);
     for k in 1..shifted.len() {
         let d = (shifted[k].1 - shifted[k - 1].1).signum();
@@ -352,7 +355,7 @@ fn track(
     profile: &SpeedProfile,
     r: &RunupResult,
     order: f64,
-    parts: &[(f64, f64, bool)],
+    parts: &[Part],
 ) -> Result<OrderTrack> {
     let nrev = 32.max((4.0 * order).ceil() as usize);
     let y = track_order(profile, 0.0, r.dt, &r.y, &r.vy, order, nrev)?;
