@@ -45,7 +45,7 @@ fn check_case(case: &Case, k: usize, speeds: &[f64]) -> (f64, f64) {
         let f = full.modal(n * RPM, Extent::Lowest(k)).unwrap();
         // At rest the isotropic pairs are degenerate: their shapes and whirl are a basis choice.
         let (e, s) = compare(&t, &f, k, n > 0.0);
-        eprintln!("{n} r/min: eigenvalues {e:.1e}, shapes {s:.1e}");
+        eprintln!("measured: linear_truncation {n} r/min: eigenvalues {e:.1e}, shapes {s:.1e}");
         de = de.max(e);
         if n > 0.0 {
             ds = ds.max(s);
@@ -158,7 +158,7 @@ fn campbell_from_rest_labels_the_planar_modes_by_continuity() {
     let crossing = 0.5 * (lo + hi);
     let d = c.critical_speeds_rpm[0] - crossing;
     eprintln!(
-        "Campbell 1X crossing {} r/min, bisection {crossing}: {d:e}",
+        "measured: linear_truncation Campbell 1X crossing {} r/min, bisection {crossing}: {d:e}",
         c.critical_speeds_rpm[0]
     );
     // Measured 1.1e-8 r/min (2026-12-15); 3x.
@@ -196,7 +196,7 @@ fn truncation_certificate_bounds_the_true_error() {
                 let lam = r.eigenvalue.norm();
                 let err = (a.eigenvalue - r.eigenvalue).norm();
                 eprintln!(
-                    "m = {m}, {n} r/min, {:.1} Hz: error {:.2e}, estimate {:.2e} (relative)",
+                    "measured: linear_truncation m = {m}, {n} r/min, {:.1} Hz: error {:.2e}, estimate {:.2e} (relative)",
                     r.frequency_hz,
                     err / lam,
                     e / lam
@@ -213,7 +213,7 @@ fn truncation_certificate_bounds_the_true_error() {
         }
     }
     eprintln!(
-        "{above_floor} modes above the floor, worst error / estimate {worst_ratio:.3}; worst \
+        "measured: linear_truncation {above_floor} modes above the floor, worst error / estimate {worst_ratio:.3}; worst \
          accepted error {worst_accepted:.2e}"
     );
     assert!(above_floor >= 4, "{above_floor}");

@@ -74,6 +74,10 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
     for (ty, tz) in [(1.0, 0.0), (0.0, 1.0)] {
         let r = rigid(&model, ty, tz, 0.0, 0.0, 0.0);
         let e = form(&model.m, &r, &r);
+        eprintln!(
+            "measured: matrices_energy free shaft rᵀMr translation vs ρAL: {:.2e} relative",
+            (e - mass).abs() / mass
+        );
         assert!((e - mass).abs() < 1e-12 * mass, "{e} vs {mass}");
     }
     // Rotation about node 1: ∫ρA x² dx + ∫ρI dx = ρAL³/3 + ρIL.
@@ -81,6 +85,10 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
     for (ay, az) in [(1.0, 0.0), (0.0, 1.0)] {
         let r = rigid(&model, 0.0, 0.0, ay, az, 0.0);
         let e = form(&model.m, &r, &r);
+        eprintln!(
+            "measured: matrices_energy free shaft rᵀMr rotation vs ρAL³/3 + ρIL: {:.2e} relative",
+            (e - j).abs() / j
+        );
         assert!((e - j).abs() < 1e-12 * j, "rotation: {e} vs {j}");
     }
     // Rigid motions strain nothing: K r = 0 (relative to K's entries), and K has exactly
@@ -93,6 +101,10 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
         rigid(&model, 0.0, 0.0, 0.0, 1.0, 0.0),
     ] {
         let kr = apply(&model.k, &r);
+        eprintln!(
+            "measured: matrices_energy free shaft |K r| of a rigid motion: {:.2e} of max K",
+            max_abs(&kr) / kmax
+        );
         assert!(max_abs(&kr) < 1e-12 * kmax, "K r = {}", max_abs(&kr));
     }
     let ev = model.k.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
@@ -119,6 +131,11 @@ fn seed_masses() -> (f64, f64, f64) {
     (shaft, disc, 1.256)
 }
 
+/// `rᵀ(βM + αK)r`: the Rayleigh energy with the coefficients swapped.
+fn swapped_of(model: &Model, r: &[f64], a: f64, b: f64) -> f64 {
+    b * form(&model.m, r, r) + a * form(&model.k, r, r)
+}
+
 #[test]
 fn seed_rig_mass_damping_and_gyroscopic_energies() {
     let model = Model::from_case(&seed_case()).unwrap();
@@ -128,6 +145,11 @@ fn seed_rig_mass_damping_and_gyroscopic_energies() {
     let ry = rigid(&model, 1.0, 0.0, 0.0, 0.0, 1.0);
     let rz = rigid(&model, 0.0, 1.0, 0.0, 0.0, 0.0);
     let (ey, ez) = (form(&model.m, &ry, &ry), form(&model.m, &rz, &rz));
+    eprintln!(
+        "measured: matrices_energy seed rig rᵀMr vs case masses: y {:.2e}, z {:.2e} relative",
+        (ey - (rotor + ped)).abs() / ey,
+        (ez - rotor).abs() / ez
+    );
     assert!(
         (ey - (rotor + ped)).abs() < 1e-12 * ey,
         "{ey} vs {}",
@@ -154,10 +176,17 @@ fn seed_rig_mass_damping_and_gyroscopic_energies() {
     }
     let want = a * form(&model.m, &rs, &rs) + b * form(&model.k, &rs, &rs);
     let got = form(&model.c_rayleigh, &rs, &rs);
+    eprintln!(
+        "measured: matrices_energy seed rig Rayleigh energy: translation {:.2e}, sine {:.2e} \
+         relative; swapped α, β off by {:.2e}",
+        (et - a * rotor).abs() / et,
+        (got - want).abs() / want,
+        (swapped_of(&model, &rs, a, b) - want).abs() / want
+    );
     assert!((got - want).abs() < 1e-10 * want, "{got} vs {want}");
     // Swapped coefficients would give a different number by far (guard that the two terms
     // are of different size on this motion, so the check above can fail).
-    let swapped = b * form(&model.m, &rs, &rs) + a * form(&model.k, &rs, &rs);
+    let swapped = swapped_of(&model, &rs, a, b);
     assert!((swapped - want).abs() > 1e-3 * want);
     // Dissipation ẋᵀCẋ ≥ 0: the symmetric part of C₁ + C_b is positive semi-definite.
     let c = &model.c_rayleigh + &model.c_bearing;

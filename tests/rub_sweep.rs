@@ -77,6 +77,8 @@ fn a_rub_sweep_reports_contacts_and_signatures_per_point() {
         "contact_fraction",
         "max_contact_force_n",
         "error",
+        "status",
+        "missing",
     ];
     assert_eq!(&head[base.len()..], &added);
     // The μ = 0.1 point against simulate at the same settings.

@@ -13,7 +13,7 @@ fn critical_speeds_are_the_calibrated_1680_and_6450() {
     let c = critical_speeds(&model, 500.0, 8000.0).unwrap();
     assert!(c.len() >= 2, "{c:?}");
     let e = [c[0] / 1680.0 - 1.0, c[1] / 6450.0 - 1.0];
-    eprintln!("critical speeds {c:?}: relative errors {e:?}");
+    eprintln!("measured: seed_rig critical speeds {c:?}: relative errors {e:?}");
     // Measured −5.0e-4 and −7.0e-4 (1679.2 and 6445.7 r/min with the Rayleigh damping;
     // 2026-12-15); 3x.
     assert!(e[0].abs() < 1.5e-3, "{c:?}");
@@ -58,7 +58,7 @@ fn assembled_modes_have_the_rayleigh_damping_ratio_of_eq7() {
     let xi3 = 0.04 * (w1 * w2 / w3 + w3) / (w1 + w2);
     let e = [damped[0].1 - 0.04, damped[1].1 - 0.04, damped[2].1 - xi3];
     eprintln!(
-        "ξ of the first three pairs {:?} (ξ3 expected {xi3}); errors {e:?}",
+        "measured: seed_rig ξ of the first three pairs {:?} (ξ3 expected {xi3}); errors {e:?}",
         &damped[..3]
     );
     // The effect is not trivially met: ξ3 differs from 0.04 by ~30 %.
@@ -88,7 +88,7 @@ fn seed_rig_modes_have_xi_near_0_04_at_the_critical_speeds() {
             .filter(|md| md.whirl == rotorfault::linear::Whirl::Forward)
             .collect();
         let xi = fwd[k].damping_ratio;
-        eprintln!("forward mode {k} at {n} r/min: ξ = {xi}");
+        eprintln!("measured: seed_rig forward mode {k} at {n} r/min: ξ = {xi}");
         // Measured 0.04010 and 0.03974 (2026-12-15: ±2.6e-4 from the bearings, the pedestal
         // and the gyroscopic split of the pair); 3x. ξ = 0.039 or 0.041 in the case fails it.
         assert!((xi - 0.04).abs() < 8e-4, "ξ = {xi}");
@@ -120,7 +120,7 @@ fn unbalance_response_peaks_follow_the_loading_condition() {
             .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
             .unwrap();
         eprintln!(
-            "condition {cond}: peak at {} r/min, AF {:?}",
+            "measured: seed_rig condition {cond}: peak at {} r/min, AF {:?}",
             top.speed_rpm, top.amplification_factor
         );
         // Measured 1683 and 6461 r/min against 1680 and 6450 (+0.18 %, +0.17 %; the 50 r/min

@@ -56,7 +56,7 @@ fn no_switching_steady_state_equals_linear_unbalance_response() {
         err = err.max((tr.disp[0][k] - lin).abs());
     }
     eprintln!(
-        "linear limit: max deviation {:e} relative (sag {sag:e} m, amplitude {:e} m)",
+        "measured: solver_seed_rig linear limit: max deviation {:e} relative (sag {sag:e} m, amplitude {:e} m)",
         err / u.norm(),
         u.norm()
     );
@@ -115,7 +115,7 @@ fn newmark_converges_to_exact_at_second_order_on_the_seed_rig() {
         .collect();
     let o1 = (errs[0] / errs[1]).log2();
     eprintln!(
-        "newmark vs exact on the seed rig: errors {errs:?}, switches {}",
+        "measured: solver_seed_rig newmark vs exact on the seed rig: errors {errs:?}, switches {}",
         exact.switches
     );
     let o2 = (errs[1] / errs[2]).log2();
@@ -157,7 +157,7 @@ fn exact_result_independent_of_output_step_on_the_seed_rig() {
         .zip(&b)
         .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
         / scale;
-    eprintln!("seed rig, T/256 vs T/37: max rel diff {worst:e}");
+    eprintln!("measured: solver_seed_rig seed rig, T/256 vs T/37: max rel diff {worst:e}");
     // Measured 1.7e-11 (2026-12-15); 3x.
     assert!(worst < 5e-11, "{worst:e}");
 }

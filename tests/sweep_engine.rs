@@ -104,7 +104,11 @@ fn cols() -> Vec<Col<'static, R>> {
     vec![
         Col::str("verdict", |r: &R| r.verdict.clone()),
         Col::f64("value", |r: &R| r.value),
-        Col::f64("period", |r: &R| r.period.map_or(f64::NAN, f64::from)),
+        Col::opt("period", |r: &R| {
+            r.period
+                .map(f64::from)
+                .ok_or_else(|| "not periodic".to_string())
+        }),
     ]
 }
 
@@ -192,13 +196,28 @@ fn points_json_has_the_interface_shape() {
         .ends_with("\"wall_s\": 1.5"));
     // CSV: params, caller columns, error; one row per point in index order.
     let mut rows = csv.lines();
-    assert_eq!(rows.next().unwrap(), "b,a,verdict,value,period,error");
+    assert_eq!(
+        rows.next().unwrap(),
+        "b,a,verdict,value,period,error,status,missing"
+    );
     assert_eq!(rows.clone().count(), 51);
-    let failed_row = rows.nth(o.failed[0].point.index).unwrap();
+    // A failed point: every caller column empty (never NaN), the error, status `failed`.
+    let failed_row = rows.clone().nth(o.failed[0].point.index).unwrap();
     assert!(
-        failed_row.contains(",NaN,NaN,numerical failure"),
+        failed_row.contains(",,,,numerical failure") && failed_row.ends_with(",failed,"),
         "{failed_row}"
     );
+    assert!(!csv.contains("NaN"), "{csv}");
+    // A point without a period: an empty cell, the reason in `missing`, status `ok`.
+    let k = o
+        .points
+        .iter()
+        .find(|p| p.value.period.is_none())
+        .expect("a point without a period")
+        .point
+        .index;
+    let row = rows.nth(k).unwrap();
+    assert!(row.ends_with(",,ok,period: not periodic"), "{row}");
 }
 
 #[test]

@@ -132,7 +132,7 @@ pub fn sweep<'py>(
             let work = |p: &Point| -> rotorfault::Result<SweepPoint> {
                 let (model, rs) = prepare(p)?;
                 let r = run_point(&model, &rs)?;
-                Ok(sweep_point(&r, rs.revs))
+                sweep_point(&r, rs.revs)
             };
             match &pool {
                 Some(pool) => pool.install(|| rsweep::run_sweep(&points, &mut store, &opts, work)),

@@ -32,27 +32,35 @@ impl OutDir {
 
     /// Write named f64 columns of results as CSV: a non-finite value is a numerical failure
     /// (exit 1, naming the file, column and row) and nothing is written. Columns in
-    /// `missing_ok` may hold NaN for "no value" (a first point's slope, an unknown period).
+    /// `missing_ok` may hold NaN for "no value" (a first point's slope, an unknown period),
+    /// written as an empty cell.
     pub fn csv_checked(
         &self,
         name: &str,
         cols: &[(String, Vec<f64>)],
         missing_ok: &[&str],
     ) -> CliResult<()> {
+        let mut t = io::Table::new();
         for (n, c) in cols {
-            let nan_ok = missing_ok.contains(&n.as_str());
-            if let Some((i, v)) = c
-                .iter()
-                .enumerate()
-                .find(|(_, v)| !(v.is_finite() || (nan_ok && v.is_nan())))
-            {
-                return Err(nonfinite(
-                    &format!("{name}: column `{n}`, row {}", i + 1),
-                    *v,
-                ));
-            }
+            t = if missing_ok.contains(&n.as_str()) {
+                t.with_opt_f64(
+                    n.clone(),
+                    c.iter().map(|v| (!v.is_nan()).then_some(*v)).collect(),
+                )
+            } else {
+                t.with_f64(n.clone(), c.clone())
+            };
         }
-        self.csv(name, cols)
+        self.table_checked(name, &t)
+    }
+
+    /// Write a result table as CSV after checking every number in it: missing values are
+    /// `None` (empty cells, [`io::Table::with_opt_f64`]), and a NaN or ±inf left anywhere is a
+    /// numerical failure (exit 1, naming the file, column and row); nothing is written then.
+    pub fn table_checked(&self, name: &str, t: &io::Table) -> CliResult<()> {
+        check_table(name, t)?;
+        io::write_csv(&self.path(name), t)?;
+        Ok(())
     }
 
     /// Write named f64 columns as CSV (NaN written as `NaN`: for tables whose NaN mean "no
@@ -96,6 +104,18 @@ fn nonfinite(what: &str, v: f64) -> CliError {
     }
 }
 
+/// A numerical failure (exit 1) if the table `name` holds a present value that is not finite
+/// (see [`OutDir::table_checked`]).
+pub fn check_table(name: &str, t: &io::Table) -> CliResult<()> {
+    match t.first_non_finite() {
+        Some((col, row, v)) => Err(nonfinite(
+            &format!("{name}: column `{col}`, row {}", row + 1),
+            v,
+        )),
+        None => Ok(()),
+    }
+}
+
 /// A numerical failure (exit 1) unless every value of `v` is finite: the check every result
 /// passes before it is printed or written (JSON turns NaN into `null` silently, CSV into
 /// `NaN`), naming `what` and the first bad index.
@@ -127,14 +147,29 @@ mod tests {
             e.message
         );
         assert!(!out.path("x.csv").exists());
-        // Infinity is refused even where NaN means "no value"; NaN there is written.
+        // Infinity is refused even where NaN means "no value"; NaN there is an empty cell.
         let inf = vec![("p".to_string(), vec![f64::INFINITY])];
         assert_eq!(out.csv_checked("y.csv", &inf, &["p"]).unwrap_err().code, 1);
-        let gap = vec![("p".to_string(), vec![f64::NAN, 1.0])];
+        let gap = vec![
+            ("p".to_string(), vec![f64::NAN, 1.0]),
+            ("q".to_string(), vec![1.0, 2.0]),
+        ];
         out.csv_checked("z.csv", &gap, &["p"]).unwrap();
-        assert!(std::fs::read_to_string(out.path("z.csv"))
-            .unwrap()
-            .contains("NaN"));
+        assert_eq!(
+            std::fs::read_to_string(out.path("z.csv")).unwrap(),
+            "p,q\n,1\n1,2\n"
+        );
+        // A table: a missing value is fine, a present NaN fails naming column and row.
+        let t = io::Table::new()
+            .with_opt_f64("af", vec![None, Some(12.3)])
+            .with_opt_f64("q", vec![Some(1.0), Some(f64::NAN)]);
+        let e = out.table_checked("t.csv", &t).unwrap_err();
+        assert!(
+            e.message.contains("t.csv: column `q`, row 2 is NaN"),
+            "{}",
+            e.message
+        );
+        assert!(!out.path("t.csv").exists());
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -108,7 +108,7 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
         studies.len()
     );
     let t = Instant::now();
-    let results: Vec<(Vec<ma2013::PointOutcome>, BifRuns)> = studies
+    let mut results: Vec<(Vec<ma2013::PointOutcome>, BifRuns)> = studies
         .par_iter()
         .map(|s| {
             rayon::join(
@@ -118,6 +118,17 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
         })
         .collect();
     timings.insert("runs_s".into(), json!(t.elapsed().as_secs_f64()));
+    // Every number of every run checked, as `simulate` checks its own: a run with a NaN or ±inf
+    // is a failed point with that reason (it would be `null`/"missing" in the JSON otherwise).
+    for (outcomes, bif) in &mut results {
+        for o in outcomes.iter_mut() {
+            o.result = std::mem::replace(&mut o.result, Err(crate::Error::numerical("")))
+                .and_then(checked_run);
+        }
+        for (_, r) in bif.cols.iter_mut() {
+            *r = std::mem::replace(r, Err(crate::Error::numerical(""))).and_then(checked_run);
+        }
+    }
     let t = Instant::now();
     let mut rows: Vec<Table4Row> = Vec::new();
     for (study, (outcomes, bif)) in studies.iter().zip(&results) {
@@ -165,6 +176,13 @@ pub fn reproduce(a: ReproduceArgs) -> CliResult<()> {
         dir.display()
     );
     Ok(())
+}
+
+/// The run, or a numerical failure if a number it reports is not finite
+/// ([`super::simulate::check_finite_result`]).
+fn checked_run(r: crate::run::RunResult) -> crate::Result<crate::run::RunResult> {
+    super::simulate::check_finite_result(&r).map_err(|e| crate::Error::numerical(e.message))?;
+    Ok(r)
 }
 
 /// What ran over the study points and bifurcation columns: `kind` `"reduced"`, `"full"` or
@@ -223,7 +241,7 @@ fn fig4(out: &OutDir, variant: &Variant) -> CliResult<Section> {
             r.amplitude.iter().map(|a| a * 1e6).collect(),
         ));
     }
-    out.csv("fig04_unbalance.csv", &cols)?;
+    out.csv_checked("fig04_unbalance.csv", &cols, &[])?;
     let series = curves
         .iter()
         .map(|(n, r)| {
@@ -253,10 +271,13 @@ fn fig4(out: &OutDir, variant: &Variant) -> CliResult<Section> {
                 label: format!("{name}: {:.0} r/min", top.speed_rpm),
             });
             text.push_str(&format!(
-                "{name}: largest peak {:.1} µm at {:.0} r/min (AF {:.1}). ",
+                "{name}: largest peak {:.1} µm at {:.0} r/min (AF {}). ",
                 top.amplitude * 1e6,
                 top.speed_rpm,
-                top.amplification_factor.unwrap_or(f64::NAN)
+                top.amplification_factor
+                    .map_or("undefined: no half-power band".into(), |af| format!(
+                        "{af:.1}"
+                    ))
             ));
         }
     }
@@ -462,47 +483,13 @@ fn table4_section(rows: &[Table4Row], agreed: usize, compared: usize) -> Section
 }
 
 fn write_table4(out: &OutDir, rows: &[Table4Row]) -> CliResult<()> {
+    // A missing value is an empty cell (CSV) or `null` (JSON), with its reason in `missing`;
+    // a NaN is a numerical failure and nothing is written.
+    let t = table4_csv(rows);
+    super::output::check_table("table4.csv", &t)?;
     let json = serde_json::to_string_pretty(rows).expect("plain data");
     io::write_atomic(&out.path("table4.json"), json.as_bytes())?;
-    let t = io::Table::new()
-        .with_f64(
-            "condition",
-            rows.iter().map(|r| r.condition as f64).collect(),
-        )
-        .with_str("study", rows.iter().map(|r| r.study.to_string()).collect())
-        .with_f64("value", rows.iter().map(|r| r.value).collect())
-        .with_f64("speed_rpm", rows.iter().map(|r| r.speed_rpm).collect())
-        .with_str(
-            "seed",
-            rows.iter()
-                .map(|r| r.seed.unwrap_or("").to_string())
-                .collect(),
-        )
-        .with_str("ours", rows.iter().map(|r| r.ours.clone()).collect())
-        .with_str(
-            "agree",
-            rows.iter()
-                .map(|r| r.agree.map(|a| a.to_string()).unwrap_or_default())
-                .collect(),
-        )
-        .with_f64(
-            "lyapunov_per_rev",
-            rows.iter()
-                .map(|r| r.lyapunov_per_rev.unwrap_or(f64::NAN))
-                .collect(),
-        )
-        .with_f64(
-            "zero_one_k",
-            rows.iter()
-                .map(|r| r.zero_one_k.unwrap_or(f64::NAN))
-                .collect(),
-        )
-        .with_str(
-            "lines",
-            rows.iter().map(|r| r.dominant_lines.clone()).collect(),
-        )
-        .with_str("reason", rows.iter().map(|r| r.reason.clone()).collect());
-    io::write_csv(&out.path("table4.csv"), &t)?;
+    out.table_checked("table4.csv", &t)?;
     let mut md = String::from("| condition | study | value | seed | seed features | ours | agree | our lines |\n|---|---|---|---|---|---|---|---|\n");
     for r in rows {
         md.push_str(&format!(
@@ -523,6 +510,46 @@ fn write_table4(out: &OutDir, rows: &[Table4Row]) -> CliResult<()> {
     }
     io::write_atomic(&out.path("table4.md"), md.as_bytes())?;
     Ok(())
+}
+
+/// The CSV table of Table 4: `lyapunov_per_rev` and `zero_one_k` empty where missing, and a
+/// `missing` column with the reasons ([`Table4Row::missing`]).
+fn table4_csv(rows: &[Table4Row]) -> io::Table {
+    io::Table::new()
+        .with_f64(
+            "condition",
+            rows.iter().map(|r| r.condition as f64).collect(),
+        )
+        .with_str("study", rows.iter().map(|r| r.study.to_string()).collect())
+        .with_f64("value", rows.iter().map(|r| r.value).collect())
+        .with_f64("speed_rpm", rows.iter().map(|r| r.speed_rpm).collect())
+        .with_str(
+            "seed",
+            rows.iter()
+                .map(|r| r.seed.unwrap_or("").to_string())
+                .collect(),
+        )
+        .with_str("ours", rows.iter().map(|r| r.ours.clone()).collect())
+        .with_str(
+            "agree",
+            rows.iter()
+                .map(|r| r.agree.map(|a| a.to_string()).unwrap_or_default())
+                .collect(),
+        )
+        .with_opt_f64(
+            "lyapunov_per_rev",
+            rows.iter().map(|r| r.lyapunov_per_rev).collect(),
+        )
+        .with_opt_f64("zero_one_k", rows.iter().map(|r| r.zero_one_k).collect())
+        .with_str(
+            "lines",
+            rows.iter().map(|r| r.dominant_lines.clone()).collect(),
+        )
+        .with_str("reason", rows.iter().map(|r| r.reason.clone()).collect())
+        .with_str(
+            "missing",
+            rows.iter().map(|r| r.missing.join("; ")).collect(),
+        )
 }
 
 /// A finer sweep of the study's parameter (beyond the seed): y of the once-per-revolution
@@ -631,4 +658,72 @@ fn bifurcation_section(
         tables: vec![],
         files: vec![],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(lyap: Option<f64>, missing: &[&str]) -> Table4Row {
+        Table4Row {
+            condition: 1,
+            study: "lambda",
+            value: 4.0,
+            speed_rpm: 1680.0,
+            seed: Some("P1"),
+            seed_features: "",
+            ours: "P1".into(),
+            agree: Some(true),
+            reason: "r".into(),
+            lyapunov_per_rev: lyap,
+            zero_one_k: None,
+            distinct_poincare_points: Some(1),
+            dominant_lines: "1X".into(),
+            model: None,
+            missing: missing.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn table4_missing_values_are_empty_cells_with_reasons_and_nan_fails() {
+        let rows = [
+            row(Some(-0.25), &["zero_one_k: skipped"]),
+            row(
+                None,
+                &[
+                    "lyapunov_per_rev: undefined: sliding",
+                    "zero_one_k: skipped",
+                ],
+            ),
+        ];
+        let t = table4_csv(&rows);
+        super::super::output::check_table("table4.csv", &t).unwrap();
+        let text = t.to_csv_string().unwrap();
+        assert!(!text.contains("NaN"), "{text}");
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[0].ends_with(",lyapunov_per_rev,zero_one_k,lines,reason,missing"));
+        assert!(
+            lines[1].ends_with(",-0.25,,1X,r,zero_one_k: skipped"),
+            "{}",
+            lines[1]
+        );
+        assert!(
+            lines[2].ends_with(",,,1X,r,lyapunov_per_rev: undefined: sliding; zero_one_k: skipped"),
+            "{}",
+            lines[2]
+        );
+        // A NaN that reached a row is a numerical failure naming the column and row.
+        let e = super::super::output::check_table(
+            "table4.csv",
+            &table4_csv(&[row(Some(f64::NAN), &[])]),
+        )
+        .unwrap_err();
+        assert_eq!(e.code, 1);
+        assert!(
+            e.message
+                .contains("table4.csv: column `lyapunov_per_rev`, row 1 is NaN"),
+            "{}",
+            e.message
+        );
+    }
 }

@@ -156,21 +156,66 @@ fn read_profile(path: &std::path::Path) -> CliResult<Vec<(f64, f64)>> {
     Ok(rows)
 }
 
+/// Why a resonance peak has no amplification factor (`af` is `null` then).
+const AF_UNDEFINED: &str =
+    "the half-power band has zero width (both half-power points at one speed)";
+
+/// A resonance peak in the JSON: `af` is `null` with `af_undefined` saying why.
+fn peak_json(p: &crate::analysis::order_tracking::BodePeak) -> Value {
+    let mut v = json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
+                       "half_power_rpm": p.half_power_rpm});
+    if p.af.is_none() {
+        v["af_undefined"] = json!(AF_UNDEFINED);
+    }
+    v
+}
+
+/// Every number `runup` reports or writes, checked before anything is printed or written (a
+/// NaN would be `null` in the JSON, i.e. "missing"): a non-finite one is a numerical failure
+/// (exit 1) naming the quantity and its index.
+pub fn check_finite_runup(r: &RunupResult) -> CliResult<()> {
+    use super::output::require_finite;
+    for (what, v) in [
+        ("time", &r.t),
+        ("speed", &r.speed_rpm),
+        ("y", &r.y),
+        ("z", &r.z),
+        ("vy", &r.vy),
+        ("vz", &r.vz),
+    ] {
+        require_finite(what, v)?;
+    }
+    let mut tracks = vec![("1X", &r.bode_y, &r.bode_z, &r.peaks)];
+    let names: Vec<String> = r.orders.iter().map(|o| format!("{}X", o.order)).collect();
+    for (o, n) in r.orders.iter().zip(&names) {
+        tracks.push((n.as_str(), &o.y, &o.z, &o.peaks));
+    }
+    for (order, y, z, peaks) in tracks {
+        for (dir, t) in [("y", y), ("z", z)] {
+            require_finite(&format!("{order} speed of {dir}"), &t.speed_rpm)?;
+            require_finite(&format!("{order} amplitude of {dir}"), &t.amplitude)?;
+            require_finite(&format!("{order} phase of {dir}"), &t.phase_deg)?;
+        }
+        for (i, p) in peaks.iter().enumerate() {
+            let mut v = vec![p.speed_rpm, p.amplitude];
+            v.extend(p.af);
+            v.extend(p.half_power_rpm.iter().flatten());
+            require_finite(
+                &format!(
+                    "{order} peak {} (speed, amplitude, AF, half-power speeds)",
+                    i + 1
+                ),
+                &v,
+            )?;
+        }
+    }
+    Ok(())
+}
+
 /// The JSON report (DESIGN.md "Round 2 interfaces", `runup --json`), plus `method` and the
 /// integrator's work counters.
 pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
-    let peaks: Vec<Value> = r
-        .peaks
-        .iter()
-        .map(|p| {
-            json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
-                        "half_power_rpm": p.half_power_rpm})
-        })
-        .collect();
-    let peak_json = |p: &crate::analysis::order_tracking::BodePeak| {
-        json!({"speed_rpm": p.speed_rpm, "amplitude": p.amplitude, "af": p.af,
-               "half_power_rpm": p.half_power_rpm})
-    };
+    let peaks: Vec<Value> = r.peaks.iter().map(peak_json).collect();
     let orders: Vec<Value> = r
         .orders
         .iter()
@@ -221,6 +266,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         bar.set_position((f * 1000.0) as u64)
     })?;
     bar.finish_and_clear();
+    check_finite_runup(&r)?;
     let rep = report(&spec, &r);
     if let Some(out) = out {
         write_files(&out, &r)?;
@@ -298,32 +344,35 @@ fn write_files(out: &OutDir, r: &RunupResult) -> CliResult<()> {
             NpyArray::vector("vz_m_s", r.vz.clone()),
         ],
     )?;
-    out.csv(
+    out.table_checked(
         "bode.csv",
-        &[
-            ("speed_rpm".into(), r.bode_y.speed_rpm.clone()),
-            ("amplitude_y_m".into(), r.bode_y.amplitude.clone()),
-            ("phase_y_deg".into(), r.bode_y.phase_deg.clone()),
-            ("amplitude_z_m".into(), r.bode_z.amplitude.clone()),
-            ("phase_z_deg".into(), r.bode_z.phase_deg.clone()),
-        ],
+        &io::Table::new()
+            .with_f64("speed_rpm", r.bode_y.speed_rpm.clone())
+            .with_f64("amplitude_y_m", r.bode_y.amplitude.clone())
+            .with_f64("phase_y_deg", r.bode_y.phase_deg.clone())
+            .with_f64("amplitude_z_m", r.bode_z.amplitude.clone())
+            .with_f64("phase_z_deg", r.bode_z.phase_deg.clone()),
     )?;
-    out.csv(
+    // A peak without an amplification factor: an empty `af` cell, the reason in `missing`.
+    out.table_checked(
         "peaks.csv",
-        &[
-            (
-                "speed_rpm".into(),
-                r.peaks.iter().map(|p| p.speed_rpm).collect(),
+        &io::Table::new()
+            .with_f64("speed_rpm", r.peaks.iter().map(|p| p.speed_rpm).collect())
+            .with_f64("amplitude_m", r.peaks.iter().map(|p| p.amplitude).collect())
+            .with_opt_f64("af", r.peaks.iter().map(|p| p.af).collect())
+            .with_str(
+                "missing",
+                r.peaks
+                    .iter()
+                    .map(|p| {
+                        if p.af.is_none() {
+                            format!("af: {AF_UNDEFINED}")
+                        } else {
+                            String::new()
+                        }
+                    })
+                    .collect(),
             ),
-            (
-                "amplitude_m".into(),
-                r.peaks.iter().map(|p| p.amplitude).collect(),
-            ),
-            (
-                "af".into(),
-                r.peaks.iter().map(|p| p.af.unwrap_or(f64::NAN)).collect(),
-            ),
-        ],
     )?;
     Ok(())
 }

@@ -174,8 +174,9 @@ fn floquet_json(r: &RunResult) -> Value {
 }
 
 /// Every number `simulate` reports or writes, checked before anything is printed or written
-/// (issue #18: a NaN would become `null` in the JSON and `NaN` in the CSV).
-fn check_finite_result(r: &RunResult) -> CliResult<()> {
+/// (issue #18: a NaN would become `null` in the JSON and `NaN` in the CSV). `sweep` and
+/// `reproduce` check each point's run with it too.
+pub fn check_finite_result(r: &RunResult) -> CliResult<()> {
     use super::output::require_finite;
     for (what, v) in [
         ("y", &r.y),
@@ -195,6 +196,16 @@ fn check_finite_result(r: &RunResult) -> CliResult<()> {
             "Lyapunov exponent",
             &[l.per_s, l.per_rev, l.uncertainty_per_rev],
         )?;
+    }
+    if let Some(z) = &r.evidence.zero_one {
+        require_finite("0–1 test K", &[z.k])?;
+    }
+    for c in &r.contacts {
+        require_finite(
+            &format!("contact `{}` (fraction, largest force)", c.name),
+            &[c.fraction, c.max_force_n],
+        )?;
+        require_finite(&format!("contact force of `{}`", c.name), &c.force_n)?;
     }
     Ok(())
 }

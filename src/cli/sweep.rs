@@ -11,7 +11,7 @@ use crate::plot::{
     self, BifurcationColumn, BifurcationPlot, VerdictMap, WaterfallLine, WaterfallPlot,
 };
 use crate::run::{run_point, LyapunovReport, RunResult};
-use crate::sweep::report::{write_points_json, write_results_csv, Col};
+use crate::sweep::report::{results_table, write_points_json, Col};
 use crate::sweep::{self, Manifest, OpenMode, Point, Shard, Store, SweepOptions, SweepSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -80,21 +80,18 @@ fn backward_fraction(r: &RunResult) -> Option<f64> {
 }
 
 /// What a sweep keeps of the run `r` of `revs` recorded revolutions (a point of `sweep --json`).
-pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
+/// Every number is checked first, as `simulate` checks its own (a NaN would be stored as
+/// `null`, i.e. "missing"): a non-finite one is a numerical failure, which the sweep records as
+/// a failed point with that reason.
+pub fn sweep_point(r: &RunResult, revs: usize) -> crate::Result<SweepPoint> {
+    super::simulate::check_finite_result(r).map_err(|e| crate::Error::numerical(e.message))?;
     let n_keep = (CASCADE_MAX_ORDER * revs as f64) as usize + 1;
-    SweepPoint {
+    Ok(SweepPoint {
         verdict: r.classification.verdict.to_string(),
         period: r.classification.verdict.period(),
         reason: r.classification.reason.clone(),
-        lyapunov: r
-            .lyapunov
-            .filter(|l| l.per_s.is_finite() && l.uncertainty_per_rev.is_finite()),
-        zero_one_k: r
-            .evidence
-            .zero_one
-            .as_ref()
-            .map(|z| z.k)
-            .filter(|k| k.is_finite()),
+        lyapunov: r.lyapunov,
+        zero_one_k: r.evidence.zero_one.as_ref().map(|z| z.k),
         distinct_poincare_points: r.evidence.poincare.distinct,
         peak_to_peak_y: r.peak_to_peak[0],
         peak_to_peak_z: r.peak_to_peak[1],
@@ -123,15 +120,25 @@ pub fn sweep_point(r: &RunResult, revs: usize) -> SweepPoint {
             })
             .collect(),
         backward_fraction: backward_fraction(r),
+    })
+}
+
+/// The point's signatures, or why they are missing.
+fn signatures_of(r: &SweepPoint) -> Result<&serde_json::Value, String> {
+    match &r.signatures {
+        None => Err("no signatures (a point stored before they were kept)".into()),
+        Some(s) => match s["error"].as_str() {
+            Some(e) => Err(format!("no signatures: {e}")),
+            None => Ok(s),
+        },
     }
 }
 
-/// The semi-major axis (m) of the orbit ellipse of order `order` in a point's signatures
-/// (NaN when absent, e.g. a point of a store written before the signatures were kept).
-fn harmonic_semi_major(r: &SweepPoint, order: f64) -> f64 {
-    r.signatures
-        .as_ref()
-        .and_then(|s| s["harmonics"].as_array())
+/// The semi-major axis (m) of the orbit ellipse of order `order` in a point's signatures, or
+/// why there is none.
+fn harmonic_semi_major(r: &SweepPoint, order: f64) -> Result<f64, String> {
+    signatures_of(r)?["harmonics"]
+        .as_array()
         .and_then(|h| {
             h.iter().find(|x| {
                 x["order"]
@@ -140,15 +147,35 @@ fn harmonic_semi_major(r: &SweepPoint, order: f64) -> f64 {
             })
         })
         .and_then(|x| x["ellipse"]["semi_major"].as_f64())
-        .unwrap_or(f64::NAN)
+        .ok_or_else(|| format!("no order {order} in the signatures' harmonics"))
 }
 
-/// A mean of the point's signatures (`"dc_y"`, `"dc_z"`), m.
-fn signature_number(r: &SweepPoint, key: &str) -> f64 {
-    r.signatures
-        .as_ref()
-        .and_then(|s| s[key].as_f64())
-        .unwrap_or(f64::NAN)
+/// A mean of the point's signatures (`"dc_y"`, `"dc_z"`), m, or why there is none.
+fn signature_number(r: &SweepPoint, key: &str) -> Result<f64, String> {
+    signatures_of(r)?[key]
+        .as_f64()
+        .ok_or_else(|| format!("no `{key}` in the signatures"))
+}
+
+/// Why a point has no Lyapunov exponent: its stated reason, else the run's warning about it.
+fn lyapunov_missing(r: &SweepPoint) -> String {
+    if let Some(why) = &r.lyapunov_undefined {
+        return format!("undefined: {why}");
+    }
+    r.warnings
+        .iter()
+        .find(|w| w.contains("Lyapunov"))
+        .cloned()
+        .unwrap_or_else(|| "not computed (--no-lyapunov)".into())
+}
+
+/// Why a point has no 0–1 test result: the run's warning about it.
+fn zero_one_missing(r: &SweepPoint) -> String {
+    r.warnings
+        .iter()
+        .find(|w| w.contains("0–1"))
+        .cloned()
+        .unwrap_or_else(|| "0–1 test not run".into())
 }
 
 pub fn sweep(a: SweepArgs) -> CliResult<()> {
@@ -248,7 +275,7 @@ pub fn sweep(a: SweepArgs) -> CliResult<()> {
     let work = |p: &Point| -> crate::Result<SweepPoint> {
         let (model, rs) = prepare(p)?;
         let r = run_point(&model, &rs)?;
-        Ok(sweep_point(&r, rs.revs))
+        sweep_point(&r, rs.revs)
     };
     super::provenance::threads(
         a.threads
@@ -316,18 +343,20 @@ fn shard_summary(
 /// The CSV columns of a sweep's table: the verdict's, then the signatures' (semi-major axes
 /// of the 1X, 2X and 1/2X orbit ellipses, backward fraction, means), then per contact element
 /// `contact_fraction`, `max_contact_force_n` (suffixed `_2`, `_3`, … for the second, third
-/// element, as `simulate`'s `contact_force_n` columns).
+/// element, as `simulate`'s `contact_force_n` columns). A value a point does not have is an
+/// empty cell, with its reason in the `missing` column ([`crate::sweep::report`]).
 fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
     let mut cols = base_columns();
     cols.extend([
-        Col::f64("amp_1x_m", |r: &SweepPoint| harmonic_semi_major(r, 1.0)),
-        Col::f64("amp_2x_m", |r: &SweepPoint| harmonic_semi_major(r, 2.0)),
-        Col::f64("amp_half_x_m", |r: &SweepPoint| harmonic_semi_major(r, 0.5)),
-        Col::f64("backward_fraction", |r: &SweepPoint| {
-            r.backward_fraction.unwrap_or(f64::NAN)
+        Col::opt("amp_1x_m", |r: &SweepPoint| harmonic_semi_major(r, 1.0)),
+        Col::opt("amp_2x_m", |r: &SweepPoint| harmonic_semi_major(r, 2.0)),
+        Col::opt("amp_half_x_m", |r: &SweepPoint| harmonic_semi_major(r, 0.5)),
+        Col::opt("backward_fraction", |r: &SweepPoint| {
+            r.backward_fraction
+                .ok_or_else(|| "motionless node (no spectral power above 0X)".into())
         }),
-        Col::f64("dc_y_m", |r: &SweepPoint| signature_number(r, "dc_y")),
-        Col::f64("dc_z_m", |r: &SweepPoint| signature_number(r, "dc_z")),
+        Col::opt("dc_y_m", |r: &SweepPoint| signature_number(r, "dc_y")),
+        Col::opt("dc_z_m", |r: &SweepPoint| signature_number(r, "dc_z")),
     ]);
     for i in 0..n_contacts {
         let suffix = if i == 0 {
@@ -335,16 +364,23 @@ fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
         } else {
             format!("_{}", i + 1)
         };
-        cols.push(Col::f64(
+        let none = move || format!("the point has no contact element {}", i + 1);
+        cols.push(Col::opt(
             format!("contact_fraction{suffix}"),
-            move |r: &SweepPoint| r.contacts.get(i).map_or(f64::NAN, |c| c.contact_fraction),
+            move |r: &SweepPoint| {
+                r.contacts
+                    .get(i)
+                    .map(|c| c.contact_fraction)
+                    .ok_or_else(none)
+            },
         ));
-        cols.push(Col::f64(
+        cols.push(Col::opt(
             format!("max_contact_force_n{suffix}"),
             move |r: &SweepPoint| {
                 r.contacts
                     .get(i)
-                    .map_or(f64::NAN, |c| c.max_contact_force_n)
+                    .map(|c| c.max_contact_force_n)
+                    .ok_or_else(none)
             },
         ));
     }
@@ -355,14 +391,18 @@ fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
 fn base_columns() -> Vec<Col<'static, SweepPoint>> {
     vec![
         Col::str("verdict", |r: &SweepPoint| r.verdict.clone()),
-        Col::f64("period", |r: &SweepPoint| {
-            r.period.map(|p| p as f64).unwrap_or(f64::NAN)
+        Col::opt("period", |r: &SweepPoint| {
+            r.period
+                .map(|p| p as f64)
+                .ok_or_else(|| format!("no period ({})", r.verdict))
         }),
-        Col::f64("lyapunov_per_rev", |r: &SweepPoint| {
-            r.lyapunov.map(|l| l.per_rev).unwrap_or(f64::NAN)
+        Col::opt("lyapunov_per_rev", |r: &SweepPoint| {
+            r.lyapunov
+                .map(|l| l.per_rev)
+                .ok_or_else(|| lyapunov_missing(r))
         }),
-        Col::f64("zero_one_k", |r: &SweepPoint| {
-            r.zero_one_k.unwrap_or(f64::NAN)
+        Col::opt("zero_one_k", |r: &SweepPoint| {
+            r.zero_one_k.ok_or_else(|| zero_one_missing(r))
         }),
         Col::f64("distinct_poincare_points", |r: &SweepPoint| {
             r.distinct_poincare_points as f64
@@ -404,14 +444,17 @@ pub(super) fn publish(
         method,
         subject,
     } = *about;
-    write_points_json(&out.path("points.json"), outcome)?;
     let n_contacts = outcome
         .points
         .iter()
         .map(|p| p.value.contacts.len())
         .max()
         .unwrap_or(0);
-    write_results_csv(&out.path("points.csv"), outcome, &csv_columns(n_contacts))?;
+    // Checked before anything else is written: a NaN left in a number is a numerical failure.
+    let table = results_table(outcome, &csv_columns(n_contacts));
+    super::output::check_table("points.csv", &table)?;
+    write_points_json(&out.path("points.json"), outcome)?;
+    out.table_checked("points.csv", &table)?;
     let figures = sweep_figures(&out, spec, outcome, revs, subject)?;
     let wall = start.elapsed().as_secs_f64();
     let page = IndexPage {

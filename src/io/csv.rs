@@ -3,8 +3,10 @@
 //! Format: RFC 4180, comma separated, `\n` line ends, one header line. Numbers are written in
 //! Rust's shortest round-trip representation (`{}` for moderate magnitudes, `{:e}` below 1e-4
 //! and from 1e15 on), so that parsing the text gives back the identical `f64`. Non-finite
-//! values are written as `NaN`, `inf`, `-inf` (what NumPy and pandas read). Strings are quoted
-//! when they contain a comma, a quote, a line break or leading/trailing blanks.
+//! values are written as `NaN`, `inf`, `-inf` (what NumPy and pandas read). A missing value of an
+//! optional column ([`Table::with_opt_f64`]) is an empty cell (pandas reads it as NaN, and it
+//! cannot be mistaken for a computed NaN). Strings are quoted when they contain a comma, a quote,
+//! a line break or leading/trailing blanks.
 
 use crate::error::{Error, Result};
 use crate::io::atomic::write_atomic;
@@ -14,6 +16,8 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
     F64(Vec<f64>),
+    /// Numbers that may be missing: `None` is written as an empty cell.
+    OptF64(Vec<Option<f64>>),
     Str(Vec<String>),
 }
 
@@ -21,6 +25,7 @@ impl ColumnData {
     fn len(&self) -> usize {
         match self {
             ColumnData::F64(v) => v.len(),
+            ColumnData::OptF64(v) => v.len(),
             ColumnData::Str(v) => v.len(),
         }
     }
@@ -62,6 +67,30 @@ impl Table {
     pub fn with_f64(mut self, name: impl Into<String>, data: Vec<f64>) -> Self {
         self.columns.push(Column::f64(name, data));
         self
+    }
+    /// Append a column of numbers that may be missing (`None`: an empty cell), builder style.
+    pub fn with_opt_f64(mut self, name: impl Into<String>, data: Vec<Option<f64>>) -> Self {
+        self.columns.push(Column {
+            name: name.into(),
+            data: ColumnData::OptF64(data),
+        });
+        self
+    }
+    /// The first value that is present but not finite, as `(column, 0-based row, value)`:
+    /// what a result table must not hold (a missing value is `None`, never a NaN).
+    pub fn first_non_finite(&self) -> Option<(&str, usize, f64)> {
+        self.columns.iter().find_map(|c| {
+            let bad = |(i, v): (usize, f64)| (!v.is_finite()).then_some((c.name.as_str(), i, v));
+            match &c.data {
+                ColumnData::F64(v) => v.iter().copied().enumerate().find_map(bad),
+                ColumnData::OptF64(v) => v
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, x)| x.map(|x| (i, x)))
+                    .find_map(bad),
+                ColumnData::Str(_) => None,
+            }
+        })
     }
     /// Append a string column (builder style).
     pub fn with_str(mut self, name: impl Into<String>, data: Vec<String>) -> Self {
@@ -115,6 +144,11 @@ impl Table {
                 }
                 match &c.data {
                     ColumnData::F64(v) => s.push_str(&format_f64(v[r])),
+                    ColumnData::OptF64(v) => {
+                        if let Some(x) = v[r] {
+                            s.push_str(&format_f64(x));
+                        }
+                    }
                     ColumnData::Str(v) => push_field(&mut s, &v[r]),
                 }
             }

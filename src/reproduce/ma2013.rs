@@ -314,9 +314,10 @@ pub fn run_study(study: &Study, variant: &Variant, base: &RunSpec) -> Vec<PointO
                         result: run_point(&model, &spec),
                     }
                 }
+                // The speed is known without the model (never a NaN for "unknown").
                 Err(e) => PointOutcome {
                     value,
-                    speed_rpm: f64::NAN,
+                    speed_rpm: study.overrides(value).1,
                     result: Err(e),
                 },
             }
@@ -342,6 +343,29 @@ pub struct Table4Row {
     pub dominant_lines: String,
     /// The model that ran (`None` for a failed run).
     pub model: Option<crate::solve::reduce::ModelInfo>,
+    /// Why a value of a run that succeeded is missing (`null` in the JSON, an empty cell in the
+    /// CSV): `"lyapunov_per_rev: …"`, `"zero_one_k: …"`. A failed run's `reason` says why.
+    pub missing: Vec<String>,
+}
+
+/// Why the run's Lyapunov exponent and 0–1 result are missing, where they are.
+fn missing_of(r: &RunResult) -> Vec<String> {
+    let warned = |key: &str| r.warnings.iter().find(|w| w.contains(key)).cloned();
+    let mut out = Vec::new();
+    if r.lyapunov.is_none() {
+        let why = r
+            .lyapunov_undefined
+            .as_ref()
+            .map(|w| format!("undefined: {w}"))
+            .or_else(|| warned("Lyapunov"))
+            .unwrap_or_else(|| "not computed".into());
+        out.push(format!("lyapunov_per_rev: {why}"));
+    }
+    if r.evidence.zero_one.is_none() {
+        let why = warned("0–1").unwrap_or_else(|| "not run".into());
+        out.push(format!("zero_one_k: {why}"));
+    }
+    out
 }
 
 /// Table 4 rows of a study's outcomes.
@@ -351,7 +375,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
         .iter()
         .zip(outcomes)
         .map(|(&(value, seed), o)| {
-            let (ours, reason, lyap, k, distinct, lines) = match &o.result {
+            let (ours, reason, lyap, k, distinct, lines, missing) = match &o.result {
                 Ok(r) => (
                     r.classification.verdict.to_string(),
                     r.classification.reason.clone(),
@@ -359,6 +383,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
                     r.evidence.zero_one.as_ref().map(|z| z.k),
                     Some(r.evidence.poincare.distinct),
                     dominant_lines(r),
+                    missing_of(r),
                 ),
                 Err(e) => (
                     "failed".into(),
@@ -367,6 +392,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
                     None,
                     None,
                     String::new(),
+                    Vec::new(),
                 ),
             };
             Table4Row {
@@ -384,6 +410,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
                 distinct_poincare_points: distinct,
                 dominant_lines: lines,
                 model: o.result.as_ref().ok().map(|r| r.model.clone()),
+                missing,
             }
         })
         .collect()

@@ -25,8 +25,13 @@
 //!
 //! One row per point, in index order, failed points included: the parameter columns (named by
 //! path) first, then the caller's columns ([`Col`]), then `error` (empty for points that
-//! succeeded). A failed point's caller columns are `NaN` (numbers) or empty (text). Number
-//! formatting is that of [`crate::io::csv`].
+//! succeeded), `status` (`ok` or `failed`) and `missing` (why each empty cell of a point that
+//! succeeded is empty: `column: reason`, joined by `; `). A missing value is an **empty cell**,
+//! never a `NaN`: a failed point's caller columns are all empty (its `error` says why), and an
+//! optional column ([`Col::opt`]) is empty where the point has no value. A NaN or ±inf left in a
+//! number column is not a missing value: [`results_table`] keeps it, and the CLI refuses to
+//! write such a table (a numerical failure, `cli::output::check_table`). Number formatting is
+//! that of [`crate::io::csv`].
 
 use std::path::Path;
 
@@ -125,6 +130,12 @@ pub fn write_points_json<T: Serialize>(path: &Path, outcome: &SweepOutcome<T>) -
 /// value from a point's result.
 pub enum Col<'a, T> {
     F64(String, Box<dyn Fn(&T) -> f64 + 'a>),
+    /// A number that a point may not have: `Err(reason)` is an empty cell, listed with its
+    /// reason in the `missing` column.
+    Opt(
+        String,
+        Box<dyn Fn(&T) -> std::result::Result<f64, String> + 'a>,
+    ),
     Str(String, Box<dyn Fn(&T) -> String + 'a>),
 }
 
@@ -132,6 +143,13 @@ impl<'a, T> Col<'a, T> {
     /// A number column.
     pub fn f64(name: impl Into<String>, get: impl Fn(&T) -> f64 + 'a) -> Self {
         Col::F64(name.into(), Box::new(get))
+    }
+    /// A number column whose value may be missing, `Err(reason)`.
+    pub fn opt(
+        name: impl Into<String>,
+        get: impl Fn(&T) -> std::result::Result<f64, String> + 'a,
+    ) -> Self {
+        Col::Opt(name.into(), Box::new(get))
     }
     /// A text column.
     pub fn str(name: impl Into<String>, get: impl Fn(&T) -> String + 'a) -> Self {
@@ -163,14 +181,31 @@ pub fn results_table<T>(outcome: &SweepOutcome<T>, cols: &[Col<'_, T>]) -> Table
     for (n, path) in paths.iter().enumerate() {
         table = table.with_f64(*path, rows.iter().map(|(p, _)| p.params[n].1).collect());
     }
+    let mut missing: Vec<Vec<String>> = vec![Vec::new(); rows.len()];
     for c in cols {
         table = match c {
-            Col::F64(name, get) => table.with_f64(
+            Col::F64(name, get) => table.with_opt_f64(
                 name.clone(),
                 rows.iter()
                     .map(|(_, r)| match r {
-                        RowResult::Ok(v) => get(v),
-                        RowResult::Failed(_) => f64::NAN,
+                        RowResult::Ok(v) => Some(get(v)),
+                        RowResult::Failed(_) => None,
+                    })
+                    .collect(),
+            ),
+            Col::Opt(name, get) => table.with_opt_f64(
+                name.clone(),
+                rows.iter()
+                    .zip(missing.iter_mut())
+                    .map(|((_, r), why)| match r {
+                        RowResult::Ok(v) => match get(v) {
+                            Ok(x) => Some(x),
+                            Err(reason) => {
+                                why.push(format!("{name}: {reason}"));
+                                None
+                            }
+                        },
+                        RowResult::Failed(_) => None,
                     })
                     .collect(),
             ),
@@ -185,15 +220,29 @@ pub fn results_table<T>(outcome: &SweepOutcome<T>, cols: &[Col<'_, T>]) -> Table
             ),
         };
     }
-    table.with_str(
-        "error",
-        rows.iter()
-            .map(|(_, r)| match r {
-                RowResult::Ok(_) => String::new(),
-                RowResult::Failed(e) => e.to_string(),
-            })
-            .collect(),
-    )
+    table
+        .with_str(
+            "error",
+            rows.iter()
+                .map(|(_, r)| match r {
+                    RowResult::Ok(_) => String::new(),
+                    RowResult::Failed(e) => e.to_string(),
+                })
+                .collect(),
+        )
+        .with_str(
+            "status",
+            rows.iter()
+                .map(|(_, r)| match r {
+                    RowResult::Ok(_) => "ok".to_string(),
+                    RowResult::Failed(_) => "failed".to_string(),
+                })
+                .collect(),
+        )
+        .with_str(
+            "missing",
+            missing.into_iter().map(|m| m.join("; ")).collect(),
+        )
 }
 
 /// Writes the CSV table to `path` atomically.
