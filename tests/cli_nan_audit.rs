@@ -21,6 +21,7 @@ fn tmp(name: &str) -> PathBuf {
 
 const CASE: &str = "tests/cases/jeffcott_loose.toml";
 
+/// `--set bearing[b].kzy=-K` for both bearings.
 fn unstable(k: &str) -> Vec<String> {
     let mut v = Vec::new();
     for b in 0..2 {
@@ -90,10 +91,9 @@ fn a_diverging_sweep_point_is_a_failed_point_with_empty_cells() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-#[test]
-fn a_diverging_runup_exits_1_and_writes_no_result() {
-    let out = tmp("runup");
-    let o = bin()
+/// `runup CASE --from 2000 --to 2800 --duration D SETS.. --out OUT`.
+fn runup(out: &std::path::Path, duration: &str, sets: &[String]) -> std::process::Output {
+    bin()
         .args([
             "runup",
             CASE,
@@ -102,14 +102,21 @@ fn a_diverging_runup_exits_1_and_writes_no_result() {
             "--to",
             "2800",
             "--duration",
-            "0.2",
+            duration,
         ])
-        .args(unstable("1e9"))
-        .args(["--set", "bearing[0].kyz=1e9", "--set", "bearing[1].kyz=1e9"])
+        .args(sets)
         .arg("--out")
-        .arg(&out)
+        .arg(out)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn a_diverging_runup_exits_1_and_writes_no_result() {
+    let out = tmp("runup");
+    let mut sets = unstable("1e9");
+    sets.extend(["--set", "bearing[0].kyz=1e9", "--set", "bearing[1].kyz=1e9"].map(String::from));
+    let o = runup(&out, "0.2", &sets);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("numerical failure"), "{stderr}");
@@ -123,21 +130,7 @@ fn a_diverging_runup_exits_1_and_writes_no_result() {
 #[test]
 fn runup_peaks_have_an_af_or_its_reason() {
     let out = tmp("runup_ok");
-    let o = bin()
-        .args([
-            "runup",
-            CASE,
-            "--from",
-            "2000",
-            "--to",
-            "2800",
-            "--duration",
-            "0.6",
-        ])
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let o = runup(&out, "0.6", &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let peaks = std::fs::read_to_string(out.join("peaks.csv")).unwrap();
     assert!(!peaks.contains("NaN"), "{peaks}");

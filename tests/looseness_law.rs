@@ -66,9 +66,10 @@ fn full_law_force_is_eq2_in_every_regime() {
         let (got, want) = (l.force(y, yd), eq2(y, yd));
         worst = worst.max((got - want).abs() / want.abs());
     }
-    // measured: 0 (the same few roundings); a flipped offset gives 2 k_b2 δ1 = 2000 N (~10⁰).
+    // Measured 5.5e-15 (2026-12-15, the roundings of k s + c ṡ + f0); ~3x. A flipped offset
+    // gives 2 k_b2 δ1 = 2000 N (~10⁰ relative).
     eprintln!("measured: looseness_law full law vs Eq. 2, max relative error {worst:.3e}");
-    assert!(worst < 1e-12, "{worst}");
+    assert!(worst < 2e-14, "{worst}");
     // Continuous at δ1 (Eq. 2 is), where the simplified law jumps by (k_b − k_b1)·δ1.
     let jump = l.force(D1 * (1.0 + 1e-12), 0.0) - l.force(D1 * (1.0 - 1e-12), 0.0);
     assert!(jump.abs() < 1e-3, "{jump}");
@@ -83,7 +84,8 @@ fn simplified_law_force_is_eq3_4_in_every_regime() {
         worst = worst.max((got - want).abs() / want.abs());
     }
     eprintln!("measured: looseness_law simplified law vs Eqs. 3/4, max relative error {worst:.3e}");
-    assert!(worst < 1e-12, "{worst}");
+    // Measured 0 (2026-12-15): each regime is one product and sum, as written here.
+    assert!(worst < 2e-14, "{worst}");
 }
 
 /// On a threshold `s = τ` the regime is the one the motion enters: above for `ṡ > 0`, below for

@@ -78,7 +78,8 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
             "measured: matrices_energy free shaft rᵀMr translation vs ρAL: {:.2e} relative",
             (e - mass).abs() / mass
         );
-        assert!((e - mass).abs() < 1e-12 * mass, "{e} vs {mass}");
+        // Measured 7.5e-16 (2026-12-15); 4x.
+        assert!((e - mass).abs() < 3e-15 * mass, "{e} vs {mass}");
     }
     // Rotation about node 1: ∫ρA x² dx + ∫ρI dx = ρAL³/3 + ρIL.
     let j = rho * area * l.powi(3) / 3.0 + rho * i_area * l;
@@ -89,7 +90,8 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
             "measured: matrices_energy free shaft rᵀMr rotation vs ρAL³/3 + ρIL: {:.2e} relative",
             (e - j).abs() / j
         );
-        assert!((e - j).abs() < 1e-12 * j, "rotation: {e} vs {j}");
+        // Measured 3.1e-16 (2026-12-15); ~3x.
+        assert!((e - j).abs() < 1e-15 * j, "rotation: {e} vs {j}");
     }
     // Rigid motions strain nothing: K r = 0 (relative to K's entries), and K has exactly
     // these four zero eigenvalues, the rest positive.
@@ -105,7 +107,8 @@ fn free_shaft_rigid_motions_have_exact_kinetic_and_zero_strain_energy() {
             "measured: matrices_energy free shaft |K r| of a rigid motion: {:.2e} of max K",
             max_abs(&kr) / kmax
         );
-        assert!(max_abs(&kr) < 1e-12 * kmax, "K r = {}", max_abs(&kr));
+        // Measured 0 and 7.3e-17 of the largest entry (2026-12-15); 4x.
+        assert!(max_abs(&kr) < 3e-16 * kmax, "K r = {}", max_abs(&kr));
     }
     let ev = model.k.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
     let top = ev.iter().cloned().fold(0.0, f64::max);
@@ -150,12 +153,13 @@ fn seed_rig_mass_damping_and_gyroscopic_energies() {
         (ey - (rotor + ped)).abs() / ey,
         (ez - rotor).abs() / ez
     );
+    // Measured 5.5e-16 and 6.7e-16 (2026-12-15); 3x.
     assert!(
-        (ey - (rotor + ped)).abs() < 1e-12 * ey,
+        (ey - (rotor + ped)).abs() < 2e-15 * ey,
         "{ey} vs {}",
         rotor + ped
     );
-    assert!((ez - rotor).abs() < 1e-12 * ez, "{ez} vs {rotor}");
+    assert!((ez - rotor).abs() < 2e-15 * ez, "{ez} vs {rotor}");
     // Rayleigh damping C₁ = α M_rotor + β K_shaft, tested on motions with known energies:
     // a rotor translation (no shaft strain) and a sine deflection vanishing at both bearings
     // and the pedestal (no bearing energy), so rᵀKr is the shaft's strain energy alone.
@@ -164,7 +168,7 @@ fn seed_rig_mass_damping_and_gyroscopic_energies() {
     let rt = rigid(&model, 1.0, 0.0, 0.0, 0.0, 0.0);
     let et = form(&model.c_rayleigh, &rt, &rt);
     assert!(
-        (et - a * rotor).abs() < 1e-10 * et,
+        (et - a * rotor).abs() < 2.5e-12 * et,
         "{et} vs α·m = {}",
         a * rotor
     );
@@ -183,7 +187,8 @@ fn seed_rig_mass_damping_and_gyroscopic_energies() {
         (got - want).abs() / want,
         (swapped_of(&model, &rs, a, b) - want).abs() / want
     );
-    assert!((got - want).abs() < 1e-10 * want, "{got} vs {want}");
+    // Measured 7.2e-13 (translation 8.8e-13; 2026-12-15); ~3x. Swapped: 2.4e4.
+    assert!((got - want).abs() < 2.5e-12 * want, "{got} vs {want}");
     // Swapped coefficients would give a different number by far (guard that the two terms
     // are of different size on this motion, so the check above can fail).
     let swapped = swapped_of(&model, &rs, a, b);

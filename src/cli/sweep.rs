@@ -364,25 +364,21 @@ fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
         } else {
             format!("_{}", i + 1)
         };
-        let none = move || format!("the point has no contact element {}", i + 1);
-        cols.push(Col::opt(
-            format!("contact_fraction{suffix}"),
-            move |r: &SweepPoint| {
-                r.contacts
-                    .get(i)
-                    .map(|c| c.contact_fraction)
-                    .ok_or_else(none)
-            },
-        ));
-        cols.push(Col::opt(
-            format!("max_contact_force_n{suffix}"),
-            move |r: &SweepPoint| {
-                r.contacts
-                    .get(i)
-                    .map(|c| c.max_contact_force_n)
-                    .ok_or_else(none)
-            },
-        ));
+        let fields: [(&str, fn(&ContactSummary) -> f64); 2] = [
+            ("contact_fraction", |c| c.contact_fraction),
+            ("max_contact_force_n", |c| c.max_contact_force_n),
+        ];
+        for (name, get) in fields {
+            cols.push(Col::opt(
+                format!("{name}{suffix}"),
+                move |r: &SweepPoint| {
+                    r.contacts
+                        .get(i)
+                        .map(get)
+                        .ok_or_else(|| format!("the point has no contact element {}", i + 1))
+                },
+            ));
+        }
     }
     cols
 }
