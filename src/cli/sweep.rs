@@ -364,7 +364,7 @@ fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
         } else {
             format!("_{}", i + 1)
         };
-        let fields: [(&str, fn(&ContactSummary) -> f64); 2] = [
+        let fields: [(&str, ContactField); 2] = [
             ("contact_fraction", |c| c.contact_fraction),
             ("max_contact_force_n", |c| c.max_contact_force_n),
         ];
@@ -382,6 +382,9 @@ fn csv_columns(n_contacts: usize) -> Vec<Col<'static, SweepPoint>> {
     }
     cols
 }
+
+/// One number of a contact element's summary.
+type ContactField = fn(&ContactSummary) -> f64;
 
 /// The columns every sweep table had first (other tools read them by name).
 fn base_columns() -> Vec<Col<'static, SweepPoint>> {

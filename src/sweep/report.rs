@@ -126,16 +126,16 @@ pub fn write_points_json<T: Serialize>(path: &Path, outcome: &SweepOutcome<T>) -
     write_atomic(path, points_json(outcome, &[])?.as_bytes())
 }
 
+/// How an optional column gets a point's value, or the reason it has none.
+pub type OptGetter<'a, T> = Box<dyn Fn(&T) -> std::result::Result<f64, String> + 'a>;
+
 /// A caller-supplied CSV column: a name (with its unit, `peak_to_peak_y_m`) and how to get the
 /// value from a point's result.
 pub enum Col<'a, T> {
     F64(String, Box<dyn Fn(&T) -> f64 + 'a>),
     /// A number that a point may not have: `Err(reason)` is an empty cell, listed with its
     /// reason in the `missing` column.
-    Opt(
-        String,
-        Box<dyn Fn(&T) -> std::result::Result<f64, String> + 'a>,
-    ),
+    Opt(String, OptGetter<'a, T>),
     Str(String, Box<dyn Fn(&T) -> String + 'a>),
 }
 
