@@ -54,7 +54,10 @@
 use super::floquet::{classify_multipliers, FloquetClassification, FloquetOptions};
 use super::verdict::FloquetEvidence;
 use crate::error::{Error, Result};
-use crate::solve::{ExactPropagator, PiecewiseSystem, StepEvent, StepOptions};
+use crate::solve::implicit::period_map;
+use crate::solve::{
+    ExactPropagator, ImplicitOptions, NonlinearSystem, PiecewiseSystem, StepEvent, StepOptions,
+};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 use std::f64::consts::PI;
@@ -212,11 +215,49 @@ pub(crate) struct Eval {
     pub min_sd: f64,
 }
 
+/// The system whose periodic orbits are shot, with the engine of its period map: the exact
+/// propagator (piecewise-affine laws at constant speed) or the implicit integrator (any force
+/// element at constant speed; its map and monodromy: [`crate::solve::implicit::period_map`]).
+#[derive(Debug)]
+pub enum PeriodicSystem {
+    /// Exact propagator and its exact monodromy.
+    Exact(PiecewiseSystem),
+    /// Implicit Radau IIA integrator with these tolerances and its discrete tangent.
+    Implicit(NonlinearSystem, ImplicitOptions),
+}
+
+impl From<PiecewiseSystem> for PeriodicSystem {
+    fn from(s: PiecewiseSystem) -> Self {
+        PeriodicSystem::Exact(s)
+    }
+}
+
+impl PeriodicSystem {
+    /// `"exact"` or `"implicit"`: the engine that runs.
+    pub fn integrator(&self) -> &'static str {
+        match self {
+            PeriodicSystem::Exact(_) => "exact",
+            PeriodicSystem::Implicit(..) => "implicit",
+        }
+    }
+}
+
+enum Engine {
+    Exact {
+        prop: ExactPropagator,
+        laws: Vec<Vec<(usize, f64)>>,
+    },
+    Implicit {
+        sys: NonlinearSystem,
+        io: ImplicitOptions,
+        step: StepOptions,
+    },
+}
+
 /// A prepared shooting problem: one propagator for one system, reused across Newton iterations
 /// (and by continuation's bisection).
 pub struct Shooter {
-    prop: ExactPropagator,
-    sys_laws: Vec<Vec<(usize, f64)>>,
+    engine: Engine,
     n: usize,
     omega: f64,
     opts: ShootingOptions,
@@ -226,10 +267,64 @@ impl Shooter {
     /// Precompute the propagator of `sys` for `opts`. Errors: [`Error::Input`] for bad options
     /// (Ω ≤ 0, zero periods or steps); [`Error::Numerical`] from the propagator.
     pub fn new(sys: &PiecewiseSystem, opts: &ShootingOptions) -> Result<Self> {
-        if !(sys.omega > 0.0 && sys.omega.is_finite()) {
+        Self::check(sys.omega, opts)?;
+        let mut step = opts.step.clone();
+        step.dt = Some(2.0 * PI / sys.omega / opts.steps_per_period as f64);
+        let prop = ExactPropagator::new(sys, &step)?;
+        Ok(Shooter {
+            engine: Engine::Exact {
+                prop,
+                laws: sys
+                    .laws
+                    .iter()
+                    .map(|l| l.functional.terms.clone())
+                    .collect(),
+            },
+            n: sys.n(),
+            omega: sys.omega,
+            opts: opts.clone(),
+        })
+    }
+
+    /// The shooter of either engine ([`PeriodicSystem`]). The implicit one needs a constant
+    /// speed (the period is `n·2π/Ω`); its orbits have no switching functional, so
+    /// [`Shooting::min_crossing_speed`] is ∞ there.
+    pub fn of(sys: PeriodicSystem, opts: &ShootingOptions) -> Result<Self> {
+        match sys {
+            PeriodicSystem::Exact(s) => Self::new(&s, opts),
+            PeriodicSystem::Implicit(sys, io) => {
+                if !sys.speed.is_constant() {
+                    return Err(Error::input(
+                        "shooting: the implicit system must run at a constant speed",
+                    ));
+                }
+                let omega = sys.speed.omega(0.0);
+                Self::check(omega, opts)?;
+                let mut step = opts.step.clone();
+                step.dt = Some(2.0 * PI / omega / opts.steps_per_period as f64);
+                Ok(Shooter {
+                    n: sys.n(),
+                    engine: Engine::Implicit { sys, io, step },
+                    omega,
+                    opts: opts.clone(),
+                })
+            }
+        }
+    }
+
+    /// `"exact"` or `"implicit"`.
+    pub fn integrator(&self) -> &'static str {
+        match self.engine {
+            Engine::Exact { .. } => "exact",
+            Engine::Implicit { .. } => "implicit",
+        }
+    }
+
+    fn check(omega: f64, opts: &ShootingOptions) -> Result<()> {
+        if !(omega > 0.0 && omega.is_finite()) {
             return Err(Error::input(format!(
-                "shooting: the forcing frequency Ω = {} must be positive (the period is n·2π/Ω)",
-                sys.omega
+                "shooting: the forcing frequency Ω = {omega} must be positive (the period is \
+                 n·2π/Ω)"
             )));
         }
         if opts.periods == 0 || opts.steps_per_period == 0 || opts.max_iterations == 0 {
@@ -242,20 +337,7 @@ impl Shooter {
                 "shooting: tol must be positive and min_damping in (0, 1]",
             ));
         }
-        let mut step = opts.step.clone();
-        step.dt = Some(2.0 * PI / sys.omega / opts.steps_per_period as f64);
-        let prop = ExactPropagator::new(sys, &step)?;
-        Ok(Shooter {
-            prop,
-            sys_laws: sys
-                .laws
-                .iter()
-                .map(|l| l.functional.terms.clone())
-                .collect(),
-            n: sys.n(),
-            omega: sys.omega,
-            opts: opts.clone(),
-        })
+        Ok(())
     }
 
     /// Orbit period `P` (s).
@@ -276,41 +358,50 @@ impl Shooter {
     pub(crate) fn eval(&self, x0: &[f64]) -> Result<Eval> {
         let nn = 2 * self.n;
         let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
-        let mut st = self.prop.stepper(self.opts.t0, x0)?;
-        st.set_tangent(&Mat::<f64>::identity(nn, nn));
-        let mut x = vec![0.0; nn];
         let mut size = self.norm(x0);
         let mut switches = 0;
         let mut min_sd = f64::INFINITY;
-        let mut samples: Vec<f64> = Vec::with_capacity(nn * steps as usize);
-        while st.sample_index() < steps {
-            match st.step()? {
-                StepEvent::Switch { law, .. } => {
-                    switches += 1;
-                    st.state(&mut x);
-                    let sd: f64 = self.sys_laws[law]
-                        .iter()
-                        .map(|&(i, c)| c * x[self.n + i])
-                        .sum();
-                    min_sd = min_sd.min(sd.abs());
+        let (x, phi, samples) = match &self.engine {
+            Engine::Exact { prop, laws } => {
+                let mut st = prop.stepper(self.opts.t0, x0)?;
+                st.set_tangent(&Mat::<f64>::identity(nn, nn));
+                let mut x = vec![0.0; nn];
+                let mut samples: Vec<f64> = Vec::with_capacity(nn * steps as usize);
+                while st.sample_index() < steps {
+                    match st.step()? {
+                        StepEvent::Switch { law, .. } => {
+                            switches += 1;
+                            st.state(&mut x);
+                            let sd: f64 = laws[law].iter().map(|&(i, c)| c * x[self.n + i]).sum();
+                            min_sd = min_sd.min(sd.abs());
+                        }
+                        StepEvent::Sample { .. } => {
+                            st.state(&mut x);
+                            samples.extend_from_slice(&x);
+                        }
+                    }
                 }
-                StepEvent::Sample { .. } => {
-                    st.state(&mut x);
-                    size = size.max(self.norm(&x));
-                    samples.extend_from_slice(&x);
-                }
+                let phi = match st.tangent() {
+                    Some(phi) => phi.clone(),
+                    None => {
+                        return Err(Error::numerical(format!(
+                            "monodromy matrix undefined: {}",
+                            st.tangent_lost().unwrap_or("no tangent")
+                        )))
+                    }
+                };
+                st.state(&mut x);
+                (x, phi, samples)
             }
-        }
-        let phi = match st.tangent() {
-            Some(phi) => phi.clone(),
-            None => {
-                return Err(Error::numerical(format!(
-                    "monodromy matrix undefined: {}",
-                    st.tangent_lost().unwrap_or("no tangent")
-                )))
+            Engine::Implicit { sys, io, step } => {
+                let r = period_map(sys, io, step, self.opts.t0, x0, steps, true)?;
+                switches = r.switches;
+                (r.end, r.monodromy.expect("asked for"), r.samples)
             }
         };
-        st.state(&mut x);
+        for xk in samples.chunks(nn) {
+            size = size.max(self.norm(xk));
+        }
         if !(x.iter().all(|v| v.is_finite()) && phi.norm_max().is_finite()) {
             return Err(Error::numerical(
                 "shooting: non-finite state or monodromy matrix",
@@ -357,12 +448,20 @@ impl Shooter {
     /// of the map in a parameter needs only this).
     pub(crate) fn flow(&self, x0: &[f64]) -> Result<Vec<f64>> {
         let steps = (self.opts.periods * self.opts.steps_per_period) as u64;
-        let mut st = self.prop.stepper(self.opts.t0, x0)?;
-        while st.sample_index() < steps {
-            st.step()?;
-        }
-        let mut x = vec![0.0; 2 * self.n];
-        st.state(&mut x);
+        let x = match &self.engine {
+            Engine::Exact { prop, .. } => {
+                let mut st = prop.stepper(self.opts.t0, x0)?;
+                while st.sample_index() < steps {
+                    st.step()?;
+                }
+                let mut x = vec![0.0; 2 * self.n];
+                st.state(&mut x);
+                x
+            }
+            Engine::Implicit { sys, io, step } => {
+                period_map(sys, io, step, self.opts.t0, x0, steps, false)?.end
+            }
+        };
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::numerical("shooting: non-finite state"));
         }

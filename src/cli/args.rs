@@ -226,6 +226,18 @@ pub struct ContinueArgs {
     /// where it turns back) or `natural` (steps in the parameter, stops at a fold).
     #[arg(long, default_value = "arclength", value_parser = ["arclength", "natural"])]
     pub method: String,
+    /// Engine of the period map and its monodromy: `auto` (the exact propagator where every
+    /// law is piecewise affine, the implicit integrator when the case has `[[fault]]`
+    /// elements), `exact` or `implicit`.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "exact", "implicit"])]
+    pub integrator: String,
+    /// Relative tolerance of the implicit integrator (shooting converges to 10× it).
+    #[arg(long, default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Absolute tolerance of the implicit integrator on displacements (m); velocities use
+    /// atol × the running speed in rad/s.
+    #[arg(long, default_value_t = 1e-12)]
+    pub atol: f64,
     #[command(flatten)]
     pub reduce: ReduceArgs,
 }

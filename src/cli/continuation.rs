@@ -1,17 +1,19 @@
 //! `continue`: a periodic orbit followed over one case parameter by shooting on the exact
-//! monodromy matrix.
+//! monodromy matrix (piecewise-affine laws) or on the implicit integrator's period map and its
+//! discrete-tangent monodromy (cases with `[[fault]]` elements, or `--integrator implicit`).
 
 use super::args::ContinueArgs;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
 use crate::analysis::continuation::sig7;
 use crate::analysis::{
-    continue_branch_with, Bifurcation, Branch, BranchBifurcation, BranchPoint, ContinuationMethod,
-    ContinuationOptions, ShootingOptions, StopReason,
+    continue_periodic, Bifurcation, Branch, BranchBifurcation, BranchPoint, ContinuationMethod,
+    ContinuationOptions, PeriodicSystem, ShootingOptions, StopReason,
 };
 use crate::model::{CaseSource, Model, NodeDof};
 use crate::plot::{self, LinePlot, Panel, Series, VMarker};
-use crate::solve::{self, Initial, Method, RunOptions, StepOptions};
+use crate::solve::speed::SpeedProfile;
+use crate::solve::{self, ImplicitOptions, Initial, Method, NonlinearSystem, RunOptions, StepOptions};
 use serde_json::json;
 
 pub fn continuation(a: ContinueArgs) -> CliResult<()> {
@@ -53,15 +55,32 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     // Bad paths or values fail here, before any work (exit 2).
     let (model0, speed0) = build(p0)?;
     build(p1)?;
-    if model0.has_faults() {
-        let names: Vec<&str> = model0.faults.iter().map(|f| f.name()).collect();
+    let faults = model0.has_faults();
+    let implicit = match a.integrator.as_str() {
+        "exact" if faults => {
+            let names: Vec<&str> = model0.faults.iter().map(|f| f.name()).collect();
+            return Err(CliError::usage(format!(
+                "--integrator exact: the exact propagator covers the pedestal laws only; the \
+                 case's faults ({}) need --integrator implicit or auto",
+                names.join(", ")
+            )));
+        }
+        "exact" => false,
+        "implicit" => true,
+        _ => faults,
+    };
+    if implicit && !(a.rtol > 0.0 && a.rtol < 1e-3 && a.atol > 0.0) {
         return Err(CliError::usage(format!(
-            "continue follows periodic orbits with the exact propagator's monodromy, which \
-             covers the pedestal laws only; the case's faults ({}) are not among them: use \
-             `rotorfault sweep` for a parameter study",
-            names.join(", ")
+            "--rtol {} --atol {}: tolerances must be positive, rtol below 1e-3 (shooting \
+             converges the orbit to 10 × rtol)",
+            a.rtol, a.atol
         )));
     }
+    let io = ImplicitOptions {
+        rtol: a.rtol,
+        atol: a.atol,
+        h_max: None,
+    };
     let default_node = source.case()?.default_record_node();
     let node = a.node.unwrap_or(default_node);
     if node == 0 || node > model0.n_nodes() {
@@ -80,10 +99,29 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     let sys0_full = model0.system(omega0);
     // One basis for the whole branch (the state is the continuation's unknown, so its
     // coordinates must not change along it): chosen and certified at both ends of the range.
+    // `[[fault]]` elements run on the full model (the reduction covers the pedestal laws).
     let record = [dof_full, model0.dof(node, NodeDof::Z)];
-    let reduced = reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?;
+    let reduced = if faults {
+        if let crate::solve::reduce::ReduceChoice::Modes(m) = a.reduce.reduce {
+            return Err(CliError::usage(format!(
+                "--reduce {m}: the case's faults run on the full model (the certified \
+                 reduction covers the pedestal laws only)"
+            )));
+        }
+        None
+    } else {
+        reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?
+    };
     let model_info = match &reduced {
         Some((_, _, info)) => info.clone(),
+        None if faults => crate::solve::reduce::ModelInfo::full(
+            model0.ndof_with_stators(),
+            (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
+                "the case's faults run on the full model: the certified reduction covers the \
+                 pedestal laws only"
+                    .into()
+            }),
+        ),
         None => crate::solve::reduce::ModelInfo::full(
             model0.ndof,
             (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
@@ -91,18 +129,32 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             }),
         ),
     };
-    let family = |p: f64| -> crate::Result<_> {
+    let piecewise = |p: f64| -> crate::Result<_> {
         let sys = full_family(p)?;
         Ok(match &reduced {
             Some((t, boundary, _)) => crate::solve::reduce::project_system(&sys, t, boundary),
             None => sys,
         })
     };
+    let family = |p: f64| -> crate::Result<PeriodicSystem> {
+        if faults {
+            let (m, s) = build(p)?;
+            let w = s * std::f64::consts::PI / 30.0;
+            return Ok(PeriodicSystem::Implicit(
+                m.nonlinear_system(SpeedProfile::constant(w)),
+                io,
+            ));
+        }
+        let sys = piecewise(p)?;
+        Ok(match implicit {
+            true => PeriodicSystem::Implicit(NonlinearSystem::from_piecewise(&sys), io),
+            false => PeriodicSystem::Exact(sys),
+        })
+    };
     let dof = match &reduced {
         Some((_, boundary, _)) => boundary.binary_search(&dof_full).unwrap(),
         None => dof_full,
     };
-    let sys0 = family(p0)?;
     let period = 2.0 * std::f64::consts::PI / omega0;
     let opts = RunOptions {
         step: StepOptions {
@@ -114,7 +166,25 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         record: vec![],
         ..Default::default()
     };
-    let tr = solve::simulate(&sys0, Method::Exact, &Initial::LinearSteadyState, &opts)?;
+    // The first guess: the end of a time run at START with the same engine.
+    let x_start = if faults {
+        let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
+        let x0 = model0.fault_initial_state(omega0, &Initial::LinearSteadyState)?;
+        solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
+            .0
+            .final_state
+    } else {
+        let sys0 = piecewise(p0)?;
+        if implicit {
+            let ns = NonlinearSystem::from_piecewise(&sys0);
+            let x0 = solve::initial_state(&sys0, &Initial::LinearSteadyState)?;
+            solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
+                .0
+                .final_state
+        } else {
+            solve::simulate(&sys0, Method::Exact, &Initial::LinearSteadyState, &opts)?.final_state
+        }
+    };
     let mut copts = ContinuationOptions::new(p0, p1);
     copts.method = match a.method.as_str() {
         "natural" => ContinuationMethod::Natural,
@@ -124,7 +194,15 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         periods: a.periods,
         ..Default::default()
     };
-    let branch = continue_branch_with(family, &tr.final_state, &copts)?;
+    if implicit {
+        // The implicit map is accurate to its tolerance: shooting converges to 10 × rtol and
+        // the arclength corrector hands over at 100 × rtol (docs/theory.md, "Shooting on the
+        // implicit integrator").
+        copts.shooting.tol = copts.shooting.tol.max(10.0 * a.rtol);
+        copts.corrector_tol = copts.corrector_tol.max(100.0 * a.rtol);
+    }
+    let integrator = if implicit { "implicit" } else { "exact" };
+    let branch = continue_periodic(family, &x_start, &copts)?;
     if let StopReason::StartFailed(f) = &branch.stop {
         return Err(CliError {
             code: 1,
@@ -185,6 +263,8 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         })
         .collect();
     let report = json!({"param": path, "periods": a.periods, "method": a.method, "node": node,
+                        "integrator": integrator,
+                        "rtol": if implicit { json!(a.rtol) } else { json!(null) },
                         "model": model_info,
                         "points": pts, "bifurcations": bifs, "segments": segs,
                         "stop": branch.stop.name(), "stop_reason": branch.stop.describe(),
@@ -217,7 +297,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         print_json(&report);
     } else {
         println!(
-            "P{} branch over {path} ({}): {} points; {}",
+            "P{} branch over {path} ({}, {integrator}): {} points; {}",
             a.periods,
             a.method,
             branch.points.len(),

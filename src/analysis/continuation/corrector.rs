@@ -5,7 +5,7 @@
 use super::{BranchPoint, ContinuationOptions};
 use crate::analysis::shooting::{Eval, Shooter, Shooting, ShootingFailure};
 use crate::error::{Error, Result};
-use crate::solve::PiecewiseSystem;
+use crate::analysis::shooting::PeriodicSystem;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
@@ -31,10 +31,10 @@ pub(super) fn soft<T>(r: Result<T>) -> Result<Attempt<T>> {
 /// The family at `p`: a value it refuses (a case value out of its valid range, an input error
 /// at that `p`) is a failed attempt that names the value and the reason, reported in the stop
 /// reason if the step cannot be rescued; a numerical error likewise.
-pub(super) fn family_at<F: Fn(f64) -> Result<PiecewiseSystem>>(
+pub(super) fn family_at<F: Fn(f64) -> Result<PeriodicSystem>>(
     family: &F,
     p: f64,
-) -> Result<Attempt<PiecewiseSystem>> {
+) -> Result<Attempt<PeriodicSystem>> {
     match family(p) {
         Ok(sys) => Ok(Ok(sys)),
         Err(Error::Input(m)) => Ok(Err(format!("the family refuses p = {p}: {m}"))),
@@ -133,7 +133,7 @@ pub(super) struct Chord {
 }
 
 impl Chord {
-    pub(super) fn new<F: Fn(f64) -> Result<PiecewiseSystem>>(
+    pub(super) fn new<F: Fn(f64) -> Result<PeriodicSystem>>(
         ctx: &Ctx<'_, F>,
         a: &BranchPoint,
     ) -> Self {
@@ -165,14 +165,14 @@ pub(super) struct Ctx<'a, F> {
     pub(super) dir: f64,
 }
 
-impl<F: Fn(f64) -> Result<PiecewiseSystem>> Ctx<'_, F> {
+impl<F: Fn(f64) -> Result<PeriodicSystem>> Ctx<'_, F> {
     pub(super) fn scale(&self, pt: &BranchPoint) -> Scale {
         Scale::at(pt, self.opts.shooting.abs_scale, self.p_scale)
     }
 
     pub(super) fn shooter(&self, p: f64) -> Result<Attempt<Shooter>> {
         let sys = attempt!(family_at(self.family, p));
-        soft(Shooter::new(&sys, &self.opts.shooting))
+        soft(Shooter::of(sys, &self.opts.shooting))
     }
 
     /// Natural-parameter shooting at `p` from `x_pred`.

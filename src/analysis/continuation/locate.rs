@@ -6,11 +6,11 @@ use super::corrector::{dot, sub, Attempt, Chord, Corrected, Ctx, Node, Probe};
 use super::{outside, BranchBifurcation, BranchPoint};
 use crate::analysis::floquet::{classify_multipliers, Bifurcation, FloquetOptions};
 use crate::error::Result;
-use crate::solve::PiecewiseSystem;
+use crate::analysis::shooting::PeriodicSystem;
 use faer::c64;
 
 /// Bisect on `p` the stability change between `a` and `b` (consecutive natural points).
-pub(super) fn locate_natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
+pub(super) fn locate_natural<F: Fn(f64) -> Result<PeriodicSystem>>(
     ctx: &Ctx<'_, F>,
     a: &BranchPoint,
     b: &BranchPoint,
@@ -111,7 +111,7 @@ pub(super) fn bifurcation(
 
 /// Folds (sign changes of `dp/ds`) and changes of the unstable count between the accepted
 /// points `a` and `b`, located by bisection on the step's arclength `σ`, in order.
-pub(super) fn locate_arc<F: Fn(f64) -> Result<PiecewiseSystem>>(
+pub(super) fn locate_arc<F: Fn(f64) -> Result<PeriodicSystem>>(
     ctx: &Ctx<'_, F>,
     a: &Node,
     b: &Node,

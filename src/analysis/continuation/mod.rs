@@ -159,6 +159,7 @@ pub use output::{sig7, BranchPiece, BranchSegment};
 use super::floquet::Bifurcation;
 use super::shooting::{Shooter, Shooting, ShootingFailure, ShootingOptions};
 use crate::error::{Error, Result};
+use crate::analysis::shooting::PeriodicSystem;
 use crate::solve::PiecewiseSystem;
 use corrector::{dot, norm, sub, Chord, Corrected, Ctx, Node, Tangent};
 use faer::c64;
@@ -457,6 +458,21 @@ pub fn continue_branch_with<F: Fn(f64) -> Result<PiecewiseSystem>>(
     x_start: &[f64],
     opts: &ContinuationOptions,
 ) -> Result<Branch> {
+    continue_periodic(|p| family(p).map(PeriodicSystem::Exact), x_start, opts)
+}
+
+/// [`continue_branch_with`] for a family of either engine ([`PeriodicSystem`]): the exact
+/// propagator for piecewise-affine laws, the implicit integrator (its numerical period map and
+/// discrete-tangent monodromy, [`crate::solve::implicit::period_map`]) for any other force
+/// element. The method is the same; on the implicit engine the map is accurate to the
+/// integrator's tolerance, so set [`ShootingOptions::tol`] and
+/// [`ContinuationOptions::corrector_tol`] above its noise (see docs/theory.md, "Shooting on the
+/// implicit integrator").
+pub fn continue_periodic<F: Fn(f64) -> Result<PeriodicSystem>>(
+    family: F,
+    x_start: &[f64],
+    opts: &ContinuationOptions,
+) -> Result<Branch> {
     let valid = opts.p_start.is_finite()
         && opts.p_end.is_finite()
         && opts.p_end != opts.p_start
@@ -484,7 +500,7 @@ pub fn continue_branch_with<F: Fn(f64) -> Result<PiecewiseSystem>>(
         dir: (opts.p_end - opts.p_start).signum(),
     };
     let sys0 = family(opts.p_start)?;
-    let first = Shooter::new(&sys0, &opts.shooting)?.solve(x_start)?;
+    let first = Shooter::of(sys0, &opts.shooting)?.solve(x_start)?;
     let mut branch = Branch {
         points: Vec::new(),
         bifurcations: Vec::new(),
@@ -512,7 +528,7 @@ fn near_fold(pt: &BranchPoint) -> bool {
         .is_some_and(|m| m.im.abs() <= 1e-6 * m.norm() && (m.re - 1.0).abs() < 0.1)
 }
 
-fn natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
+fn natural<F: Fn(f64) -> Result<PeriodicSystem>>(
     ctx: &Ctx<'_, F>,
     first: Shooting,
     branch: &mut Branch,
@@ -598,7 +614,7 @@ fn natural<F: Fn(f64) -> Result<PiecewiseSystem>>(
     Ok(())
 }
 
-fn arclength<F: Fn(f64) -> Result<PiecewiseSystem>>(
+fn arclength<F: Fn(f64) -> Result<PeriodicSystem>>(
     ctx: &Ctx<'_, F>,
     first: Shooting,
     branch: &mut Branch,

@@ -9,10 +9,12 @@
 //!
 //! Why Radau IIA written here rather than a crate: see docs/theory.md, "Implicit integrator".
 
+mod period;
 mod problem;
 mod radau;
 mod stepper;
 
+pub use period::{period_map, PeriodRun};
 pub use problem::{NonlinearSystem, UnbalanceLoad};
 pub use radau::{hermite5, Tableau};
 pub use stepper::{ImplicitStepper, StepperStats};

@@ -40,14 +40,20 @@ use faer::c64;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
-/// The perturbation carried by the stepper.
-pub(crate) struct TangentState {
-    /// `(δu, δv, δa)` at the integration point `self.t`.
+/// One perturbation carried by the stepper: `(δu, δv, δa)` at the integration point and the
+/// Hermite data of the current segment.
+pub(crate) struct TangentCol {
     pub du: Vec<f64>,
     pub dv: Vec<f64>,
     pub da: Vec<f64>,
-    /// Hermite data of the current segment; `false` while the segment predates the tangent.
     pub seg: [Vec<f64>; 6],
+}
+
+/// The perturbations carried by the stepper (one for a Lyapunov exponent, `2n` for a
+/// monodromy matrix): every column sees the same steps, factorisations and saltations.
+pub(crate) struct TangentState {
+    pub cols: Vec<TangentCol>,
+    /// `false` while the segment predates the tangent.
     pub seg_valid: bool,
     /// Why the tangent was dropped.
     pub lost: Option<String>,
@@ -68,25 +74,75 @@ impl<'s> ImplicitStepper<'s> {
     /// Start carrying the perturbation `y0 = [δu; δv]` from the integration point (the end of
     /// the current step; a sample inside that step sees the start vector).
     pub fn set_tangent(&mut self, y0: &[f64]) {
+        self.set_tangents(&Mat::<f64>::from_fn(y0.len(), 1, |i, _| y0[i]));
+    }
+
+    /// Start carrying the columns of `y0` (2n × p), e.g. the identity for the monodromy
+    /// matrix ([`Self::tangent_matrix_at_output`]), from the integration point.
+    pub fn set_tangents(&mut self, y0: &Mat<f64>) {
         let n = self.n;
         let z = || vec![0.0; n];
-        let mut ts = TangentState {
-            du: y0[..n].to_vec(),
-            dv: y0[n..].to_vec(),
-            da: z(),
-            seg: [z(), z(), z(), z(), z(), z()],
+        let (u, v) = (self.u.clone(), self.v.clone());
+        let mut cols = Vec::with_capacity(y0.ncols());
+        for c in 0..y0.ncols() {
+            let du: Vec<f64> = (0..n).map(|i| y0[(i, c)]).collect();
+            let dv: Vec<f64> = (0..n).map(|i| y0[(n + i, c)]).collect();
+            let mut da = z();
+            self.tangent_acceleration(self.t, &u, &v, &du, &dv, &mut da);
+            cols.push(TangentCol {
+                du,
+                dv,
+                da,
+                seg: [z(), z(), z(), z(), z(), z()],
+            });
+        }
+        self.tan = Some(Box::new(TangentState {
+            cols,
             seg_valid: false,
             lost: None,
             sa: vec![0.0; 3 * n],
             su: vec![0.0; 3 * n],
             sv: vec![0.0; 3 * n],
             sr: vec![0.0; 3 * n],
-        };
-        let (u, v) = (self.u.clone(), self.v.clone());
-        let mut da = z();
-        self.tangent_acceleration(self.t, &u, &v, &ts.du, &ts.dv, &mut da);
-        ts.da = da;
-        self.tan = Some(Box::new(ts));
+        }));
+    }
+
+    /// The carried perturbations at the last returned instant as the columns of a 2n × p
+    /// matrix (from the identity: the monodromy matrix of the numerical map up to there);
+    /// `None` when not carried or dropped.
+    pub fn tangent_matrix_at_output(&self) -> Option<Mat<f64>> {
+        let ts = self.tan.as_ref()?;
+        if ts.lost.is_some() {
+            return None;
+        }
+        let n = self.n;
+        let mut y = vec![0.0; 2 * n];
+        let mut out = Mat::<f64>::zeros(2 * n, ts.cols.len());
+        for c in 0..ts.cols.len() {
+            self.column_at_output(ts, c, &mut y);
+            for (i, x) in y.iter().enumerate() {
+                out[(i, c)] = *x;
+            }
+        }
+        Some(out)
+    }
+
+    fn column_at_output(&self, ts: &TangentState, c: usize, y: &mut [f64]) {
+        let n = self.n;
+        let col = &ts.cols[c];
+        match (&self.seg, ts.seg_valid) {
+            (Some(seg), true) => {
+                for d in 0..n {
+                    let (a, b) = hermite_vec(&col.seg, seg.h, self.out_theta, d);
+                    y[d] = a;
+                    y[n + d] = b;
+                }
+            }
+            _ => {
+                y[..n].copy_from_slice(&col.du);
+                y[n..].copy_from_slice(&col.dv);
+            }
+        }
     }
 
     /// Why the tangent was dropped (a grazing on a force jump).
@@ -94,39 +150,29 @@ impl<'s> ImplicitStepper<'s> {
         self.tan.as_ref().and_then(|t| t.lost.as_deref())
     }
 
-    /// `[δu; δv]` at the last returned instant, `None` when not carried or dropped.
+    /// `[δu; δv]` (the first carried column) at the last returned instant; false when not
+    /// carried or dropped.
     pub fn tangent_at_output(&self, y: &mut [f64]) -> bool {
         let Some(ts) = self.tan.as_ref() else {
             return false;
         };
-        if ts.lost.is_some() {
+        if ts.lost.is_some() || ts.cols.is_empty() {
             return false;
         }
-        let n = self.n;
-        match (&self.seg, ts.seg_valid) {
-            (Some(seg), true) => {
-                for d in 0..n {
-                    let (a, b) = hermite_vec(&ts.seg, seg.h, self.out_theta, d);
-                    y[d] = a;
-                    y[n + d] = b;
-                }
-            }
-            _ => {
-                y[..n].copy_from_slice(&ts.du);
-                y[n..].copy_from_slice(&ts.dv);
-            }
-        }
+        self.column_at_output(ts, 0, y);
         true
     }
 
-    /// Multiply the carried perturbation (current point and segment data) by `f`.
+    /// Multiply the carried perturbations (current point and segment data) by `f`.
     pub fn scale_tangent(&mut self, f: f64) {
         if let Some(ts) = self.tan.as_mut() {
-            for v in [&mut ts.du, &mut ts.dv, &mut ts.da]
-                .into_iter()
-                .chain(ts.seg.iter_mut())
-            {
-                v.iter_mut().for_each(|x| *x *= f);
+            for col in ts.cols.iter_mut() {
+                for v in [&mut col.du, &mut col.dv, &mut col.da]
+                    .into_iter()
+                    .chain(col.seg.iter_mut())
+                {
+                    v.iter_mut().for_each(|x| *x *= f);
+                }
             }
         }
     }
@@ -174,9 +220,31 @@ impl<'s> ImplicitStepper<'s> {
         }
     }
 
+    /// The element Jacobians `(∂f/∂q, ∂f/∂q̇)` (element-local, row-major) at the three
+    /// converged stages of the step just solved, with the spin at each stage: evaluated once
+    /// per step and shared by every carried column and every linear iteration.
+    fn stage_jacobians(&mut self, h: f64) -> Vec<(f64, Vec<(Vec<f64>, Vec<f64>)>)> {
+        let n = self.n;
+        let (su, sv) = (self.su.clone(), self.sv.clone());
+        (0..3)
+            .map(|i| {
+                let ti = self.t + self.tb.c[i] * h;
+                let (om, _, phi) = self.sys.speed.at(ti);
+                let r = i * n..(i + 1) * n;
+                let jac = (0..self.elems.len())
+                    .map(|e| {
+                        let m = self.eval_element(e, ti, (om, phi), &su[r.clone()], &sv[r.clone()]);
+                        (self.loc.jq[..m * m].to_vec(), self.loc.jv[..m * m].to_vec())
+                    })
+                    .collect();
+                (self.sys.speed.omega(ti), jac)
+            })
+            .collect()
+    }
+
     /// The tangent of the step just solved (`self.su, self.sv` hold the converged stages,
-    /// `self.u, self.v` the start): fills the segment's tangent data. `fac` is the step's
-    /// factorisation.
+    /// `self.u, self.v` the start): fills the segment's tangent data of every carried column.
+    /// `fac` is the step's factorisation.
     pub(super) fn tangent_step(&mut self, h: f64, fac: &super::Factor) -> crate::error::Result<()> {
         let Some(mut ts) = self.tan.take() else {
             return Ok(());
@@ -185,36 +253,69 @@ impl<'s> ImplicitStepper<'s> {
             self.tan = Some(ts);
             return Ok(());
         }
+        let jac = self.stage_jacobians(h);
+        let mut cols = std::mem::take(&mut ts.cols);
+        let mut res = Ok(());
+        for col in cols.iter_mut() {
+            res = self.tangent_column(&mut ts, col, h, fac, &jac);
+            if res.is_err() {
+                break;
+            }
+        }
+        ts.cols = cols;
+        ts.seg_valid = res.is_ok();
+        self.tan = Some(ts);
+        res
+    }
+
+    /// [`Self::tangent_step`] for one column.
+    fn tangent_column(
+        &mut self,
+        ts: &mut TangentState,
+        col: &mut TangentCol,
+        h: f64,
+        fac: &super::Factor,
+        jac: &[(f64, Vec<(Vec<f64>, Vec<f64>)>)],
+    ) -> crate::error::Result<()> {
         let n = self.n;
         let tb = self.tb.clone();
         for i in 0..3 {
-            ts.sa[i * n..(i + 1) * n].copy_from_slice(&ts.da);
+            ts.sa[i * n..(i + 1) * n].copy_from_slice(&col.da);
         }
-        let (su, sv) = (self.su.clone(), self.sv.clone());
         let mut prev = f64::INFINITY;
         let mut converged = false;
+        let mut f = vec![0.0; n];
         for it in 0..MAX_TANGENT_ITERATIONS {
             // Tangent stages and residuals R'_i = M δA_i − tangent_force_i.
             for i in 0..3 {
                 for d in 0..n {
                     let (a0, a1, a2) = (ts.sa[d], ts.sa[n + d], ts.sa[2 * n + d]);
                     ts.sv[i * n + d] =
-                        ts.dv[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
-                    ts.su[i * n + d] = ts.du[d]
-                        + h * tb.c[i] * ts.dv[d]
+                        col.dv[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
+                    ts.su[i * n + d] = col.du[d]
+                        + h * tb.c[i] * col.dv[d]
                         + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
                 }
             }
-            for i in 0..3 {
-                let ti = self.t + tb.c[i] * h;
+            for (i, (om, ej)) in jac.iter().enumerate() {
                 let r = i * n..(i + 1) * n;
-                let f = self.tangent_force(
-                    ti,
-                    &su[r.clone()],
-                    &sv[r.clone()],
-                    &ts.su[r.clone()],
-                    &ts.sv[r.clone()],
-                );
+                let (du, dv) = (&ts.su[r.clone()], &ts.sv[r.clone()]);
+                f.fill(0.0);
+                super::gemv_add(&self.sys.c, dv, -1.0, &mut f);
+                super::gemv_add(&self.sys.k, du, -1.0, &mut f);
+                if let Some(g) = &self.sys.gyro {
+                    super::gemv_add(g, dv, -om, &mut f);
+                }
+                for (info, (jq, jv)) in self.elems.iter().zip(ej) {
+                    let m = info.dofs.len();
+                    for (a, &da) in info.dofs.iter().enumerate() {
+                        let mut s = 0.0;
+                        for (b, &db) in info.dofs.iter().enumerate() {
+                            s += jq[a * m + b] * du[db] + jv[a * m + b] * dv[db];
+                        }
+                        f[da] += s;
+                    }
+                }
                 let sr = &mut ts.sr[r.clone()];
                 for (o, x) in sr.iter_mut().zip(&f) {
                     *o = -x;
@@ -258,7 +359,6 @@ impl<'s> ImplicitStepper<'s> {
             prev = corr;
         }
         if !converged {
-            self.tan = Some(ts);
             return Err(crate::error::Error::numerical(format!(
                 "implicit: the tangent (variational) iteration did not converge at t = {:.9} s",
                 self.t
@@ -268,17 +368,15 @@ impl<'s> ImplicitStepper<'s> {
         // method is stiffly accurate and the collocation equation holds at c₃ = 1).
         for d in 0..n {
             let (a0, a1, a2) = (ts.sa[d], ts.sa[n + d], ts.sa[2 * n + d]);
-            ts.seg[0][d] = ts.du[d];
-            ts.seg[1][d] = ts.dv[d];
-            ts.seg[2][d] = ts.da[d];
-            ts.seg[3][d] = ts.du[d]
-                + h * ts.dv[d]
+            col.seg[0][d] = col.du[d];
+            col.seg[1][d] = col.dv[d];
+            col.seg[2][d] = col.da[d];
+            col.seg[3][d] = col.du[d]
+                + h * col.dv[d]
                 + h * h * (tb.a2[2][0] * a0 + tb.a2[2][1] * a1 + tb.a2[2][2] * a2);
-            ts.seg[4][d] = ts.dv[d] + h * (tb.a[2][0] * a0 + tb.a[2][1] * a1 + tb.a[2][2] * a2);
-            ts.seg[5][d] = a2;
+            col.seg[4][d] = col.dv[d] + h * (tb.a[2][0] * a0 + tb.a[2][1] * a1 + tb.a[2][2] * a2);
+            col.seg[5][d] = a2;
         }
-        ts.seg_valid = true;
-        self.tan = Some(ts);
         Ok(())
     }
 
@@ -286,9 +384,11 @@ impl<'s> ImplicitStepper<'s> {
     pub(super) fn tangent_to_end(&mut self) {
         if let Some(ts) = self.tan.as_mut() {
             if ts.lost.is_none() && ts.seg_valid {
-                ts.du.copy_from_slice(&ts.seg[3]);
-                ts.dv.copy_from_slice(&ts.seg[4]);
-                ts.da.copy_from_slice(&ts.seg[5]);
+                for col in ts.cols.iter_mut() {
+                    col.du.copy_from_slice(&col.seg[3]);
+                    col.dv.copy_from_slice(&col.seg[4]);
+                    col.da.copy_from_slice(&col.seg[5]);
+                }
             }
         }
     }
@@ -315,28 +415,32 @@ impl<'s> ImplicitStepper<'s> {
             return;
         }
         let n = self.n;
-        for d in 0..n {
-            let (a, b) = hermite_vec(&ts.seg, h, th, d);
-            ts.du[d] = a;
-            ts.dv[d] = b;
+        for col in ts.cols.iter_mut() {
+            for d in 0..n {
+                let (a, b) = hermite_vec(&col.seg, h, th, d);
+                col.du[d] = a;
+                col.dv[d] = b;
+            }
         }
         match self.saltation(e, j, from, to) {
             Ok(None) => {}
             Ok(Some((c, gq, gv))) => {
-                // δv += M⁻¹Pᵀ c (∇_q g · δq + ∇_q̇ g · δq̇).
+                // δv += M⁻¹Pᵀ c (∇_q g · δq + ∇_q̇ g · δq̇), the same jump for every column.
                 let dofs = &self.elems[e].dofs;
-                let proj: f64 = dofs
-                    .iter()
-                    .enumerate()
-                    .map(|(l, &d)| gq[l] * ts.du[d] + gv[l] * ts.dv[d])
-                    .sum();
                 let mut rhs = Mat::<f64>::zeros(n, 1);
                 for (l, &d) in dofs.iter().enumerate() {
                     rhs[(d, 0)] += c[l];
                 }
                 let x = self.m_lu.solve(&rhs);
-                for d in 0..n {
-                    ts.dv[d] += x[(d, 0)] * proj;
+                for col in ts.cols.iter_mut() {
+                    let proj: f64 = dofs
+                        .iter()
+                        .enumerate()
+                        .map(|(l, &d)| gq[l] * col.du[d] + gv[l] * col.dv[d])
+                        .sum();
+                    for d in 0..n {
+                        col.dv[d] += x[(d, 0)] * proj;
+                    }
                 }
             }
             Err(why) => ts.lost = Some(why),
@@ -352,9 +456,11 @@ impl<'s> ImplicitStepper<'s> {
         };
         if ts.lost.is_none() {
             let (u, v) = (self.u.clone(), self.v.clone());
-            let mut da = vec![0.0; self.n];
-            self.tangent_acceleration(self.t, &u, &v, &ts.du, &ts.dv, &mut da);
-            ts.da = da;
+            for col in ts.cols.iter_mut() {
+                let mut da = vec![0.0; self.n];
+                self.tangent_acceleration(self.t, &u, &v, &col.du, &col.dv, &mut da);
+                col.da = da;
+            }
         }
         self.tan = Some(ts);
     }
