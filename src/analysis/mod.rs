@@ -33,14 +33,11 @@ pub mod zero_one;
 
 pub use continuation::{
     continue_branch, continue_branch_with, continue_periodic, Branch, BranchBifurcation,
-    BranchPiece, BranchPoint,
-    BranchSegment, ContinuationMethod, ContinuationOptions, StopReason,
+    BranchPiece, BranchPoint, BranchSegment, ContinuationMethod, ContinuationOptions, StopReason,
 };
 pub use floquet::{classify_multipliers, Bifurcation, FloquetClassification, FloquetOptions};
 pub use poincare::{PoincareAnalysis, PoincareOptions};
-pub use shooting::{
-    shoot, PeriodicSystem, Shooter, Shooting, ShootingFailure, ShootingOptions,
-};
+pub use shooting::{shoot, PeriodicSystem, Shooter, Shooting, ShootingFailure, ShootingOptions};
 pub use spectrum::{
     amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer, Window,
 };

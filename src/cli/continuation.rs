@@ -13,7 +13,9 @@ use crate::analysis::{
 use crate::model::{CaseSource, Model, NodeDof};
 use crate::plot::{self, LinePlot, Panel, Series, VMarker};
 use crate::solve::speed::SpeedProfile;
-use crate::solve::{self, ImplicitOptions, Initial, Method, NonlinearSystem, RunOptions, StepOptions};
+use crate::solve::{
+    self, ImplicitOptions, Initial, Method, NonlinearSystem, RunOptions, StepOptions,
+};
 use serde_json::json;
 
 pub fn continuation(a: ContinueArgs) -> CliResult<()> {

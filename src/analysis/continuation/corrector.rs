@@ -3,9 +3,9 @@
 //! module documentation of [`super`]).
 
 use super::{BranchPoint, ContinuationOptions};
+use crate::analysis::shooting::PeriodicSystem;
 use crate::analysis::shooting::{Eval, Shooter, Shooting, ShootingFailure};
 use crate::error::{Error, Result};
-use crate::analysis::shooting::PeriodicSystem;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 

@@ -5,8 +5,8 @@
 use super::corrector::{dot, sub, Attempt, Chord, Corrected, Ctx, Node, Probe};
 use super::{outside, BranchBifurcation, BranchPoint};
 use crate::analysis::floquet::{classify_multipliers, Bifurcation, FloquetOptions};
-use crate::error::Result;
 use crate::analysis::shooting::PeriodicSystem;
+use crate::error::Result;
 use faer::c64;
 
 /// Bisect on `p` the stability change between `a` and `b` (consecutive natural points).

@@ -158,8 +158,8 @@ pub use output::{sig7, BranchPiece, BranchSegment};
 
 use super::floquet::Bifurcation;
 use super::shooting::{Shooter, Shooting, ShootingFailure, ShootingOptions};
-use crate::error::{Error, Result};
 use crate::analysis::shooting::PeriodicSystem;
+use crate::error::{Error, Result};
 use crate::solve::PiecewiseSystem;
 use corrector::{dot, norm, sub, Chord, Corrected, Ctx, Node, Tangent};
 use faer::c64;

@@ -256,8 +256,20 @@ impl<'s> ImplicitStepper<'s> {
         let jac = self.stage_jacobians(h);
         let mut cols = std::mem::take(&mut ts.cols);
         let mut res = Ok(());
+        // The cached factorisation may be of a Jacobian far from this step's (smooth elements:
+        // it is refreshed only when the stage iteration contracts slowly), and the linear
+        // iteration then contracts too slowly or not at all: retry with one made here.
+        let mut fresh: Option<super::Factor> = None;
         for col in cols.iter_mut() {
-            res = self.tangent_column(&mut ts, col, h, fac, &jac);
+            res = match &fresh {
+                Some(f) => self.tangent_column(&mut ts, col, h, f, &jac),
+                None => self.tangent_column(&mut ts, col, h, fac, &jac),
+            };
+            if res.is_err() && fresh.is_none() && !self.exact_jac {
+                let f = self.build_factor(h);
+                res = self.tangent_column(&mut ts, col, h, &f, &jac);
+                fresh = Some(f);
+            }
             if res.is_err() {
                 break;
             }
