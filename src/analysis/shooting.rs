@@ -248,7 +248,7 @@ enum Engine {
         laws: Vec<Vec<(usize, f64)>>,
     },
     Implicit {
-        sys: NonlinearSystem,
+        sys: Box<NonlinearSystem>,
         io: ImplicitOptions,
         step: StepOptions,
     },
@@ -304,7 +304,11 @@ impl Shooter {
                 step.dt = Some(2.0 * PI / omega / opts.steps_per_period as f64);
                 Ok(Shooter {
                     n: sys.n(),
-                    engine: Engine::Implicit { sys, io, step },
+                    engine: Engine::Implicit {
+                        sys: Box::new(sys),
+                        io,
+                        step,
+                    },
                     omega,
                     opts: opts.clone(),
                 })

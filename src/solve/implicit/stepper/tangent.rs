@@ -67,6 +67,13 @@ pub(crate) struct TangentState {
 /// `(c, ∇_q g, ∇_q̇ g)` of a saltation `S δx = δx + [0; M⁻¹Pᵀ c] (∇g·δx)` (element-local).
 type Saltation = (Vec<f64>, Vec<f64>, Vec<f64>);
 
+/// The spin and the element Jacobians `(∂f/∂q, ∂f/∂q̇)` (element-local, row-major) at one stage.
+type StageJacobian = (f64, Vec<(Vec<f64>, Vec<f64>)>);
+
+/// Relative correction below which a stagnating linear iteration counts as converged: its
+/// round-off floor, `cond(E)·ε`, on a stiff model (stiff bearings beside a soft shaft).
+const TANGENT_FLOOR: f64 = 1e-9;
+
 /// Largest linear iterations of a tangent step (each one solve pair).
 const MAX_TANGENT_ITERATIONS: usize = 40;
 
@@ -223,7 +230,7 @@ impl<'s> ImplicitStepper<'s> {
     /// The element Jacobians `(∂f/∂q, ∂f/∂q̇)` (element-local, row-major) at the three
     /// converged stages of the step just solved, with the spin at each stage: evaluated once
     /// per step and shared by every carried column and every linear iteration.
-    fn stage_jacobians(&mut self, h: f64) -> Vec<(f64, Vec<(Vec<f64>, Vec<f64>)>)> {
+    fn stage_jacobians(&mut self, h: f64) -> Vec<StageJacobian> {
         let n = self.n;
         let (su, sv) = (self.su.clone(), self.sv.clone());
         (0..3)
@@ -256,23 +263,18 @@ impl<'s> ImplicitStepper<'s> {
         let jac = self.stage_jacobians(h);
         let mut cols = std::mem::take(&mut ts.cols);
         let mut res = Ok(());
-        // The cached factorisation may be of a Jacobian far from this step's (smooth elements:
-        // it is refreshed only when the stage iteration contracts slowly), and the linear
-        // iteration then contracts too slowly or not at all: retry with one made here.
-        let mut fresh: Option<super::Factor> = None;
+        // The cached factorisation may be of a Jacobian far from this step's stages (smooth
+        // elements: it is refreshed only when the stage iteration contracts slowly; a contact
+        // may open inside the step), and the linear iteration then does not contract.
         for col in cols.iter_mut() {
-            res = match &fresh {
-                Some(f) => self.tangent_column(&mut ts, col, h, f, &jac),
-                None => self.tangent_column(&mut ts, col, h, fac, &jac),
-            };
-            if res.is_err() && fresh.is_none() && !self.exact_jac {
-                let f = self.build_factor(h);
-                res = self.tangent_column(&mut ts, col, h, &f, &jac);
-                fresh = Some(f);
-            }
+            res = self.tangent_column(&mut ts, col, h, fac, &jac);
             if res.is_err() {
                 break;
             }
+        }
+        if res.is_err() && !self.exact_jac {
+            // The linear iteration did not contract: solve the stage system directly.
+            res = self.tangent_direct(&mut ts, &mut cols, h, &jac);
         }
         ts.cols = cols;
         ts.seg_valid = res.is_ok();
@@ -287,7 +289,7 @@ impl<'s> ImplicitStepper<'s> {
         col: &mut TangentCol,
         h: f64,
         fac: &super::Factor,
-        jac: &[(f64, Vec<(Vec<f64>, Vec<f64>)>)],
+        jac: &[StageJacobian],
     ) -> crate::error::Result<()> {
         let n = self.n;
         let tb = self.tb.clone();
@@ -296,6 +298,7 @@ impl<'s> ImplicitStepper<'s> {
         }
         let mut prev = f64::INFINITY;
         let mut converged = false;
+        let (mut last_rel, mut last_rate) = (f64::NAN, f64::NAN);
         let mut f = vec![0.0; n];
         for it in 0..MAX_TANGENT_ITERATIONS {
             // Tangent stages and residuals R'_i = M δA_i − tangent_force_i.
@@ -354,13 +357,16 @@ impl<'s> ImplicitStepper<'s> {
             if !(corr.is_finite() && size.is_finite()) {
                 break;
             }
+            last_rel = corr / size;
             if self.exact_jac || corr <= 1e-13 * size {
                 converged = true;
                 break;
             }
             if it > 0 {
                 let rate = corr / prev;
+                last_rate = rate;
                 if rate >= 0.95 {
+                    converged = corr <= TANGENT_FLOOR * size;
                     break;
                 }
                 if rate / (1.0 - rate) * corr <= 1e-12 * size {
@@ -372,22 +378,80 @@ impl<'s> ImplicitStepper<'s> {
         }
         if !converged {
             return Err(crate::error::Error::numerical(format!(
-                "implicit: the tangent (variational) iteration did not converge at t = {:.9} s",
+                "implicit: the tangent (variational) iteration did not converge at t = {:.9} s \
+                 (last correction {last_rel:.1e} of the tangent, contraction {last_rate:.2})",
                 self.t
             )));
         }
-        // Final tangent stages (δU₃, δV₃; δA₃ is the tangent acceleration at the end: the
-        // method is stiffly accurate and the collocation equation holds at c₃ = 1).
-        for d in 0..n {
-            let (a0, a1, a2) = (ts.sa[d], ts.sa[n + d], ts.sa[2 * n + d]);
-            col.seg[0][d] = col.du[d];
-            col.seg[1][d] = col.dv[d];
-            col.seg[2][d] = col.da[d];
-            col.seg[3][d] = col.du[d]
-                + h * col.dv[d]
-                + h * h * (tb.a2[2][0] * a0 + tb.a2[2][1] * a1 + tb.a2[2][2] * a2);
-            col.seg[4][d] = col.dv[d] + h * (tb.a[2][0] * a0 + tb.a[2][1] * a1 + tb.a[2][2] * a2);
-            col.seg[5][d] = a2;
+        finish_column(&ts.sa, col, h, &tb);
+        Ok(())
+    }
+
+    /// The tangent stages of every column by one direct solve of the 3n × 3n stage system
+    /// `Σ_j [δ_ij M + h a_ij C̃_i + h² (A²)_ij K̃_i] δA_j = −C̃_i δv − K̃_i (δu + h c_i δv)`
+    /// with each stage's own Jacobians: the fallback when the linear iteration on the step's
+    /// factorisation does not contract (the Jacobian changes too much across the step, e.g. a
+    /// contact that opens inside it).
+    fn tangent_direct(
+        &mut self,
+        ts: &mut TangentState,
+        cols: &mut [TangentCol],
+        h: f64,
+        jac: &[StageJacobian],
+    ) -> crate::error::Result<()> {
+        let n = self.n;
+        let tb = self.tb.clone();
+        let sys = self.sys;
+        // C̃_i, K̃_i (global) at each stage.
+        let mut ct = Vec::with_capacity(3);
+        let mut kt = Vec::with_capacity(3);
+        for (om, ej) in jac {
+            let mut c = sys.c.clone();
+            if let Some(g) = &sys.gyro {
+                c = &c + *om * g;
+            }
+            let mut k = sys.k.clone();
+            for (info, (jq, jv)) in self.elems.iter().zip(ej) {
+                let m = info.dofs.len();
+                for (a, &da) in info.dofs.iter().enumerate() {
+                    for (b, &db) in info.dofs.iter().enumerate() {
+                        k[(da, db)] -= jq[a * m + b];
+                        c[(da, db)] -= jv[a * m + b];
+                    }
+                }
+            }
+            ct.push(c);
+            kt.push(k);
+        }
+        let big = Mat::<f64>::from_fn(3 * n, 3 * n, |r, q| {
+            let (i, a) = (r / n, r % n);
+            let (j, b) = (q / n, q % n);
+            let m = if i == j { sys.m[(a, b)] } else { 0.0 };
+            m + h * tb.a[i][j] * ct[i][(a, b)] + h * h * tb.a2[i][j] * kt[i][(a, b)]
+        });
+        let lu = big.partial_piv_lu();
+        let rhs = Mat::<f64>::from_fn(3 * n, cols.len(), |r, c| {
+            let (i, a) = (r / n, r % n);
+            let col = &cols[c];
+            let mut s = 0.0;
+            for b in 0..n {
+                let du = col.du[b] + h * tb.c[i] * col.dv[b];
+                s -= ct[i][(a, b)] * col.dv[b] + kt[i][(a, b)] * du;
+            }
+            s
+        });
+        let x = lu.solve(&rhs);
+        for (c, col) in cols.iter_mut().enumerate() {
+            for r in 0..3 * n {
+                ts.sa[r] = x[(r, c)];
+            }
+            if !ts.sa.iter().all(|v| v.is_finite()) {
+                return Err(crate::error::Error::numerical(format!(
+                    "implicit: the tangent stage system is singular at t = {:.9} s",
+                    self.t
+                )));
+            }
+            finish_column(&ts.sa, col, h, &tb);
         }
         Ok(())
     }
@@ -602,5 +666,23 @@ impl<'s> ImplicitStepper<'s> {
         }
         let c: Vec<f64> = df.iter().map(|x| x / gdot).collect();
         Ok(Some((c, gq, gv)))
+    }
+}
+
+/// The segment data of a column from its converged tangent stages `sa` (δU₃, δV₃; δA₃ is the
+/// tangent acceleration at the end: the method is stiffly accurate and the collocation
+/// equation holds at c₃ = 1).
+fn finish_column(sa: &[f64], col: &mut TangentCol, h: f64, tb: &super::Tableau) {
+    let n = col.du.len();
+    for d in 0..n {
+        let (a0, a1, a2) = (sa[d], sa[n + d], sa[2 * n + d]);
+        col.seg[0][d] = col.du[d];
+        col.seg[1][d] = col.dv[d];
+        col.seg[2][d] = col.da[d];
+        col.seg[3][d] = col.du[d]
+            + h * col.dv[d]
+            + h * h * (tb.a2[2][0] * a0 + tb.a2[2][1] * a1 + tb.a2[2][2] * a2);
+        col.seg[4][d] = col.dv[d] + h * (tb.a[2][0] * a0 + tb.a[2][1] * a1 + tb.a[2][2] * a2);
+        col.seg[5][d] = a2;
     }
 }
