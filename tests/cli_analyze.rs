@@ -184,8 +184,11 @@ fn known_harmonics_are_recovered_to_1e_6() {
     // Sub-harmonic ratio: the 1X/2 semi-major axis over the 1X one.
     let major = |h: &serde_json::Value| f(&h["forward"]) + f(&h["backward"]);
     let sub = major(harmonic(&v, 0.5)) / major(one);
-    // Measured 2.2e-16.
-    assert!((f(&v["signatures"]["subharmonic_ratio"]) / sub - 1.0).abs() < 1e-15);
+    // Measured 1.3e-15 (2.2e-16 before the phase factors of an order were taken from one
+    // table per period, which changes the rounding, not the sum).
+    let e = (f(&v["signatures"]["subharmonic_ratio"]) / sub - 1.0).abs();
+    eprintln!("measured: subharmonic ratio against the harmonics {e:.1e}");
+    assert!(e < 4e-15, "{e:e}");
     assert_eq!(v["verdict"].as_str(), Some("P2"), "{}", v["reason"]);
 }
 
