@@ -168,10 +168,14 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         record: vec![],
         ..Default::default()
     };
-    // The first guess: the end of a time run at START with the same engine.
+    // The first guess: the end of a time run at START with the same engine. A fault case
+    // starts where `simulate` does, at rest in static equilibrium: its linear steady state
+    // ignores the faults' forces, and on a rub it starts the rotor deep inside the stator,
+    // from where cases/jeffcott_rub.toml falls into dry-friction backward whirl (15.5 mm
+    // peak to peak, 8.6 kN at 2600 r/min) instead of the synchronous rub orbit.
     let x_start = if faults {
         let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
-        let x0 = model0.fault_initial_state(omega0, &Initial::LinearSteadyState)?;
+        let x0 = model0.fault_initial_state(omega0, &Initial::Equilibrium)?;
         solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
             .0
             .final_state
