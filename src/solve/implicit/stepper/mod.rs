@@ -29,7 +29,7 @@ use super::problem::NonlinearSystem;
 use super::radau::Tableau;
 use super::ImplicitOptions;
 use crate::error::{Error, Result};
-use crate::fault::{ForceInput, ForceOutput};
+use crate::fault::ForceInput;
 use crate::solve::{StepEvent, StepOptions};
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{c64, Mat};
@@ -37,6 +37,7 @@ use std::collections::HashMap;
 use std::rc::Rc;
 
 mod events;
+mod forces;
 mod tangent;
 use events::{hermite_vec, interpolate, interpolate_all};
 use tangent::TangentState;
@@ -50,6 +51,29 @@ pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
             for (o, cij) in out.iter_mut().zip(c) {
                 *o += cij * s;
             }
+        }
+    }
+}
+
+/// `V_i = v + h Σ a_ij A_j` and `U_i = u + h c_i v + h² Σ (A²)_ij A_j` (module documentation)
+/// for the three stage accelerations `sa = [A_1; A_2; A_3]`: the step's own stages and, with
+/// the perturbations `(δu, δv, δA)`, the tangent's.
+pub(crate) fn stage_states(
+    tb: &Tableau,
+    h: f64,
+    (u, v): (&[f64], &[f64]),
+    sa: &[f64],
+    su: &mut [f64],
+    sv: &mut [f64],
+) {
+    let n = u.len();
+    for i in 0..3 {
+        for d in 0..n {
+            let (a0, a1, a2) = (sa[d], sa[n + d], sa[2 * n + d]);
+            sv[i * n + d] = v[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
+            su[i * n + d] = u[d]
+                + h * tb.c[i] * v[d]
+                + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
         }
     }
 }
@@ -257,7 +281,7 @@ impl<'s> ImplicitStepper<'s> {
         let (om, _, phi) = self.sys.speed.at(self.t);
         (0..self.elems.len())
             .map(|e| {
-                self.gather(e, true);
+                self.gather(e);
                 let x = ForceInput {
                     t: self.t,
                     phi,
@@ -268,110 +292,6 @@ impl<'s> ImplicitStepper<'s> {
                 self.sys.elements[e].initial_mode(&x)
             })
             .collect()
-    }
-
-    /// Local values of element `e` from the current state (`cur`) into `loc.q, loc.qd`.
-    fn gather(&mut self, e: usize, _cur: bool) {
-        for (l, &d) in self.elems[e].dofs.iter().enumerate() {
-            self.loc.q[l] = self.u[d];
-            self.loc.qd[l] = self.v[d];
-        }
-    }
-
-    /// Evaluate element `e` in its current mode at `(t, u, v)`, with `(Ω, φ)` at `t`: its local
-    /// forces and Jacobians into `loc.f`, `loc.jq`, `loc.jv`. Returns its DOF count.
-    fn eval_element(
-        &mut self,
-        e: usize,
-        t: f64,
-        (om, phi): (f64, f64),
-        u: &[f64],
-        v: &[f64],
-    ) -> usize {
-        let info = &self.elems[e];
-        let m = info.dofs.len();
-        let loc = &mut self.loc;
-        for (l, &d) in info.dofs.iter().enumerate() {
-            loc.q[l] = u[d];
-            loc.qd[l] = v[d];
-        }
-        loc.f[..m].fill(0.0);
-        loc.jq[..m * m].fill(0.0);
-        loc.jv[..m * m].fill(0.0);
-        let x = ForceInput {
-            t,
-            phi,
-            omega: om,
-            q: &loc.q[..m],
-            qd: &loc.qd[..m],
-        };
-        self.sys.elements[e].eval(
-            self.modes[e],
-            &x,
-            &mut ForceOutput {
-                f: &mut loc.f[..m],
-                dfdq: &mut loc.jq[..m * m],
-                dfdqd: &mut loc.jv[..m * m],
-            },
-        );
-        m
-    }
-
-    /// Add the element forces at `(t, u, v)` in the current modes to `out`; with `jac`, add
-    /// `−∂f/∂u` to `kt` and `−∂f/∂v` to `ct` too.
-    fn add_element_forces(
-        &mut self,
-        t: f64,
-        u: &[f64],
-        v: &[f64],
-        out: &mut [f64],
-        mut jac: Option<(&mut Mat<f64>, &mut Mat<f64>)>,
-    ) {
-        let (om, _, phi) = self.sys.speed.at(t);
-        for e in 0..self.elems.len() {
-            let m = self.eval_element(e, t, (om, phi), u, v);
-            let (info, loc) = (&self.elems[e], &self.loc);
-            for (l, &d) in info.dofs.iter().enumerate() {
-                out[d] += loc.f[l];
-            }
-            if let Some((kt, ct)) = jac.as_mut() {
-                for (i, &di) in info.dofs.iter().enumerate() {
-                    for (j, &dj) in info.dofs.iter().enumerate() {
-                        kt[(di, dj)] -= loc.jq[i * m + j];
-                        ct[(di, dj)] -= loc.jv[i * m + j];
-                    }
-                }
-            }
-        }
-    }
-
-    /// Total force `f(t) + Σ f_e − C v − Ω G v − K u` at `(t, u, v)` into `out`.
-    fn net_force(&mut self, t: f64, u: &[f64], v: &[f64], out: &mut [f64]) {
-        self.sys.load(t, out);
-        let mut tmp = std::mem::take(&mut self.tmp2);
-        tmp.fill(0.0);
-        self.add_element_forces(t, u, v, &mut tmp, None);
-        for (o, x) in out.iter_mut().zip(&tmp) {
-            *o += x;
-        }
-        self.tmp2 = tmp;
-        gemv_add(&self.sys.c, v, -1.0, out);
-        gemv_add(&self.sys.k, u, -1.0, out);
-        if let Some(g) = &self.sys.gyro {
-            gemv_add(g, v, -self.sys.speed.omega(t), out);
-        }
-    }
-
-    /// `a = M⁻¹ (f − C v − K u)` at the current state and modes.
-    fn consistent_acceleration(&mut self) {
-        let (u, v) = (self.u.clone(), self.v.clone());
-        let mut f = vec![0.0; self.n];
-        self.net_force(self.t, &u, &v, &mut f);
-        let rhs = Mat::<f64>::from_fn(self.n, 1, |i, _| f[i]);
-        let sol = self.m_lu.solve(&rhs);
-        for i in 0..self.n {
-            self.a[i] = sol[(i, 0)];
-        }
     }
 
     fn build_factor(&mut self, h: f64) -> Factor {
@@ -432,18 +352,14 @@ impl<'s> ImplicitStepper<'s> {
 
     /// Stage velocities and displacements from the stage accelerations.
     fn stages(&mut self, h: f64) {
-        let n = self.n;
-        let tb = &self.tb;
-        for i in 0..3 {
-            for d in 0..n {
-                let (a0, a1, a2) = (self.sa[d], self.sa[n + d], self.sa[2 * n + d]);
-                self.sv[i * n + d] =
-                    self.v[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
-                self.su[i * n + d] = self.u[d]
-                    + h * tb.c[i] * self.v[d]
-                    + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
-            }
-        }
+        stage_states(
+            &self.tb,
+            h,
+            (&self.u, &self.v),
+            &self.sa,
+            &mut self.su,
+            &mut self.sv,
+        );
     }
 
     /// Collocation residuals `R_i = −(f_i − C V_i − K U_i) + M A_i` into `sr`.
@@ -654,7 +570,7 @@ impl<'s> ImplicitStepper<'s> {
                     self.u = u;
                     self.v = v;
                     self.t = seg.t + th * h;
-                    self.gather(e, true);
+                    self.gather(e);
                     let (om, _, phi) = self.sys.speed.at(self.t);
                     let m = self.elems[e].dofs.len();
                     let xin = ForceInput {

@@ -302,16 +302,7 @@ impl<'s> ImplicitStepper<'s> {
         let mut f = vec![0.0; n];
         for it in 0..MAX_TANGENT_ITERATIONS {
             // Tangent stages and residuals R'_i = M δA_i − tangent_force_i.
-            for i in 0..3 {
-                for d in 0..n {
-                    let (a0, a1, a2) = (ts.sa[d], ts.sa[n + d], ts.sa[2 * n + d]);
-                    ts.sv[i * n + d] =
-                        col.dv[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
-                    ts.su[i * n + d] = col.du[d]
-                        + h * tb.c[i] * col.dv[d]
-                        + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
-                }
-            }
+            super::stage_states(&tb, h, (&col.du, &col.dv), &ts.sa, &mut ts.su, &mut ts.sv);
             for (i, (om, ej)) in jac.iter().enumerate() {
                 let r = i * n..(i + 1) * n;
                 let (du, dv) = (&ts.su[r.clone()], &ts.sv[r.clone()]);
