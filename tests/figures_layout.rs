@@ -359,13 +359,23 @@ fn bifurcation_light_markers_are_outlined() {
             d.x, d.y
         );
     }
-    // Blue P1 markers are drawn as they were, without a rim.
+    // Blue P1 markers need no rim, and are as large as the rimmed light ones (they were a
+    // pixel smaller, so P1 read lighter than P4 in a diagram).
     let blue = (0, 114, 178);
     let p1 = l.circles.iter().find(|c| c.color == blue).unwrap();
     assert!(!l
         .circles
         .iter()
         .any(|c| c.x == p1.x && c.y == p1.y && c.r > p1.r));
+    let outer = l
+        .circles
+        .iter()
+        .filter(|c| c.color != yellow && c.color != blue)
+        .map(|c| c.r)
+        .max()
+        .unwrap();
+    assert_eq!(p1.r, outer, "P1 radius {} against the rim's {outer}", p1.r);
+    assert_eq!(p1.r as f64, rotorfault::plot::verdict::MARKER_R);
 }
 
 #[test]

@@ -389,9 +389,10 @@ pub struct UnbalanceArgs {
     /// Speeds (r/min), `START:STOP:STEP`.
     #[arg(long, value_name = "A:B:STEP")]
     pub speeds: String,
-    /// Response node (1-based).
+    /// Response node (1-based). Default: the case's `record_node`, else the node of the first
+    /// bearing on a pedestal (the faulted support), else the last node
     #[arg(long)]
-    pub node: usize,
+    pub node: Option<usize>,
     /// Response direction.
     #[arg(long, default_value = "y", value_parser = ["y", "z"])]
     pub dir: String,

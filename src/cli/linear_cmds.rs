@@ -255,19 +255,19 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
         .as_deref()
         .map(|s| args::parse_pair("--operating", s))
         .transpose()?;
-    let (_, model) = build(&a.common)?;
-    if a.node == 0 || a.node > model.n_nodes() {
+    let (case, model) = build(&a.common)?;
+    let node = a.node.unwrap_or_else(|| case.default_record_node());
+    if node == 0 || node > model.n_nodes() {
         return Err(CliError::usage(format!(
-            "--node {}: out of range 1..={}",
-            a.node,
+            "--node {node}: out of range 1..={}",
             model.n_nodes()
         )));
     }
     let out = OutDir::open(a.common.out.as_deref())?;
     let d = if a.dir == "z" { NodeDof::Z } else { NodeDof::Y };
-    let dof = model.dof(a.node, d);
+    let dof = model.dof(node, d);
     let r = linear::unbalance_response(&model, &speeds, dof, regime(&a.common), operating)?;
-    let report = unbalance_report(a.node, &a.dir, &r);
+    let report = unbalance_report(node, &a.dir, &r);
     if let Some(out) = out {
         out.csv(
             "unbalance_response.csv",
@@ -283,7 +283,7 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
         super::figures::unbalance(
             &out,
             &r,
-            &format!("{}, node {} {}", model.name, a.node, a.dir),
+            &format!("{}, node {} {}", model.name, node, a.dir),
             operating,
         )?;
         out.finish(&report)?;
@@ -293,7 +293,7 @@ pub fn unbalance(a: UnbalanceArgs) -> CliResult<()> {
     } else {
         println!(
             "Unbalance response of {} at node {} ({})",
-            model.name, a.node, a.dir
+            model.name, node, a.dir
         );
         for p in &r.peaks {
             print!(

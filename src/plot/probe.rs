@@ -138,6 +138,47 @@ impl Layout {
             .collect()
     }
 
+    /// How much of the plotting area the data fill, `(x, y)`: the pixel extent of every
+    /// mark drawn in a colour other than black and the grid grey (data lines, markers, and the
+    /// legend samples inside the area), over the extent of the grid lines, which span the
+    /// plotting area (for figures with several panels, their union). `None` without grid or
+    /// data. An axis that runs to twice the data reads about 0.5.
+    pub fn data_fill(&self) -> Option<(f64, f64)> {
+        let g = crate::plot::style::GRID;
+        let grid = (g.0, g.1, g.2);
+        let is_data = |c: (u8, u8, u8)| c != grid && c != (0, 0, 0);
+        let bbox = |pts: &mut dyn Iterator<Item = (i32, i32)>| {
+            pts.fold(None, |b: Option<(i32, i32, i32, i32)>, (x, y)| {
+                Some(match b {
+                    None => (x, x, y, y),
+                    Some((x0, x1, y0, y1)) => (x0.min(x), x1.max(x), y0.min(y), y1.max(y)),
+                })
+            })
+        };
+        let gb = bbox(
+            &mut self
+                .paths
+                .iter()
+                .filter(|p| p.color == grid)
+                .flat_map(|p| p.points.iter().copied()),
+        )?;
+        let db = bbox(
+            &mut self
+                .paths
+                .iter()
+                .filter(|p| is_data(p.color))
+                .flat_map(|p| p.points.iter().copied())
+                .chain(
+                    self.circles
+                        .iter()
+                        .filter(|c| is_data(c.color))
+                        .map(|c| (c.x, c.y)),
+                ),
+        )?;
+        let frac = |d0: i32, d1: i32, g0: i32, g1: i32| (d1 - d0) as f64 / (g1 - g0).max(1) as f64;
+        Some((frac(db.0, db.1, gb.0, gb.1), frac(db.2, db.3, gb.2, gb.3)))
+    }
+
     /// Points of paths in colour `c` strictly inside rectangle `r`, skipping the paths that
     /// lie wholly inside it (the legend's own samples).
     pub fn path_points_inside(&self, r: &RectMark, c: (u8, u8, u8)) -> usize {

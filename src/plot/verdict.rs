@@ -16,6 +16,9 @@ use plotters::style::text_anchor::{HPos, VPos};
 use std::collections::HashSet;
 use std::path::Path;
 
+/// Radius (pixels) of every point of a bifurcation diagram, whatever its verdict.
+pub const MARKER_R: f64 = 3.0;
+
 /// Verdict categories as the figures colour them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Category {
@@ -342,7 +345,7 @@ impl Figure for BifurcationPlot {
                 ))?;
             }
         }
-        // Merge points on a 2-pixel grid (per category; dots are 3 pixels wide) to keep the
+        // Merge points on a 2-pixel grid (per category; dots are 6 pixels wide) to keep the
         // SVG small for dense sweeps.
         let (pw, ph) = ch.plotting_area().dim_in_pixel();
         let (pw, ph) = (pw as f64, ph as f64);
@@ -365,17 +368,21 @@ impl Figure for BifurcationPlot {
             } else {
                 BLACK
             };
-            // Light colours (yellow P4, the light-grey "undetermined") vanish on white: they
-            // get a dark rim, a disc one pixel larger drawn under them.
-            if is_light(color) {
+            // Every marker is a disc of radius MARKER_R, so no verdict looks heavier than
+            // another. Light colours (yellow P4, the light-grey "undetermined") vanish on white:
+            // their disc is a dark rim with the colour one pixel inside.
+            let inner = if is_light(color) {
                 ch.draw_series(
                     list.iter()
-                        .map(move |&(x, y)| Circle::new((x, y), 3.0, OUTLINE.filled())),
+                        .map(move |&(x, y)| Circle::new((x, y), MARKER_R, OUTLINE.filled())),
                 )?;
-            }
+                MARKER_R - 1.0
+            } else {
+                MARKER_R
+            };
             ch.draw_series(
                 list.iter()
-                    .map(move |&(x, y)| Circle::new((x, y), 2.0, color.filled())),
+                    .map(move |&(x, y)| Circle::new((x, y), inner, color.filled())),
             )?;
         }
         if let Some(la) = legend_area {
