@@ -388,96 +388,124 @@ fn main() {
     plot(&csv, &out.join("family.png"));
 }
 
-/// Agreement count per rig, gravity on and off (and the start at rest where run).
+/// Agreement count over the full grid, as heat maps: one panel per shaft diameter (columns)
+/// and gravity setting (rows), one cell per disc diameter × disc width, the count written in
+/// it; the shipped rig's cell outlined. Runs from the linear start without overhang only (the
+/// starts and overhangs are tables in docs/reproduction.md); a rig run twice counts its last row.
 fn plot(csv: &Path, png: &Path) {
+    use std::collections::HashMap;
     rotorfault::plot::style::ensure_font();
     let text = std::fs::read_to_string(csv).expect("family.csv");
-    let mut rigs: Vec<String> = Vec::new();
-    let mut pts: Vec<(usize, String, usize)> = Vec::new();
+    // (d, D, w, gravity on) → agreed, in mm.
+    let mut count: HashMap<(i64, i64, i64, bool), usize> = HashMap::new();
     for line in text.lines().skip(1) {
         let c: Vec<&str> = line.split(',').collect();
-        if c.len() < 11 {
+        if c.len() < 11 || c[8] != "linear" || c[0].contains("_o") {
             continue;
         }
-        let label = format!("{} ({})", c[0], c[6]);
-        let i = match rigs.iter().position(|r| *r == label) {
-            Some(i) => i,
-            None => {
-                rigs.push(label);
-                rigs.len() - 1
-            }
-        };
-        let kind = format!("gravity {}, {} start", c[7], c[8]);
-        pts.push((i, kind, c[9].parse().unwrap_or(0)));
+        let mm = |s: &str| s.parse::<f64>().map(|v| v.round() as i64).unwrap_or(-1);
+        if let Ok(a) = c[9].parse() {
+            count.insert((mm(c[1]), mm(c[2]), mm(c[3]), c[7] == "on"), a);
+        }
     }
-    let root = BitMapBackend::new(png, (1200, 700)).into_drawing_area();
+    let (ds, dos, ws) = ([9i64, 10, 11], [70i64, 75, 80], [20i64, 25, 30]);
+    let root = BitMapBackend::new(png, (1200, 820)).into_drawing_area();
     root.fill(&WHITE).unwrap();
-    let n = rigs.len().max(1);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Table 4 agreement over the family of seed rigs (all at 1680/6450 r/min)",
-            ("sans-serif", 26),
+    let (head, body) = root.split_vertically(90);
+    let top = plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Center,
+        plotters::style::text_anchor::VPos::Top,
+    );
+    head.draw_text(
+        "Table 4 agreement (points of 50) over the family of seed rigs",
+        &("sans-serif", 26).into_text_style(&head).pos(top),
+        (600, 14),
+    )
+    .unwrap();
+    head.draw_text(
+        "every rig has the seed's 1680/6450 r/min (spans fitted); shaft d, disc diameter D and width w in mm; darker: more points agree; outlined: the shipped rig",
+        &("sans-serif", 16).into_text_style(&head).pos(top),
+        (600, 56),
+    )
+    .unwrap();
+    let panels = body.split_evenly((2, 3));
+    let centre = plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Center,
+        plotters::style::text_anchor::VPos::Center,
+    );
+    let shade = |a: usize| {
+        let t = ((a as f64 - 18.0) / 12.0).clamp(0.0, 1.0);
+        let mix = |lo: f64, hi: f64| (lo + (hi - lo) * t).round() as u8;
+        (
+            RGBColor(mix(222.0, 8.0), mix(235.0, 48.0), mix(247.0, 107.0)),
+            t > 0.55,
         )
-        .margin(20)
-        .x_label_area_size(170)
-        .y_label_area_size(70)
-        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), 0f64..50f64)
-        .unwrap();
-    let labels = rigs.clone();
-    chart
-        .configure_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
-                labels[i as usize].clone()
-            } else {
-                String::new()
-            }
-        })
-        .x_label_style(
-            ("sans-serif", 16)
-                .into_font()
-                .transform(FontTransform::Rotate90),
-        )
-        .y_desc("points agreeing with the seed's Table 4 (of 50)")
-        .label_style(("sans-serif", 18))
-        .draw()
-        .unwrap();
-    let kinds = [
-        ("gravity on, linear start", RGBColor(31, 119, 180), -0.25),
-        ("gravity off, linear start", RGBColor(214, 39, 40), -0.15),
-        ("gravity on, rest start", RGBColor(44, 160, 44), -0.05),
-        ("gravity off, rest start", RGBColor(255, 127, 14), 0.05),
-        ("gravity on, zero start", RGBColor(148, 103, 189), 0.15),
-        ("gravity off, zero start", RGBColor(140, 86, 75), 0.25),
-    ];
-    for (kind, color, dx) in kinds {
-        let series: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|p| p.1 == kind)
-            .map(|p| (p.0 as f64 + dx, p.2 as f64))
-            .collect();
-        if series.is_empty() {
-            continue;
-        }
-        chart
-            .draw_series(
-                series.iter().map(|&(x, y)| {
-                    Rectangle::new([(x - 0.045, 0.0), (x + 0.045, y)], color.filled())
-                }),
+    };
+    for (k, panel) in panels.iter().enumerate() {
+        let (gravity, d) = (k < 3, ds[k % 3]);
+        let mut ch = ChartBuilder::on(panel)
+            .caption(
+                format!("d = {d} mm, gravity {}", if gravity { "on" } else { "off" }),
+                ("sans-serif", 20),
             )
-            .unwrap()
-            .label(kind)
-            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], color.filled()));
+            .margin(12)
+            .x_label_area_size(46)
+            .y_label_area_size(64)
+            .build_cartesian_2d((0..2i32).into_segmented(), (0..2i32).into_segmented())
+            .unwrap();
+        let seg = |v: &SegmentValue<i32>, names: &[i64]| match v {
+            SegmentValue::CenterOf(i) if (0..3).contains(i) => names[*i as usize].to_string(),
+            _ => String::new(),
+        };
+        ch.configure_mesh()
+            .disable_mesh()
+            .x_desc("w (mm)")
+            .y_desc("D (mm)")
+            .x_label_formatter(&|v| seg(v, &ws))
+            .y_label_formatter(&|v| seg(v, &dos))
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 16))
+            .draw()
+            .unwrap();
+        for (j, od) in dos.iter().enumerate() {
+            for (i, w) in ws.iter().enumerate() {
+                let (i, j) = (i as i32, j as i32);
+                let cell = [
+                    (SegmentValue::Exact(i), SegmentValue::Exact(j)),
+                    (SegmentValue::Exact(i + 1), SegmentValue::Exact(j + 1)),
+                ];
+                let Some(&a) = count.get(&(d, *od, *w, gravity)) else {
+                    ch.draw_series(std::iter::once(Rectangle::new(
+                        cell,
+                        RGBColor(245, 245, 245).filled(),
+                    )))
+                    .unwrap();
+                    ch.draw_series(std::iter::once(Text::new(
+                        "not run",
+                        (SegmentValue::CenterOf(i), SegmentValue::CenterOf(j)),
+                        ("sans-serif", 15)
+                            .into_font()
+                            .color(&RGBColor(120, 120, 120)),
+                    )))
+                    .unwrap();
+                    continue;
+                };
+                let (fill, dark) = shade(a);
+                ch.draw_series(std::iter::once(Rectangle::new(cell.clone(), fill.filled())))
+                    .unwrap();
+                let ink = if dark { WHITE } else { BLACK };
+                ch.draw_series(std::iter::once(Text::new(
+                    a.to_string(),
+                    (SegmentValue::CenterOf(i), SegmentValue::CenterOf(j)),
+                    ("sans-serif", 24).into_font().color(&ink).pos(centre),
+                )))
+                .unwrap();
+                if (d, *od, *w) == (10, 75, 25) {
+                    ch.draw_series(std::iter::once(Rectangle::new(cell, BLACK.stroke_width(4))))
+                        .unwrap();
+                }
+            }
+        }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 18))
-        .draw()
-        .unwrap();
     root.present().unwrap();
 }
