@@ -19,6 +19,24 @@ fn shallow_crack_limit() {
     assert!(ce < 1e-2 * cx, "{ce:e} vs {cx:e}");
 }
 
+/// The edge-wise compliance from first principles, with no table: Castigliano on the strain
+/// energy `U = (1 − ν²)/E ∫ K_I² dA`, `K_I = M k`, gives `c = ∂²U/∂M² = 2(1 − ν²)/E ∫ k² dA`
+/// for either moment, so the same `32/π = 2 · 16/π` stands before both integrals. A shallow
+/// crack (`u = 2√d t`, `v_m = 2d(1 − t²)`, `F_t → 1.122`) then has the closed form
+/// `c̄_η → (32/π)·1.122²·(256/105) d^{7/2}` (`∫ t²(1 − t²)² dt = 16/105` over [−1, 1]).
+/// Measured at d = 1e-3: 1.5e-3 relative (the O(d) terms); bound 6e-3. The ROSS table's
+/// `c̄₄₄` is half of this (`compliances_against_papadopoulos_and_dimarogonas`), so its factor
+/// 2 is missing, not ours (docs/faults.md, "Edge-wise compliance: whose factor").
+#[test]
+fn edgewise_shallow_crack_limit() {
+    let d: f64 = 1e-3;
+    let (_, ce) = dimensionless_compliance(d);
+    let asym = 32.0 / PI * 1.122f64.powi(2) * 256.0 / 105.0 * d.powf(3.5);
+    let rel = (ce / asym - 1.0).abs();
+    eprintln!("measured: c_eta {ce:e} vs shallow limit {asym:e}: {rel:e}");
+    assert!(rel < 6e-3, "c_eta {ce:e} vs {asym:e}: {rel:e}");
+}
+
 /// Both losses grow with depth, the crack-normal one faster, and stay below 1.
 #[test]
 fn losses_grow_with_depth() {
@@ -54,12 +72,14 @@ const PAPADOPOULOS: [(f64, f64, f64); 10] = [
 /// it rather than to an experiment; tolerance 1.2e-5.
 ///
 /// The edge-wise compliance `c̄_η` (`M_ξ`) is exactly twice the tabulated `c̄₄₄` at every depth
-/// (measured ratio 2.0000 to the printed four decimals). The strip method with the same 32/π prefactor for both gives,
-/// for a shallow crack, `c̄_η/c̄_ξ → 4d/7` (the strips' weight `u²` averaged over the crack's
-/// area; `v_m = 2d − u²/2`, `F_t(0) = F_b(0)`); ours follows that limit and the table's is half
-/// of it, so the factor is in the table's normalisation of c₄₄, not in the quadrature. Which
-/// is the paper's own we could not check (the paper is not at hand); the test pins the ratio
-/// so that a change on either side is seen.
+/// (measured ratio 2.0000 to the printed four decimals). Resolved in our favour: the
+/// derivative of the quadratic strain energy puts the same factor 2 (`32/π`) before both
+/// integrals; the table's `c̄₅₅` carries it (it matches ours), its `c̄₄₄` does not (`16/π`, or
+/// equivalently the even integrand over one half of the crack, `η ≥ 0`, not doubled). The
+/// prefactor-free check: a shallow crack's two strips both see `F → 1.122`, so `c̄_η/c̄_ξ`
+/// depends on the geometry alone and tends to `4d/7`; ours does (1.0014 × at d = 1e-3) and the
+/// table's is `2d/7`. `edgewise_shallow_crack_limit` checks `c̄_η` itself against the closed
+/// form. The test pins the factor 2 so that a change on either side is seen.
 #[test]
 fn compliances_against_papadopoulos_and_dimarogonas() {
     let mut worst = 0.0f64;
