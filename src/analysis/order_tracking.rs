@@ -11,6 +11,14 @@
 //!
 //! exact for a signal that is a trigonometric polynomial of degree < N/2 in φ over the
 //! revolution (computed order tracking; Fyfe & Munck, *Mech. Syst. Signal Process.* 11 (1997)).
+//!
+//! A fractional order `o = p/q` (in lowest terms, `q ≤ 12`) does not close over one
+//! revolution: there `e^{−i o φ}` is not orthogonal to the mean or to the integer orders, and a
+//! one-revolution sum reads `(4/π)·x̄` at 1/2X from a static offset alone. Such an order is
+//! therefore taken over a window of `q` revolutions centred on the revolution's middle angle
+//! (`q N` angles, the sum scaled by `2/(qN)`), over which it makes `p` whole cycles and is
+//! orthogonal to the mean and to every order `m/q`; windows that do not fit in the record are
+//! dropped. Integer orders keep the one-revolution window.
 //! The phase convention is that of the `unbalance` command: response `|U| cos(Ωt + phase)`,
 //! unbalance loading as `cos(Ωt + β)`, a lag is a negative phase. The speed of a revolution is
 //! Ω at its middle angle.
@@ -72,8 +80,22 @@ fn hermite_at(t0: f64, dt: f64, x: &[f64], xd: &[f64], t: f64) -> Option<f64> {
     Some(h00 * x[i] + h10 * dt * xd[i] + h01 * x[i + 1] + h11 * dt * xd[i + 1])
 }
 
+/// Revolutions over which order `o` makes a whole number of cycles: the least `q ≤ 12` with
+/// `q o` an integer (to 1e-9), else 1 (an order that is not a ratio of small integers is taken
+/// over one revolution, as before).
+pub fn window_revs(o: f64) -> usize {
+    (1..=12)
+        .find(|&q| {
+            let x = q as f64 * o;
+            (x - x.round()).abs() < 1e-9 * x.abs().max(1.0)
+        })
+        .unwrap_or(1)
+}
+
 /// Track order `order` of `x` (with derivative `xd`), sampled at `t0 + k·dt`, over every whole
-/// revolution `φ ∈ [2πk, 2π(k+1))` inside the record, with `n_per_rev` angle samples.
+/// revolution `φ ∈ [2πk, 2π(k+1))` inside the record, with `n_per_rev` angle samples per
+/// revolution; a fractional order over its [`window_revs`] revolutions centred there (module
+/// documentation).
 pub fn track_order(
     profile: &SpeedProfile,
     t0: f64,
@@ -95,13 +117,21 @@ pub fn track_order(
     let k0 = (phi0 / two_pi).ceil() as i64;
     let k1 = (phi1 / two_pi).floor() as i64;
     let mut out = Tracked::default();
-    let mut vals = Vec::with_capacity(n_per_rev);
+    let q = window_revs(order);
+    let n_win = q * n_per_rev;
+    // Window of revolution k: [k + 1/2 − q/2, k + 1/2 + q/2) revolutions.
+    let lead = 0.5 * (q as f64 - 1.0);
+    let mut vals = Vec::with_capacity(n_win);
     for k in k0..k1 {
         let mut acc = c64::new(0.0, 0.0);
         vals.clear();
         let mut ok = true;
-        for j in 0..n_per_rev {
-            let phi = two_pi * (k as f64 + j as f64 / n_per_rev as f64);
+        for j in 0..n_win {
+            let phi = two_pi * (k as f64 - lead + j as f64 / n_per_rev as f64);
+            if phi < phi0 || phi > phi1 {
+                ok = false;
+                break;
+            }
             let Some(t) = profile.time_at_angle(phi) else {
                 ok = false;
                 break;
@@ -117,7 +147,7 @@ pub fn track_order(
         if !ok {
             continue;
         }
-        let xk = acc * (2.0 / n_per_rev as f64);
+        let xk = acc * (2.0 / n_win as f64);
         let tm = profile
             .time_at_angle(two_pi * (k as f64 + 0.5))
             .unwrap_or(t0);
@@ -128,7 +158,7 @@ pub fn track_order(
         out.phase_deg.push(xk.arg().to_degrees());
         out.coeff.push(xk);
         // Two passes: the static offset can be 10⁴ times the vibration.
-        let nn = n_per_rev as f64;
+        let nn = n_win as f64;
         let mean = vals.iter().sum::<f64>() / nn;
         out.power
             .push(vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / nn);
