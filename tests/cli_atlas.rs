@@ -157,6 +157,32 @@ fn the_crack_shows_its_2x_resonance_near_half_the_first_critical() {
     );
 }
 
+/// Above twice the first critical (the template runs at 2.8 N₁) the partial rub bounces on
+/// the stator every second revolution: the largest line is 1/2X, larger than 1X, with as much
+/// backward as forward power, and the contact is partial. Measured on this quick atlas:
+/// 1/2X/1X = 4.20, 3.47, 2.77; backward power 50.3, 49.9, 50.8 %; in contact 25–38 %. At the
+/// first critical (session 6) the same rub had no fractional order at all.
+#[test]
+fn the_rub_bounces_at_half_order_with_backward_whirl_above_twice_the_critical() {
+    let (_, s) = atlas_dir();
+    let n1 = s["n1_rpm"].as_f64().unwrap();
+    let f = fault(s, "rub");
+    assert_eq!(f["verdict"], "yes (3/3)", "{}", f["verdict"]);
+    for v in f["severities"].as_array().unwrap() {
+        let speed = v["speed_rpm"].as_f64().unwrap();
+        assert!((speed / n1 - 2.8).abs() < 1e-9, "{speed} r/min, N1 {n1}");
+        let m = &v["measures"];
+        let one = m["one_x_m"].as_f64().unwrap();
+        let half = m["half_x_m"].as_f64().unwrap();
+        assert!(half > 1.5 * one, "1/2X {half:e} vs 1X {one:e}");
+        assert_eq!(m["dominant"][0]["order"], 0.5, "{}", m["dominant"]);
+        let bw = m["backward_fraction"].as_f64().unwrap();
+        assert!(bw > 0.3, "backward power {bw}");
+        let contact = m["contact_fraction"][0].as_f64().unwrap();
+        assert!(contact > 0.1 && contact < 0.6, "in contact {contact}");
+    }
+}
+
 #[test]
 fn looseness_adds_harmonics_growing_as_the_bolts_loosen() {
     let (_, s) = atlas_dir();

@@ -11,6 +11,7 @@
 
 mod oil_whirl;
 pub mod page;
+mod rub;
 pub mod runs;
 pub mod table;
 pub mod templates;

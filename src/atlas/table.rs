@@ -238,7 +238,9 @@ pub fn criterion(f: FaultKind) -> &'static str {
         FaultKind::Looseness => {
             "super-harmonic ratio Σ(>1X)/1X ≥ 0.25 with ≥ 2 of 2X–5X above 5 % of 1X, or 1/2X ≥ 5 % of 1X"
         }
-        FaultKind::Rub => "sub-harmonic ratio Σ(<1X)/1X ≥ 0.05, or backward power fraction ≥ 0.1",
+        FaultKind::Rub => {
+            "1/2X or 1/3X ≥ 10 % of 1X (semi-major axes) and backward power fraction ≥ 0.1, at 2.8 N₁"
+        }
         FaultKind::Crack => {
             "run-up: 2X peak within ±20 % of N₁/2 at least 1.5 × the 2X on its flanks"
         }
@@ -300,19 +302,25 @@ pub fn check(f: FaultKind, m: &Measures, ru: Option<&RunupMeasures>, at: At) -> 
                 ),
             }
         }
-        FaultKind::Rub => Check {
-            met: sub >= 0.05 || m.backward_fraction >= 0.1,
-            value: sub + m.backward_fraction,
-            text: format!(
-                "Σ(<1X)/1X = {}, backward power {:.1} %{}",
-                f3(sub),
-                100.0 * m.backward_fraction,
-                m.contact_fraction
-                    .first()
-                    .map(|c| format!(", in contact {:.0} %", 100.0 * c))
-                    .unwrap_or_default()
-            ),
-        },
+        FaultKind::Rub => {
+            let (half, third) = (r(m.half_x_m), r(m.third_x_m));
+            let frac = half.max(third);
+            Check {
+                met: frac >= 0.1 && m.backward_fraction >= 0.1,
+                value: frac,
+                text: format!(
+                    "1/2X/1X = {}, 1/3X/1X = {}, Σ(<1X)/1X = {}, backward power {:.1} %{}",
+                    f3(half),
+                    f3(third),
+                    f3(sub),
+                    100.0 * m.backward_fraction,
+                    m.contact_fraction
+                        .first()
+                        .map(|c| format!(", in contact {:.0} %", 100.0 * c))
+                        .unwrap_or_default()
+                ),
+            }
+        }
         FaultKind::Crack => {
             let two = ru.and_then(|u| u.orders.iter().find(|o| o.order == 2.0));
             match two {

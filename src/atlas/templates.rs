@@ -10,7 +10,7 @@
 //! |---|---|---|
 //! | healthy | faults removed, looseness supports bolted tight (`k_b, c_b`), nonlinear bearings replaced by their linear counterparts | — |
 //! | looseness | the pedestal's looseness law (seed Eqs. 2–4) | bolt stiffness `k_b1 = k_b·10^{-2}, 10^{-3}, 10^{-4}` |
-//! | rub | partial rub: a stator ring at the main disc centred `R₁` below the healthy mean position (`R₁`: healthy 1X semi-major axis there), `k_c = 10·M ω₁²`, μ = 0.1 | penetration `p = 5, 15, 30 %` of the orbit's diameter: clearance `2R₁(1 − p)` |
+//! | rub | partial rub at `N_r = 2.8 N₁` (src/atlas/rub.rs): a stator ring of radius `6 R₁` at the main disc whose top is `(1 − 2p) R₁` above the healthy mean position (`R₁`: healthy 1X semi-major axis there at `N_r`), `k_c = 10·M ω₁²`, μ = 0.1 | penetration `p = 15, 30, 50 %` of the orbit's diameter |
 //! | crack | breathing crack (Mayes cosine law, response breathing) on the element beside the main disc, towards midspan | depth a/D = 0.2, 0.35, 0.5 |
 //! | misalignment | parallel offset of a flexible coupling at a shaft end, `k_c = 0.5·M ω₁²` | offset `δ = 1, 2, 4 × R₁` (at the main disc) |
 //! | oil whirl | short (Ocvirk) oil-film bearings at the bearing nodes (the case's own, or derived: L/D = 0.5, c = D/1000, μ for ε₀ = 0.3 at N₁) | speed `1.15, 1.35, 1.6 ×` the linearised stability threshold |
@@ -19,7 +19,6 @@
 use crate::error::{Error, Result};
 use crate::fault::crack::CrackSpec;
 use crate::fault::misalignment::{MisalignmentKind, MisalignmentSpec};
-use crate::fault::rub::RubSpec;
 use crate::fault::FaultSpec;
 use crate::model::bearing::{BearingModel, Coefficients};
 use crate::model::case::{GravitySpec, LoosenessForm, SupportLawKind, SupportSpec, UnbalanceSpec};
@@ -446,73 +445,6 @@ impl Rig {
                  k_b1/k_b = 10⁻², 10⁻³, 10⁻⁴ (c_b1 by the seed's Table 2 law ∝ 2^λ). Probe: the \
                  journal.",
                 p.name
-            ),
-            variants,
-        })
-    }
-
-    fn rub(&self) -> Result<Template> {
-        let node = self.main_disc;
-        let (r1, mean) = self
-            .orbit_at(node)
-            .ok_or_else(|| Error::input(format!("no healthy orbit at node {node}")))?;
-        if r1 <= 0.0 {
-            return Err(Error::input(format!(
-                "the healthy orbit at node {node} is zero: no clearance can be set relative to it"
-            )));
-        }
-        let k_c = 10.0 * self.k_ref();
-        let m = self
-            .model
-            .discs
-            .iter()
-            .find(|d| d.0 == node)
-            .map_or(self.mass, |d| d.1.mass);
-        let damping = 2.0 * 0.05 * (k_c * m).sqrt();
-        // A partial (normal-tight) rub: the stator's centre sits R₁ below the healthy mean
-        // position, so the healthy orbit spans 0…2R₁ from it; the clearance 2R₁(1 − p) lets
-        // the top of the orbit penetrate by the fraction p of its diameter.
-        let mut variants = Vec::new();
-        for (s, p) in [(1, 0.05), (2, 0.15), (3, 0.3)] {
-            let mut c = self.case.clone();
-            let clearance = 2.0 * r1 * (1.0 - p);
-            c.fault.push(FaultSpec::Rub(RubSpec {
-                node,
-                clearance,
-                stiffness: k_c,
-                damping,
-                friction: 0.1,
-                offset_y: mean[0] - r1,
-                offset_z: mean[1],
-                radius: None,
-                slip_velocity: None,
-                stator_mass: None,
-                stator_stiffness: None,
-                stator_damping: None,
-            }));
-            checked(&c, "rub")?;
-            variants.push(self.variant(
-                FaultKind::Rub,
-                s,
-                format!(
-                    "penetration {:.0} % of 2R₁ (c = {:.3} µm)",
-                    100.0 * p,
-                    clearance * 1e6
-                ),
-                c,
-            ));
-        }
-        Ok(Template::Variants {
-            how: format!(
-                "A partial rub at node {node} (the main disc): a stator ring whose centre is R₁ \
-                 below the healthy mean position (R₁ = {:.3} µm, the healthy 1X semi-major axis \
-                 there), so that the healthy orbit would enter it at the top by a fraction p of \
-                 its diameter: clearance c = 2R₁(1 − p). Contact stiffness k_c = 10 M ω₁² = \
-                 {k_c:.3e} N/m (M = {:.3} kg, N₁ = {:.0} r/min), 5 % contact damping, friction μ = \
-                 0.1. Severity: p = 5, 15, 30 %.",
-                r1 * 1e6,
-                self.mass,
-                self.n1_rpm,
             ),
             variants,
         })
