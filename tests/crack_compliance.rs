@@ -24,7 +24,7 @@ fn shallow_crack_limit() {
 /// for either moment, so the same `32/π = 2 · 16/π` stands before both integrals. A shallow
 /// crack (`u = 2√d t`, `v_m = 2d(1 − t²)`, `F_t → 1.122`) then has the closed form
 /// `c̄_η → (32/π)·1.122²·(256/105) d^{7/2}` (`∫ t²(1 − t²)² dt = 16/105` over [−1, 1]).
-/// Measured at d = 1e-3: 1.5e-3 relative (the O(d) terms); bound 6e-3. The ROSS table's
+/// Measured at d = 1e-3: 6.1e-4 relative (the O(d) terms); bound 2e-3. The ROSS table's
 /// `c̄₄₄` is half of this (`compliances_against_papadopoulos_and_dimarogonas`), so its factor
 /// 2 is missing, not ours (docs/faults.md, "Edge-wise compliance: whose factor").
 #[test]
@@ -34,7 +34,7 @@ fn edgewise_shallow_crack_limit() {
     let asym = 32.0 / PI * 1.122f64.powi(2) * 256.0 / 105.0 * d.powf(3.5);
     let rel = (ce / asym - 1.0).abs();
     eprintln!("measured: c_eta {ce:e} vs shallow limit {asym:e}: {rel:e}");
-    assert!(rel < 6e-3, "c_eta {ce:e} vs {asym:e}: {rel:e}");
+    assert!(rel < 2e-3, "c_eta {ce:e} vs {asym:e}: {rel:e}");
 }
 
 /// Both losses grow with depth, the crack-normal one faster, and stay below 1.

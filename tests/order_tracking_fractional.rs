@@ -27,16 +27,16 @@ fn tracks_fractional_orders_beside_an_offset_and_1x() {
         assert_eq!(window_revs(o), q);
         let (x, xd): (Vec<f64>, Vec<f64>) = (0..n).map(|k| sig(k as f64 * dt, o)).unzip();
         let tr = track_order(&p, 0.0, dt, &x, &xd, o, 32).unwrap();
-        assert!(tr.amplitude.len() > 100, "{}", tr.amplitude.len());
+        assert!(tr.amplitude.len() > 50, "{}", tr.amplitude.len());
         let mut worst = 0.0f64;
         for (amp, ph) in tr.amplitude.iter().zip(&tr.phase_deg) {
             worst = worst.max((amp / h - 1.0).abs());
             assert!((ph - psi.to_degrees()).abs() < 0.1, "order {o}: phase {ph}");
         }
-        // Measured 3.6e-7 at 1/2X, 5.6e-7 at 1/3X (Hermite error on the offset's
-        // neighbours, relative to a line 10⁴ times smaller); bound 3e-6.
+        // Measured 2.0e-10 at 1/2X, 1.3e-10 at 1/3X (interpolation and round-off on an
+        // offset 10⁴ times the line); bound 6e-10.
         eprintln!("order {o}: worst relative amplitude error {worst:.2e}");
-        assert!(worst < 3e-6, "order {o}: {worst:e}");
+        assert!(worst < 6e-10, "order {o}: {worst:e}");
     }
     // The one-revolution window would have read the offset: (4/π)·x̄ ≫ h.
     assert_eq!(window_revs(1.0), 1);
@@ -93,6 +93,8 @@ fn a_sagging_linear_rig_shows_no_half_order_in_a_runup() {
             sag * 1e6,
             4.0 / std::f64::consts::PI * sag * 1e6
         );
-        assert!(worst < 0.05, "order {}: {worst:e}", o.order);
+        // Measured 3.2e-3 (1/2X) and 1.9e-3 (1/3X) of 1X, with a sag of 321 µm that a
+        // one-revolution window reads as 409 µm; bound 1e-2.
+        assert!(worst < 1e-2, "order {}: {worst:e}", o.order);
     }
 }

@@ -67,7 +67,7 @@ impl Rig {
             .ok_or_else(|| Error::input(format!("no healthy orbit at node {node}")))?;
         let speed = (RUB_SPEED_FACTOR * self.n1_rpm).max(self.speed_rpm);
         let r1 = self.linear_semi_major(node, speed)?;
-        if !(r1 > 0.0) {
+        if !(r1.is_finite() && r1 > 0.0) {
             return Err(Error::input(format!(
                 "the healthy orbit at node {node} and {speed:.0} r/min is zero: no clearance can \
                  be set relative to it"
