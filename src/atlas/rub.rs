@@ -4,7 +4,7 @@
 //! At the first critical speed a partial rub only truncates the orbit and adds harmonics: the
 //! motion stays period-1 (atlas of session 6, at penetrations of 5–30 %). Its sub-harmonics
 //! belong to speeds above twice the first critical (Ehrich, *J. Vib. Acoust.* 110 (1988);
-//! Muszynska, *Rotordynamics*, 2005, §5.4; Chu & Zhang, *J. Sound Vib.* 210 (1998)): each
+//! Muszynska, *Rotordynamics*, 2005; Chu & Zhang, *J. Sound Vib.* 210 (1998)): each
 //! contact kicks the rotor, which answers at its natural frequency, stiffened by the part of
 //! the period spent in contact; when the speed is near `n` times that frequency the kicks
 //! lock to every `n`-th revolution and the motion is period-`n`, 1/nX. With a stator about ten
