@@ -2,10 +2,19 @@
 # Reduced (--reduce auto) and full (--reduce off) models side by side: the whole-run benchmarks
 # of docs/performance.md, "Reduced models". Usage: scripts/bench_reduce.sh [quick]
 # ("quick" skips the 400-speed sweep and the full-fidelity reproduction). Read the user seconds
-# on a loaded machine.
+# on a loaded machine. `scripts/bench_reduce.sh callgrind [REVS]` instead counts the instructions
+# of the reduced seed-rig run (valgrind; deterministic whatever the load; default 200 rev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --bins --examples
+if [ "${1:-}" = callgrind ]; then
+    out="$(mktemp -d)/cg.out"
+    valgrind --tool=callgrind --callgrind-out-file="$out" target/release/rotorfault simulate \
+        cases/ma2013.toml --speed 1680 --revs "${2:-200}" --transient 0 --no-lyapunov \
+        --no-floquet --json >/dev/null 2>&1
+    callgrind_annotate --inclusive=yes "$out" | grep -E 'PROGRAM TOTALS|run_exact \[|reduce::choose \[|ExactStepper::dof \[|search::refine \[|Signatures::compute \['
+    exit 0
+fi
 T() { /usr/bin/time -f "  %e s wall, %U s user" "$@"; }
 for r in auto off; do
     echo "== [$r] seed rig, lambda = 4, 1680 r/min, 1000 rev x 256, exact, whole simulate process"

@@ -566,12 +566,15 @@ impl RunResult {
     /// phase of the unbalance forcing), the loops are counted over the verdict's period.
     pub fn signatures(&self) -> Result<analysis::signatures::Signatures> {
         let omega = self.speed_rpm * std::f64::consts::PI / 30.0;
-        analysis::signatures::Signatures::compute(
+        // `spectrum_y`, `spectrum_z` are the rectangular-window spectra of `y`, `z` that the
+        // signatures need (bitwise the ones they would compute).
+        analysis::signatures::Signatures::compute_with_spectra(
             &self.y,
             &self.z,
             self.samples_per_rev,
             omega * self.t.first().copied().unwrap_or(0.0),
             self.classification.verdict.period(),
+            Some((&self.spectrum_y, &self.spectrum_z)),
         )
     }
 }

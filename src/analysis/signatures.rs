@@ -380,6 +380,22 @@ impl Signatures {
         phi0: f64,
         period_revs: Option<usize>,
     ) -> Result<Self> {
+        Self::compute_with_spectra(y, z, samples_per_rev, phi0, period_revs, None)
+    }
+
+    /// [`Self::compute`] given the rectangular-window amplitude spectra of `y` and `z`
+    /// (`amplitude_spectrum(y, samples_per_rev, Window::Rectangular)`, likewise `z`) when the
+    /// caller has them already: a run reports both, and recomputing them was two more
+    /// transforms of the whole record. `None` computes them here. Spectra of other records
+    /// are refused.
+    pub fn compute_with_spectra(
+        y: &[f64],
+        z: &[f64],
+        samples_per_rev: usize,
+        phi0: f64,
+        period_revs: Option<usize>,
+        spectra: Option<(&Spectrum, &Spectrum)>,
+    ) -> Result<Self> {
         if y.len() != z.len() {
             return Err(Error::input(format!(
                 "signatures: y has {} samples, z {}",
@@ -414,9 +430,33 @@ impl Signatures {
             .iter()
             .find(|h| h.order == 1.0)
             .expect("1X is one of ORDERS");
-        let sy = amplitude_spectrum(y, samples_per_rev, Window::Rectangular)?;
-        let sz = amplitude_spectrum(z, samples_per_rev, Window::Rectangular)?;
-        let full = FullSpectrum::from_spectra(&sy, &sz)?;
+        let own;
+        let (sy, sz) = match spectra {
+            Some((sy, sz)) => {
+                let fits = |s: &Spectrum| {
+                    s.n_revs == n_revs
+                        && s.samples_per_rev == samples_per_rev
+                        && s.window == Window::Rectangular
+                };
+                if !(fits(sy) && fits(sz)) {
+                    return Err(Error::input(format!(
+                        "signatures: the given spectra ({} and {} revolutions of {} and {} \
+                         samples) are not the rectangular-window spectra of this record ({n_revs} \
+                         of {samples_per_rev})",
+                        sy.n_revs, sz.n_revs, sy.samples_per_rev, sz.samples_per_rev
+                    )));
+                }
+                (sy, sz)
+            }
+            None => {
+                own = (
+                    amplitude_spectrum(y, samples_per_rev, Window::Rectangular)?,
+                    amplitude_spectrum(z, samples_per_rev, Window::Rectangular)?,
+                );
+                (&own.0, &own.1)
+            }
+        };
+        let full = FullSpectrum::from_spectra(sy, sz)?;
         let (sub, sup, largest) = ratios(&full, one.ellipse.semi_major, n_revs);
         let period = period_revs.filter(|&p| p >= 1 && p <= n_revs.min(MAX_LOOP_PERIOD));
         let span = period.unwrap_or(1) * samples_per_rev;

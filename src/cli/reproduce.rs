@@ -429,11 +429,7 @@ fn row_cells(r: &Table4Row) -> Vec<String> {
         format!("{:.0}", r.speed_rpm),
         r.seed.unwrap_or("—").to_string(),
         r.ours.clone(),
-        match r.agree {
-            Some(true) => "yes".into(),
-            Some(false) => "no".into(),
-            None => "—".into(),
-        },
+        agree_cell(r),
         r.lyapunov_per_rev
             .map(|l| format!("{l:.3}"))
             .unwrap_or_default(),
@@ -443,10 +439,24 @@ fn row_cells(r: &Table4Row) -> Vec<String> {
     ]
 }
 
+/// The agree cell: yes / no / —, and "(borderline)" where the full model's own verdict is not
+/// robust ([`crate::reproduce::ma2013::BORDERLINE`]).
+fn agree_cell(r: &Table4Row) -> String {
+    let a = match r.agree {
+        Some(true) => "yes",
+        Some(false) => "no",
+        None => "—",
+    };
+    match r.borderline {
+        Some(_) => format!("{a} (borderline)"),
+        None => a.to_string(),
+    }
+}
+
 fn table4_section(rows: &[Table4Row], agreed: usize, compared: usize) -> Section {
     Section {
         heading: format!("Table 4 side by side — {agreed}/{compared} agree"),
-        text: Some("Seed verdicts from its Table 4; ours from Poincaré points, Lyapunov exponent and 0–1 test (docs/reproduction.md).".into()),
+        text: Some("Seed verdicts from its Table 4; ours from Poincaré points, Lyapunov exponent and 0–1 test (docs/reproduction.md). \"(borderline)\": the full model's own verdict moves under a 1e-12 … 1e-9 relative change of the start there (column borderline of table4.csv says why), so --reduce auto and off may differ.".into()),
         figures: vec![],
         tables: vec![HtmlTable {
             caption: None,
@@ -464,11 +474,7 @@ fn table4_section(rows: &[Table4Row], agreed: usize, compared: usize) -> Section
                         r.seed.unwrap_or("—").into(),
                         r.seed_features.into(),
                         r.ours.clone(),
-                        match r.agree {
-                            Some(true) => "yes".into(),
-                            Some(false) => "no".into(),
-                            None => "—".into(),
-                        },
+                        agree_cell(r),
                         r.dominant_lines.clone(),
                     ]
                 })
@@ -500,11 +506,7 @@ fn write_table4(out: &OutDir, rows: &[Table4Row]) -> CliResult<()> {
             r.seed.unwrap_or("—"),
             r.seed_features,
             r.ours,
-            match r.agree {
-                Some(true) => "yes",
-                Some(false) => "no",
-                None => "—",
-            },
+            agree_cell(r),
             r.dominant_lines
         ));
     }
@@ -549,6 +551,12 @@ fn table4_csv(rows: &[Table4Row]) -> io::Table {
         .with_str(
             "missing",
             rows.iter().map(|r| r.missing.join("; ")).collect(),
+        )
+        .with_str(
+            "borderline",
+            rows.iter()
+                .map(|r| r.borderline.unwrap_or("").to_string())
+                .collect(),
         )
 }
 
@@ -680,6 +688,7 @@ mod tests {
             distinct_poincare_points: Some(1),
             dominant_lines: "1X".into(),
             model: None,
+            borderline: None,
             missing: missing.iter().map(|s| s.to_string()).collect(),
         }
     }
@@ -701,17 +710,26 @@ mod tests {
         let text = t.to_csv_string().unwrap();
         assert!(!text.contains("NaN"), "{text}");
         let lines: Vec<&str> = text.lines().collect();
-        assert!(lines[0].ends_with(",lyapunov_per_rev,zero_one_k,lines,reason,missing"));
+        assert!(lines[0].ends_with(",lyapunov_per_rev,zero_one_k,lines,reason,missing,borderline"));
         assert!(
-            lines[1].ends_with(",-0.25,,1X,r,zero_one_k: skipped"),
+            lines[1].ends_with(",-0.25,,1X,r,zero_one_k: skipped,"),
             "{}",
             lines[1]
         );
         assert!(
-            lines[2].ends_with(",,,1X,r,lyapunov_per_rev: undefined: sliding; zero_one_k: skipped"),
+            lines[2]
+                .ends_with(",,,1X,r,lyapunov_per_rev: undefined: sliding; zero_one_k: skipped,"),
             "{}",
             lines[2]
         );
+        // A borderline point says so in the agree cell and why in the CSV.
+        let mut b = row(Some(-0.25), &[]);
+        b.agree = Some(false);
+        b.borderline = crate::reproduce::ma2013::borderline("c2-gamma", 5.0);
+        assert_eq!(agree_cell(&b), "no (borderline)");
+        assert_eq!(agree_cell(&rows[0]), "yes");
+        let text = table4_csv(&[b]).to_csv_string().unwrap();
+        assert!(text.contains("zero band"), "{text}");
         // A NaN that reached a row is a numerical failure naming the column and row.
         let e = super::super::output::check_table(
             "table4.csv",

@@ -343,9 +343,48 @@ pub struct Table4Row {
     pub dominant_lines: String,
     /// The model that ran (`None` for a failed run).
     pub model: Option<crate::solve::reduce::ModelInfo>,
+    /// Why the verdict is borderline ([`BORDERLINE`]): the full model's own verdict is not
+    /// robust there, so a difference between `--reduce auto` and `off` is expected.
+    pub borderline: Option<&'static str>,
     /// Why a value of a run that succeeded is missing (`null` in the JSON, an empty cell in the
     /// CSV): `"lyapunov_per_rev: …"`, `"zero_one_k: …"`. A failed run's `reason` says why.
     pub missing: Vec<String>,
+}
+
+/// Points of Table 4 whose verdict is **borderline**: the full model's own verdict moves under a
+/// relative change of the start of 1e-12 … 1e-9, far below the reduced model's certified error
+/// (~7e-7), so neither the reduced model nor a rebuild of the full one can be expected to
+/// reproduce it (session 6 measurements; checked by
+/// `tests/reduce_reproduce.rs::the_other_differing_points_are_borderline_for_the_full_model`
+/// and `where_verdicts_differ_the_full_model_is_not_robust_either`). `(study id, value, why)`.
+pub const BORDERLINE: &[(&str, f64, &str)] = &[
+    (
+        "c1-lambda",
+        1.0,
+        "a stable P1 orbit coexists with a chaotic attractor and the start lies on the boundary \
+         of their basins: the full model reads transient, chaotic or P1 under 1e-12 changes of \
+         the start",
+    ),
+    (
+        "c1-lambda-clearance",
+        1.0,
+        "a long transient whose end moves: the full model's verdict changes under 1e-9 changes \
+         of the start",
+    ),
+    (
+        "c2-gamma",
+        5.0,
+        "the Lyapunov exponent sits on the edge of the zero band: the full model reads \
+         undetermined, transient or quasi-periodic under 1e-12 changes of the start",
+    ),
+];
+
+/// Why the verdict of `study` at `value` is borderline ([`BORDERLINE`]), if it is.
+pub fn borderline(study: &str, value: f64) -> Option<&'static str> {
+    BORDERLINE
+        .iter()
+        .find(|&&(id, v, _)| id == study && v == value)
+        .map(|&(_, _, why)| why)
 }
 
 /// Why the run's Lyapunov exponent and 0–1 result are missing, where they are.
@@ -410,6 +449,7 @@ pub fn table4_rows(study: &Study, outcomes: &[PointOutcome]) -> Vec<Table4Row> {
                 distinct_poincare_points: distinct,
                 dominant_lines: lines,
                 model: o.result.as_ref().ok().map(|r| r.model.clone()),
+                borderline: borderline(study.id, value),
                 missing,
             }
         })
@@ -426,4 +466,30 @@ pub fn dominant_lines(r: &RunResult) -> String {
         .map(|p| crate::plot::order_label(p.order))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every borderline mark names a point of a study (a renamed study or a moved value would
+    /// otherwise drop the mark silently), and no other point is marked.
+    #[test]
+    fn borderline_marks_name_table4_points() {
+        let all = studies();
+        for &(id, value, _) in BORDERLINE {
+            let s = all.iter().find(|s| s.id == id).expect(id);
+            assert!(s.points.iter().any(|p| p.0 == value), "{id} {value}");
+        }
+        let marked: usize = all
+            .iter()
+            .map(|s| {
+                s.points
+                    .iter()
+                    .filter(|p| borderline(s.id, p.0).is_some())
+                    .count()
+            })
+            .sum();
+        assert_eq!(marked, 3);
+    }
 }

@@ -61,11 +61,17 @@ pub(crate) struct RegimeModal {
     pub lambda: Vec<c64>,
     /// Weighted eigenvector columns, 2n × nk.
     pub vw: Mat<c64>,
-    /// The same, row-major (`vw_rows[i·nk + j] = vw[(i, j)]`): one DOF's row is contiguous for
-    /// the per-sample output of recorded DOFs.
+    /// The same, row-major and conjugated (`vw_rows[i·nk + j] = conj(vw[(i, j)])`): one DOF's
+    /// row is contiguous for the per-sample output of recorded DOFs, and
+    /// `Re(v ζ) = v.re ζ.re + (−v.im) ζ.im` is a two-lane dot product ([`Self::row_dot`]).
     pub vw_rows: Vec<c64>,
+    /// The same, flat column-major (`vw_cols[j·2n + i] = vw[(i, j)]`), for [`Self::physical`].
+    pub vw_cols: Vec<c64>,
     /// Rows of `V⁻¹` of the kept modes, nk × 2n.
     pub w: Mat<c64>,
+    /// The same, row-major (`w_rows[r·2n + i] = w[(r, i)]`): contiguous rows for
+    /// [`Self::project`] (the same products in the same order as through `w`).
+    pub w_rows: Vec<c64>,
     /// `β = V⁻¹ b_r` (kept modes).
     pub beta: Vec<c64>,
     /// Harmonic particular amplitude `X_r = [U; iΩU]` (2n).
@@ -301,14 +307,24 @@ impl RegimeModal {
             .collect();
         let vw_rows = (0..vw.nrows())
             .flat_map(|i| (0..nk).map(move |j| (i, j)))
+            .map(|(i, j)| vw[(i, j)].conj())
+            .collect();
+        let vw_cols = (0..nk)
+            .flat_map(|j| (0..nn).map(move |i| (i, j)))
             .map(|(i, j)| vw[(i, j)])
+            .collect();
+        let w_rows = (0..nk)
+            .flat_map(|r| (0..nn).map(move |i| (r, i)))
+            .map(|(r, i)| w[(r, i)])
             .collect();
         Ok(RegimeModal {
             regime: regime.to_vec(),
             lambda,
             vw,
             vw_rows,
+            vw_cols,
             w,
+            w_rows,
             beta,
             xh,
             laws,
@@ -329,13 +345,32 @@ impl RegimeModal {
         for (i, ti) in tmp.iter_mut().enumerate() {
             *ti = x[i] - (self.xh[i] * rot).re;
         }
-        for (r, z) in zeta.iter_mut().enumerate() {
+        let nn = tmp.len();
+        for (z, row) in zeta.iter_mut().zip(self.w_rows.chunks_exact(nn)) {
+            // The real and imaginary parts are two independent sums, each in the order of `i`.
             let mut acc = c64::new(0.0, 0.0);
-            for (i, ti) in tmp.iter().enumerate() {
-                acc += self.w[(r, i)] * ti;
+            for (wi, ti) in row.iter().zip(tmp.iter()) {
+                acc += wi * ti;
             }
             *z = acc;
         }
+    }
+
+    /// `Re(Σ_j v_ij ζ_j)` of row `i` of `V_w`: the real-part products `v.re ζ.re` and
+    /// `(−v.im) ζ.im` are summed in two lanes and added at the end. This re-associates the
+    /// sum (it differs from the sequential `Σ (v.re ζ.re − v.im ζ.im)` at round-off, ~1e-16
+    /// of the terms), which lets it run as packed two-wide arithmetic; it is used for the
+    /// recorded output only, never for the motion itself.
+    #[inline]
+    pub fn row_dot(&self, i: usize, zeta: &[c64]) -> f64 {
+        let nk = self.nk();
+        let row = &self.vw_rows[i * nk..(i + 1) * nk];
+        let (mut a, mut b) = (0.0f64, 0.0f64);
+        for (v, z) in row.iter().zip(&zeta[..nk]) {
+            a += v.re * z.re;
+            b += v.im * z.im;
+        }
+        a + b
     }
 
     /// Physical state `x = Re(V_w ζ) + Re(X e^{iΩt})`.
@@ -345,10 +380,10 @@ impl RegimeModal {
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = (self.xh[i] * rot).re;
         }
-        for (j, z) in zeta.iter().enumerate() {
-            let col = self.vw.col(j);
-            for (i, xi) in x.iter_mut().enumerate() {
-                let v = col[i];
+        // Contiguous columns (the same products in the same order as through `vw`).
+        let nn = x.len();
+        for (z, col) in zeta.iter().zip(self.vw_cols.chunks_exact(nn)) {
+            for (xi, v) in x.iter_mut().zip(col) {
                 *xi += v.re * z.re - v.im * z.im;
             }
         }

@@ -233,6 +233,25 @@ impl ExactPropagator {
         (s, sd)
     }
 
+    /// `|ṡ| ≤ rel · σ` with `σ` the size of the terms of `ṡ` of law `l` ([`Self::term_sizes`]),
+    /// decided first on the upper bound `σ ≤ Ω(|a_h.re| + |a_h.im|) + Σ (|p_j.re| + |p_j.im|)`
+    /// (`p_j = c_j ζ̇_j`; `|w| ≤ |w.re| + |w.im|`, no `hypot`): the same decision, and a
+    /// transversal crossing — most of them — costs no `hypot`.
+    pub(crate) fn sd_within(&self, reg: usize, z: &[c64], l: usize, sd: f64, rel: f64) -> bool {
+        let rm = &self.regimes[reg];
+        let lm = &rm.laws[l];
+        let l1 = |w: c64| w.re.abs() + w.im.abs();
+        let mut ub = self.omega * l1(lm.ah);
+        for j in 0..rm.nk() {
+            ub += l1(lm.c[j] * (rm.lambda[j] * z[j] + rm.beta[j]));
+        }
+        // The factor covers the round-off of both sums (≤ 2n ulps, relative).
+        if sd.abs() > rel * ub * (1.0 + 1e-10) {
+            return false;
+        }
+        sd.abs() <= rel * self.term_sizes(reg, z, l).1
+    }
+
     /// The admissible band of law `l` in regime combination `reg`.
     pub(crate) fn bounds(&self, reg: usize, l: usize) -> [Option<Bound>; 2] {
         self.bands[reg][l]

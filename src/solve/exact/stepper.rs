@@ -211,22 +211,16 @@ impl<'p> ExactStepper<'p> {
         }
         let rm = &self.prop.regimes[self.reg];
         let n = self.prop.n;
-        let nk = rm.nk();
         // The phasor of the last sample's evaluation when at that sample (the same value).
         let rot = if self.rot.0 == self.t {
             self.rot.1
         } else {
             rotation(self.prop.omega, self.t)
         };
-        let mut u = (rm.xh[dof] * rot).re;
-        let mut v = (rm.xh[n + dof] * rot).re;
-        // Contiguous rows of the eigenvector matrix (the same products in the same order).
-        let ra = &rm.vw_rows[dof * nk..(dof + 1) * nk];
-        let rb = &rm.vw_rows[(n + dof) * nk..(n + dof + 1) * nk];
-        for ((a, b), z) in ra.iter().zip(rb).zip(&self.zeta[..nk]) {
-            u += a.re * z.re - a.im * z.im;
-            v += b.re * z.re - b.im * z.im;
-        }
+        // Two-lane dot products over the contiguous rows of V_w (the motion is untouched; the
+        // recorded value moves at round-off against a sequential sum, see `row_dot`).
+        let u = (rm.xh[dof] * rot).re + rm.row_dot(dof, &self.zeta);
+        let v = (rm.xh[n + dof] * rot).re + rm.row_dot(n + dof, &self.zeta);
         (u, v)
     }
 
@@ -406,8 +400,7 @@ impl<'p> ExactStepper<'p> {
             prop.omega,
             &mut self.sc.x,
         );
-        let (_, sd_size) = prop.term_sizes(old, &self.sc.root_z, l);
-        let grazing = r.sd.abs() <= GRAZING_REL * sd_size;
+        let grazing = prop.sd_within(old, &self.sc.root_z, l, r.sd, GRAZING_REL);
         let mut rnew = r.bound.enter;
         if grazing {
             let x = std::mem::take(&mut self.sc.x);
