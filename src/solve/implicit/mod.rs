@@ -12,6 +12,7 @@
 mod period;
 mod problem;
 mod radau;
+pub mod sparse;
 mod stepper;
 
 pub use period::{period_map, PeriodRun};

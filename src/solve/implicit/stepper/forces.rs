@@ -1,7 +1,7 @@
 //! Force evaluation of the stepper: the force elements gathered on their DOFs, their sum with
 //! the linear part, and the consistent acceleration after a start or a mode change.
 
-use super::{gemv_add, ImplicitStepper};
+use super::ImplicitStepper;
 use crate::fault::{ForceInput, ForceOutput};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -82,6 +82,13 @@ impl<'s> ImplicitStepper<'s> {
         }
     }
 
+    /// The load and the element forces `f(t) + Σ f_e` at `(t, u, v)` into `out` (no linear
+    /// part).
+    pub(super) fn external_force(&mut self, t: f64, u: &[f64], v: &[f64], out: &mut [f64]) {
+        self.sys.load(t, out);
+        self.add_element_forces(t, u, v, out, None);
+    }
+
     /// Total force `f(t) + Σ f_e − C v − Ω G v − K u` at `(t, u, v)` into `out`.
     pub(super) fn net_force(&mut self, t: f64, u: &[f64], v: &[f64], out: &mut [f64]) {
         self.sys.load(t, out);
@@ -92,10 +99,10 @@ impl<'s> ImplicitStepper<'s> {
             *o += x;
         }
         self.tmp2 = tmp;
-        gemv_add(&self.sys.c, v, -1.0, out);
-        gemv_add(&self.sys.k, u, -1.0, out);
-        if let Some(g) = &self.sys.gyro {
-            gemv_add(g, v, -self.sys.speed.omega(t), out);
+        self.ops.c.mul_add(v, -1.0, out);
+        self.ops.k.mul_add(u, -1.0, out);
+        if let Some(g) = &self.ops.g {
+            g.mul_add(v, -self.sys.speed.omega(t), out);
         }
     }
 

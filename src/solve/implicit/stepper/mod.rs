@@ -31,15 +31,17 @@ use super::ImplicitOptions;
 use crate::error::{Error, Result};
 use crate::fault::ForceInput;
 use crate::solve::{StepEvent, StepOptions};
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::linalg::solvers::PartialPivLu;
 use faer::{c64, Mat};
 use std::collections::HashMap;
 use std::rc::Rc;
 
 mod events;
+mod factor;
 mod forces;
 mod tangent;
 use events::{hermite_vec, interpolate, interpolate_all};
+use factor::{Factor, Ops};
 use tangent::TangentState;
 
 /// `out += alpha · a x` (column-major dense matrix).
@@ -76,14 +78,6 @@ pub(crate) fn stage_states(
                 + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
         }
     }
-}
-
-struct Factor {
-    e1: PartialPivLu<f64>,
-    e2: PartialPivLu<c64>,
-    ktil: Mat<f64>,
-    /// Spin at which `ΩG` entered `C̃`.
-    omega: f64,
 }
 
 struct ElemInfo {
@@ -133,6 +127,7 @@ pub struct ImplicitStepper<'s> {
     atol_v: f64,
     exact_jac: bool,
     m_lu: PartialPivLu<f64>,
+    ops: Ops,
     elems: Vec<ElemInfo>,
     modes: Vec<usize>,
     // Integrator state.
@@ -151,6 +146,8 @@ pub struct ImplicitStepper<'s> {
     w2: Mat<c64>,
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
+    /// Scratch of [`Self::residuals_affine`].
+    aff: [Vec<f64>; 4],
     loc: Local,
     seg: Option<Segment>,
     spare: [Vec<f64>; 6],
@@ -158,6 +155,13 @@ pub struct ImplicitStepper<'s> {
     /// The perturbation carried alongside (Lyapunov exponent), when asked for.
     tan: Option<Box<TangentState>>,
     // Counters.
+    /// Step-size control: the previous attempt was rejected; `(h, max(err, 0.01))` of the last
+    /// accepted step (Gustafsson); refresh the Jacobian at the next step; the length of the
+    /// last accepted step when it ended without a switch (its stages then start Newton).
+    rejected_last: bool,
+    last_accepted: Option<(f64, f64)>,
+    refresh_next: bool,
+    prev_h: Option<f64>,
     switches: usize,
     switches_since_sample: usize,
     n_steps: usize,
@@ -245,6 +249,7 @@ impl<'s> ImplicitStepper<'s> {
             atol_v: opts.atol * w_ref.max(1.0),
             exact_jac,
             m_lu,
+            ops: Ops::new(sys, &elems),
             elems,
             modes: Vec::new(),
             t: t0,
@@ -261,11 +266,16 @@ impl<'s> ImplicitStepper<'s> {
             w2: Mat::zeros(n, 1),
             tmp: z(),
             tmp2: z(),
+            aff: [z(), z(), z(), z()],
             loc,
             seg: None,
             spare: [z(), z(), z(), z(), z(), z()],
             out_theta: 0.0,
             tan: None,
+            rejected_last: false,
+            last_accepted: None,
+            refresh_next: false,
+            prev_h: None,
             switches: 0,
             switches_since_sample: 0,
             n_steps: 0,
@@ -294,62 +304,6 @@ impl<'s> ImplicitStepper<'s> {
             .collect()
     }
 
-    fn build_factor(&mut self, h: f64) -> Factor {
-        let sys = self.sys;
-        let om = sys.speed.omega(self.t);
-        let mut ct = sys.c.clone();
-        if let Some(g) = &sys.gyro {
-            ct = &ct + om * g;
-        }
-        let mut kt = sys.k.clone();
-        let (u, v) = (self.u.clone(), self.v.clone());
-        let mut scratch = vec![0.0; self.n];
-        self.add_element_forces(self.t, &u, &v, &mut scratch, Some((&mut kt, &mut ct)));
-        let (l1, l2) = (self.tb.lambda_re, self.tb.lambda_c);
-        let n = self.n;
-        let e1 = Mat::<f64>::from_fn(n, n, |i, j| {
-            sys.m[(i, j)] + h * l1 * ct[(i, j)] + h * h * l1 * l1 * kt[(i, j)]
-        });
-        let (p, q) = (l2 * h, l2 * l2 * (h * h));
-        let e2 = Mat::<c64>::from_fn(n, n, |i, j| {
-            c64::new(sys.m[(i, j)], 0.0) + p * ct[(i, j)] + q * kt[(i, j)]
-        });
-        self.n_factor += 1;
-        Factor {
-            e1: e1.partial_piv_lu(),
-            e2: e2.partial_piv_lu(),
-            ktil: kt,
-            omega: om,
-        }
-    }
-
-    /// The factorisation for step `h` at `level` (`None`: a one-off length), refreshed when
-    /// `refresh` or when the spin moved more than 2 % since it was made.
-    fn factor(&mut self, h: f64, level: Option<i64>, refresh: bool) -> Rc<Factor> {
-        let om = self.sys.speed.omega(self.t);
-        let Some(lv) = level else {
-            return Rc::new(self.build_factor(h));
-        };
-        let key = (self.modes.clone(), lv);
-        if let Some(f) = self.cache.get(&key) {
-            let stale = !self.exact_jac
-                && self.sys.gyro.is_some()
-                && (f.omega - om).abs() > 0.02 * om.abs().max(1e-9);
-            if !refresh && !stale {
-                return f.clone();
-            }
-        }
-        if !self.exact_jac && (refresh || self.cache.len() > 64) {
-            self.cache.clear();
-        }
-        if self.cache.len() > 256 {
-            self.cache.clear();
-        }
-        let f = Rc::new(self.build_factor(h));
-        self.cache.insert(key, f.clone());
-        f
-    }
-
     /// Stage velocities and displacements from the stage accelerations.
     fn stages(&mut self, h: f64) {
         stage_states(
@@ -374,11 +328,50 @@ impl<'s> ImplicitStepper<'s> {
             for (rd, fd) in r.iter_mut().zip(&f) {
                 *rd = -fd;
             }
-            gemv_add(&self.sys.m, &self.sa[i * n..(i + 1) * n], 1.0, r);
+            self.ops.m.mul_add(&self.sa[i * n..(i + 1) * n], 1.0, r);
         }
         self.su = su;
         self.sv = sv;
         self.tmp = f;
+    }
+
+    /// The residuals at the start `A_i = a` of an affine stage system (exact Jacobian) from
+    /// three products instead of nine: with `V_i = v + h c_i a` and `U_i = u + h c_i v +
+    /// (h c_i)²/2 a` (the rows of `A` sum to `c`, those of `A²` to `c²/2`),
+    /// `R_i = p₀ + h c_i (C̄ a + K v) + (h c_i)²/2 K a − f(t_i, U_i, V_i)` with
+    /// `p₀ = M a + C̄ v + K u = f(t, u, v)`, the acceleration being consistent at every step
+    /// start (an accepted affine step solves its stages to round-off; a start or a switch
+    /// recomputes it). `C̄ = C + ΩG`, Ω constant when the Jacobian is exact.
+    fn residuals_affine(&mut self, h: f64) {
+        let n = self.n;
+        let [mut p0, mut q1, mut q2, mut fs] = std::mem::take(&mut self.aff);
+        let (u, v, a) = (
+            std::mem::take(&mut self.u),
+            std::mem::take(&mut self.v),
+            std::mem::take(&mut self.a),
+        );
+        self.external_force(self.t, &u, &v, &mut p0);
+        q1.fill(0.0);
+        q2.fill(0.0);
+        self.ops.c.mul_add(&a, 1.0, &mut q1);
+        if let Some(g) = &self.ops.g {
+            g.mul_add(&a, self.sys.speed.omega(self.t), &mut q1);
+        }
+        self.ops.k.mul_add(&v, 1.0, &mut q1);
+        self.ops.k.mul_add(&a, 1.0, &mut q2);
+        (self.u, self.v, self.a) = (u, v, a);
+        let (su, sv) = (std::mem::take(&mut self.su), std::mem::take(&mut self.sv));
+        for i in 0..3 {
+            let hc = h * self.tb.c[i];
+            let r = i * n..(i + 1) * n;
+            self.external_force(self.t + hc, &su[r.clone()], &sv[r.clone()], &mut fs);
+            let (b1, b2) = (hc, 0.5 * hc * hc);
+            for (d, rd) in self.sr[r].iter_mut().enumerate() {
+                *rd = p0[d] + b1 * q1[d] + b2 * q2[d] - fs[d];
+            }
+        }
+        (self.su, self.sv) = (su, sv);
+        self.aff = [p0, q1, q2, fs];
     }
 
     fn scale_u(&self, d: f64, x0: f64, x1: f64) -> f64 {
@@ -388,26 +381,60 @@ impl<'s> ImplicitStepper<'s> {
         d / (self.atol_v + self.opts.rtol * x0.abs().max(x1.abs()))
     }
 
-    /// One Newton solve of the stages for step `h`. Returns the scaled norm of the last
-    /// correction of the end state, or `None` when the iteration diverged.
-    fn newton(&mut self, h: f64, fac: &Factor) -> Option<f64> {
+    /// One Newton solve of the stages for step `h`. Returns the contraction rate of the
+    /// last iteration (exact Jacobian: the correction's norm) and the number of iterations, or
+    /// `None` when the iteration diverged or did not converge in time.
+    ///
+    /// The start is the previous step's collocation polynomial of the accelerations (the
+    /// quadratic through its stages), extrapolated to the new stages, when that step ended
+    /// without a switch (RADAU5's starting values, Hairer & Wanner §IV.8); otherwise the
+    /// constant `A_i = a`. An affine stage system (exact Jacobian) is solved in one iteration
+    /// from any start.
+    fn newton(&mut self, h: f64, fac: &Factor) -> Option<(f64, usize)> {
         let n = self.n;
-        for i in 0..3 {
-            self.sa[i * n..(i + 1) * n].copy_from_slice(&self.a);
+        match self.prev_h.filter(|_| !self.exact_jac) {
+            Some(hp) => {
+                let c = self.tb.c;
+                let mut w = [[0.0; 3]; 3];
+                for (i, wi) in w.iter_mut().enumerate() {
+                    let th = 1.0 + c[i] * h / hp;
+                    for (j, wij) in wi.iter_mut().enumerate() {
+                        *wij = (0..3)
+                            .filter(|&k| k != j)
+                            .map(|k| (th - c[k]) / (c[j] - c[k]))
+                            .product();
+                    }
+                }
+                for d in 0..n {
+                    let p = [self.sa[d], self.sa[n + d], self.sa[2 * n + d]];
+                    for i in 0..3 {
+                        self.sa[i * n + d] = w[i][0] * p[0] + w[i][1] * p[1] + w[i][2] * p[2];
+                    }
+                }
+            }
+            None => {
+                for i in 0..3 {
+                    self.sa[i * n..(i + 1) * n].copy_from_slice(&self.a);
+                }
+            }
         }
         let tb = self.tb.clone();
         let max_it = if self.exact_jac { 1 } else { 10 };
         let mut prev = f64::INFINITY;
         for it in 0..max_it {
             self.stages(h);
-            self.residuals(h);
+            if self.exact_jac {
+                self.residuals_affine(h);
+            } else {
+                self.residuals(h);
+            }
             for d in 0..n {
                 let r = [self.sr[d], self.sr[n + d], self.sr[2 * n + d]];
                 self.w1[(d, 0)] = -(0..3).map(|i| tb.tinv[0][i].re * r[i]).sum::<f64>();
                 self.w2[(d, 0)] = -(0..3).map(|i| tb.tinv[1][i] * r[i]).sum::<c64>();
             }
-            fac.e1.solve_in_place(self.w1.as_mut());
-            fac.e2.solve_in_place(self.w2.as_mut());
+            fac.solve1(&mut self.w1);
+            fac.solve2(&mut self.w2);
             let mut norm = 0.0;
             for d in 0..n {
                 let (x1, x2) = (self.w1[(d, 0)], self.w2[(d, 0)]);
@@ -427,7 +454,7 @@ impl<'s> ImplicitStepper<'s> {
             }
             if self.exact_jac {
                 self.stages(h);
-                return Some(norm);
+                return Some((norm, 1));
             }
             if it > 0 {
                 let rate = norm / prev;
@@ -436,11 +463,15 @@ impl<'s> ImplicitStepper<'s> {
                 }
                 if rate / (1.0 - rate) * norm < 0.03 {
                     self.stages(h);
-                    return Some(rate);
+                    return Some((rate, it + 1));
+                }
+                // Hopeless at this rate within the iterations left (RADAU5's test).
+                if rate.powi((max_it - 1 - it) as i32) / (1.0 - rate) * norm > 1.0 {
+                    return None;
                 }
             } else if norm < 1e-12 {
                 self.stages(h);
-                return Some(0.0);
+                return Some((0.0, 1));
             }
             prev = norm;
         }
@@ -468,10 +499,10 @@ impl<'s> ImplicitStepper<'s> {
                 .try_as_col_major_mut()
                 .unwrap()
                 .as_slice_mut();
-            gemv_add(&self.sys.m, &rv, 1.0, w);
-            gemv_add(&fac.ktil, &ru, -h * l, w);
+            self.ops.m.mul_add(&rv, 1.0, w);
+            fac.ktil.mul_add(&ru, -h * l, w);
         }
-        fac.e1.solve_in_place(self.w1.as_mut());
+        fac.solve1(&mut self.w1);
         let mut err = 0.0;
         for d in 0..n {
             let ev = self.w1[(d, 0)];
@@ -488,7 +519,7 @@ impl<'s> ImplicitStepper<'s> {
     /// Take one accepted step (with retries) from the current state and set the segment.
     fn advance(&mut self) -> Result<()> {
         let n = self.n;
-        let mut refresh = false;
+        let mut refresh = std::mem::take(&mut self.refresh_next);
         loop {
             let mut level = self.level.min(level_of(self.h_max));
             let mut h = h_of(level);
@@ -507,12 +538,19 @@ impl<'s> ImplicitStepper<'s> {
                     self.t
                 )));
             }
+            let nf = self.n_factor;
             let fac = self.factor(h, lv, refresh);
+            let fresh = self.n_factor > nf;
             refresh = false;
-            let Some(_) = self.newton(h, &fac) else {
+            let Some((rate, iters)) = self.newton(h, &fac) else {
                 self.n_rejected += 1;
-                if !self.exact_jac && !refresh {
+                self.rejected_last = true;
+                self.prev_h = None;
+                if !self.exact_jac && !fresh {
+                    // A stale Jacobian: refresh it at the same length before cutting the step
+                    // (RADAU5 does the same); cutting at once starts an accept-reject cycle.
                     refresh = true;
+                    continue;
                 }
                 self.level = level - 4;
                 continue;
@@ -520,14 +558,41 @@ impl<'s> ImplicitStepper<'s> {
             let err = self.error(h, &fac);
             if !err.is_finite() {
                 self.n_rejected += 1;
+                self.rejected_last = true;
+                self.prev_h = None;
                 self.level = level - 4;
                 continue;
             }
-            let fac_h = (0.9 * err.powf(-0.25)).clamp(0.2, 4.0);
+            // Safety factor lowered when Newton needed many iterations (RADAU5), and
+            // Gustafsson's predictive controller (Hairer & Wanner §IV.8, eq. 8.21): the
+            // smaller of the standard and the predicted factor, which damps the growth that
+            // runs into the next rejection.
+            let safe = (0.9 * 21.0 / (iters as f64 + 20.0)).min(0.9);
+            let mut fac_h = (safe * err.max(1e-10).powf(-0.25)).clamp(0.2, 4.0);
             if err > 1.0 {
                 self.n_rejected += 1;
+                self.rejected_last = true;
+                self.prev_h = None;
                 self.level = level_of(h * fac_h).min(level - 1);
                 continue;
+            }
+            // A one-off length (landing on a breakpoint) is not the controller's choice: it
+            // neither enters nor uses the predictive history, so that the level after the
+            // landing is the one before it, as with a plain ramp.
+            if lv.is_some() {
+                if let Some((h_acc, err_acc)) = self.last_accepted {
+                    let g = safe * (h / h_acc) * (err_acc / (err * err).max(1e-20)).powf(0.25);
+                    fac_h = fac_h.min(g.clamp(0.2, 4.0));
+                }
+                self.last_accepted = Some((h, err.max(1e-2)));
+            }
+            if self.rejected_last {
+                fac_h = fac_h.min(1.0);
+            }
+            self.rejected_last = false;
+            if !self.exact_jac && rate > 0.5 {
+                // Slow contraction: the Jacobian for the next step is made fresh.
+                self.refresh_next = true;
             }
             // Accepted: the proposed next level (no growth right after a one-off length).
             level = level_of(h * fac_h);
@@ -561,8 +626,10 @@ impl<'s> ImplicitStepper<'s> {
                     self.a.copy_from_slice(&seg.x[5]);
                     // Land exactly on a breakpoint (so that it is not met again).
                     self.t = landing.unwrap_or(seg.t + h);
+                    self.prev_h = Some(h);
                 }
                 Some((e, j, th)) => {
+                    self.prev_h = None;
                     seg.th_end = th;
                     let mut u = std::mem::take(&mut self.u);
                     let mut v = std::mem::take(&mut self.v);

@@ -189,10 +189,10 @@ impl<'s> ImplicitStepper<'s> {
     fn tangent_force(&mut self, t: f64, u: &[f64], v: &[f64], du: &[f64], dv: &[f64]) -> Vec<f64> {
         let n = self.n;
         let mut out = vec![0.0; n];
-        super::gemv_add(&self.sys.c, dv, -1.0, &mut out);
-        super::gemv_add(&self.sys.k, du, -1.0, &mut out);
-        if let Some(g) = &self.sys.gyro {
-            super::gemv_add(g, dv, -self.sys.speed.omega(t), &mut out);
+        self.ops.c.mul_add(dv, -1.0, &mut out);
+        self.ops.k.mul_add(du, -1.0, &mut out);
+        if let Some(g) = &self.ops.g {
+            g.mul_add(dv, -self.sys.speed.omega(t), &mut out);
         }
         let (om, _, phi) = self.sys.speed.at(t);
         for e in 0..self.elems.len() {
@@ -307,10 +307,10 @@ impl<'s> ImplicitStepper<'s> {
                 let r = i * n..(i + 1) * n;
                 let (du, dv) = (&ts.su[r.clone()], &ts.sv[r.clone()]);
                 f.fill(0.0);
-                super::gemv_add(&self.sys.c, dv, -1.0, &mut f);
-                super::gemv_add(&self.sys.k, du, -1.0, &mut f);
-                if let Some(g) = &self.sys.gyro {
-                    super::gemv_add(g, dv, -om, &mut f);
+                self.ops.c.mul_add(dv, -1.0, &mut f);
+                self.ops.k.mul_add(du, -1.0, &mut f);
+                if let Some(g) = &self.ops.g {
+                    g.mul_add(dv, -om, &mut f);
                 }
                 for (info, (jq, jv)) in self.elems.iter().zip(ej) {
                     let m = info.dofs.len();
@@ -326,15 +326,15 @@ impl<'s> ImplicitStepper<'s> {
                 for (o, x) in sr.iter_mut().zip(&f) {
                     *o = -x;
                 }
-                super::gemv_add(&self.sys.m, &ts.sa[r], 1.0, sr);
+                self.ops.m.mul_add(&ts.sa[r], 1.0, sr);
             }
             for d in 0..n {
                 let r = [ts.sr[d], ts.sr[n + d], ts.sr[2 * n + d]];
                 self.w1[(d, 0)] = -(0..3).map(|i| tb.tinv[0][i].re * r[i]).sum::<f64>();
                 self.w2[(d, 0)] = -(0..3).map(|i| tb.tinv[1][i] * r[i]).sum::<c64>();
             }
-            fac.e1.solve_in_place(self.w1.as_mut());
-            fac.e2.solve_in_place(self.w2.as_mut());
+            fac.solve1(&mut self.w1);
+            fac.solve2(&mut self.w2);
             let (mut corr, mut size) = (0.0f64, 0.0f64);
             for d in 0..n {
                 let (x1, x2) = (self.w1[(d, 0)], self.w2[(d, 0)]);
