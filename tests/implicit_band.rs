@@ -46,7 +46,7 @@ fn random_case(n: usize, bw: usize, seed: u64) -> (Mat<f64>, Vec<bool>) {
 }
 
 /// The band LU solves as the dense partial-pivoting LU does, real and complex, on random
-/// banded matrices (measured 6.2e-14 of max |x| on 13 cases with n = 30–89; the bound 1e-12
+/// banded matrices (measured 1.18e-13 of max |x| over 34 cases, n = 60–149; the bound 4e-13
 /// allows for the larger n here and the two orderings' different pivot growth), and the RCM
 /// band is narrow.
 #[test]
@@ -81,7 +81,7 @@ fn band_lu_matches_dense_lu() {
         for i in 0..n {
             worst = worst.max((x[i] - want[(i, 0)]).abs() / scale);
             assert!(
-                (x[i] - want[(i, 0)]).abs() < 1e-12 * scale,
+                (x[i] - want[(i, 0)]).abs() < 4e-13 * scale,
                 "seed {seed} row {i}: {} vs {}",
                 x[i],
                 want[(i, 0)]
@@ -102,7 +102,7 @@ fn band_lu_matches_dense_lu() {
         for i in 0..n {
             worst = worst.max((xc[i] - wantc[(i, 0)]).norm() / scale);
             assert!(
-                (xc[i] - wantc[(i, 0)]).norm() < 1e-12 * scale,
+                (xc[i] - wantc[(i, 0)]).norm() < 4e-13 * scale,
                 "seed {seed}"
             );
         }
