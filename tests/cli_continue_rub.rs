@@ -26,6 +26,7 @@ fn rub_branch_starts_on_the_orbit_simulate_finds() {
     let case = "cases/jeffcott_rub.toml";
     let b = run(&["continue", case, "--param", "speed_rpm=2600:2620", "--json"]);
     assert_eq!(b["integrator"].as_str(), Some("implicit"));
+    assert_eq!(b["initial"].as_str(), Some("equilibrium"));
     assert_eq!(b["stop"].as_str(), Some("End"), "{}", b["stop_reason"]);
     let pts = b["points"].as_array().unwrap();
     assert!(pts.len() >= 2);
@@ -49,4 +50,38 @@ fn rub_branch_starts_on_the_orbit_simulate_finds() {
     let e = (radius - amp) / radius;
     eprintln!("measured: branch start against simulate's radius {e:.2e}");
     assert!((0.0..1.5e-3).contains(&e), "{amp} against {radius}: {e:e}");
+}
+
+/// `--initial linear` (simulate's linear steady state, which ignores the rub's force) starts
+/// the rotor deep inside the stator; from there this rotor falls into dry-friction backward
+/// whirl, which is not periodic: shooting fails and `continue` says so, naming the start and
+/// where its time run ended (far beyond the 0.15 mm clearance), with exit 1.
+#[test]
+fn linear_start_falls_into_whip_and_fails_clearly() {
+    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+        .args([
+            "continue",
+            "cases/jeffcott_rub.toml",
+            "--param",
+            "speed_rpm=2600:2620",
+            "--initial",
+            "linear",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("--initial linear"), "{err}");
+    assert!(err.contains("backward whirl"), "{err}");
+    // The end of the time run, as the message reports it.
+    let r: f64 = err
+        .split("run ended ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no end displacement in: {err}"));
+    eprintln!("measured: the linear start's time run ended {r:e} m off centre");
+    // The synchronous rub orbit has a radius of 158 µm; the whip's orbit is millimetres.
+    assert!(r > 1e-3, "{r:e} m: not beyond the rub orbit");
 }

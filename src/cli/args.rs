@@ -150,8 +150,9 @@ pub struct RunupArgs {
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
     /// A speed table instead of the ramp: a CSV file of `t_s,rpm` rows (a header line and `#`
-    /// comments allowed), linear between rows, speeds monotone (a measured start-up with dwells,
-    /// a coast-down); excludes --from, --to, --rate and --duration.
+    /// comments allowed), linear between rows (a measured start-up with dwells, a coast-down);
+    /// a table whose speed reverses (up then down: a nonlinear jump's hysteresis) is split
+    /// into segments, each tracked on its own; excludes --from, --to, --rate and --duration.
     #[arg(long, value_name = "CSV", conflicts_with_all = ["from", "to", "rate", "duration"])]
     pub profile: Option<std::path::PathBuf>,
     /// Node (1-based) recorded and tracked; default: the case's `record_node` (else the journal
@@ -218,6 +219,12 @@ pub struct ContinueArgs {
     /// Revolutions of the time run at START that gives the first orbit guess.
     #[arg(long, default_value_t = 500)]
     pub transient: usize,
+    /// Initial state of that time run, as in `simulate`: static equilibrium at rest, zero, or
+    /// the linear steady state of the equilibrium's regime at t = 0. Default: `equilibrium` for
+    /// a case with `[[fault]]` elements (as `simulate`), `linear` for the pedestal laws (a
+    /// loose pedestal with gravity off rests exactly on its kink).
+    #[arg(long, value_parser = ["equilibrium", "zero", "linear"])]
+    pub initial: Option<String>,
     /// Node (1-based) whose vertical amplitude is reported and drawn; default: the case's
     /// `record_node` (else the journal on the loosened pedestal, else the last node).
     #[arg(long)]

@@ -168,14 +168,25 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         record: vec![],
         ..Default::default()
     };
-    // The first guess: the end of a time run at START with the same engine. A fault case
-    // starts where `simulate` does, at rest in static equilibrium: its linear steady state
-    // ignores the faults' forces, and on a rub it starts the rotor deep inside the stator,
-    // from where cases/jeffcott_rub.toml falls into dry-friction backward whirl (15.5 mm
-    // peak to peak, 8.6 kN at 2600 r/min) instead of the synchronous rub orbit.
+    // The first guess: the end of a time run at START with the same engine, from
+    // `--initial`. A fault case starts by default where `simulate` does, at rest in static
+    // equilibrium: its linear steady state ignores the faults' forces, and on a rub it starts
+    // the rotor deep inside the stator, from where cases/jeffcott_rub.toml falls into
+    // dry-friction backward whirl (15.5 mm peak to peak, 8.6 kN at 2600 r/min) instead of the
+    // synchronous rub orbit. The pedestal laws keep the linear steady state (gravity off, the
+    // loose pedestal's equilibrium is its kink itself).
+    let initial_name = a
+        .initial
+        .clone()
+        .unwrap_or_else(|| if faults { "equilibrium" } else { "linear" }.into());
+    let initial = match initial_name.as_str() {
+        "zero" => Initial::Zero,
+        "linear" => Initial::LinearSteadyState,
+        _ => Initial::Equilibrium,
+    };
     let x_start = if faults {
         let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
-        let x0 = model0.fault_initial_state(omega0, &Initial::Equilibrium)?;
+        let x0 = model0.fault_initial_state(omega0, &initial)?;
         solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
             .0
             .final_state
@@ -183,14 +194,22 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         let sys0 = piecewise(p0)?;
         if implicit {
             let ns = NonlinearSystem::from_piecewise(&sys0);
-            let x0 = solve::initial_state(&sys0, &Initial::LinearSteadyState)?;
+            let x0 = solve::initial_state(&sys0, &initial)?;
             solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
                 .0
                 .final_state
         } else {
-            solve::simulate(&sys0, Method::Exact, &Initial::LinearSteadyState, &opts)?.final_state
+            solve::simulate(&sys0, Method::Exact, &initial, &opts)?.final_state
         }
     };
+    // How far off centre the time run ended at the reported node: a start that fell into
+    // another attractor (a rub's dry-friction whip) shows as a radius far beyond the clearance.
+    let dof_z_full = model0.dof(node, NodeDof::Z);
+    let dof_z = match &reduced {
+        Some((_, boundary, _)) => boundary.binary_search(&dof_z_full).unwrap_or(dof),
+        None => dof_z_full,
+    };
+    let start_r = x_start[dof].hypot(x_start[dof_z]);
     let mut copts = ContinuationOptions::new(p0, p1);
     copts.method = match a.method.as_str() {
         "natural" => ContinuationMethod::Natural,
@@ -214,8 +233,11 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             code: 1,
             message: format!(
                 "continue: no P{} orbit found at {path} = {p0}: shooting from the end of the \
-                 {}-revolution time run failed ({f}); the motion there may not be P{} \
-                 (try another --periods, START or --transient)",
+                 {}-revolution time run started from --initial {initial_name} failed ({f}; \
+                 that run ended {start_r:.4e} m off centre at node {node}); the motion \
+                 there may not be P{} (on a rub, a start inside the stator can fall into \
+                 dry-friction backward whirl, which is not periodic: try --initial \
+                 equilibrium, another --periods, START or --transient)",
                 a.periods, a.transient, a.periods
             ),
         });
@@ -269,7 +291,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         })
         .collect();
     let report = json!({"param": path, "periods": a.periods, "method": a.method, "node": node,
-                        "integrator": integrator,
+                        "integrator": integrator, "initial": initial_name,
                         "rtol": if implicit { json!(a.rtol) } else { json!(null) },
                         "model": model_info,
                         "points": pts, "bifurcations": bifs, "segments": segs,
