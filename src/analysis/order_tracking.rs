@@ -55,6 +55,37 @@ impl Tracked {
     }
 }
 
+impl Tracked {
+    /// The phase (deg) unwrapped along the run: each revolution's phase is moved by a
+    /// multiple of 360° to lie within 180° of its predecessor's (time order, so a reversing
+    /// run stays continuous through its turns), then the whole curve by one multiple of 360°
+    /// so that at the lowest speed whose amplitude is above the noise (10⁻³ of the largest)
+    /// the phase lies in (−180°, 180°]: an unbalance response starts in phase at low speed and
+    /// its lag then grows through −90° at a critical and past −180° beyond it, instead of
+    /// jumping by 360° where `arg X_k` wraps (Ewins, *Modal Testing*, 2nd ed., 2000, §4.3).
+    pub fn phase_unwrapped_deg(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = Vec::with_capacity(self.phase_deg.len());
+        for &v in &self.phase_deg {
+            let w = match out.last() {
+                Some(&prev) => v - 360.0 * ((v - prev) / 360.0).round(),
+                None => v,
+            };
+            out.push(w);
+        }
+        let top = self.amplitude.iter().cloned().fold(0.0f64, f64::max);
+        let anchor = (0..out.len())
+            .filter(|&k| self.amplitude[k] > 1e-3 * top)
+            .min_by(|&a, &b| self.speed_rpm[a].total_cmp(&self.speed_rpm[b]));
+        if let Some(k) = anchor {
+            let shift = 360.0 * ((out[k] - 180.0) / 360.0).ceil();
+            if shift != 0.0 {
+                out.iter_mut().for_each(|v| *v -= shift);
+            }
+        }
+        out
+    }
+}
+
 /// Cubic Hermite value at `t` from uniformly sampled `(x, ẋ)` (start `t0`, step `dt`).
 fn hermite_at(t0: f64, dt: f64, x: &[f64], xd: &[f64], t: f64) -> Option<f64> {
     let s = (t - t0) / dt;

@@ -247,6 +247,8 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
             "phase_y_deg": r.bode_y.phase_deg,
             "amplitude_z": r.bode_z.amplitude,
             "phase_z_deg": r.bode_z.phase_deg,
+            "phase_unwrapped_y_deg": r.bode_y.phase_unwrapped_deg(),
+            "phase_unwrapped_z_deg": r.bode_z.phase_unwrapped_deg(),
             "sync_fraction": r.sync_fraction,
         },
         "peaks": peaks,
@@ -404,8 +406,10 @@ fn write_files(out: &OutDir, r: &RunupResult) -> CliResult<()> {
             .with_f64("speed_rpm", r.bode_y.speed_rpm.clone())
             .with_f64("amplitude_y_m", r.bode_y.amplitude.clone())
             .with_f64("phase_y_deg", r.bode_y.phase_deg.clone())
+            .with_f64("phase_unwrapped_y_deg", r.bode_y.phase_unwrapped_deg())
             .with_f64("amplitude_z_m", r.bode_z.amplitude.clone())
             .with_f64("phase_z_deg", r.bode_z.phase_deg.clone())
+            .with_f64("phase_unwrapped_z_deg", r.bode_z.phase_unwrapped_deg())
             .with_f64("sync_fraction", r.sync_fraction.clone()),
     )?;
     // A peak without an amplification factor: an empty `af` cell, the reason in `missing`.
@@ -439,6 +443,8 @@ const UM: f64 = 1e6;
 /// style named once in the legend.
 fn bode_series(r: &RunupResult) -> (Vec<Series>, Vec<Series>) {
     let (b, bz) = (&r.bode_y, &r.bode_z);
+    // The phase is drawn unwrapped along the run (no 360° jumps where arg X wraps).
+    let (py, pz) = (b.phase_unwrapped_deg(), bz.phase_unwrapped_deg());
     let um = |v: &[f64]| v.iter().map(|x| x * UM).collect::<Vec<f64>>();
     let one = r.segments.len() <= 1;
     let (mut amp, mut phase) = (Vec::new(), Vec::new());
@@ -469,12 +475,8 @@ fn bode_series(r: &RunupResult) -> (Vec<Series>, Vec<Series>) {
                 .dashed()
                 .color(cz),
         );
-        phase.push(Series::new(ly, x.clone(), b.phase_deg[rg.clone()].to_vec()).color(cy));
-        phase.push(
-            Series::new(lz, x, bz.phase_deg[rg].to_vec())
-                .dashed()
-                .color(cz),
-        );
+        phase.push(Series::new(ly, x.clone(), py[rg.clone()].to_vec()).color(cy));
+        phase.push(Series::new(lz, x, pz[rg].to_vec()).dashed().color(cz));
     }
     (amp, phase)
 }
@@ -495,7 +497,7 @@ fn write_figures(
         amp_series,
     );
     bode.panels
-        .push(plot::Panel::new("1X phase (deg)", phase_series));
+        .push(plot::Panel::new("1X phase, unwrapped (deg)", phase_series));
     plot::line_plot(&out.path("bode"), &bode)?;
     if !r.orders.is_empty() {
         let mut series = vec![Series::new("1X", b.speed_rpm.clone(), um(&b.amplitude))];
