@@ -36,6 +36,16 @@ pub fn orbit_data(r: &RunResult, label: &str) -> OrbitData {
         .iter()
         .find_map(|c| c.circle)
         .map(|c| (c.centre[0] * UM, c.centre[1] * UM, c.radius * UM));
+    // A flexible stator: the ring centre's path over the same revolutions as the orbit.
+    o.ring = r
+        .contacts
+        .iter()
+        .find(|c| c.circle.is_some())
+        .and_then(|c| c.ring_path.as_ref())
+        .map(|[y, z]| {
+            let um = |v: &[f64]| v.iter().map(|x| x * UM).collect::<Vec<f64>>();
+            (um(tail(y, spr, shown)), um(tail(z, spr, shown)))
+        });
     o
 }
 

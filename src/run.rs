@@ -172,6 +172,11 @@ pub struct ContactReport {
     /// recorded samples, and the largest distance of the ring from that mean (m).
     pub ring_mean: Option<[f64; 2]>,
     pub ring_excursion_m: Option<f64>,
+    /// A flexible stator ring's centre `[y, z]` (m: rest position + displacement) at each
+    /// recorded sample, when its circle is drawn (the element acts on the recorded node): the
+    /// orbit figure draws this path and the circle at the ring's farthest position beside the
+    /// circle at its mean.
+    pub ring_path: Option<[Vec<f64>; 2]>,
 }
 
 /// The indices in `model.faults` of the contact elements.
@@ -243,6 +248,13 @@ fn contact_reports(
                         .fold(0.0, f64::max);
                     (mean, exc)
                 });
+            let ring_path = circle.and_then(|c| {
+                let [a, b] = c.moves_with?;
+                let centre = |j: usize, v: &Vec<f64>| -> Vec<f64> {
+                    v.iter().map(|x| c.centre[j] + x).collect()
+                };
+                Some([centre(0, &tr.disp[col + a]), centre(1, &tr.disp[col + b])])
+            });
             let circle = circle.map(|mut c| {
                 if let Some((mean, _)) = ring {
                     c.centre = [c.centre[0] + mean[0], c.centre[1] + mean[1]];
@@ -259,6 +271,7 @@ fn contact_reports(
                 circle,
                 ring_mean: ring.map(|r| r.0),
                 ring_excursion_m: ring.map(|r| r.1),
+                ring_path,
             }
         })
         .collect()

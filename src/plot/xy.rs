@@ -27,6 +27,10 @@ pub struct OrbitData {
     /// dashed (a rub's stator; a flexible stator's at the ring's mean position over the
     /// recorded samples, [`crate::run::ContactReport::circle`]).
     pub circle: Option<(f64, f64, f64)>,
+    /// Optional path `(y, z)` of a moving clearance circle's centre (a flexible stator ring),
+    /// same unit: drawn as a thin line, with the circle again, dotted, at the sample of the
+    /// path farthest from the circle's centre (the ring's extreme position).
+    pub ring: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl OrbitData {
@@ -140,6 +144,7 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
             mark_y: o.mark_y.clone(),
             free_scale: false,
             circle: o.circle.map(|(cy, cz, r)| (cz, cy, r)),
+            ring: o.ring.clone().map(|(y, z)| (z, y)),
         })
         .collect();
     // At equal scales an orbit much flatter than it is tall (a vertical looseness motion) is a
@@ -150,6 +155,7 @@ pub fn orbit(stem: &Path, plot: &OrbitPlot) -> Result<FigureFiles> {
             p.title = title;
             p.free_scale = true;
             p.circle = None;
+            p.ring = None;
             panels.push(p);
         }
     }
@@ -192,6 +198,7 @@ pub fn poincare(stem: &Path, plot: &PoincarePlot) -> Result<FigureFiles> {
             mark_x: vec![],
             mark_y: vec![],
             circle: None,
+            ring: None,
         })
         .collect();
     let g = XyGrid {
@@ -221,6 +228,22 @@ pub(crate) struct XyPanel {
     free_scale: bool,
     /// A circle `(centre x, centre y, radius)` drawn dashed and included in the data box.
     circle: Option<(f64, f64, f64)>,
+    /// The circle's centre path `(x, y)` when it moves ([`OrbitData::ring`]).
+    ring: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+impl XyPanel {
+    /// The circle at the ring's position farthest from the circle's (mean) centre, if any.
+    fn extreme_circle(&self) -> Option<(f64, f64, f64)> {
+        let (c, (x, y)) = (self.circle?, self.ring.as_ref()?);
+        x.iter()
+            .zip(y)
+            .max_by(|a, b| {
+                let d = |p: (&f64, &f64)| (p.0 - c.0).hypot(p.1 - c.1);
+                d(*a).total_cmp(&d(*b))
+            })
+            .map(|(&px, &py)| (px, py, c.2))
+    }
 }
 
 /// Points of a circle `(cx, cy, r)`, closed.
@@ -311,9 +334,9 @@ impl Figure for XyGrid {
             .map(|p| {
                 let (cx, cy): (Vec<f64>, Vec<f64>) = p
                     .circle
-                    .map(|c| vec![(c.0 - c.2, c.1 - c.2), (c.0 + c.2, c.1 + c.2)])
-                    .unwrap_or_default()
                     .into_iter()
+                    .chain(p.extreme_circle())
+                    .flat_map(|c| [(c.0 - c.2, c.1 - c.2), (c.0 + c.2, c.1 + c.2)])
                     .unzip();
                 let (x0, x1) =
                     min_max(p.x.iter().chain(&p.mark_x).chain(&cx)).unwrap_or((0.0, 1.0));
@@ -404,6 +427,14 @@ impl Figure for XyGrid {
                 .draw()?;
             if let Some(c) = p.circle {
                 stroke_data(&ch, circle_points(c), VERMILLION, 2, Some((8.0, 5.0)), tgt)?;
+            }
+            // A moving ring: its centre's path and the circle at its extreme position.
+            if let Some((x, y)) = &p.ring {
+                let pts: Vec<(f64, f64)> = x.iter().copied().zip(y.iter().copied()).collect();
+                stroke_data(&ch, pts, VERMILLION, 1, None, tgt)?;
+            }
+            if let Some(c) = p.extreme_circle() {
+                stroke_data(&ch, circle_points(c), VERMILLION, 1, Some((2.0, 4.0)), tgt)?;
             }
             if p.line {
                 let pts: Vec<(f64, f64)> = p.x.iter().copied().zip(p.y.iter().copied()).collect();
