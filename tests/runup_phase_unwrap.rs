@@ -37,9 +37,10 @@ fn largest_step(phase: &[f64], amp: &[f64], noise: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Measured (2026-12-15): raw phase 2000 → 3400 r/min at 200 r/min/s jumps by up to 359.x° once
-/// (the wrap at the critical); unwrapped: largest step between revolutions
-/// MEASURED_STEP°, lag growth MEASURED_RUN° against the closed form's MEASURED_CF°.
+/// Measured (2026-12-15): the raw phase 2000 → 3400 r/min at 200 r/min/s jumps by 356.48° once
+/// (the wrap at the critical); unwrapped, the largest step between revolutions is 4.19°, the
+/// first value −94.15° against the closed form's −93.94° (0.21°), the lag growth −171.22°
+/// against −171.29° (0.07°); tolerances 3×.
 #[test]
 fn the_bode_phase_is_unwrapped_along_the_run() {
     let dir = std::env::temp_dir().join(format!("rotorfault-unwrap-{}", std::process::id()));
@@ -116,7 +117,8 @@ fn the_bode_phase_is_unwrapped_along_the_run() {
     assert!(turns < 1e-9, "{turns}");
     // Anchored at the lowest speed: the in-phase side, in (−180°, 180°].
     assert!(un[0] > -180.0 && un[0] <= 180.0, "{}", un[0]);
-    assert!((growth - cf_growth).abs() < 5.0, "{growth} vs {cf_growth}");
+    assert!((un[0] - cf[0]).abs() < 0.65, "{} vs {}", un[0], cf[0]);
+    assert!((growth - cf_growth).abs() < 0.21, "{growth} vs {cf_growth}");
     // bode.csv carries the same column beside the raw phase.
     let csv = std::fs::read_to_string(dir.join("bode.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
