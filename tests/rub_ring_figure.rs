@@ -26,7 +26,7 @@ fn run(sets: &[&str]) -> rotorfault::run::RunResult {
 /// once per revolution, so it has a mean offset and an excursion about it.
 #[test]
 fn the_orbit_figure_draws_the_ring_path_of_the_run() {
-    assert!(rotorfault::figures::SHOWN_REVS >= 20);
+    const { assert!(rotorfault::figures::SHOWN_REVS >= 20) };
     let r = run(&[
         "fault[0].stator_mass=2.0",
         "fault[0].stator_stiffness=4e6",
