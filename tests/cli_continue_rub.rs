@@ -66,6 +66,10 @@ fn linear_start_falls_into_whip_and_fails_clearly() {
             "speed_rpm=2600:2620",
             "--initial",
             "linear",
+            // 50 revolutions reach the whip (10.82 mm off centre; 10.86 mm after the default
+            // 500) at a tenth of the cost: 52.8 s CPU for the command (2026-12-15, loaded).
+            "--transient",
+            "50",
         ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
