@@ -448,9 +448,13 @@ fn undamped_free_regime_is_reported() {
     assert!(err.to_string().contains("Newmark"));
 }
 
-/// Fields on both sides pushing onto the threshold (attracting sliding surface): reported.
+/// Fields on both sides pushing onto the threshold (attracting sliding surface) of a one-DOF
+/// relay (force −10 N below, +10 N above, no load): the motion reaches the threshold and slides on
+/// it for good, held exactly. Until session 7 a one-DOF system could not slide (nothing is left
+/// to move once it is held) and this was reported as an error; the sliding base now carries a
+/// ghost DOF there, so the run goes on.
 #[test]
-fn sliding_is_reported_not_looped() {
+fn sliding_is_integrated_not_looped() {
     let sys = oscillator(
         1.0,
         vec![0.0],
@@ -461,16 +465,13 @@ fn sliding_is_reported_not_looped() {
     );
     let prop = ExactPropagator::new(&sys, &StepOptions::default()).unwrap();
     let mut st = prop.stepper(0.0, &[1e-3, 0.0]).unwrap();
-    let mut res = Ok(());
     for _ in 0..100_000 {
-        if let Err(e) = st.step() {
-            res = Err(e);
-            break;
-        }
+        st.step().unwrap();
     }
-    let err = res.unwrap_err();
-    println!("{err}");
-    assert!(err.to_string().contains("sliding"));
+    println!("switches {}, slid {} of {} s", st.switches(), st.sliding_time(), st.time());
+    assert!(st.is_sliding());
+    assert_eq!(st.dof(0), (0.0, 0.0));
+    assert!(st.sliding_time() > 0.99 * st.time());
 }
 
 /// Static equilibrium picks the regime consistent with its own solution (pressed onto the base).

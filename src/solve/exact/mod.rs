@@ -108,7 +108,7 @@ impl Default for StepOptions {
     }
 }
 
-/// The sliding base of one (law, threshold), built on first use.
+/// The sliding base of one set of held (law, threshold) pairs, built on first use.
 type SlidingCell = OnceLock<std::result::Result<sliding::SlidingBase, String>>;
 
 /// Precomputed regime propagators of a [`PiecewiseSystem`] at its speed and one output step.
@@ -126,8 +126,9 @@ pub struct ExactPropagator {
     pub(crate) opts: StepOptions,
     /// The system, kept when some threshold has a force jump (sliding may be needed there).
     pub(crate) sys: Option<Box<PiecewiseSystem>>,
-    /// Per law, per threshold.
-    pub(crate) sliding: Vec<Vec<SlidingCell>>,
+    /// Per set of held (law, threshold) pairs, by the mixed-radix code of
+    /// [`ExactPropagator::sliding_base`].
+    pub(crate) sliding: Vec<SlidingCell>,
 }
 
 /// One side of the admissible band of a law.
@@ -236,10 +237,12 @@ impl ExactPropagator {
         let jumps = laws
             .iter()
             .any(|l| l.active.iter().zip(&l.continuous).any(|(&a, &c)| a && !c));
-        let sliding = laws
-            .iter()
-            .map(|l| l.thresholds().iter().map(|_| OnceLock::new()).collect())
-            .collect();
+        let n_sets = if jumps {
+            laws.iter().map(|l| l.thresholds().len() + 1).product()
+        } else {
+            0
+        };
+        let sliding = (0..n_sets).map(|_| OnceLock::new()).collect();
         let tol_t = opts.time_tolerance * if sys.omega > 0.0 { period } else { dt };
         let mut prop = ExactPropagator {
             n,

@@ -4,7 +4,6 @@
 use super::bases::{fill_level, rotation, Pts, ZERO};
 use super::saltation::Tangent;
 use super::search::{search, Ctx, Root, Scratch};
-use super::sliding::SlidingBase;
 use super::threshold::Entry;
 use super::{ExactPropagator, Side, StepEvent};
 use crate::error::{Error, Result};
@@ -14,19 +13,9 @@ use faer::{c64, Mat};
 /// then chosen from the motion ([`ExactPropagator::entry_at`]) rather than the sign of `ṡ`.
 const GRAZING_REL: f64 = 1e-6;
 
-/// A sliding motion in progress: the reduced stepper and where it slides.
-#[derive(Debug, Clone)]
-struct Slide<'p> {
-    base: &'p SlidingBase,
-    sub: ExactStepper<'p>,
-    law: usize,
-    th: usize,
-    /// Regimes of the other laws (a combination index with this law's regime at `th`).
-    reg: usize,
-    since: f64,
-    /// The carried perturbations lifted to the full state (2n × p), for [`ExactStepper::tangent`].
-    y: Mat<f64>,
-}
+#[path = "sliding_step.rs"]
+mod sliding_step;
+use sliding_step::{Join, Slide};
 
 /// The state of an exact run: position in time, regime, modal coordinates, scratch.
 #[derive(Debug, Clone)]
@@ -50,9 +39,12 @@ pub struct ExactStepper<'p> {
     tangent_lost: Option<String>,
     slide: Option<Box<Slide<'p>>>,
     sliding_time: f64,
-    /// A reduced stepper of a sliding motion: a crossing ends the step, with no switch.
-    exit_only: bool,
+    /// A reduced stepper of a sliding motion: laws from this index on are exit laws, whose
+    /// crossing ends the step with no switch.
+    exit_from: Option<usize>,
     exit_at: Option<Root>,
+    /// A reduced stepper of a sliding motion: a free law asks to be held too.
+    join: Option<Join>,
 }
 
 impl<'p> ExactStepper<'p> {
@@ -79,9 +71,25 @@ impl<'p> ExactStepper<'p> {
             .collect();
         let mut st = Self::new_in(prop, t0, 0, t0, prop.regime_index(&regime));
         st.place(x0);
-        // A start on an active threshold: the regime the motion enters.
-        for l in 0..prop.laws.len() {
+        if let Some((l, th)) = st.settle(x0, None) {
+            st.begin_slide(l, th, x0, t0)?;
+        }
+        Ok(st)
+    }
+
+    /// On an active threshold at the current instant (a start, or a sliding motion just
+    /// entered): choose the regime the motion enters for every law (but `skip`) that is on one.
+    /// Returns the first law and threshold on which the motion slides instead, if any (the
+    /// laws after it are then left to the sliding motion). Exit laws are not looked at.
+    fn settle(&mut self, x0: &[f64], skip: Option<usize>) -> Option<(usize, usize)> {
+        let prop = self.prop;
+        let n = prop.n;
+        let t0 = self.t;
+        for l in 0..self.exit_from.unwrap_or(prop.laws.len()) {
             let law = &prop.laws[l];
+            if Some(l) == skip {
+                continue;
+            }
             let s = law.law.functional.eval(&x0[..n]);
             let on = (0..law.thresholds().len()).find(|&i| {
                 law.active[i]
@@ -89,23 +97,20 @@ impl<'p> ExactStepper<'p> {
                         <= law.noise.max(1e-14 * law.thresholds()[i].abs())
             });
             let Some(th) = on else { continue };
-            let reg = st.reg;
-            let entry = prop.entry_at(l, th, reg, x0, t0, &mut st.sc);
+            let reg = self.reg;
+            let entry = prop.entry_at(l, th, reg, x0, t0, &mut self.sc);
             let r = match entry {
                 Entry::Above => th + 1,
                 Entry::Below => th,
                 Entry::Undecided => prop.regimes[reg].regime[l],
-                Entry::Slide => {
-                    st.enter_sliding(l, th, x0, t0)?;
-                    return Ok(st);
-                }
+                Entry::Slide => return Some((l, th)),
             };
             let base = reg - prop.regimes[reg].regime[l] * law.stride;
-            st.reg = base + r * law.stride;
-            st.place(x0);
-            st.forced = Some((l, if r > th { Side::Lower } else { Side::Upper }));
+            self.reg = base + r * law.stride;
+            self.place(x0);
+            self.forced = Some((l, if r > th { Side::Lower } else { Side::Upper }));
         }
-        Ok(st)
+        None
     }
 
     /// A stepper on the output grid `t0 + k·dt`, at time `t`, in regime combination `reg`, with
@@ -130,8 +135,9 @@ impl<'p> ExactStepper<'p> {
             tangent_lost: None,
             slide: None,
             sliding_time: 0.0,
-            exit_only: false,
+            exit_from: None,
             exit_at: None,
+            join: None,
         }
     }
 
@@ -183,10 +189,18 @@ impl<'p> ExactStepper<'p> {
     pub fn is_sliding(&self) -> bool {
         self.slide.is_some()
     }
+    /// The laws on whose thresholds the motion slides now (ascending; empty when it does not).
+    pub fn sliding_laws(&self) -> Vec<usize> {
+        self.slide
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.base.held.iter().map(|h| h.law).collect())
+    }
     /// Why the tangent dynamics stopped being carried (a grazing of a force jump that the
     /// motion crosses), if they did. A sliding motion carries them ([`super::sliding`]).
     pub fn tangent_lost(&self) -> Option<&str> {
-        self.tangent_lost.as_deref()
+        self.tangent_lost
+            .as_deref()
+            .or_else(|| self.slide.as_ref()?.sub.tangent_lost.as_deref())
     }
 
     /// Physical state `[u; v]` at the current time into `x` (length 2n). O(n²).
@@ -206,7 +220,7 @@ impl<'p> ExactStepper<'p> {
         if let Some(sl) = &self.slide {
             return match sl.base.reduced_dof(dof) {
                 Some(j) => sl.sub.dof(j),
-                None => (sl.base.u_p, 0.0),
+                None => (sl.base.held_value(dof), 0.0),
             };
         }
         let rm = &self.prop.regimes[self.reg];
@@ -332,7 +346,7 @@ impl<'p> ExactStepper<'p> {
                     self.rot = (t_next, rot_b);
                     return Ok(self.finish_sample(t_next, Some(fb)));
                 }
-                Some(r) if self.exit_only => {
+                Some(r) if self.exit_from.is_some_and(|e| r.law >= e) => {
                     self.exit_at = Some(r);
                     return Ok(StepEvent::Switch {
                         t: r.t,
@@ -420,7 +434,7 @@ impl<'p> ExactStepper<'p> {
                 Entry::Slide => {
                     let x = self.sc.x.clone();
                     self.age_tangent(r.t);
-                    return self.enter_sliding(l, th, &x, r.t).map(Some);
+                    return self.begin_slide(l, th, &x, r.t).map(Some);
                 }
             }
             let stays = (r.bound.side == Side::Upper) == (rnew <= th);
@@ -491,19 +505,7 @@ impl<'p> ExactStepper<'p> {
         let l = r.law;
         let law = &prop.laws[l];
         let th = r.bound.th;
-        if !law.continuous[th] {
-            if let Ok(base) = prop.sliding_base(l, th) {
-                let mut xr = vec![0.0; base.prop.n * 2];
-                base.reduce(&self.sc.x, &mut xr);
-                let f = base.force(&xr, r.t);
-                if f > base.f_lo && f < base.f_up {
-                    let x = self.sc.x.clone();
-                    self.age_tangent(r.t);
-                    return self.enter_sliding(l, th, &x, r.t);
-                }
-            }
-        }
-        Err(Error::numerical(format!(
+        let fail = format!(
             "{} switched more than {} times within one output step near t = {:.12} s \
              (threshold {:.6e}, regime {} ↔ {}) and no sliding motion holds there; if the run \
              starts on the threshold, --initial linear starts it away from it",
@@ -513,110 +515,29 @@ impl<'p> ExactStepper<'p> {
             r.bound.tau,
             rold,
             rnew
-        )))
-    }
-
-    /// Start sliding on threshold `th` of law `l` from state `x` (projected onto the surface) at
-    /// time `t`.
-    fn enter_sliding(&mut self, l: usize, th: usize, x: &[f64], t: f64) -> Result<StepEvent> {
-        let prop = self.prop;
-        let base = prop.sliding_base(l, th)?;
-        let mut xr = vec![0.0; 2 * base.prop.n];
-        base.reduce(x, &mut xr);
-        let mut sub = ExactStepper::new_in(&base.prop, self.t0, self.k, t, 1);
-        sub.exit_only = true;
-        sub.place(&xr);
-        let law = &prop.laws[l];
-        let rcur = prop.regimes[self.reg].regime[l];
-        let reg = self.reg - rcur * law.stride + th * law.stride;
-        // Tangent: the entry projection (δu_p, δv_p removed), then the reduced propagator's.
-        let mut y = Mat::zeros(0, 0);
-        if let Some(mut tg) = self.tangent.take() {
-            tg.materialise(prop, self.reg);
-            sub.set_tangent(&base.reduce_cols(&tg.y));
-            y = Mat::zeros(tg.y.nrows(), tg.y.ncols());
+        );
+        if law.continuous[th] {
+            return Err(Error::numerical(fail));
         }
-        self.slide = Some(Box::new(Slide {
-            base,
-            sub,
-            law: l,
-            th,
-            reg,
-            since: t,
-            y,
-        }));
-        self.t = t;
-        self.switches += 1;
-        self.switches_in_step = 0;
-        Ok(StepEvent::Switch {
-            t,
-            law: l,
-            from: rcur,
-            to: rcur,
-        })
-    }
-
-    /// A step of the sliding motion: to the next output instant, or out of the surface.
-    fn step_sliding(&mut self) -> Result<StepEvent> {
-        let sl = self.slide.as_mut().expect("sliding");
-        match sl.sub.step()? {
-            StepEvent::Sample { k, t } => {
-                self.k = k;
-                self.t = t;
-                self.at_sample = true;
-                self.switches_in_step = 0;
-                Ok(StepEvent::Sample { k, t })
-            }
-            StepEvent::Switch { t, to, .. } => {
-                let root = sl.sub.exit_at.take().expect("exit root");
-                let rm = &sl.base.prop.regimes[sl.sub.reg];
-                let mut xr = vec![0.0; 2 * sl.base.prop.n];
-                rm.physical(
-                    &sl.sub.sc.root_z[..rm.nk()],
-                    root.t,
-                    sl.base.prop.omega,
-                    &mut xr,
-                );
-                let mut x = vec![0.0; 2 * self.prop.n];
-                sl.base.lift(&xr, &mut x);
-                // Tangent at the exit instant, lifted with δu_p = δv_p = 0: the saltation of a
-                // sliding exit is the identity (the field is continuous there, F_* = F_a or F_b).
-                sl.sub.age_tangent(root.t);
-                let nn = 2 * self.prop.n;
-                let y_exit = sl.sub.tangent().map(|yr| {
-                    let mut y = Mat::zeros(nn, yr.ncols());
-                    sl.base.lift_cols(yr, &mut y);
-                    y
-                });
-                let (l, th, reg_below, since) = (sl.law, sl.th, sl.reg, sl.since);
-                let touches = sl.sub.sc.touches;
-                self.slide = None;
-                self.sc.touches += touches;
-                self.sliding_time += t - since;
-                let law = &self.prop.laws[l];
-                // Out through F_a: the regime below; through F_b: the regime above.
-                let (rnew, side) = if to == 0 {
-                    (th, Side::Upper)
-                } else {
-                    (th + 1, Side::Lower)
-                };
-                self.reg = reg_below + (rnew - th) * law.stride;
-                self.t = t;
-                self.at_sample = false;
-                self.place(&x);
-                if let Some(y) = y_exit {
-                    self.tangent = Some(Tangent::new(self.prop, self.reg, &y));
+        let x = self.sc.x.clone();
+        self.age_tangent(r.t);
+        if self.exit_from.is_some() {
+            // A reduced stepper: the full stepper checks the force of the larger set.
+            return Ok(self.request_join(l, th, &x, r.t, Some(fail)));
+        }
+        match prop.sliding_base(&[(l, th)]) {
+            Ok(base) => {
+                let mut xr = vec![0.0; 2 * base.nr()];
+                base.reduce(&x, &mut xr);
+                let full = &prop.regimes[self.reg].regime;
+                let f = base.force(0, sliding_step::sub_index(base, full), &xr, r.t);
+                let h = &base.held[0];
+                if f > h.f_lo && f < h.f_up {
+                    return self.begin_slide(l, th, &x, r.t);
                 }
-                self.forced = Some((l, side));
-                self.switches += 1;
-                self.switches_in_step += 1;
-                Ok(StepEvent::Switch {
-                    t,
-                    law: l,
-                    from: if rnew == th { th + 1 } else { th },
-                    to: rnew,
-                })
+                Err(Error::numerical(fail))
             }
+            Err(_) => Err(Error::numerical(fail)),
         }
     }
 }

@@ -1,0 +1,318 @@
+//! Issue 10: two laws sliding at once in the exact propagator — against a closed form, against
+//! central differences of the propagator's own flow map, and on a rotor with two loose pedestals.
+//!
+//! DOFs 0 and 1 (m = 1) each have a stop at s = u_i = 1: below k = 1, c = 0.1 (force 1 on the
+//! threshold), above k = 100 (force 100), so each sticks while its constraint force lies in
+//! (1, 100). They are coupled by springs; loads `P_i(t) = P0_i + A_i cos t`.
+
+use faer::{c64, Mat};
+use rotorfault::fault::{Functional, Regime, SwitchingLaw};
+use rotorfault::solve::{ExactPropagator, PiecewiseSystem, StepEvent, StepOptions};
+
+fn stop(name: &str, dof: usize) -> SwitchingLaw {
+    SwitchingLaw {
+        name: name.into(),
+        functional: Functional::dof(dof),
+        thresholds: vec![1.0],
+        regimes: vec![
+            Regime {
+                k: 1.0,
+                c: 0.1,
+                f0: 0.0,
+            },
+            Regime {
+                k: 100.0,
+                c: 4.0,
+                f0: 0.0,
+            },
+        ],
+    }
+}
+
+fn prop(sys: &PiecewiseSystem, dt: f64) -> ExactPropagator {
+    ExactPropagator::new(
+        sys,
+        &StepOptions {
+            dt: Some(dt),
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+/// Two masses, nothing else: `K = k_c [[1, −1], [−1, 1]]`, both laws held leaves no free DOF.
+fn two_masses(kc: f64) -> PiecewiseSystem {
+    let k = [[kc, -kc], [-kc, kc]];
+    PiecewiseSystem {
+        m: Mat::identity(2, 2),
+        d: Mat::zeros(2, 2),
+        k: Mat::from_fn(2, 2, |i, j| k[i][j]),
+        laws: vec![stop("stop 0", 0), stop("stop 1", 1)],
+        omega: 1.0,
+        f_harmonic: vec![c64::new(20.0, 0.0), c64::new(15.0, 0.0)],
+        f_const: vec![10.0, 10.0],
+    }
+}
+
+/// Both start at rest on their stops, pressed in. While both are held the spring is unstretched,
+/// so `F_i = P_i(t)`: mass 0 leaves first, at `t₁ = arccos(−9/20)` (P₀ = 1), into its soft
+/// regime; mass 1 stays held and its force `F₁ = P₁(t) + k_c (u₀(t) − 1)` now depends on mass
+/// 0's motion, the closed-form solution of `ü₀ + 0.1 u̇₀ + (1 + k_c) u₀ = P₀(t) + k_c` from
+/// `u₀(t₁) = 1, u̇₀(t₁) = 0`; mass 1 leaves at the first root `t₂` of `F₁ = 1` (bisection on
+/// the closed form), earlier than the uncoupled `arccos(−0.6)`. Then both move.
+#[test]
+fn both_stick_then_release_one_after_the_other_at_the_closed_form_instants() {
+    let kc = 10.0;
+    let sys = two_masses(kc);
+    let p = prop(&sys, 0.01);
+    let t1 = (-0.45f64).acos();
+    // Mass 0 after t₁ (closed form).
+    let w2 = 1.0 + kc;
+    let big_u = c64::new(20.0, 0.0) / c64::new(w2 - 1.0, 0.1);
+    let us = (10.0 + kc) / w2;
+    let up = |t: f64| (big_u * c64::new(t.cos(), t.sin())).re + us;
+    let vp = |t: f64| (big_u * c64::new(-t.sin(), t.cos())).re;
+    let a = 1.0 - up(t1);
+    let wd = (w2 - 0.0025f64).sqrt();
+    let b = (-vp(t1) + 0.05 * a) / wd;
+    let u0 = |t: f64| {
+        let s = t - t1;
+        up(t) + (-0.05 * s).exp() * (a * (wd * s).cos() + b * (wd * s).sin())
+    };
+    let f1 = |t: f64| 10.0 + 15.0 * t.cos() + kc * (u0(t) - 1.0);
+    // First root of F₁ − 1 after t₁: scan, then bisect.
+    let mut lo = t1 + 1e-6;
+    while f1(lo + 1e-4) > 1.0 {
+        lo += 1e-4;
+    }
+    let mut hi = lo + 1e-4;
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f1(mid) > 1.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let t2 = 0.5 * (lo + hi);
+    let t2_uncoupled = (-0.6f64).acos();
+    println!("closed form: t1 = {t1:.15}, t2 = {t2:.15} (uncoupled {t2_uncoupled:.6})");
+    assert!(t2_uncoupled - t2 > 5e-3, "the coupling moves the second release");
+
+    let mut st = p.stepper(0.0, &[1.0, 1.0, 0.0, 0.0]).unwrap();
+    assert_eq!(st.sliding_laws(), vec![0, 1], "both held from the start");
+    let mut exits = Vec::new();
+    let mut max_dev = 0.0f64;
+    let mut max_u0_err = 0.0f64;
+    while st.sample_index() < 300 {
+        let ev = st.step().unwrap();
+        match ev {
+            StepEvent::Switch { t, law, from, to } if from != to => exits.push((t, law, to)),
+            StepEvent::Sample { t, .. } => {
+                let held = st.sliding_laws();
+                for &l in &held {
+                    let (u, v) = st.dof(l);
+                    max_dev = max_dev.max((u - 1.0).abs()).max(v.abs());
+                }
+                if held == vec![1] {
+                    max_u0_err = max_u0_err.max((st.dof(0).0 - u0(t)).abs());
+                }
+            }
+            _ => {}
+        }
+    }
+    println!(
+        "exits {exits:?}, slid {} s, |u0 − closed form| {max_u0_err:.3e}",
+        st.sliding_time()
+    );
+    assert_eq!(exits.len(), 2, "one exit per mass, nothing after: {exits:?}");
+    let (te1, l1, to1) = exits[0];
+    let (te2, l2, to2) = exits[1];
+    assert_eq!((l1, to1, l2, to2), (0, 0, 1, 0), "mass 0 first, both downward");
+    assert_eq!(max_dev, 0.0, "held exactly on the stops");
+    // Measured |Δt₁| = 4.4e-16, |Δt₂| = 4.4e-16; |u₀ − closed form| 2.4e-15.
+    assert!((te1 - t1).abs() < 3e-11, "{te1} vs {t1}");
+    assert!((te2 - t2).abs() < 3e-11, "{te2} vs {t2}");
+    assert!((st.sliding_time() - t2).abs() < 3e-11);
+    assert!(max_u0_err < 1e-12);
+    assert!(st.sliding_laws().is_empty() && st.dof(0).0 < 1.0 && st.dof(1).0 < 1.0);
+}
+
+/// Three DOFs: masses 0 and 1 on their stops, each tied by a spring k_c = 2 to a free
+/// oscillator DOF 2 (m = 1, k = 4, c = 0.1), which has a kink law of its own on
+/// `s₃ = u₂ − 0.5 u₀` (k 1 → 3 at −0.2, continuous force), switching while both stops hold.
+fn three_dofs() -> PiecewiseSystem {
+    let kc = 2.0;
+    let k = [[kc, 0.0, -kc], [0.0, kc, -kc], [-kc, -kc, 4.0 + 2.0 * kc]];
+    let kink = SwitchingLaw {
+        name: "kink".into(),
+        functional: Functional {
+            terms: vec![(2, 1.0), (0, -0.5)],
+        },
+        thresholds: vec![-0.2],
+        regimes: vec![
+            Regime {
+                k: 1.0,
+                c: 0.0,
+                f0: 0.0,
+            },
+            Regime {
+                k: 3.0,
+                c: 0.0,
+                f0: 0.4,
+            },
+        ],
+    };
+    PiecewiseSystem {
+        m: Mat::identity(3, 3),
+        d: Mat::from_fn(3, 3, |i, j| if i == 2 && j == 2 { 0.1 } else { 0.0 }),
+        k: Mat::from_fn(3, 3, |i, j| k[i][j]),
+        laws: vec![stop("stop 0", 0), stop("stop 1", 1), kink],
+        omega: 1.0,
+        f_harmonic: vec![c64::new(20.0, 0.0), c64::new(0.0, 15.0), c64::new(0.0, 0.0)],
+        f_const: vec![10.0, 10.0, 0.0],
+    }
+}
+
+fn flow(p: &ExactPropagator, x0: &[f64], steps: u64) -> Vec<f64> {
+    let mut st = p.stepper(0.0, x0).unwrap();
+    while st.sample_index() < steps {
+        st.step().unwrap();
+    }
+    let mut x = vec![0.0; x0.len()];
+    st.state(&mut x);
+    x
+}
+
+/// Held on both stops from the start, DOF 2 moving (its kink law switching meanwhile, which
+/// changes both constraint forces' maps), the stops let go one after the other at instants that
+/// depend on the state. The monodromy columns of the free directions (δu₂, δv₂) equal central
+/// differences of the flow map with the error falling as h²; the held directions' columns are
+/// zero (the entry projection of both held DOFs).
+#[test]
+fn tangent_across_a_two_law_segment_matches_central_differences() {
+    let sys = three_dofs();
+    let p = prop(&sys, 0.01);
+    let x0 = [1.0, 1.0, 0.4, 0.0, 0.0, 0.3];
+    let steps = 400;
+    // The events of the reference run.
+    let mut st = p.stepper(0.0, &x0).unwrap();
+    assert_eq!(st.sliding_laws(), vec![0, 1]);
+    let mut events = Vec::new();
+    while st.sample_index() < steps {
+        if let StepEvent::Switch { t, law, from, to } = st.step().unwrap() {
+            events.push((t, law, from, to, st.sliding_laws()));
+        }
+    }
+    for e in &events {
+        println!("{e:?}");
+    }
+    let kink_while_both = events
+        .iter()
+        .filter(|e| e.1 == 2 && e.4 == vec![0, 1])
+        .count();
+    let released: Vec<usize> = events
+        .iter()
+        .filter(|e| e.1 < 2 && e.2 != e.3)
+        .map(|e| e.1)
+        .collect();
+    assert!(kink_while_both >= 1, "the free law switches while both hold");
+    assert_eq!(released.len(), 2, "each stop lets go once: {released:?}");
+    assert!(events.iter().all(|e| e.1 == 2 || e.2 != e.3), "no re-entry");
+
+    let m = p.monodromy(0.0, &x0, steps).unwrap();
+    for j in [0, 1, 3, 4] {
+        for i in 0..6 {
+            assert_eq!(m.phi[(i, j)], 0.0, "held direction {j}");
+        }
+    }
+    for j in [2, 5] {
+        let mut errs = Vec::new();
+        for h in [1e-2, 1e-3, 1e-4] {
+            let (mut xp, mut xm) = (x0, x0);
+            xp[j] += h;
+            xm[j] -= h;
+            let (fp, fm) = (flow(&p, &xp, steps), flow(&p, &xm, steps));
+            let e = (0..6)
+                .map(|i| ((fp[i] - fm[i]) / (2.0 * h) - m.phi[(i, j)]).abs())
+                .fold(0.0, f64::max);
+            println!("column {j}, h = {h:.0e}: |FD − Φ| = {e:.3e}");
+            errs.push(e);
+        }
+        let scale = (0..6).map(|i| m.phi[(i, j)].abs()).fold(0.0, f64::max);
+        println!("column {j}: max |Φ| = {scale:.3}");
+        // Measured: see docs/validation.md (falls ~100× per decade of h to round-off / h).
+        assert!(errs[1] < errs[0] / 30.0, "{errs:?}");
+        assert!(errs[2] < 3e-9 * scale.max(1.0), "{errs:?}");
+    }
+}
+
+/// A rotor with two loose pedestals (`tests/cases/jeffcott_two_loose.toml`: simplified law,
+/// δ1 = 10 µm, gravity off): the unbalance pushes both pedestals onto δ1, where each sticks for
+/// part of a revolution, both at once for part of it. The exact propagator slides on both
+/// (it used to stop with a sentence), and `run_point` — what `simulate` runs — reports the time
+/// slid instead of failing, with a defined Lyapunov exponent.
+#[test]
+fn rotor_with_two_loose_pedestals_slides_on_both_at_once() {
+    use rotorfault::model::{load_case, Model};
+    use rotorfault::run::{run_point, RunSpec};
+    use rotorfault::solve::{initial_state, Initial};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/jeffcott_two_loose.toml"
+    );
+    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
+    let rpm = 2800.0;
+    let omega = rpm * std::f64::consts::PI / 30.0;
+    let sys = m.system(omega);
+    assert_eq!(sys.laws.len(), 2);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let p = ExactPropagator::new(
+        &sys,
+        &StepOptions {
+            dt: Some(period / 256.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let mut st = p.stepper(0.0, &x0).unwrap();
+    let revs = 40;
+    let (mut both, mut one, mut samples) = (0usize, 0usize, 0usize);
+    let mut max_dev = 0.0f64;
+    while st.sample_index() < revs * 256 {
+        if let StepEvent::Sample { .. } = st.step().unwrap() {
+            samples += 1;
+            let held = st.sliding_laws();
+            match held.len() {
+                2 => both += 1,
+                1 => one += 1,
+                _ => {}
+            }
+            for l in held {
+                let dof = sys.laws[l].functional.terms[0].0;
+                max_dev = max_dev.max((st.dof(dof).0 - 1e-5).abs());
+            }
+        }
+    }
+    println!(
+        "{samples} samples: {both} held on both, {one} on one; slid {:.4} s of {:.4} s; \
+         {} switches",
+        st.sliding_time(),
+        st.time(),
+        st.switches()
+    );
+    assert!(both > 0, "both pedestals are held at once for some samples");
+    assert!(max_dev < 1e-18, "held exactly on δ1: {max_dev:e}");
+
+    let mut spec = RunSpec::new(rpm);
+    spec.revs = 40;
+    spec.transient = 20;
+    spec.lyapunov_revs = 40;
+    let r = run_point(&m, &spec).unwrap();
+    println!(
+        "run_point: {} ({} switches, slid {} s, λ {:?})",
+        r.classification.verdict, r.switches, r.sliding_s, r.lyapunov
+    );
+    assert!(r.sliding_s > 0.0);
+}
