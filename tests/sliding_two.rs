@@ -140,7 +140,8 @@ fn both_stick_then_release_one_after_the_other_at_the_closed_form_instants() {
 
 /// Three DOFs: masses 0 and 1 on their stops, each tied by a spring k_c = 2 to a free
 /// oscillator DOF 2 (m = 1, k = 4, c = 0.1), which has a kink law of its own on
-/// `s₃ = u₂ − 0.5 u₀` (k 1 → 3 at −0.2, continuous force), switching while both stops hold.
+/// `s₃ = u₂ − 0.5 u₀` (k 1 → 3 at −0.05, continuous force), switching while both stops hold;
+/// its force acts on the held DOF 0 too, so each of its regimes has its own constraint-force map.
 fn three_dofs() -> PiecewiseSystem {
     let kc = 2.0;
     let k = [[kc, 0.0, -kc], [0.0, kc, -kc], [-kc, -kc, 4.0 + 2.0 * kc]];
@@ -149,7 +150,7 @@ fn three_dofs() -> PiecewiseSystem {
         functional: Functional {
             terms: vec![(2, 1.0), (0, -0.5)],
         },
-        thresholds: vec![-0.2],
+        thresholds: vec![-0.05],
         regimes: vec![
             Regime {
                 k: 1.0,
@@ -159,7 +160,7 @@ fn three_dofs() -> PiecewiseSystem {
             Regime {
                 k: 3.0,
                 c: 0.0,
-                f0: 0.4,
+                f0: 0.1,
             },
         ],
     };
@@ -169,7 +170,7 @@ fn three_dofs() -> PiecewiseSystem {
         k: Mat::from_fn(3, 3, |i, j| k[i][j]),
         laws: vec![stop("stop 0", 0), stop("stop 1", 1), kink],
         omega: 1.0,
-        f_harmonic: vec![c64::new(20.0, 0.0), c64::new(0.0, 15.0), c64::new(0.0, 0.0)],
+        f_harmonic: vec![c64::new(20.0, 0.0), c64::new(15.0, 0.0), c64::new(0.0, 0.0)],
         f_const: vec![10.0, 10.0, 0.0],
     }
 }
@@ -194,7 +195,7 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
     let sys = three_dofs();
     let p = prop(&sys, 0.01);
     let x0 = [1.0, 1.0, 0.4, 0.0, 0.0, 0.3];
-    let steps = 400;
+    let steps = 300;
     // The events of the reference run.
     let mut st = p.stepper(0.0, &x0).unwrap();
     assert_eq!(st.sliding_laws(), vec![0, 1]);
@@ -228,7 +229,7 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
     }
     for j in [2, 5] {
         let mut errs = Vec::new();
-        for h in [1e-2, 1e-3, 1e-4] {
+        for h in [1e-2, 1e-3, 1e-4, 1e-5] {
             let (mut xp, mut xm) = (x0, x0);
             xp[j] += h;
             xm[j] -= h;
@@ -241,14 +242,17 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
         }
         let scale = (0..6).map(|i| m.phi[(i, j)].abs()).fold(0.0, f64::max);
         println!("column {j}: max |Φ| = {scale:.3}");
-        // Measured: see docs/validation.md (falls ~100× per decade of h to round-off / h).
-        assert!(errs[1] < errs[0] / 30.0, "{errs:?}");
-        assert!(errs[2] < 3e-9 * scale.max(1.0), "{errs:?}");
+        // Measured: column 2: 1.20e-3, 1.20e-5, 1.20e-7, 1.5e-9; column 5: 5.80e-6, 5.80e-8,
+        // 5.9e-10, 6.3e-10 at h = 1e-2 … 1e-5 — ×100 per decade of h, the h² of central
+        // differences (the flow's second derivative is large across the exits), down to the
+        // round-off floor of column 5 at h = 1e-5.
+        assert!(errs[1] < errs[0] / 30.0 && errs[2] < errs[1] / 30.0, "{errs:?}");
+        assert!(errs[3] < 5e-9 * scale.max(1.0), "{errs:?}");
     }
 }
 
 /// A rotor with two loose pedestals (`tests/cases/jeffcott_two_loose.toml`: simplified law,
-/// δ1 = 10 µm, gravity off): the unbalance pushes both pedestals onto δ1, where each sticks for
+/// δ1 = 10 µm, a dead stop `c_b = 1e6`, gravity off): the unbalance pushes both pedestals onto δ1, where each sticks for
 /// part of a revolution, both at once for part of it. The exact propagator slides on both
 /// (it used to stop with a sentence), and `run_point` — what `simulate` runs — reports the time
 /// slid instead of failing, with a defined Lyapunov exponent.
@@ -306,6 +310,7 @@ fn rotor_with_two_loose_pedestals_slides_on_both_at_once() {
     assert!(max_dev < 1e-18, "held exactly on δ1: {max_dev:e}");
 
     let mut spec = RunSpec::new(rpm);
+    spec.node = 3;
     spec.revs = 40;
     spec.transient = 20;
     spec.lyapunov_revs = 40;
