@@ -97,7 +97,10 @@ fn both_stick_then_release_one_after_the_other_at_the_closed_form_instants() {
     let t2 = 0.5 * (lo + hi);
     let t2_uncoupled = (-0.6f64).acos();
     println!("closed form: t1 = {t1:.15}, t2 = {t2:.15} (uncoupled {t2_uncoupled:.6})");
-    assert!(t2_uncoupled - t2 > 5e-3, "the coupling moves the second release");
+    assert!(
+        t2_uncoupled - t2 > 5e-3,
+        "the coupling moves the second release"
+    );
 
     let mut st = p.stepper(0.0, &[1.0, 1.0, 0.0, 0.0]).unwrap();
     assert_eq!(st.sliding_laws(), vec![0, 1], "both held from the start");
@@ -125,10 +128,18 @@ fn both_stick_then_release_one_after_the_other_at_the_closed_form_instants() {
         "exits {exits:?}, slid {} s, |u0 − closed form| {max_u0_err:.3e}",
         st.sliding_time()
     );
-    assert_eq!(exits.len(), 2, "one exit per mass, nothing after: {exits:?}");
+    assert_eq!(
+        exits.len(),
+        2,
+        "one exit per mass, nothing after: {exits:?}"
+    );
     let (te1, l1, to1) = exits[0];
     let (te2, l2, to2) = exits[1];
-    assert_eq!((l1, to1, l2, to2), (0, 0, 1, 0), "mass 0 first, both downward");
+    assert_eq!(
+        (l1, to1, l2, to2),
+        (0, 0, 1, 0),
+        "mass 0 first, both downward"
+    );
     assert_eq!(max_dev, 0.0, "held exactly on the stops");
     // Measured |Δt₁| = 4.4e-16, |Δt₂| = 4.4e-16; |u₀ − closed form| 2.4e-15.
     assert!((te1 - t1).abs() < 3e-11, "{te1} vs {t1}");
@@ -217,7 +228,10 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
         .filter(|e| e.1 < 2 && e.2 != e.3)
         .map(|e| e.1)
         .collect();
-    assert!(kink_while_both >= 1, "the free law switches while both hold");
+    assert!(
+        kink_while_both >= 1,
+        "the free law switches while both hold"
+    );
     assert_eq!(released.len(), 2, "each stop lets go once: {released:?}");
     assert!(events.iter().all(|e| e.1 == 2 || e.2 != e.3), "no re-entry");
 
@@ -246,7 +260,10 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
         // 5.9e-10, 6.3e-10 at h = 1e-2 … 1e-5 — ×100 per decade of h, the h² of central
         // differences (the flow's second derivative is large across the exits), down to the
         // round-off floor of column 5 at h = 1e-5.
-        assert!(errs[1] < errs[0] / 30.0 && errs[2] < errs[1] / 30.0, "{errs:?}");
+        assert!(
+            errs[1] < errs[0] / 30.0 && errs[2] < errs[1] / 30.0,
+            "{errs:?}"
+        );
         assert!(errs[3] < 5e-9 * scale.max(1.0), "{errs:?}");
     }
 }

@@ -468,7 +468,12 @@ fn sliding_is_integrated_not_looped() {
     for _ in 0..100_000 {
         st.step().unwrap();
     }
-    println!("switches {}, slid {} of {} s", st.switches(), st.sliding_time(), st.time());
+    println!(
+        "switches {}, slid {} of {} s",
+        st.switches(),
+        st.sliding_time(),
+        st.time()
+    );
     assert!(st.is_sliding());
     assert_eq!(st.dof(0), (0.0, 0.0));
     // Measured: 7976 switches, slid 44.677 of 45.173 s (the impacts accumulate in 0.5 s).

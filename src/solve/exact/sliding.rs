@@ -335,12 +335,14 @@ impl SlidingBase {
         prop.fill_bands();
         for (b, map) in prop.bands.iter_mut().zip(&maps) {
             for (q, h) in held.iter().enumerate() {
-                let bound = |tau: f64, side, th, enter| Some(Bound {
-                    tau,
-                    side,
-                    th,
-                    enter,
-                });
+                let bound = |tau: f64, side, th, enter| {
+                    Some(Bound {
+                        tau,
+                        side,
+                        th,
+                        enter,
+                    })
+                };
                 b[nfree + q] = [
                     bound(h.f_lo - map.g0[q], Side::Lower, 0, 0),
                     bound(h.f_up - map.g0[q], Side::Upper, 1, 2),
@@ -488,7 +490,10 @@ impl ExactPropagator {
         // Mixed-radix code: digit l is 0 (free) or th + 1 (held on threshold th).
         let mut code = 0;
         for (l, law) in self.laws.iter().enumerate() {
-            let digit = set.iter().find(|&&(hl, _)| hl == l).map_or(0, |&(_, th)| th + 1);
+            let digit = set
+                .iter()
+                .find(|&&(hl, _)| hl == l)
+                .map_or(0, |&(_, th)| th + 1);
             code = code * (law.thresholds().len() + 1) + digit;
         }
         let cell = self.sliding.get(code).ok_or_else(|| {

@@ -212,9 +212,7 @@ impl<'p> ExactStepper<'p> {
                     return self.join_set(join);
                 }
                 // A free law switched inside the sliding motion.
-                sl.reg = self
-                    .prop
-                    .regime_index(&sl.base.full_regime(sl.sub.reg, nl));
+                sl.reg = self.prop.regime_index(&sl.base.full_regime(sl.sub.reg, nl));
                 let law = sl.base.free_laws[law];
                 self.t = t;
                 self.at_sample = false;
@@ -239,7 +237,10 @@ impl<'p> ExactStepper<'p> {
         set.push((l, j.th));
         if let Some(fail) = j.fail {
             // An accumulation: the larger set must hold the new law's force in its interval.
-            let big = self.prop.sliding_base(&set).map_err(|_| Error::numerical(fail.clone()))?;
+            let big = self
+                .prop
+                .sliding_base(&set)
+                .map_err(|_| Error::numerical(fail.clone()))?;
             let mut xr = vec![0.0; 2 * big.nr()];
             big.reduce(&x, &mut xr);
             let q = big.held.iter().position(|h| h.law == l).expect("held");
