@@ -21,6 +21,11 @@ import os
 import tempfile
 from typing import Any, Iterable, Mapping, Sequence, Union
 
+# numpy at import, not inside the first call: every result holds numpy arrays, and the
+# extension's first array would otherwise import numpy (and start its BLAS threads) within
+# that call, about 0.15 s of CPU charged to the first `simulate` (docs/performance.md).
+import numpy as _np  # noqa: F401
+
 from ._rotorfault import (  # noqa: F401
     Case,
     CaseError,

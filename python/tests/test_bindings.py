@@ -180,7 +180,10 @@ def test_gil_released_during_sweep(case):
     stop.set()
     th.join()
     during = [t for t in ticks if t0 < t < t1]
-    assert len(during) >= 0.2 * (t1 - t0) / 0.005, (len(during), t1 - t0)
+    # With the GIL held the ticker could not run at all inside the call (0 ticks). A fixed
+    # share of the 5 ms ticks is not required: on a loaded machine the sleeping thread wakes
+    # late (41 ticks in 1.09 s at load 30, against 217 possible).
+    assert t1 - t0 > 0.1 and len(during) >= 5, (len(during), t1 - t0)
 
 
 def test_reduce_keyword_names_the_model_and_agrees_within_the_certificate(case):
