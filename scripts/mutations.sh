@@ -32,7 +32,7 @@ xi_0.05_seed_case~cases/ma2013.toml~rayleigh = { xi1 = 0.04, xi2 = 0.04~xi1 = 0.
 rayleigh_alpha_beta_swapped~src/model/assembly.rs~alpha * &model.m_rotor + beta * &model.k_shaft~alpha * &model.m_rotor + beta * &model.k_shaft~beta * &model.m_rotor + alpha * &model.k_shaft~seed_rig matrices_energy
 eq7_paper_constants~src/model/assembly.rs~let alpha = PI / 15.0 * n1 * n2~PI / 15.0~60.0 / PI~seed_rig
 kink_start_regime~src/solve/exact/threshold.rs~(_, 1) => Some(Entry::Above),~Entry::Above~Entry::Below~switching_linear_limit switching_saltation::start_at_rest_on_the_threshold solver_exact
-regime_choice_tie~src/fault/law.rs~if s > tau || (s == tau && sd >= 0.0)~sd >= 0.0~sd < 0.0~switching_linear_limit solver_exact switching_sliding
+regime_choice_tie~src/fault/law.rs~if s > tau || (s == tau && sd >= 0.0)~sd >= 0.0~sd < 0.0~switching_linear_limit solver_exact switching_sliding looseness_law
 saltation_sign~src/solve/exact/saltation.rs~-(b.c - a.c)~-(b.c - a.c)~(b.c - a.c)~switching_saltation solver_tangent::monodromy_with_switching_matches_finite_differences
 zero_one_vs_mean~src/analysis/zero_one.rs~if dev <= CONSTANT_TOL * scale.abs()~scale.abs()~mean.abs()~analysis_zero_one
 truncation_nan_passes~src/linear/modal.rs~if certify && (shift.is_nan() || shift > TRUNCATION_TOL~shift.is_nan() || ~~linear_truncation
