@@ -70,7 +70,7 @@ fn equilibrium_eccentricity_follows_the_ocvirk_load_capacity() {
         for b in &eq.bearings {
             let e = b.eccentricity_ratio.unwrap();
             eprintln!(
-                "{rpm} r/min S = {sommerfeld:.3}: ε {e:.6} (closed form {e0:.6}), φ {:.4}° ({phi0:.4}°), load {:.4} N ({w:.4} N)",
+                "measured: bearing_short {rpm} r/min S = {sommerfeld:.3}: ε {e:.6} (closed form {e0:.6}), φ {:.4}° ({phi0:.4}°), load {:.4} N ({w:.4} N)",
                 b.attitude_deg, b.load_n
             );
             worst_e = worst_e.max((e - e0).abs());
@@ -78,7 +78,7 @@ fn equilibrium_eccentricity_follows_the_ocvirk_load_capacity() {
             assert!((b.load_n - w).abs() < 1e-8 * w);
         }
     }
-    eprintln!("worst: ε {worst_e:e}, attitude {worst_phi:e}°");
+    eprintln!("measured: bearing_short worst: ε {worst_e:e}, attitude {worst_phi:e}°");
     // Measured 7.5e-12 in ε and 5.4e-10° (Newton to 1e-10 of the forces).
     assert!(worst_e < 2.5e-11, "ε off by {worst_e:e}");
     assert!(worst_phi < 2e-9, "attitude off by {worst_phi:e}°");
@@ -130,7 +130,7 @@ fn linearised_coefficients_are_derivatives_of_the_force() {
             }
         }
     }
-    eprintln!("worst coefficient difference / largest: {worst:e}");
+    eprintln!("measured: bearing_short worst coefficient difference / largest: {worst:e}");
     // Measured 1.3e-9 of the largest coefficient (O(h²) truncation and round-off).
     assert!(worst < 4e-9, "worst {worst:e}");
 }
@@ -152,7 +152,7 @@ fn whirl_frequency_ratio_at_onset_is_one_half() {
     let eq = light.equilibrium(t.speed_rpm * RPM).unwrap();
     let e = eq.bearings[0].eccentricity_ratio.unwrap();
     eprintln!(
-        "threshold {:.1} r/min, ε {e:.4}, whirl ratio {:.6}",
+        "measured: bearing_short threshold {:.1} r/min, ε {e:.4}, whirl ratio {:.6}",
         t.speed_rpm, t.whirl_ratio
     );
     // Measured 0.500065 at ε = 0.0146.
@@ -163,7 +163,7 @@ fn whirl_frequency_ratio_at_onset_is_one_half() {
         .unwrap()
         .expect("a threshold in range");
     eprintln!(
-        "heavier: threshold {:.1} r/min, whirl ratio {:.6}",
+        "measured: bearing_short heavier: threshold {:.1} r/min, whirl ratio {:.6}",
         t.speed_rpm, t.whirl_ratio
     );
     assert!((t.whirl_ratio - 0.5).abs() < 0.035, "{}", t.whirl_ratio);
@@ -241,7 +241,10 @@ fn critical_speeds_on_the_film_are_forward_crossings_of_1x_not_damping_crossings
             .into_iter()
             .min_by(|a, b| (a.0 - w).abs().total_cmp(&(b.0 - w).abs()))
             .unwrap();
-        eprintln!("  {n:.2} r/min: forward mode at {:.6} X, ξ {z:.4}", f / w);
+        eprintln!(
+            "measured: bearing_short   {n:.2} r/min: forward mode at {:.6} X, ξ {z:.4}",
+            f / w
+        );
         // Measured within 1e-9 relative of 1X (the crossing is refined to 1e-9).
         assert!(
             (f - w).abs() < 1e-7 * w,

@@ -13,7 +13,7 @@ fn shallow_crack_limit() {
     let (cx, ce) = dimensionless_compliance(d);
     let asym = 32.0 / PI * 1.122f64.powi(2) * 64.0 / 15.0 * d.powf(2.5);
     let rel = (cx / asym - 1.0).abs();
-    eprintln!("c_xi {cx:e} vs shallow limit {asym:e}: {rel:e}");
+    eprintln!("measured: crack_compliance c_xi {cx:e} vs shallow limit {asym:e}: {rel:e}");
     assert!(rel < 6e-3, "c_xi {cx:e} vs {asym:e}: {rel:e}");
     // Along the edge the strips are loaded by η ∝ u: O(d^{7/2}), far smaller.
     assert!(ce < 1e-2 * cx, "{ce:e} vs {cx:e}");
@@ -72,11 +72,11 @@ fn compliances_against_papadopoulos_and_dimarogonas() {
         assert!(rel < 1.2e-5, "a/D {d}: {cx} vs {c55}");
         assert!((ratio - 2.0).abs() < 2e-4, "a/D {d}: c_eta/c44 = {ratio}");
     }
-    eprintln!("worst c_xi difference {worst:.2e}");
+    eprintln!("measured: crack_compliance worst c_xi difference from c55 {worst:.2e}");
     // The shallow limit of the ratio, 4d/7 (leading order; measured 1.0014 × at d = 1e-3).
     let d = 1e-3;
     let (cx, ce) = dimensionless_compliance(d);
     let r = (ce / cx) / (4.0 * d / 7.0);
-    eprintln!("c_eta/c_xi at d = 1e-3: {r:.4} × 4d/7");
+    eprintln!("measured: crack_compliance c_eta/c_xi at d = 1e-3: {r:.4} × 4d/7");
     assert!((r - 1.0).abs() < 5e-3, "{r}");
 }

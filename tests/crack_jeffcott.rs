@@ -225,7 +225,7 @@ fn parametric_2x_at_half_critical_matches_the_jeffcott_ode() {
     );
     let (ey, ez) = ((fy / jy - 1.0).abs(), (fz / jz - 1.0).abs());
     eprintln!(
-        "2X at {n_half:.1} r/min: FE y {fy:e} z {fz:e}, Jeffcott y {jy:e} z {jz:e}; rel {ey:e} {ez:e}"
+        "measured: crack_jeffcott 2X at {n_half:.1} r/min: FE y {fy:e} z {fz:e}, Jeffcott y {jy:e} z {jz:e}; rel {ey:e} {ez:e}"
     );
     assert!(jy > 1e-6, "the 2X must be a real line: {jy:e}");
     assert!(ey < TOL_2X && ez < TOL_2X, "{ey:e} {ez:e}");
@@ -239,7 +239,7 @@ fn parametric_2x_is_independent_of_the_crack_angle() {
     let a = fe_2x(&with_fault(&["fault[0].angle_deg=0"]), n_half);
     let b = fe_2x(&with_fault(&["fault[0].angle_deg=73"]), n_half);
     let rel = (a.0 / b.0 - 1.0).abs().max((a.1 / b.1 - 1.0).abs());
-    eprintln!("2X at 0° {a:?}, at 73° {b:?}: {rel:e}");
+    eprintln!("measured: crack_jeffcott 2X at 0° {a:?}, at 73° {b:?}: {rel:e}");
     assert!(rel < 5e-9, "{rel:e}");
 }
 
@@ -274,7 +274,7 @@ fn the_2x_grows_with_depth_and_vanishes_with_it() {
     let sag = static_deflection(&model);
     let mean = r.y.iter().sum::<f64>() / r.y.len() as f64;
     let a2 = order_amplitude(&r.y, 64, 2.0);
-    eprintln!("depth 1e-3: 2X {a2:e}, mean {mean:e} vs sag {sag:e}");
+    eprintln!("measured: crack_jeffcott depth 1e-3: 2X {a2:e}, mean {mean:e} vs sag {sag:e}");
     assert!(a2 < 1e-6 * sag.abs(), "{a2:e}");
     // Measured 1.4e-8 relative (the crack's own mean softening and the integrator); 5e-8.
     assert!((mean / sag - 1.0).abs() < 5e-8, "{mean:e} vs {sag:e}");
@@ -289,7 +289,7 @@ fn response_breathing_is_near_the_angle_law_under_a_heavy_sag() {
     let a = fe_2x(&with_fault(&["fault[0].breathing=angle"]), n_half);
     let r = fe_2x(&with_fault(&["fault[0].breathing=response"]), n_half);
     let rel = (r.0 / a.0 - 1.0).abs();
-    eprintln!("2X angle {a:?}, response {r:?}: {rel:e}");
+    eprintln!("measured: crack_jeffcott 2X angle {a:?}, response {r:?}: {rel:e}");
     assert!(rel < 0.015, "{rel:e}");
 }
 
@@ -322,7 +322,7 @@ fn a_run_up_shows_2x_and_3x_at_half_and_a_third_of_the_critical() {
             .unwrap_or_else(|| panic!("no {}X peak", t.order));
         let rel = top.speed_rpm / want - 1.0;
         eprintln!(
-            "{}X peak at {:.0} r/min ({:.3} µm), expected {want:.0}: {rel:+.3}",
+            "measured: crack_jeffcott {}X peak at {:.0} r/min ({:.3} µm), expected {want:.0}: {rel:+.3}",
             t.order,
             top.speed_rpm,
             top.amplitude * 1e6
@@ -380,7 +380,7 @@ fn the_hinges_3x_is_elliptic_across_the_weight_in_the_fe_model_and_the_ode() {
     let (jy, jz) = jeffcott_order(&j, omega, 3.0);
     let (ey, ez) = ((fy / jy - 1.0).abs(), (fz / jz - 1.0).abs());
     eprintln!(
-        "hinge 3X at {n3:.1} r/min: FE y {fy:e} z {fz:e} (z/y {:.3}), ODE y {jy:e} z {jz:e} \
+        "measured: crack_jeffcott hinge 3X at {n3:.1} r/min: FE y {fy:e} z {fz:e} (z/y {:.3}), ODE y {jy:e} z {jz:e} \
          (z/y {:.3}); rel {ey:e} {ez:e}",
         fz / fy,
         jz / jy
@@ -393,12 +393,15 @@ fn the_hinges_3x_is_elliptic_across_the_weight_in_the_fe_model_and_the_ode() {
     );
     // The cosine: circular.
     let (my, mz) = fe_order(&with_fault(&["fault[0].law=mayes"]), n3, 3.0);
-    eprintln!("cosine 3X: FE y {my:e} z {mz:e} (z/y {:.4})", mz / my);
+    eprintln!(
+        "measured: crack_jeffcott cosine 3X: FE y {my:e} z {mz:e} (z/y {:.4})",
+        mz / my
+    );
     assert!((mz / my - 1.0).abs() < 0.05, "{}", mz / my);
     // Equal losses: the hinge's 3X is vertical.
     let mean = 0.5 * (j.dk.0 + j.dk.1);
     j.dk = (mean, mean);
     let (iy, iz) = jeffcott_order(&j, omega, 3.0);
-    eprintln!("equal losses: ODE 3X y {iy:e} z {iz:e}");
+    eprintln!("measured: crack_jeffcott equal losses: ODE 3X y {iy:e} z {iz:e}");
     assert!(iz < 1e-2 * iy, "{iz:e} vs {iy:e}");
 }

@@ -106,7 +106,7 @@ fn tangent_is_the_derivative_of_the_step_map() {
     let mut sys = ChainSpec::three_dof().build();
     sys.laws.clear();
     let (worst, _) = tangent_vs_differences(&sys, 256.0, 1e-4);
-    println!("no law: tangent vs central differences {worst:.3e}");
+    println!("measured: implicit_tangent no law: tangent vs central differences {worst:.3e}");
     // Measured 6.0e-10 (2026-12-15); at ε = 1e-6, 4.3e-8 and at 1e-8, 6.7e-6: round-off ∝ 1/ε.
     assert!(worst < 2e-9, "{worst:e}");
 }
@@ -121,7 +121,7 @@ fn check_switching(sys: &PiecewiseSystem, what: &str, bounds: [f64; 2]) {
     for (e, steps) in errs.iter_mut().zip([64.0, 256.0]) {
         let (worst, sw) = tangent_vs_differences(sys, steps, 1e-5);
         println!(
-            "{what}, h = T/{steps}: tangent vs central differences {worst:.3e} over {sw} crossings"
+            "measured: implicit_tangent {what}, h = T/{steps}: tangent vs central differences {worst:.3e} over {sw} crossings"
         );
         assert!(sw >= 2, "{sw} crossings");
         *e = worst;
@@ -210,7 +210,7 @@ fn implicit_lyapunov_of_linear_system_is_largest_real_part() {
         simulate_implicit_with_lyapunov(&ns, &io, &[0.0; 6], &opts, &lopts, sys.omega).unwrap();
     let rel = (ly.per_s - max_re).abs() / max_re.abs();
     println!(
-        "implicit Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
+        "measured: implicit_tangent implicit Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
         ly.per_s, ly.per_period
     );
     // Measured 1.59e-3 (2026-12-15; the exact propagator's estimate over the same 4000

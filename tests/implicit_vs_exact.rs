@@ -98,7 +98,7 @@ fn implicit_matches_exact_on_p1_looseness() {
         .map(|i| (errs[i - 1] / errs[i]).log10())
         .collect();
     eprintln!(
-        "implicit vs exact, P1 λ=4: tol {tols:?} → errors {errs:?}, decades per decade {slopes:?}"
+        "measured: implicit_vs_exact implicit vs exact, P1 λ=4: tol {tols:?} → errors {errs:?}, decades per decade {slopes:?}"
     );
     // Measured (2026-12-15): 1.1e-4, 6.5e-6, 3.3e-7, 2.6e-9 of the orbit size.
     assert!(errs[2] < 1e-6 && errs[3] < 1e-8, "{errs:?}");
@@ -156,7 +156,9 @@ fn implicit_is_fifth_order_on_fixed_steps() {
         .collect();
     let o1 = (errs[0] / errs[1]).log2();
     let o2 = (errs[1] / errs[2]).log2();
-    eprintln!("fixed-step relative errors {errs:?}: orders {o1:.2}, {o2:.2}");
+    eprintln!(
+        "measured: implicit_vs_exact fixed-step relative errors {errs:?}: orders {o1:.2}, {o2:.2}"
+    );
     // Radau IIA is of order 5; measured 4.90, 5.03.
     assert!(o1 > 4.5 && o2 > 4.5, "orders {o1}, {o2} from {errs:?}");
 }
@@ -213,7 +215,7 @@ fn events_are_located_at_the_closed_form_onset() {
     let t = onset(0.0, -19.62, 0.1, 0.0);
     let want = (2.0 * 0.1 * 2.0 / 19.62f64).sqrt();
     eprintln!(
-        "free fall onset {t:.15} vs {want:.15}: {:e} s",
+        "measured: implicit_vs_exact free fall onset {t:.15} vs {want:.15}: {:e} s",
         (t - want).abs()
     );
     // Measured 3e-17 s.
@@ -222,7 +224,7 @@ fn events_are_located_at_the_closed_form_onset() {
     let t = onset(800.0, 0.0, 1e-3, 0.3e-3);
     let want = (0.3f64).acos() / 20.0;
     eprintln!(
-        "oscillator onset {t:.15} vs {want:.15}: {:e} s",
+        "measured: implicit_vs_exact oscillator onset {t:.15} vs {want:.15}: {:e} s",
         (t - want).abs()
     );
     assert!((t - want).abs() < 1e-10);
@@ -265,7 +267,7 @@ fn implicit_follows_exact_over_the_first_revolutions_of_a_chaotic_case() {
     let (tr, _) = run(&model, implicit(1e-8, 1e-12), revs, spr);
     let err = poincare_error(&exact, &tr, spr);
     eprintln!(
-        "λ=2, first {revs} revs: Poincaré difference {err:e} of the orbit size, switches {} / {}",
+        "measured: implicit_vs_exact λ=2, first {revs} revs: Poincaré difference {err:e} of the orbit size, switches {} / {}",
         exact.switches, tr.switches
     );
     assert_eq!(exact.switches, tr.switches);
@@ -300,7 +302,7 @@ fn implicit_lyapunov_and_verdict_match_exact_on_the_seed() {
     let (ve, le, se) = point(&chaotic, Method::Exact);
     let (vi, li, si) = point(&chaotic, io);
     let sigma = se.hypot(si);
-    eprintln!("λ=2: exact {ve} {le:.4} ± {se:.4}, implicit {vi} {li:.4} ± {si:.4} per rev");
+    eprintln!("measured: implicit_vs_exact λ=2: exact {ve} {le:.4} ± {se:.4}, implicit {vi} {li:.4} ± {si:.4} per rev");
     assert_eq!((ve.as_str(), vi.as_str()), ("chaotic", "chaotic"));
     // Measured (2026-12-15): exact 1.1606 ± 0.0491, implicit 1.0968 ± 0.0497 (0.92 σ; the
     // CLI's `simulate cases/ma2013.toml` gives 1.0790 ± 0.0489 and 1.1389 ± 0.0515).
@@ -308,7 +310,7 @@ fn implicit_lyapunov_and_verdict_match_exact_on_the_seed() {
     let p1 = seed(2e4, 125.0);
     let (ve, le, se) = point(&p1, Method::Exact);
     let (vi, li, si) = point(&p1, io);
-    eprintln!("λ=4: exact {ve} {le:.5} ± {se:.5}, implicit {vi} {li:.5} ± {si:.5} per rev");
+    eprintln!("measured: implicit_vs_exact λ=4: exact {ve} {le:.5} ± {se:.5}, implicit {vi} {li:.5} ± {si:.5} per rev");
     assert_eq!((ve.as_str(), vi.as_str()), ("P1", "P1"));
     // Measured: exact −0.25564 ± 0.0095, implicit −0.25527 ± 0.0096 (3.7e-4 apart: a periodic
     // orbit's exponent is a property of the orbit, both runs sit on the same one).

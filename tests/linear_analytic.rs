@@ -39,9 +39,14 @@ fn slender_beam_converges_to_euler_bernoulli_at_fourth_order() {
         errs.push(e);
     }
     for k in 0..3 {
+        let order = (errs[1][k] / errs[2][k]).log2();
+        eprintln!(
+            "measured: linear_analytic Euler-Bernoulli mode {}, 16 elements: {:.2e} relative, order {order:.3}",
+            k + 1,
+            errs[2][k]
+        );
         assert!(errs[2][k] < 1e-4, "mode {} error {}", k + 1, errs[2][k]);
         // Hermite cubic elements: frequency error O(h^4).
-        let order = (errs[1][k] / errs[2][k]).log2();
         assert!(order > 3.5 && order < 4.5, "mode {}: order {order}", k + 1);
     }
 }
@@ -90,6 +95,12 @@ fn thick_beam_matches_timoshenko_frequency_equation() {
         let order = (e[1] / e[2]).log2();
         assert!(order > 1.8, "mode {}: order {order}", k + 1);
         let rich = w[2][k] + (w[2][k] - w[1][k]) / (2f64.powf(order) - 1.0);
+        eprintln!(
+            "measured: linear_analytic Timoshenko mode {}, 80 elements: {:.2e} relative, order {order:.3}, extrapolated {:.2e}",
+            k + 1,
+            e[2],
+            (rich - x).abs() / x
+        );
         assert!(
             (rich - x).abs() < 2e-6 * x,
             "mode {}: extrapolated {rich} vs {x}",
@@ -125,6 +136,10 @@ fn jeffcott_critical_speed_is_sqrt_k_over_m() {
     let crit = critical_speeds(&model, 100.0, 20000.0).unwrap();
     let exact = (k / m).sqrt() * 30.0 / PI;
     assert!(!crit.is_empty());
+    eprintln!(
+        "measured: linear_analytic Jeffcott critical speed {:.2e} relative",
+        (crit[0] - exact).abs() / exact
+    );
     assert!(
         (crit[0] - exact).abs() < 1e-5 * exact,
         "{} vs {exact}",
@@ -157,6 +172,11 @@ fn jeffcott_unbalance_response_amplitude_and_phase() {
         );
         // Circular forward orbit: z lags y by 90°.
         let ez = faer::c64::new(0.0, -1.0) * exact;
+        eprintln!(
+            "measured: linear_analytic Jeffcott unbalance at {w:.1} rad/s: y {:.2e}, z {:.2e} relative",
+            (uy - exact).norm() / exact.norm(),
+            (uz - ez).norm() / exact.norm()
+        );
         assert!((uz - ez).norm() < 1e-6 * exact.norm());
     }
 }
@@ -197,6 +217,11 @@ fn disc_gyroscopic_split_matches_closed_form() {
     let root = ((ip * spin).powi(2) + 4.0 * id * kt).sqrt();
     let ef = (ip * spin + root) / (2.0 * id);
     let eb = (-ip * spin + root) / (2.0 * id);
+    eprintln!(
+        "measured: linear_analytic gyroscopic split: forward {:.2e}, backward {:.2e} relative",
+        (wf - ef).abs() / ef,
+        (wb - eb).abs() / eb
+    );
     assert!((wf - ef).abs() < 1e-6 * ef, "forward {wf} vs {ef}");
     assert!((wb - eb).abs() < 1e-6 * eb, "backward {wb} vs {eb}");
     assert!(wf > w0 && wb < w0);

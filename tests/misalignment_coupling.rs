@@ -88,7 +88,10 @@ fn forces_match_their_closed_forms() {
     for n in 1..=3 {
         let c = coefficient(|p| forces(&ang, p)[3], 2 * n).norm();
         let want = m * (1.0 - r * r) * r.powi(n as i32 - 1);
-        eprintln!("angular {}X: {c:e} vs {want:e}", 2 * n);
+        eprintln!(
+            "measured: misalignment_coupling angular {}X: {c:e} vs {want:e}",
+            2 * n
+        );
         assert!((c - want).abs() < TOL * m, "{}X: {c:e} vs {want:e}", 2 * n);
         assert!(coefficient(|p| forces(&ang, p)[3], 2 * n - 1).norm() < TOL * m);
     }
@@ -216,6 +219,6 @@ fn a_run_shows_the_2x_line_of_the_linear_closed_form() {
     let x = solve_complex(&a, &rhs).unwrap();
     let (ly, lz) = (x[iy].norm(), x[iz].norm());
     let (ey, ez) = ((y2 / ly - 1.0).abs(), (z2 / lz - 1.0).abs());
-    eprintln!("2X run y {y2:e} z {z2:e}; linear y {ly:e} z {lz:e}; rel {ey:e} {ez:e}");
+    eprintln!("measured: misalignment_coupling 2X run y {y2:e} z {z2:e}; linear y {ly:e} z {lz:e}; rel {ey:e} {ez:e}");
     assert!(ey < 5e-12 && ez < 5e-12, "{ey:e} {ez:e}");
 }

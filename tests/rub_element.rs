@@ -86,7 +86,7 @@ fn closed_mode_jacobians_match_finite_differences() {
             }
         }
     }
-    eprintln!("worst relative Jacobian error: {worst:e}");
+    eprintln!("measured: rub_element worst relative Jacobian error: {worst:e}");
     assert!(worst < TOL_JACOBIAN, "{worst:e}");
 }
 

@@ -54,7 +54,7 @@ fn synchronous_rub_radius_matches_the_closed_form_and_both_solutions_are_reached
         e_rub = e_rub.max((hi - r_upper).abs().max((lo - r_upper).abs()) / r_upper);
     }
     eprintln!(
-        "contact-free radius error {e_free:e}, rub radius error {e_rub:e} (r = {r_upper:e} m)"
+        "measured: rub_jeffcott contact-free radius error {e_free:e}, rub radius error {e_rub:e} (r = {r_upper:e} m)"
     );
     assert!(e_free < TOL_RADIUS && e_rub < TOL_RADIUS);
 }
@@ -119,7 +119,7 @@ fn frictionless_one_sided_rub_equals_the_exact_piecewise_law() {
         }
     }
     eprintln!(
-        "one-sided contact: worst difference {worst:e} of the orbit radius {size:e} m; \
+        "measured: rub_jeffcott one-sided contact: worst difference {worst:e} of the orbit radius {size:e} m; \
          {} / {} switches",
         tr_ex.switches, tr_imp.switches
     );
@@ -178,7 +178,7 @@ fn friction_work_balances_the_unbalance_work_over_a_periodic_orbit() {
     }
     let err = (w_in - w_visc - w_fric).abs() / w_in;
     eprintln!(
-        "per revolution: unbalance {w_in:e} J, viscous {w_visc:e} J, friction on the whirl \
+        "measured: rub_jeffcott per revolution: unbalance {w_in:e} J, viscous {w_visc:e} J, friction on the whirl \
          {w_fric:e} J, by the spin drive {w_drive:e} J; {in_contact}/{spr} samples in contact; \
          balance error {err:e}"
     );
@@ -221,7 +221,7 @@ fn dry_friction_whip_whirls_backward_and_rolls() {
     let whirl = h / (r_mean * r_mean);
     let natural = ((K + KC * (1.0 - DELTA / r_mean)) / M).sqrt();
     eprintln!(
-        "whip: r = {r_mean:e} m, whirl {:.6} Ω (rolling −R/r = {:.6}, natural {:.6}), \
+        "measured: rub_jeffcott whip: r = {r_mean:e} m, whirl {:.6} Ω (rolling −R/r = {:.6}, natural {:.6}), \
          largest slip {slip_max:e} m/s (v_ε = {v_eps}); errors {:e} {:e}",
         whirl / w,
         -R / r_mean,

@@ -129,7 +129,7 @@ fn passage_through_resonance_matches_an_independent_integration_and_the_trends()
         let (ai, si) = peak(&p, &imp);
         let (ar, sr) = peak(&p, &rk);
         eprintln!(
-            "{from}→{to} at {rate} r/min/s: implicit peak {ai:.6e} m at {si:.3} r/min, \
+            "measured: runup_jeffcott {from}→{to} at {rate} r/min/s: implicit peak {ai:.6e} m at {si:.3} r/min, \
              RK4 {ar:.6e} m at {sr:.3} r/min"
         );
         // Measured: peaks agree to the 7 printed digits (amplitude and speed).
@@ -184,7 +184,7 @@ fn energy_balance_over_a_runup() {
     };
     let de = energy(&run[n]) - energy(&run[0]);
     let residual = w_in - w_d - de;
-    eprintln!("energy: input {w_in:.6e} J, dissipated {w_d:.6e} J, ΔE {de:.6e} J, residual {residual:.3e} J");
+    eprintln!("measured: runup_jeffcott energy: input {w_in:.6e} J, dissipated {w_d:.6e} J, ΔE {de:.6e} J, residual {residual:.3e} J");
     // Measured residual −3.6e-9 J of 3.9e-2 J input (9e-8 relative).
     assert!(residual.abs() < 3e-7 * w_in.abs().max(w_d), "{residual}");
 }

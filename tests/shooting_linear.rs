@@ -86,7 +86,7 @@ fn one_newton_step_to_the_frequency_domain_solution() {
         let s = shoot(&sys, &[0.0; 6], &opts).unwrap();
         let err = rel_diff(&s.state, &reference);
         println!(
-            "P{periods}: converged {} iterations {} evaluations {} residual {:.2e} \
+            "measured: shooting_linear P{periods}: converged {} iterations {} evaluations {} residual {:.2e} \
              |x − x_fd|/|x_fd| {err:.2e} switches {}",
             s.converged, s.iterations, s.evaluations, s.residual, s.switches
         );
@@ -130,7 +130,7 @@ fn multipliers_are_exponentials_of_the_eigenvalues() {
             .map(|l| l.re)
             .fold(f64::NEG_INFINITY, f64::max);
         println!(
-            "P{periods}: multipliers {:?}\n  worst relative mismatch {worst:.2e}; |μ|max {:.6} vs \
+            "measured: shooting_linear P{periods}: multipliers {:?}\n  worst relative mismatch {worst:.2e}; |μ|max {:.6} vs \
              exp(max Re λ T) {:.6}",
             s.multipliers,
             s.max_modulus(),

@@ -65,7 +65,7 @@ fn single_dof_bilinear_matches_rk4() {
         -2.0,
     );
     let (err, sw, sw_rk) = exact_vs_rk4(&sys, &[1e-3, 0.0], 64, 20);
-    println!("switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
+    println!("measured: solver_exact switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
     assert_eq!(sw, sw_rk);
     assert!(sw > 20, "the test must switch ({sw})");
     // Measured 1.6e-10 (2026-12-15); 3x.
@@ -93,7 +93,9 @@ fn gap_law_with_offsets_matches_rk4() {
         3.0,
     );
     let (err, sw, sw_rk) = exact_vs_rk4(&sys, &[2e-4, 0.0], 64, 20);
-    println!("gap law: switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}");
+    println!(
+        "measured: solver_exact gap law: switches exact {sw}, rk4 {sw_rk}, max rel diff {err:.3e}"
+    );
     assert_eq!(sw, sw_rk);
     assert!(sw > 40, "the test must cross both thresholds often ({sw})");
     // Measured 1.7e-10 (2026-12-15; the oracle itself moves by 2.7e-9 from 200 to 800
@@ -147,7 +149,7 @@ fn no_switching_equals_frequency_domain() {
             scale = scale.max(u_ref.abs());
         }
     }
-    println!("max relative deviation from the frequency-domain solution: {err:.3e}");
+    println!("measured: solver_exact max relative deviation from the frequency-domain solution: {err:.3e}");
     // Measured 7.1e-16 (2026-12-15); 4x (round-off).
     assert!(err < 3e-15, "{err:.3e}");
 }
@@ -185,7 +187,7 @@ fn output_step_independence() {
     }
     for r in &results[1..] {
         let e = max_rel(r, &results[0]);
-        println!("max rel diff vs T/256: {e:.3e}");
+        println!("measured: solver_exact max rel diff vs T/256: {e:.3e}");
         // Measured 2.0e-13 and 2.3e-13 (2026-12-15); 3x.
         assert!(e < 7e-13, "{e:.3e}");
     }
@@ -241,7 +243,7 @@ fn grazing_double_crossing_within_one_step() {
     let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, coarse, 4000, 4 * 40);
     let err = max_rel(&samples, &rk);
     println!(
-        "switches exact {}, rk4 {sw_rk}, output steps holding both crossings {pairs_in_one_step}, \
+        "measured: solver_exact switches exact {}, rk4 {sw_rk}, output steps holding both crossings {pairs_in_one_step}, \
          max rel diff {err:.3e}",
         st.switches()
     );
@@ -290,7 +292,7 @@ fn energy_balance_over_a_steady_period() {
         .map(|i| (mono.final_state[i] - x[i]).abs())
         .fold(0.0, f64::max);
     println!(
-        "periodic orbit: closure {gap:.3e}, {} switches",
+        "measured: solver_exact periodic orbit: closure {gap:.3e}, {} switches",
         mono.switches
     );
     // Measured 2.6e-14 (2026-12-15); 3x.
@@ -367,7 +369,7 @@ fn energy_balance_over_a_steady_period() {
         x_prev.copy_from_slice(&xx);
     }
     let rel = (w_in - w_d).abs() / w_d.abs();
-    println!("input work {w_in:.12e} J, dissipated {w_d:.12e} J, relative gap {rel:.3e}");
+    println!("measured: solver_exact input work {w_in:.12e} J, dissipated {w_d:.12e} J, relative gap {rel:.3e}");
     // Measured 1.8e-11 (2026-12-15); 3x.
     assert!(rel < 6e-11, "{rel:.3e}");
 }
@@ -393,7 +395,7 @@ fn free_dof_regime_runs_and_matches_rk4() {
     let (ex, sw) = states(&prop, &x0, 32 * 10);
     let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, dt, 400, 32 * 10);
     let err = max_rel(&ex, &rk);
-    println!("chain kb1 = 0: switches {sw}/{sw_rk}, max rel diff {err:.3e}");
+    println!("measured: solver_exact chain kb1 = 0: switches {sw}/{sw_rk}, max rel diff {err:.3e}");
     assert!(ex.iter().flatten().all(|v| v.is_finite()));
     assert_eq!(sw, sw_rk);
     // Measured 2.4e-10 (2026-12-15); 3x.
@@ -422,7 +424,7 @@ fn free_dof_regime_runs_and_matches_rk4() {
     let (ex, sw) = states(&prop, &x0, 64 * 10);
     let (rk, sw_rk) = rk4_reference(&sys, &x0, 0.0, dt, 400, 64 * 10);
     let err = max_rel(&ex, &rk);
-    println!("free mass: switches {sw}/{sw_rk}, max rel diff {err:.3e}");
+    println!("measured: solver_exact free mass: switches {sw}/{sw_rk}, max rel diff {err:.3e}");
     assert!(ex.iter().flatten().all(|v| v.is_finite()));
     assert!(sw >= 2);
     assert_eq!(sw, sw_rk);

@@ -36,13 +36,13 @@ fn newmark_converges_at_second_order_with_switching() {
             .zip(&exact)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
             / scale;
-        println!("steps/period {steps}: switches {sw_nm} (exact {sw}), rel error {e:.3e}");
+        println!("measured: solver_newmark steps/period {steps}: switches {sw_nm} (exact {sw}), rel error {e:.3e}");
         assert_eq!(sw_nm, sw);
         errs.push(e);
     }
     for w in errs.windows(2) {
         let order = (w[0] / w[1]).log2();
-        println!("observed order {order:.3}");
+        println!("measured: solver_newmark observed order {order:.3}");
         assert!((1.8..=2.2).contains(&order), "order {order}");
     }
 }
@@ -76,7 +76,7 @@ fn newmark_matches_exact_trajectory() {
             .zip(&nm.disp[i])
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         println!(
-            "DOF {}: max diff / amplitude = {:.3e}",
+            "measured: solver_newmark DOF {}: max diff / amplitude = {:.3e}",
             ex.record[i],
             e / scale
         );

@@ -67,7 +67,7 @@ fn lyapunov_of_linear_system_is_largest_real_part() {
         .unwrap();
     let rel = (ly.per_s - max_re).abs() / max_re.abs();
     println!(
-        "Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
+        "measured: solver_tangent Lyapunov {:.6} 1/s ({:.6} per period), max Re λ {max_re:.6}, rel {rel:.2e}",
         ly.per_s, ly.per_period
     );
     // Measured 1.6e-3 (2026-12-15); 3x.
@@ -86,7 +86,7 @@ fn monodromy_of_linear_system_is_matrix_exponential() {
     let a = state_matrix(&sys);
     let reference = expm(&(&a * faer::Scale(2.0 * period)));
     let diff = (&mono.phi - &reference).norm_max() / reference.norm_max();
-    println!("monodromy vs expm over 2 periods: {diff:.3e}");
+    println!("measured: solver_tangent monodromy vs expm over 2 periods: {diff:.3e}");
     // (Both regimes are identical here: switches may occur but change nothing.)
     // Measured 4.7e-11 (docs/validation.md, 2026-12-15); 3x.
     assert!(diff < 1.5e-10, "{diff:e}");
@@ -125,7 +125,7 @@ fn monodromy_with_switching_matches_finite_differences() {
             worst = worst.max((fd - mono.phi[(i, j)]).abs() / col_scale);
         }
     }
-    println!("monodromy vs central differences: {worst:.3e}");
+    println!("measured: solver_tangent monodromy vs central differences: {worst:.3e}");
     // Measured 7e-8 (the O(ε²) truncation and round-off of the differences; 2026-12-15); 3x.
     assert!(worst < 2.1e-7, "{worst:e}");
 }

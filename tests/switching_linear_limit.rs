@@ -109,7 +109,9 @@ fn linear_limit_is_the_linear_response() {
             amp = amp.max(u[(dof, 0)].norm());
         }
     }
-    println!("linear limit: max error {err:.3e} of amplitude {amp:.3e}");
+    println!(
+        "measured: switching_linear_limit linear limit: max error {err:.3e} of amplitude {amp:.3e}"
+    );
     // Measured 1.0e-11 relative after 800 revolutions (the transient is e^{-6.99·28.6 s} ≈ 1e-87).
     assert!(err < 1e-9 * amp, "{err:e} vs {amp:e}");
     // Eigenvalues of A = [[0, I], [−M⁻¹K, −M⁻¹D]], formed here through its inverse
@@ -129,7 +131,10 @@ fn linear_limit_is_the_linear_response() {
         .iter()
         .map(|mu| (c64::new(1.0, 0.0) / mu).re)
         .fold(f64::NEG_INFINITY, f64::max);
-    println!("Lyapunov {:.6} /s, max Re λ {max_re:.6} /s", l.per_s);
+    println!(
+        "measured: switching_linear_limit Lyapunov {:.6} /s, max Re λ {max_re:.6} /s",
+        l.per_s
+    );
     assert!(l.undefined.is_none());
     // Measured 0.27 % (−6.9722 vs −6.9910 /s: 400 averaged revolutions).
     assert!((l.per_s - max_re).abs() < 0.01 * max_re.abs());

@@ -89,7 +89,7 @@ fn check(x0: [f64; 4], what: &str) -> f64 {
         }
     }
     let scale = mono.phi.norm_max();
-    println!("{what}: {switches} switches, |Φ − Φ_fd| = {err:.3e} of {scale:.3e}");
+    println!("measured: switching_saltation {what}: {switches} switches, |Φ − Φ_fd| = {err:.3e} of {scale:.3e}");
     assert!(switches >= 2, "{what}: the span crosses the threshold");
     err / scale
 }
