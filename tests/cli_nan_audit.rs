@@ -148,3 +148,49 @@ fn runup_peaks_have_an_af_or_its_reason() {
     assert!(!bode.contains("NaN"));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `reproduce` on a variant where every run diverges (the same cross-coupling on the seed rig's
+/// two bearings): each Table 4 point is `failed` with the divergence as its reason, no value of
+/// a diverged run is printed as a result, and the bifurcation sections say that their columns
+/// failed (before, the first empty diagram stopped the command with exit 2 and no Table 4).
+#[test]
+fn a_diverging_reproduce_reports_failed_points_with_their_reason() {
+    let out = tmp("reproduce");
+    let mut sets = unstable("1e9");
+    sets.extend(["--set", "bearing[0].kyz=1e9", "--set", "bearing[1].kyz=1e9"].map(String::from));
+    let o = bin()
+        .args(["reproduce", "ma2013", "--quick"])
+        .args(&sets)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let csv = std::fs::read_to_string(out.join("table4.csv")).unwrap();
+    assert!(!csv.contains("NaN"), "{csv}");
+    let rows: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("table4.json")).unwrap()).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert!(rows.len() > 40, "{}", rows.len());
+    for r in rows {
+        assert_eq!(r["ours"], "failed", "{r}");
+        assert!(!r["reason"].as_str().unwrap().is_empty(), "{r}");
+        assert_ne!(r["agree"], true, "{r}");
+        for k in ["lyapunov_per_rev", "zero_one_k", "model"] {
+            assert!(r[k].is_null(), "{k}: {r}");
+        }
+    }
+    assert!(rows
+        .iter()
+        .any(|r| r["reason"].as_str().unwrap().contains("diverged")));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["agreements"], 0, "{summary}");
+    let index = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        index.contains("runs failed, no diagram"),
+        "bifurcation sections"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

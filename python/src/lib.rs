@@ -350,6 +350,9 @@ impl Case {
         }
         let spec = self.run_spec(&kw)?;
         let r = py.detach(|| run_point(&self.model, &spec)).map_err(to_py)?;
+        // As `simulate` does: a NaN or ±inf anywhere in the run is a numerical failure, never
+        // an array handed back as a result (issue #18).
+        sim::check_finite_result(&r).map_err(cli_to_py)?;
         let rep = sim::report(&r);
         let out = convert::to_py_arrays(py, &rep)?;
         let d = out.cast::<PyDict>()?;

@@ -625,6 +625,27 @@ fn bifurcation_section(
         })
         .collect();
     let failed = cols.iter().filter(|(_, r)| r.is_err()).count();
+    let heading = format!(
+        "Beyond the seed — bifurcation diagram, {}",
+        study_title(study)
+    );
+    if columns.is_empty() {
+        // Every column failed (a diverging variant): say why instead of drawing an empty plot.
+        let why = cols
+            .iter()
+            .find_map(|(v, r)| r.as_ref().err().map(|e| format!("at {v}: {e}")))
+            .unwrap_or_else(|| "no parameter values".into());
+        return Ok(Section {
+            heading,
+            text: Some(format!(
+                "All {} runs failed, no diagram; the first: {why}.",
+                cols.len()
+            )),
+            figures: vec![],
+            tables: vec![],
+            files: vec![],
+        });
+    }
     let mut p = BifurcationPlot::new(
         format!(
             "Bifurcation diagram ({}), condition {}",
@@ -646,7 +667,7 @@ fn bifurcation_section(
         .collect();
     plot::bifurcation(&out.path(&stem), &p)?;
     Ok(Section {
-        heading: format!("Beyond the seed — bifurcation diagram, {}", study_title(study)),
+        heading,
         text: Some(format!(
             "{} parameter values, {} transient + {} recorded revolutions each{}; the seed's values and verdicts are marked.",
             values.len(),
