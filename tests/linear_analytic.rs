@@ -94,7 +94,10 @@ fn thick_beam_matches_timoshenko_frequency_equation() {
         );
         let order = (e[1] / e[2]).log2();
         assert!(order > 1.8, "mode {}: order {order}", k + 1);
-        let rich = w[2][k] + (w[2][k] - w[1][k]) / (2f64.powf(order) - 1.0);
+        // Richardson extrapolation with the order observed from the three meshes alone (the
+        // order from the errors against `x` would make the extrapolation equal `x` identically).
+        let p = ((w[1][k] - w[0][k]) / (w[2][k] - w[1][k])).log2();
+        let rich = w[2][k] + (w[2][k] - w[1][k]) / (2f64.powf(p) - 1.0);
         eprintln!(
             "measured: linear_analytic Timoshenko mode {}, 80 elements: {:.2e} relative, order {order:.3}, extrapolated {:.2e}",
             k + 1,
@@ -102,7 +105,8 @@ fn thick_beam_matches_timoshenko_frequency_equation() {
             (rich - x).abs() / x
         );
         assert!(
-            (rich - x).abs() < 2e-6 * x,
+            // Measured 5.0e-8, 1.3e-9, 3.2e-7 (modes 1-3, 2026-12-15); 3x.
+            (rich - x).abs() < 1e-6 * x,
             "mode {}: extrapolated {rich} vs {x}",
             k + 1
         );
@@ -140,8 +144,9 @@ fn jeffcott_critical_speed_is_sqrt_k_over_m() {
         "measured: linear_analytic Jeffcott critical speed {:.2e} relative",
         (crit[0] - exact).abs() / exact
     );
+    // Measured 5.6e-9 (2026-12-15); 3x.
     assert!(
-        (crit[0] - exact).abs() < 1e-5 * exact,
+        (crit[0] - exact).abs() < 2e-8 * exact,
         "{} vs {exact}",
         crit[0]
     );
@@ -222,7 +227,8 @@ fn disc_gyroscopic_split_matches_closed_form() {
         (wf - ef).abs() / ef,
         (wb - eb).abs() / eb
     );
-    assert!((wf - ef).abs() < 1e-6 * ef, "forward {wf} vs {ef}");
-    assert!((wb - eb).abs() < 1e-6 * eb, "backward {wb} vs {eb}");
+    // Measured 1.1e-9 and 5.5e-9 (2026-12-15); 3x.
+    assert!((wf - ef).abs() < 4e-9 * ef, "forward {wf} vs {ef}");
+    assert!((wb - eb).abs() < 1.7e-8 * eb, "backward {wb} vs {eb}");
     assert!(wf > w0 && wb < w0);
 }
