@@ -56,8 +56,11 @@ fn profile_file(name: &str, text: &str) -> std::path::PathBuf {
 }
 
 /// `--profile`: a two-row table is the `--rate` ramp itself (the same Ω(t), so bit-identical
-/// peaks), and a collinear third row changes only where the integrator stops on the knot:
-/// measured 2.4e-11 relative on the peak amplitudes and 1.3e-10 r/min on their speeds.
+/// peaks), and a collinear third row changes only where the integrator stops on the knot, so
+/// the two runs differ by what the error control lets through (rtol 1e-6): measured 1.1e-9
+/// relative on the peak amplitudes since the session-7 step controller (2.4e-11 before, when
+/// the step after the knot happened to repeat the ramp's), bound 4e-9; 1.5e-8 r/min on their
+/// speeds, bound 5e-8.
 ///
 /// The two maxima of this fast, strongly loose run-up (2000 r/min/s, about 45 r/min per
 /// revolution) are jags of a switching response: their half-power bands hold 1 revolution, so
@@ -94,12 +97,18 @@ fn a_speed_table_reproduces_the_ramp_it_describes() {
             p["amplitude"].as_f64().unwrap(),
             q["amplitude"].as_f64().unwrap(),
         );
-        assert!((a - b).abs() <= 1e-10 * a, "{a} vs {b}");
+        eprintln!(
+            "measured: cli_runup knot vs ramp: amplitude {:.2e} relative, speed {:.2e} r/min",
+            (a - b).abs() / a,
+            (p["speed_rpm"].as_f64().unwrap() - q["speed_rpm"].as_f64().unwrap()).abs()
+        );
+        assert!((a - b).abs() <= 4e-9 * a, "{a} vs {b}");
         let (s, u) = (
             p["speed_rpm"].as_f64().unwrap(),
             q["speed_rpm"].as_f64().unwrap(),
         );
-        assert!((s - u).abs() <= 1e-8, "{s} vs {u}");
+        // measured 1.5e-8 r/min (session 7)
+        assert!((s - u).abs() <= 5e-8, "{s} vs {u}");
     }
 }
 

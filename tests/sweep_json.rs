@@ -56,16 +56,17 @@ fn rejects_malformed_text() {
 }
 
 #[test]
-fn serde_json_alone_would_not_round_trip() {
-    // Documents why the store has its own parser: this double comes back one ulp off.
+fn serde_json_round_trips_this_double_too() {
+    // The store has its own exact parser because serde_json's default one brought this double
+    // back one ulp off. Since session 7 serde_json is built with `float_roundtrip`
+    // (Cargo.toml), so both are exact; the store keeps its parser (it owes nothing to a
+    // feature flag), and this test notices if the feature is ever dropped.
     let x = 1.0715660391465826e-75_f64;
     let text = serde_json::to_string(&x).unwrap();
-    let lossy: f64 = serde_json::from_str(&text).unwrap();
+    let via_serde: f64 = serde_json::from_str(&text).unwrap();
     let exact = parse_exact(&text).unwrap().as_f64().unwrap();
     assert_eq!(exact.to_bits(), x.to_bits());
-    // If this starts failing, serde_json became exact (float_roundtrip enabled); the parser
-    // is then merely redundant.
-    assert_ne!(lossy.to_bits(), x.to_bits());
+    assert_eq!(via_serde.to_bits(), x.to_bits());
 }
 
 proptest! {

@@ -175,7 +175,10 @@ def test_gil_released_during_sweep(case):
     th = threading.Thread(target=tick)
     th.start()
     t0 = time.perf_counter()
-    rf.sweep(case, "pedestal[0].support.kb1=[2e4,2e5]", threads=1, **SWEEP_RUN)
+    # Long enough that the call lasts well over 0.1 s on an idle machine (the short SWEEP_RUN
+    # took 0.03 s after session 7's solver savings, too short to count ticks in).
+    long_run = dict(SWEEP_RUN, revs=1000, transient=200)
+    rf.sweep(case, "pedestal[0].support.kb1=[2e4,2e5]", threads=1, **long_run)
     t1 = time.perf_counter()
     stop.set()
     th.join()

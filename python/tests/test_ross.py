@@ -47,6 +47,20 @@ def test_to_ross_round_trip_and_warnings(tmp_path):
 
 
 def test_from_ross_live_rotor():
+    """A live `ross.Rotor` imports as its saved file does, and meets ROSS's own frequencies
+    (the fixture was written by the same pinned ROSS from the same `rotor_example()`)."""
     ross = pytest.importorskip("ross")
     case = rf.from_ross(ross.rotor_example())
     assert case.n_nodes == 7
+    ref = json.loads((FIX / "rotor_example.json").read_text())
+    saved = rf.from_ross(FIX / "rotor_example.toml")
+    for s in ref["speeds"]:
+        live = case.modal(s["speed_rpm"], modes=6)["modes"]
+        filed = saved.modal(s["speed_rpm"], modes=6)["modes"]
+        assert len(live) == len(filed)
+        for a, b in zip(live, filed):
+            assert abs(a["frequency_hz"] - b["frequency_hz"]) < 1e-9 * b["frequency_hz"]
+        ross_hz = [f for f, d in zip(s["frequency_hz"], s["log_decrement"])
+                   if d / math.hypot(2 * math.pi, d) < 0.5]
+        for m, f in zip(live, ross_hz):
+            assert abs(m["frequency_hz"] - f) < 1e-3 * f

@@ -334,7 +334,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         }
         for p in &r.peaks {
             println!(
-                "  peak at {:.0} r/min: 1X {:.3} um, AF {}",
+                "  peak at {:.0} r/min: 1X {:.3} µm, AF {}",
                 p.speed_rpm,
                 p.amplitude * 1e6,
                 p.af.map_or("-".into(), |x| format!("{x:.2}"))
@@ -342,7 +342,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         }
         for p in &r.unreliable_peaks {
             println!(
-                "  unreliable maximum at {:.0} r/min: 1X {:.3} um, no AF: {}",
+                "  unreliable maximum at {:.0} r/min: 1X {:.3} µm, no AF: {}",
                 p.speed_rpm,
                 p.amplitude * 1e6,
                 p.reason.as_deref().unwrap_or("")
@@ -351,7 +351,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
         for o in &r.orders {
             for p in &o.peaks {
                 println!(
-                    "  peak at {:.0} r/min: {}X {:.3} um",
+                    "  peak at {:.0} r/min: {}X {:.3} µm",
                     p.speed_rpm,
                     o.order,
                     p.amplitude * 1e6
@@ -359,7 +359,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
             }
             for p in &o.unreliable_peaks {
                 println!(
-                    "  unreliable maximum at {:.0} r/min: {}X {:.3} um: {}",
+                    "  unreliable maximum at {:.0} r/min: {}X {:.3} µm: {}",
                     p.speed_rpm,
                     o.order,
                     p.amplitude * 1e6,
