@@ -17,30 +17,8 @@
 //! are run: the fold delay has its sign and shrinks by 2^(2/3), the grazing delay is ατ, and at
 //! the slower rate the hysteresis width is the oracles' within those shifts.
 
-use std::process::Command;
-
-fn rotorfault(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-        .args(args)
-        .arg("--json")
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn floats(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+mod common;
+use common::{cli_json as rotorfault, floats};
 
 const CASE: &str = "cases/jeffcott_rub_jump.toml";
 const DELTA: f64 = 3.5e-4;

@@ -5,29 +5,8 @@
 //! response (`unbalance`, sampled finely enough that it cannot alias) does.
 
 use std::path::Path;
-use std::process::Command;
-
-fn rotorfault(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn floats(v: &serde_json::Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
+mod common;
+use common::{cli_json as rotorfault, floats};
 
 /// Largest |φ_{k+1} − φ_k| over neighbours whose amplitudes are both above `noise`.
 fn largest_step(phase: &[f64], amp: &[f64], noise: f64) -> f64 {

@@ -3,21 +3,8 @@
 //! rig's loose-pedestal run-up, whose jags are flagged and whose one resonance stands.
 
 use std::path::Path;
-use std::process::Command;
-
-fn rotorfault(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod common;
+use common::cli_json as rotorfault;
 
 fn case(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))

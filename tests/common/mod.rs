@@ -5,6 +5,32 @@ pub mod catalogue;
 
 use rotorfault::model::case::*;
 
+/// `rotorfault ARGS --json` run from the package root (case paths may be relative to it),
+/// asserted successful; its stdout as JSON.
+pub fn cli_json(args: &[&str]) -> serde_json::Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+        .args(args)
+        .arg("--json")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// A JSON array of numbers.
+pub fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
 pub fn steel(rho: f64) -> MaterialSpec {
     MaterialSpec {
         name: "steel".into(),
