@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerate the ROSS fixtures of tests/ross_import.rs and docs/validation.md.
+"""Regenerate the ROSS fixtures of tests/model/ross_import.rs and docs/validation.md.
 
 Needs a real ROSS from PyPI, pinned (the fixtures are committed, so CI does not need ROSS):
 

@@ -6,7 +6,7 @@ more frequencies with ``scipy.interpolate.UnivariateSpline(frequency, coefficien
 smoothing spline (FITPACK ``curfit``) at the default smoothing ``s = m`` (the number of points)
 and unit weights, extrapolated with its end polynomials. This script evaluates that spline
 for a few tables and writes tests/fixtures/ross/univariate_spline.json, the oracle of
-``tests/ross_bearing_table.rs`` (rotorfault's own port of the FITPACK algorithm).
+``tests/model/ross_bearing_table.rs`` (rotorfault's own port of the FITPACK algorithm).
 
     /tmp/rossvenv/bin/python scripts/ross_spline_reference.py   # scipy from ROSS's venv
 """

@@ -94,7 +94,7 @@ const BAND_SEPARATION: f64 = 3.0;
 
 /// Largest estimated relative eigenvalue shift accepted from the dropped coordinates. The
 /// first-order estimate was measured within a factor 5 of the true error on the seed rig
-/// (tests/linear_truncation.rs), so listed eigenvalues are good to ~10⁻⁸.
+/// (tests/model/linear_truncation.rs), so listed eigenvalues are good to ~10⁻⁸.
 const TRUNCATION_TOL: f64 = 1e-9;
 
 /// Augmentation vectors whose static amplitude (relative to the retained motion) is below this

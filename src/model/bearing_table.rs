@@ -20,7 +20,7 @@
 //! cubic smoothing spline of FITPACK at the default smoothing `s = m` (squared residuals in SI
 //! units summed up to the number of points), fitted over rad/s and extrapolated with its end
 //! polynomials ([`crate::model::smoothing_spline`], the same algorithm step by step; checked
-//! against scipy in tests/ross_bearing_table.rs). It departs from interpolation by about
+//! against scipy in tests/model/ross_bearing_table.rs). It departs from interpolation by about
 //! √m N/m or N·s/m: nothing for the main coefficients, a few per cent for coefficients of
 //! order 100, and a table whose least-squares cubic is within `s` is that cubic.
 

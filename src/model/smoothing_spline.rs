@@ -12,7 +12,7 @@
 //! ```
 //!
 //! It is found in two parts, which this module follows step by step so that its knots and
-//! its value are those of FITPACK (tests/ross_bearing_table.rs checks them against scipy):
+//! its value are those of FITPACK (tests/model/ross_bearing_table.rs checks them against scipy):
 //!
 //! 1. Knots: start from no interior knot (the least-squares cubic); while the least-squares
 //!    spline's residual `F(∞)` exceeds `s`, add knots at data points in the intervals of the

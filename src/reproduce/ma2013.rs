@@ -355,7 +355,7 @@ pub struct Table4Row {
 /// relative change of the start of 1e-12 … 1e-9, far below the reduced model's certified error
 /// (~7e-7), so neither the reduced model nor a rebuild of the full one can be expected to
 /// reproduce it (session 6 measurements; checked by
-/// `tests/reduce_reproduce.rs::the_other_differing_points_are_borderline_for_the_full_model`
+/// `tests/reduce/reduce_reproduce.rs::the_other_differing_points_are_borderline_for_the_full_model`
 /// and `where_verdicts_differ_the_full_model_is_not_robust_either`). `(study id, value, why)`.
 pub const BORDERLINE: &[(&str, f64, &str)] = &[
     (

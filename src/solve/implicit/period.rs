@@ -12,7 +12,7 @@
 //!
 //! Its accuracy as the exact monodromy is the integrator's: the multipliers inherit the
 //! global error of the flow, `O(rtol)` relative for multipliers of modulus near 1
-//! (tests/continue_smooth_floquet.rs measures it on a linear system against `exp(λT)`).
+//! (tests/analysis/continue_smooth.rs measures it on a linear system against `exp(λT)`).
 
 use super::{ImplicitOptions, ImplicitStepper, NonlinearSystem};
 use crate::error::{Error, Result};

@@ -16,7 +16,7 @@
 //!   `n·kl·(kl + ku)` and a solve `n·(2kl + ku)`, against `n³/3` and `n²` dense.
 //!
 //! The elimination is the same algorithm as the dense partial-pivoting LU on the permuted
-//! matrix restricted to where its entries can be non-zero; `tests/implicit_band.rs` compares
+//! matrix restricted to where its entries can be non-zero; `tests/solver/implicit_band.rs` compares
 //! the two on random banded matrices.
 
 use faer::{c64, Mat};

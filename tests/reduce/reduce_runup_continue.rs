@@ -1,0 +1,144 @@
+//! The certified reduction on the commands that run a `NonlinearSystem` or follow a branch:
+//! a run-up (Ω(t), gyroscopic Ω(t)G projected, looseness laws as force elements) and a
+//! continuation (one basis for the whole branch), each against the full model.
+use crate::common;
+
+use common::*;
+use rotorfault::model::Model;
+use rotorfault::runup::{run_runup_with, RunupSpec};
+use rotorfault::solve::reduce::{ModelKind, ReduceChoice, ReduceOptions};
+use rotorfault::solve::ImplicitOptions;
+use std::process::Command;
+
+fn opts(choice: ReduceChoice) -> ReduceOptions {
+    ReduceOptions {
+        choice,
+        ..Default::default()
+    }
+}
+
+/// A 2 s run-up of the seed rig through 1500–1900 r/min in the linear limit of the looseness
+/// law (as in `runup_bode.rs`; with the loose pedestal the fast run-up's switching transient is
+/// sensitive to any change, the full model's own tolerances included): the 1X Bode amplitudes
+/// of the reduced and the full model agree within a small multiple of the certificate.
+#[test]
+fn reduced_runup_bode_matches_the_full_one() {
+    let mut case = seed_case();
+    let s = &mut case.pedestal[0].support;
+    s.kb1 = Some(2e8);
+    s.cb1 = Some(200.0);
+    let model = Model::from_case(&case).unwrap();
+    let spec = RunupSpec {
+        from_rpm: 1500.0,
+        to_rpm: 1900.0,
+        rate_rpm_per_s: 200.0,
+        node: 26,
+        samples_per_rev: 16,
+        implicit: ImplicitOptions {
+            rtol: 1e-7,
+            atol: 1e-11,
+            h_max: None,
+        },
+        orders: vec![],
+        profile_rpm: None,
+    };
+    let red = run_runup_with(&model, &spec, &opts(ReduceChoice::Auto), |_| {}).unwrap();
+    let full = run_runup_with(&model, &spec, &opts(ReduceChoice::Off), |_| {}).unwrap();
+    assert_eq!(red.model.kind, ModelKind::Reduced, "{:?}", red.model);
+    assert_eq!(full.model.kind, ModelKind::Full);
+    assert!(red.model.coordinates < model.ndof / 2, "{:?}", red.model);
+    assert!(red.model.certifies.is_some());
+    let eps = red.model.certified_error;
+    assert!(eps > 0.0 && eps <= 1e-6, "{eps}");
+    let n = full.bode_y.amplitude.len();
+    assert_eq!(red.bode_y.amplitude.len(), n);
+    let top = full.bode_y.amplitude.iter().copied().fold(0.0, f64::max);
+    let mut worst = 0.0f64;
+    for (tr, tf) in [(&red.bode_y, &full.bode_y), (&red.bode_z, &full.bode_z)] {
+        for k in 0..n {
+            worst = worst.max((tr.amplitude[k] - tf.amplitude[k]).abs() / top);
+        }
+    }
+    eprintln!(
+        "run-up reduced ({}) vs full: worst 1X deviation {worst:.2e} of the peak, certificate \
+         {eps:.1e}; {} vs {} steps",
+        red.model.describe(),
+        red.stats.steps,
+        full.stats.steps
+    );
+    // Measured with the CLI at rtol 1e-6 (29 coordinates, 1 interior mode + the damping and
+    // residual blocks, certificate 4.3e-8): 1.8e-7 of the peak, 4.2× the certificate (the
+    // integrator's own error enters too). Bound: 15 × the certificate.
+    assert!(worst < 15.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+}
+
+fn branch(reduce: &str) -> serde_json::Value {
+    let case = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/ma2013.toml");
+    let out = bin()
+        .args([
+            "continue",
+            case,
+            "--param",
+            "pedestal[0].support.kb1=2e5:1.9e5",
+            "--speed",
+            "1680",
+            "--json",
+            "--reduce",
+            reduce,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The README's continuation over the part of its range with both bifurcations: the reduced
+/// branch has the bifurcations of the full one, at the same parameter values, and the same
+/// stability along it. Measured over the README's whole range (2e5…2e4): Neimark–Sacker at
+/// 195970.38 (reduced, 20 coordinates, certificate 8.1e-7) vs 195969.92 (full), cyclic fold
+/// 195946.59 vs 195946.14 (both 2.3e-6 relative); first-point amplitude 7.9e-7 relative; 3.7 s
+/// against 61 s CPU.
+#[test]
+fn reduced_branch_matches_the_full_one() {
+    let red = branch("auto");
+    let full = branch("off");
+    assert_eq!(red["model"]["kind"], "reduced", "{}", red["model"]);
+    assert_eq!(full["model"]["kind"], "full");
+    let eps = red["model"]["certified_error"].as_f64().unwrap();
+    let bifs = |b: &serde_json::Value| -> Vec<(f64, String)> {
+        b["bifurcations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| (x["p"].as_f64().unwrap(), x["kind"].to_string()))
+            .collect()
+    };
+    let (br, bf) = (bifs(&red), bifs(&full));
+    eprintln!("reduced {br:?}\nfull    {bf:?}\ncertificate {eps:.1e}");
+    assert_eq!(br.len(), bf.len());
+    for ((pr, kr), (pf, kf)) in br.iter().zip(&bf) {
+        assert_eq!(kr, kf);
+        assert!((pr - pf).abs() <= 1e-5 * pf.abs(), "{pr} vs {pf}");
+    }
+    let segs = |b: &serde_json::Value| -> Vec<bool> {
+        b["segments"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["stable"].as_bool().unwrap())
+            .collect()
+    };
+    assert_eq!(segs(&red), segs(&full));
+    // The amplitude at the recorded node along the branch (a physical coordinate in both).
+    let amp = |b: &serde_json::Value, i: usize| b["points"][i]["amplitude_y"].as_f64().unwrap();
+    let (a0r, a0f) = (amp(&red, 0), amp(&full, 0));
+    assert!((a0r - a0f).abs() <= 3e-6 * a0f.abs(), "{a0r} vs {a0f}");
+}
