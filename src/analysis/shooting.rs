@@ -56,7 +56,8 @@ use super::verdict::FloquetEvidence;
 use crate::error::{Error, Result};
 use crate::solve::implicit::period_map;
 use crate::solve::{
-    ExactPropagator, ImplicitOptions, NonlinearSystem, PiecewiseSystem, StepEvent, StepOptions,
+    ExactPropagator, ImplicitOptions, NonlinearSystem, PiecewiseSystem, RegimeCache, StepEvent,
+    StepOptions,
 };
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
@@ -267,10 +268,23 @@ impl Shooter {
     /// Precompute the propagator of `sys` for `opts`. Errors: [`Error::Input`] for bad options
     /// (Ω ≤ 0, zero periods or steps); [`Error::Numerical`] from the propagator.
     pub fn new(sys: &PiecewiseSystem, opts: &ShootingOptions) -> Result<Self> {
+        Self::new_with(sys, opts, None)
+    }
+
+    /// [`Shooter::new`] with the regimes' modal data from `cache` where their inputs repeat
+    /// ([`ExactPropagator::new_cached`]; the same shooter).
+    fn new_with(
+        sys: &PiecewiseSystem,
+        opts: &ShootingOptions,
+        cache: Option<&mut RegimeCache>,
+    ) -> Result<Self> {
         Self::check(sys.omega, opts)?;
         let mut step = opts.step.clone();
         step.dt = Some(2.0 * PI / sys.omega / opts.steps_per_period as f64);
-        let prop = ExactPropagator::new(sys, &step)?;
+        let prop = match cache {
+            Some(c) => ExactPropagator::new_cached(sys, &step, c)?,
+            None => ExactPropagator::new(sys, &step)?,
+        };
         Ok(Shooter {
             engine: Engine::Exact {
                 prop,
@@ -290,8 +304,26 @@ impl Shooter {
     /// speed (the period is `n·2π/Ω`); its orbits have no switching functional, so
     /// [`Shooting::min_crossing_speed`] is ∞ there.
     pub fn of(sys: PeriodicSystem, opts: &ShootingOptions) -> Result<Self> {
+        Self::of_with(sys, opts, None)
+    }
+
+    /// [`Shooter::of`] with the exact engine's regimes from `cache` where their inputs repeat
+    /// (the same shooter; continuation sets up one per parameter value it tries).
+    pub fn of_cached(
+        sys: PeriodicSystem,
+        opts: &ShootingOptions,
+        cache: &mut RegimeCache,
+    ) -> Result<Self> {
+        Self::of_with(sys, opts, Some(cache))
+    }
+
+    fn of_with(
+        sys: PeriodicSystem,
+        opts: &ShootingOptions,
+        cache: Option<&mut RegimeCache>,
+    ) -> Result<Self> {
         match sys {
-            PeriodicSystem::Exact(s) => Self::new(&s, opts),
+            PeriodicSystem::Exact(s) => Self::new_with(&s, opts, cache),
             PeriodicSystem::Implicit(sys, io) => {
                 if !sys.speed.is_constant() {
                     return Err(Error::input(

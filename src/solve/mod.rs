@@ -22,10 +22,12 @@ pub mod initial;
 pub mod modal;
 pub mod newmark;
 pub mod reduce;
+pub mod regime_cache;
 pub mod speed;
 pub mod system;
 pub mod tangent;
 
+pub use regime_cache::RegimeCache;
 pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
 pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use initial::{initial_state, static_equilibrium, Initial};

@@ -6,6 +6,7 @@ use super::{BranchPoint, ContinuationOptions};
 use crate::analysis::shooting::PeriodicSystem;
 use crate::analysis::shooting::{Eval, Shooter, Shooting, ShootingFailure};
 use crate::error::{Error, Result};
+use crate::solve::RegimeCache;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
@@ -163,6 +164,8 @@ pub(super) struct Ctx<'a, F> {
     /// `P`.
     pub(super) p_scale: f64,
     pub(super) dir: f64,
+    /// Modal data of the regimes the parameter does not enter, shared by every set-up.
+    pub(super) regimes: std::cell::RefCell<RegimeCache>,
 }
 
 impl<F: Fn(f64) -> Result<PeriodicSystem>> Ctx<'_, F> {
@@ -172,7 +175,8 @@ impl<F: Fn(f64) -> Result<PeriodicSystem>> Ctx<'_, F> {
 
     pub(super) fn shooter(&self, p: f64) -> Result<Attempt<Shooter>> {
         let sys = attempt!(family_at(self.family, p));
-        soft(Shooter::of(sys, &self.opts.shooting))
+        let mut cache = self.regimes.borrow_mut();
+        soft(Shooter::of_cached(sys, &self.opts.shooting, &mut cache))
     }
 
     /// Natural-parameter shooting at `p` from `x_pred`.

@@ -498,9 +498,11 @@ pub fn continue_periodic<F: Fn(f64) -> Result<PeriodicSystem>>(
         opts,
         p_scale: (opts.p_end - opts.p_start).abs(),
         dir: (opts.p_end - opts.p_start).signum(),
+        regimes: Default::default(),
     };
     let sys0 = family(opts.p_start)?;
-    let first = Shooter::of(sys0, &opts.shooting)?.solve(x_start)?;
+    let first = Shooter::of_cached(sys0, &opts.shooting, &mut ctx.regimes.borrow_mut())?
+        .solve(x_start)?;
     let mut branch = Branch {
         points: Vec::new(),
         bifurcations: Vec::new(),

@@ -162,6 +162,25 @@ impl ExactPropagator {
     /// an accurate diagonalisation (see [`super::modal::MAX_EIGENVECTOR_CONDITION`]), if the
     /// dynamic stiffness is singular at Ω, or if the system has more than [`MAX_LAWS`] laws.
     pub fn new(sys: &PiecewiseSystem, opts: &StepOptions) -> Result<Self> {
+        Self::build(sys, opts, &mut |s, r| RegimeModal::new(s, r))
+    }
+
+    /// [`ExactPropagator::new`] taking each regime's modal data from `cache` when its inputs
+    /// are bitwise those of an entry (the same propagator, without the repeated
+    /// eigendecompositions of regimes a parameter does not enter).
+    pub fn new_cached(
+        sys: &PiecewiseSystem,
+        opts: &StepOptions,
+        cache: &mut super::regime_cache::RegimeCache,
+    ) -> Result<Self> {
+        Self::build(sys, opts, &mut |s, r| cache.get(s, r))
+    }
+
+    fn build(
+        sys: &PiecewiseSystem,
+        opts: &StepOptions,
+        regime: &mut dyn FnMut(&PiecewiseSystem, &[usize]) -> Result<RegimeModal>,
+    ) -> Result<Self> {
         let n = sys.n();
         if sys.laws.len() > MAX_LAWS {
             return Err(Error::input(format!(
@@ -203,7 +222,7 @@ impl ExactPropagator {
         let combos = sys.regime_combinations();
         let regimes = combos
             .iter()
-            .map(|r| RegimeModal::new(sys, r))
+            .map(|r| regime(sys, r))
             .collect::<Result<Vec<_>>>()?;
         let levels = level_tables(&regimes, dt, 2 * n);
         let mlu = faer::linalg::solvers::Solve::solve(&sys.m.partial_piv_lu(), {
