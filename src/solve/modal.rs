@@ -194,14 +194,14 @@ impl RegimeModal {
         }
         let vsinv = vs.full_piv_lu().inverse();
         let condition = vs.norm_l2() * vsinv.norm_l2();
-        // Check the decomposition itself: ‖A V − V Λ‖ relative to ‖A‖.
+        // Check the decomposition itself: ‖A V − V Λ‖ relative to ‖A‖. A V as two real
+        // products (A is real): the scalar triple loop was a quarter of every set-up.
+        let avr = a * Mat::<f64>::from_fn(nn, nn, |i, j| vs[(i, j)].re);
+        let avi = a * Mat::<f64>::from_fn(nn, nn, |i, j| vs[(i, j)].im);
         let mut res = 0.0f64;
         for j in 0..nn {
             for i in 0..nn {
-                let mut r = -vs[(i, j)] * s[j];
-                for l in 0..nn {
-                    r += vs[(l, j)] * a[(i, l)];
-                }
+                let r = c64::new(avr[(i, j)], avi[(i, j)]) - vs[(i, j)] * s[j];
                 res = res.max(r.norm());
             }
         }
