@@ -27,11 +27,11 @@ pub mod speed;
 pub mod system;
 pub mod tangent;
 
-pub use regime_cache::RegimeCache;
 pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
 pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use initial::{initial_state, static_equilibrium, Initial};
 pub use newmark::{NewmarkIntegrator, NewmarkStepper};
+pub use regime_cache::RegimeCache;
 pub use system::PiecewiseSystem;
 pub use tangent::{Lyapunov, LyapunovOptions, Monodromy};
 

@@ -112,3 +112,58 @@ impl RegimeCache {
         Ok(rm)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::shooting::{PeriodicSystem, Shooter, ShootingOptions};
+    use crate::fault::{Functional, Looseness, LoosenessModel};
+
+    /// A 2-DOF chain whose second DOF has the looseness law; `kb1` is the parameter.
+    fn chain(kb1: f64) -> PiecewiseSystem {
+        let law = Looseness {
+            model: LoosenessModel::Simplified,
+            kb: 4.0,
+            cb: 0.04,
+            kb1,
+            cb1: 0.02,
+            kb2: 0.0,
+            cb2: 0.0,
+            clearance: f64::INFINITY,
+        }
+        .law("pedestal", Functional::dof(1));
+        PiecewiseSystem {
+            m: Mat::from_fn(2, 2, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 }),
+            d: Mat::from_fn(2, 2, |i, j| if i == j { 0.03 } else { -0.01 }),
+            k: Mat::from_fn(2, 2, |i, j| if i == j { 2.0 } else { -1.0 }),
+            laws: vec![law],
+            omega: 1.3,
+            f_harmonic: vec![c64::new(0.4, 0.0), c64::new(0.0, 0.0)],
+            f_const: vec![0.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn cached_regimes_give_the_same_map_and_are_reused_only_when_equal() {
+        let opts = ShootingOptions::default();
+        let x0 = [0.3, -0.2, 0.1, 0.25];
+        let mut cache = RegimeCache::new();
+        for (i, kb1) in [0.5, 0.5000001, 0.5].into_iter().enumerate() {
+            let plain = Shooter::new(&chain(kb1), &opts).unwrap().eval(&x0).unwrap();
+            let sh = Shooter::of_cached(PeriodicSystem::Exact(chain(kb1)), &opts, &mut cache);
+            let cached = sh.unwrap().eval(&x0).unwrap();
+            // The orbit switches, so both regimes take part in the map.
+            assert!(plain.switches >= 2, "{}", plain.switches);
+            let same =
+                |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+            assert!(same(&plain.end, &cached.end), "kb1 = {kb1}");
+            for j in 0..4 {
+                let col = |m: &Mat<f64>| (0..4).map(|r| m[(r, j)]).collect::<Vec<_>>();
+                assert!(same(&col(&plain.phi), &col(&cached.phi)));
+            }
+            // Set-up 1: nothing cached; 2: only the contact regime (kb1 changed); 3: both
+            // (kb1 back to a cached value).
+            assert_eq!((cache.lookups, cache.hits), [(2, 0), (4, 1), (6, 3)][i]);
+        }
+    }
+}

@@ -90,7 +90,10 @@
 //! the corrector's residual (≤ `corrector_tol`). Per accepted point this costs one propagator
 //! set-up and one map evaluation (with `Φ`) per Newton iteration, one or two evaluations for the
 //! polish, and two set-ups and flows without `Φ` for the differences at the predictor and at
-//! the point.
+//! the point. A set-up diagonalises only the regimes whose matrices the parameter changed: the
+//! others' modal data come from a [`crate::solve::RegimeCache`] (bitwise the same; on the seed
+//! rig `k_b1` enters the "bolts" regime only, and the cache took the branch of
+//! `docs/performance.md` from 90 to 68 s CPU).
 //!
 //! # Natural-parameter continuation ([`ContinuationMethod::Natural`])
 //! From a converged orbit at `p_j`, the next parameter is `p_{j+1} = p_j + h` and the orbit there
@@ -501,8 +504,8 @@ pub fn continue_periodic<F: Fn(f64) -> Result<PeriodicSystem>>(
         regimes: Default::default(),
     };
     let sys0 = family(opts.p_start)?;
-    let first = Shooter::of_cached(sys0, &opts.shooting, &mut ctx.regimes.borrow_mut())?
-        .solve(x_start)?;
+    let first =
+        Shooter::of_cached(sys0, &opts.shooting, &mut ctx.regimes.borrow_mut())?.solve(x_start)?;
     let mut branch = Branch {
         points: Vec::new(),
         bifurcations: Vec::new(),
