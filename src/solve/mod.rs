@@ -22,6 +22,7 @@ pub mod initial;
 pub mod modal;
 pub mod newmark;
 pub mod reduce;
+pub mod regime_cache;
 pub mod speed;
 pub mod system;
 pub mod tangent;
@@ -30,6 +31,7 @@ pub use exact::{ExactPropagator, ExactStepper, Side, StepEvent, StepOptions};
 pub use implicit::{ImplicitOptions, NonlinearSystem};
 pub use initial::{initial_state, static_equilibrium, Initial};
 pub use newmark::{NewmarkIntegrator, NewmarkStepper};
+pub use regime_cache::RegimeCache;
 pub use system::PiecewiseSystem;
 pub use tangent::{Lyapunov, LyapunovOptions, Monodromy};
 
