@@ -55,6 +55,7 @@ use super::floquet::{classify_multipliers, FloquetClassification, FloquetOptions
 use super::verdict::FloquetEvidence;
 use crate::error::{Error, Result};
 use crate::solve::implicit::period_map;
+use crate::solve::tangent::tangent_matrix;
 use crate::solve::{
     ExactPropagator, ImplicitOptions, NonlinearSystem, PiecewiseSystem, StepEvent, StepOptions,
 };
@@ -385,15 +386,7 @@ impl Shooter {
                         }
                     }
                 }
-                let phi = match st.tangent() {
-                    Some(phi) => phi.clone(),
-                    None => {
-                        return Err(Error::numerical(format!(
-                            "monodromy matrix undefined: {}",
-                            st.tangent_lost().unwrap_or("no tangent")
-                        )))
-                    }
-                };
+                let phi = tangent_matrix(&mut st)?;
                 st.state(&mut x);
                 (x, phi, samples)
             }

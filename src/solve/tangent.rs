@@ -74,6 +74,20 @@ pub struct Lyapunov {
     pub undefined: Option<String>,
 }
 
+/// The tangent matrix a stepper carries since `set_tangent(I)` (the monodromy matrix of the span
+/// stepped so far), or the numerical error that says why it was dropped (a crossing grazing of a
+/// force jump makes the saltation matrix unbounded, see the module comment). One place for
+/// [`ExactPropagator::monodromy`] and the shooting solver's flow evaluation.
+pub(crate) fn tangent_matrix(st: &mut ExactStepper<'_>) -> Result<Mat<f64>> {
+    match st.tangent() {
+        Some(phi) => Ok(phi.clone()),
+        None => Err(Error::numerical(format!(
+            "monodromy matrix undefined: {}",
+            st.tangent_lost().unwrap_or("no tangent")
+        ))),
+    }
+}
+
 impl ExactPropagator {
     /// The monodromy matrix over `steps` output steps from `(t0, x0)`: the product of the
     /// regime propagators `e^{A_r τ}` and the saltation matrices of the switches in between.
@@ -87,15 +101,7 @@ impl ExactPropagator {
                 switches += 1;
             }
         }
-        let phi = match st.tangent() {
-            Some(phi) => phi.clone(),
-            None => {
-                return Err(Error::numerical(format!(
-                    "monodromy matrix undefined: {}",
-                    st.tangent_lost().unwrap_or("no tangent")
-                )))
-            }
-        };
+        let phi = tangent_matrix(&mut st)?;
         let mut final_state = vec![0.0; nn];
         st.state(&mut final_state);
         Ok(Monodromy {
