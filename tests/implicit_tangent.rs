@@ -107,7 +107,7 @@ fn tangent_is_the_derivative_of_the_step_map() {
     sys.laws.clear();
     let (worst, _) = tangent_vs_differences(&sys, 256.0, 1e-4);
     println!("measured: implicit_tangent no law: tangent vs central differences {worst:.3e}");
-    // Measured 6.0e-10 (2026-12-15); at ε = 1e-6, 4.3e-8 and at 1e-8, 6.7e-6: round-off ∝ 1/ε.
+    // Measured 7.9e-10 (session 8, 2026-12-15; 6.0e-10 when set); at ε = 1e-6, 4.3e-8 and at 1e-8, 6.7e-6: round-off ∝ 1/ε.
     assert!(worst < 2e-9, "{worst:e}");
 }
 
@@ -126,8 +126,8 @@ fn check_switching(sys: &PiecewiseSystem, what: &str, bounds: [f64; 2]) {
         assert!(sw >= 2, "{sw} crossings");
         *e = worst;
     }
-    // Measured (2026-12-15), T/64 and T/256: identical regimes 6.4e-6, 9.8e-8; continuous
-    // force 8.9e-6, 5.2e-8; force jump 3.8e-6, 2.8e-8.
+    // Measured (session 8, 2026-12-15), T/64 and T/256: identical regimes 6.4e-6, 9.6e-8;
+    // continuous force 8.9e-6, 3.1e-8; force jump 3.8e-6, 4.0e-8 (2.8e-8 when set).
     assert!(
         errs[0] < bounds[0] && errs[1] < bounds[1],
         "{what}: {errs:?}"

@@ -304,7 +304,8 @@ fn implicit_lyapunov_and_verdict_match_exact_on_the_seed() {
     let sigma = se.hypot(si);
     eprintln!("measured: implicit_vs_exact λ=2: exact {ve} {le:.4} ± {se:.4}, implicit {vi} {li:.4} ± {si:.4} per rev");
     assert_eq!((ve.as_str(), vi.as_str()), ("chaotic", "chaotic"));
-    // Measured (2026-12-15): exact 1.1606 ± 0.0491, implicit 1.0968 ± 0.0497 (0.92 σ; the
+    // Measured (session 8, 2026-12-15): exact 1.1606 ± 0.0491, implicit 1.2365 ± 0.0429 (1.2 σ;
+    // 1.0968 ± 0.0497 when set: a different chaotic trajectory; the
     // CLI's `simulate cases/ma2013.toml` gives 1.0790 ± 0.0489 and 1.1389 ± 0.0515).
     assert!((le - li).abs() < 3.0 * sigma, "{le} vs {li} (σ {sigma})");
     let p1 = seed(2e4, 125.0);

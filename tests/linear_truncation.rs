@@ -58,9 +58,9 @@ fn check_case(case: &Case, k: usize, speeds: &[f64]) -> (f64, f64) {
 fn seed_rig_truncation_matches_the_full_model() {
     let speeds: Vec<f64> = (0..=40).map(|i| 250.0 * i as f64).collect();
     let (de, ds) = check_case(&seed_case(), 8, &speeds);
-    // Measured: 9.8e-11 and 3.8e-5 (shapes are first-order in the truncation, eigenvalues
-    // second-order).
-    assert!(de < 1e-8, "eigenvalues differ by {de:e}");
+    // Measured: 1.0e-10 (worst at 6250 r/min) and 3.8e-5 (session 8, 2026-12-15; shapes are
+    // first-order in the truncation, eigenvalues second-order); 3x and 2.6x.
+    assert!(de < 3e-10, "eigenvalues differ by {de:e}");
     assert!(ds < 1e-4, "shapes differ by {ds:e}");
 }
 
@@ -78,8 +78,9 @@ fn cross_coupled_bearings_truncation_matches_the_full_model() {
     }
     let speeds: Vec<f64> = (1..=20).map(|i| 500.0 * i as f64).collect();
     let (de, ds) = check_case(&case, 10, &speeds);
-    // Measured: the worst are the bearing-dominated modes near 1210 Hz (ξ = 0.39).
-    assert!(de < 1e-8, "eigenvalues differ by {de:e}");
+    // Measured: 1.6e-9 and 4.4e-4 (session 8, 2026-12-15); the worst are the
+    // bearing-dominated modes near 1210 Hz (ξ = 0.39); 3x and 2.3x.
+    assert!(de < 5e-9, "eigenvalues differ by {de:e}");
     assert!(ds < 1e-3, "shapes differ by {ds:e}");
 }
 

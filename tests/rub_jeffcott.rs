@@ -13,9 +13,10 @@ use rotorfault::solve::{
 use rub::*;
 use std::sync::Arc;
 
-/// Settled radius vs closed form (ζ = 0.1, μ = 0.05, Ω = 2ω_n, rtol 1e-8): measured 2.2e-10
-/// relative on the rub branch and 5.1e-12 on the contact-free one (2026-12-15): 2.2e-10; 3x.
-const TOL_RADIUS: f64 = 7e-10;
+/// Settled radius vs closed form (ζ = 0.1, μ = 0.05, Ω = 2ω_n, rtol 1e-8): measured 2.5e-11
+/// relative on the rub branch and 5.1e-12 on the contact-free one (session 8, 2026-12-15;
+/// 2.2e-10 on the rub branch when first set); 3x.
+const TOL_RADIUS: f64 = 7.5e-11;
 /// μ = 0, one-sided contact: implicit (rtol 1e-10) vs exact propagator, largest displacement
 /// difference over 30 revolutions from rest relative to the orbit radius: measured 2.8e-8
 /// (2026-12-15); 3x.

@@ -94,7 +94,8 @@ fn one_newton_step_to_the_frequency_domain_solution() {
         assert_eq!(s.iterations, 1, "affine G: one Newton step");
         assert_eq!(s.evaluations, 2);
         assert!(s.residual < 1e-12);
-        assert!(err < 1e-10, "state vs frequency domain: {err:e}");
+        // Measured 2.1e-14 (P1), 1.8e-14 (P3) (session 8, 2026-12-15); 3x.
+        assert!(err < 6e-14, "state vs frequency domain: {err:e}");
         assert!(s.stable());
         assert!(s.failure.is_none());
     }
@@ -136,7 +137,8 @@ fn multipliers_are_exponentials_of_the_eigenvalues() {
             s.max_modulus(),
             (lmax * t).exp()
         );
-        assert!(worst < 1e-8, "multiplier mismatch {worst:e}");
+        // Measured 7.4e-12 (P1), 1.5e-11 (P2) (session 8, 2026-12-15); 3x.
+        assert!(worst < 4.5e-11, "multiplier mismatch {worst:e}");
         assert!(((s.max_modulus() - (lmax * t).exp()) / (lmax * t).exp()).abs() < 1e-8);
         // Sorted by decreasing modulus.
         assert!(s

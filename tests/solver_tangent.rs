@@ -88,8 +88,8 @@ fn monodromy_of_linear_system_is_matrix_exponential() {
     let diff = (&mono.phi - &reference).norm_max() / reference.norm_max();
     println!("measured: solver_tangent monodromy vs expm over 2 periods: {diff:.3e}");
     // (Both regimes are identical here: switches may occur but change nothing.)
-    // Measured 4.7e-11 (docs/validation.md, 2026-12-15); 3x.
-    assert!(diff < 1.5e-10, "{diff:e}");
+    // Measured 7.1e-12 (session 8, 2026-12-15; 4.7e-11 when first set); 3x.
+    assert!(diff < 2.2e-11, "{diff:e}");
 }
 
 /// With switching, the monodromy (propagators and saltation matrices) equals central finite
@@ -126,7 +126,8 @@ fn monodromy_with_switching_matches_finite_differences() {
         }
     }
     println!("measured: solver_tangent monodromy vs central differences: {worst:.3e}");
-    // Measured 7e-8 (the O(ε²) truncation and round-off of the differences; 2026-12-15); 3x.
+    // Measured 9.7e-8 (the O(ε²) truncation and round-off of the differences; session 8,
+    // 2026-12-15; 7e-8 when first set): 2.2x.
     assert!(worst < 2.1e-7, "{worst:e}");
 }
 
