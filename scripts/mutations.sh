@@ -35,8 +35,8 @@ kink_start_regime~src/solve/exact/threshold.rs~(_, 1) => Some(Entry::Above),~Ent
 regime_choice_tie~src/fault/law.rs~if s > tau || (s == tau && sd >= 0.0)~sd >= 0.0~sd < 0.0~switching_linear_limit solver_exact switching_sliding looseness_law
 saltation_sign~src/solve/exact/saltation.rs~-(b.c - a.c)~-(b.c - a.c)~(b.c - a.c)~switching_saltation solver_tangent::monodromy_with_switching_matches_finite_differences
 zero_one_vs_mean~src/analysis/zero_one.rs~if dev <= CONSTANT_TOL * scale.abs()~scale.abs()~mean.abs()~analysis_zero_one
-truncation_nan_passes~src/linear/modal.rs~if certify && (shift.is_nan() || shift > TRUNCATION_TOL~shift.is_nan() || ~~linear_truncation
-gyroscopic_sign_linear~src/model/assembly.rs~let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;#1~+ omega * &self.g~- omega * &self.g~linear_analytic::disc_gyroscopic_split_matches_closed_form
+truncation_nan_passes~src/linear/modal.rs~!(shift.is_nan() || shift > TRUNCATION_TOL * lambda_norm)~shift.is_nan() || ~~linear_truncation
+gyroscopic_sign_linear~src/model/assembly.rs~let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;#1~+ omega * &self.g~- omega * &self.g~linear_analytic::disc_gyroscopic_split_matches_closed_form linear_analytic::off_centre_disc_unbalance_response
 gyroscopic_sign_nonlinear~src/model/assembly.rs~let mut d = &self.c_rayleigh + &self.c_bearing + omega * &self.g;#2~+ omega * &self.g~- omega * &self.g~solver_seed_rig::no_switching_steady_state_equals_linear_unbalance_response
 short_bearing_tangential_sign~src/fault/bearing_short.rs~let ft = (a * iss + b * isc) * scale;~let ft = (~let ft = -(~bearing_short
 crack_opening_sign~src/fault/crack/element.rs~(BreathingLaw::Mayes, Breathing::Angle) => 0.5 * (1.0 - e[0]),~1.0 - e[0]~1.0 + e[0]~crack_jeffcott::response_breathing_is_near_the_angle_law crack_jeffcott::parametric_2x_at_half_critical crack_element

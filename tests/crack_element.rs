@@ -216,3 +216,46 @@ fn response_breathing_follows_the_stretched_fibre() {
     assert_eq!(g.next_mode(1, 0, &at(0.0)), 0);
     assert_eq!(g.next_mode(0, 0, &at(0.0)), 1);
 }
+
+#[test]
+fn angle_breathing_is_the_response_law_of_a_weight_dominated_sag() {
+    // `angle` breathing takes the most stretched fibre as the bottom one (module doc of
+    // src/fault/crack/element.rs): under a downward sag its open fraction must equal the
+    // `response` law's at every crack angle, and the crack is open with its mouth at −y.
+    // (Mutation `crack_opening_sign`, `(1 + cos ψ)/2`, opens it at the top instead: the
+    // parametric 2X amplitudes of the run tests do not see that shift of the crack angle by π.)
+    let sag = [0.0, 0.0, 0.0, -1e-3, 0.0, 0.0, 0.0, 1e-3];
+    let angle = crack(BreathingLaw::Mayes, Breathing::Angle, (0.2, 0.0));
+    let response = crack(BreathingLaw::Mayes, Breathing::Response, (0.2, 0.0));
+    let mut worst = 0.0f64;
+    for k in 0..16 {
+        let psi = k as f64 * std::f64::consts::PI / 8.0;
+        let (ha, _) = angle.breathing_at(0, psi - 0.4, &sag);
+        let (hr, _) = response.breathing_at(0, psi - 0.4, &sag);
+        worst = worst.max((ha - hr).abs());
+    }
+    eprintln!("measured: crack_element angle vs response law under a sag: {worst:.1e}");
+    // Measured 0.0 (both evaluate (1 − cos ψ)/2; session 8, 2026-12-15): a round-off bound.
+    assert!(
+        worst < 1e-12,
+        "angle and response breathing differ by {worst:e}"
+    );
+    let (h_bottom, _) = angle.breathing_at(0, std::f64::consts::PI - 0.4, &sag);
+    let (h_top, _) = angle.breathing_at(0, -0.4, &sag);
+    assert!((h_bottom - 1.0).abs() < 1e-12 && h_top.abs() < 1e-12);
+    let g = crack(BreathingLaw::Gasch, Breathing::Angle, (0.2, 0.0));
+    let qd = [0.0; 8];
+    let at = |psi: f64| ForceInput {
+        t: 0.0,
+        phi: psi - 0.4,
+        omega: 0.0,
+        q: &sag,
+        qd: &qd,
+    };
+    assert_eq!(
+        g.initial_mode(&at(std::f64::consts::PI)),
+        1,
+        "mouth at −y: open"
+    );
+    assert_eq!(g.initial_mode(&at(0.0)), 0, "mouth at +y: shut");
+}

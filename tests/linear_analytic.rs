@@ -232,3 +232,64 @@ fn disc_gyroscopic_split_matches_closed_form() {
     assert!((wb - eb).abs() < 1.7e-8 * eb, "backward {wb} vs {eb}");
     assert!(wf > w0 && wb < w0);
 }
+
+#[test]
+fn off_centre_disc_unbalance_response_has_the_synchronous_gyroscopic_stiffening() {
+    // A disc at a third of a near-massless pinned–pinned shaft (Euler–Bernoulli, rigid
+    // bearings, no damping): its translation and tilt couple. Under unbalance the disc whirls
+    // forward at Ω, so the gyroscopic moment I_p Ω² θ opposes the tilt's inertia: per plane
+    //   [k11 − mΩ²      k12          ] [r]   [m ε Ω²]
+    //   [k12            k22 − (I_d − I_p)Ω²] [θ] = [0     ],
+    // with K = F⁻¹ from the beam's influence coefficients at x = a (b = L − a):
+    //   F = 1/(3EIL) [a²b², ab(b − a); ab(b − a), a² − ab + b²]
+    // (Genta, *Dynamics of Rotating Systems*, 2005, §4.4; the ΩG term of the linear matrices,
+    // which `modal` does not use, carries it: mutation `gyroscopic_sign_linear`).
+    let (a, b, d, m, id, ip) = (0.1, 0.2, 0.015, 2.0, 0.02, 0.036);
+    let l = a + b;
+    let mut c = empty_case();
+    c.material = vec![steel(1e-3)];
+    c.shaft = vec![row(0.1, d, 3, false, false, true)];
+    c.disc = vec![point_disc(2, m, id, ip)];
+    c.bearing = vec![bearing(1, 1e13, 0.0), bearing(4, 1e13, 0.0)];
+    c.unbalance = vec![rotorfault::model::case::UnbalanceSpec {
+        node: 2,
+        mr: 1e-4,
+        phase_deg: 0.0,
+    }];
+    let model = Model::from_case(&c).unwrap();
+    let ei = E * PI * d.powi(4) / 64.0;
+    let s = 1.0 / (3.0 * ei * l);
+    let (f11, f12, f22) = (
+        s * a * a * b * b,
+        s * a * b * (b - a),
+        s * (a * a - a * b + b * b),
+    );
+    let det_f = f11 * f22 - f12 * f12;
+    let (k11, k12, k22) = (f22 / det_f, -f12 / det_f, f11 / det_f);
+    let closed = |w: f64, ieff: f64| {
+        let (p, q) = (k11 - m * w * w, k22 - ieff * w * w);
+        1e-4 * w * w * q / (p * q - k12 * k12)
+    };
+    // Measured 8.3e-8, 7.5e-8, 2.7e-8 (the near-massless shaft's 1e-3 kg/m³ and the 1e13 N/m
+    // bearings; session 8, 2026-12-15); 3x. The flipped sign: 0.24, 0.13, 6.7e-3 off.
+    const TOL: f64 = 2.5e-7;
+    let mut worst = 0.0f64;
+    for w in [300.0, 1500.0, 3000.0] {
+        let u = response_at(&model, w, LinearSupport::Contact).unwrap();
+        let uy = u[model.dof(2, NodeDof::Y)];
+        let exact = closed(w, id - ip);
+        let err = (uy - faer::c64::new(exact, 0.0)).norm() / exact.abs();
+        // Flipping the gyroscopic sign (I_d + I_p) moves the response far outside the bound.
+        let flipped = (closed(w, id + ip) - exact).abs() / exact.abs();
+        eprintln!(
+            "measured: linear_analytic off-centre disc at {w} rad/s: {err:.2e} relative \
+             (the flipped sign would be {flipped:.2e} off)"
+        );
+        assert!(flipped > 1e3 * TOL);
+        worst = worst.max(err);
+    }
+    assert!(
+        worst < TOL,
+        "off-centre disc unbalance response {worst:e} off the closed form"
+    );
+}

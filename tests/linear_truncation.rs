@@ -226,3 +226,20 @@ fn truncation_certificate_bounds_the_true_error() {
         "worst accepted error {worst_accepted:e}"
     );
 }
+
+#[test]
+fn a_nan_shift_estimate_is_not_certified() {
+    // The certificate `|δλ| ≤ 1e-9 |λ|` must refuse an estimate it cannot evaluate: a NaN shift
+    // (0/0) compares false with everything, so `shift > tol` alone would accept it (mutation
+    // `truncation_nan_passes` in scripts/mutations.sh).
+    use rotorfault::linear::modal::certifies;
+    let lam = 1.0e3;
+    assert!(certifies(0.0, lam));
+    assert!(certifies(0.5e-9 * lam, lam));
+    assert!(!certifies(2.0e-9 * lam, lam));
+    assert!(!certifies(f64::INFINITY, lam));
+    assert!(
+        !certifies(f64::NAN, lam),
+        "a NaN estimate passed the certificate"
+    );
+}

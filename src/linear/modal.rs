@@ -97,6 +97,14 @@ const BAND_SEPARATION: f64 = 3.0;
 /// (tests/linear_truncation.rs), so listed eigenvalues are good to ~10⁻⁸.
 const TRUNCATION_TOL: f64 = 1e-9;
 
+/// Whether a listed mode's estimated eigenvalue shift `|δλ|` from the dropped coordinates
+/// certifies the truncation for it: `|δλ| ≤ TRUNCATION_TOL |λ|` (`TRUNCATION_TOL` = 1e-9). Written
+/// so that a NaN estimate (the 0/0 of a defective mode, whose left and right vectors are
+/// orthogonal) fails the certificate: `NaN > x` alone is false and would pass it.
+pub fn certifies(shift: f64, lambda_norm: f64) -> bool {
+    !(shift.is_nan() || shift > TRUNCATION_TOL * lambda_norm)
+}
+
 /// Augmentation vectors whose static amplitude (relative to the retained motion) is below this
 /// are not worth a coordinate.
 const AUGMENT_TOL: f64 = 1e-12;
@@ -424,8 +432,7 @@ fn solve(
             Some(y) => {
                 let p: Vec<c64> = (0..m).map(|i| y[(m + i, k)]).collect();
                 let (shift, qt) = dropped_coordinates(c, omega, lam, &q, &p)?;
-                // Written so that a NaN estimate (0/0) fails the certificate.
-                if certify && (shift.is_nan() || shift > TRUNCATION_TOL * lam.norm()) {
+                if certify && !certifies(shift, lam.norm()) {
                     return Ok(None);
                 }
                 shifts.push(shift);
