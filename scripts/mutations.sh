@@ -24,7 +24,8 @@ MUT_DIR="${MUT_DIR:-/tmp/audit_mut}"
 MUT_TIMEOUT="${MUT_TIMEOUT:-1200}"
 
 # name ~ file ~ anchor (a substring of exactly one line; `#N` picks the N-th of several) ~
-# from | to | tests (space-separated TEST or TEST::FILTER, cargo `--test` names)
+# from | to | tests (space-separated FILE or FILE::FILTER: a file tests/AREA/FILE.rs, run as
+# `cargo test --test AREA FILE::FILTER`)
 MUTATIONS=$(cat <<'EOF'
 looseness_offset_sign~src/fault/law.rs~f0: -self.kb2 * self.clearance,~-self.kb2~self.kb2~looseness_law solver_exact::gap_law_with_offsets_matches_rk4
 system_offset_sign~src/solve/system.rs~f[i] -= wi * reg.f0;~-=~+=~solver_exact::gap_law_with_offsets_matches_rk4 solver_seed_rig::no_switching_steady_state_equals_linear_unbalance_response
@@ -91,6 +92,14 @@ export CARGO_TARGET_DIR="$MUT_DIR/target" CARGO_INCREMENTAL=1
 RESULTS="$MUT_DIR/results.tsv"
 [ -f "$RESULTS" ] || printf 'mutation\ttests\tcaught\tby\ttime_s\n' >"$RESULTS"
 
+# The test binary (area) of a test file: tests/AREA/FILE.rs is module FILE of binary AREA.
+area_of() { # FILE -> AREA
+    local f
+    f=$(ls "$ROOT"/tests/*/"$1".rs 2>/dev/null | head -1)
+    [ -n "$f" ] || { echo "mutations.sh: no test file tests/*/$1.rs" >&2; echo "$1"; return; }
+    basename "$(dirname "$f")"
+}
+
 # Tests of one spec list: `cargo test` argument sets, one per entry.
 run_tests() { # tests... -> prints the entries that failed; status 0 if all passed
     local failed="" t file filter rc
@@ -98,8 +107,8 @@ run_tests() { # tests... -> prints the entries that failed; status 0 if all pass
         file="${t%%::*}"
         filter=""
         [ "$file" != "$t" ] && filter="${t#*::}"
-        (cd "$SRC" && timeout "$MUT_TIMEOUT" nice cargo test --release --locked -q --test "$file" -- $filter \
-            >"$MUT_DIR/last_$file.log" 2>&1)
+        (cd "$SRC" && timeout "$MUT_TIMEOUT" nice cargo test --release --locked -q --test "$(area_of "$file")" \
+            -- "$file::$filter" >"$MUT_DIR/last_$file.log" 2>&1)
         rc=$?
         if [ $rc -eq 124 ]; then failed="$failed $t(timeout)"; elif [ $rc -ne 0 ]; then failed="$failed $t"; fi
     done
@@ -109,7 +118,7 @@ run_tests() { # tests... -> prints the entries that failed; status 0 if all pass
 
 build_tests() { # tests... -> status of `cargo test --no-run`
     local args=() t
-    for t in "$@"; do args+=(--test "${t%%::*}"); done
+    for t in $(for t in "$@"; do area_of "${t%%::*}"; done | sort -u); do args+=(--test "$t"); done
     (cd "$SRC" && nice cargo test --release --locked -q --no-run "${args[@]}" >"$MUT_DIR/build.log" 2>&1)
 }
 
