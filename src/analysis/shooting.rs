@@ -26,6 +26,14 @@
 //! end of a time run (a pure-Newton limitation, seen on the 3-DOF chain of the tests' catalogue started at
 //! rest).
 //!
+//! Newton that no longer contracts is stopped early ([`ShootingFailure::Stalled`]): when the
+//! residual has not fallen by [`STALL_FACTOR`] over the last [`STALL_WINDOW`] iterations. Near a
+//! regular fixed point Newton gains digits every iteration, and a damped phase that ends in
+//! convergence halves the residual within a few steps; a residual that creeps (a motion that is
+//! not periodic with this period, such as the dry-friction whip of a rub: measured 1.07 → 1.26e-2
+//! over 40 iterations and 121 flows, no 8 iterations from the 4th on halving it) only spends
+//! flows; that run now stops at the 12th iteration.
+//!
 //! # Norm and tolerance
 //! Displacements and velocities have different units; every norm here is the scaled Euclidean
 //! norm `‖x‖_Ω = (Σ u_i² + Σ (v_i/Ω)²)^{1/2}` (metres). The orbit **size** is
@@ -107,11 +115,19 @@ impl Default for ShootingOptions {
     }
 }
 
+/// Iterations over which the residual must fall by [`STALL_FACTOR`] (module documentation).
+pub const STALL_WINDOW: usize = 8;
+/// Smallest residual reduction over [`STALL_WINDOW`] iterations before Newton is declared stalled.
+pub const STALL_FACTOR: f64 = 2.0;
+
 /// Why shooting did not converge.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ShootingFailure {
     /// [`ShootingOptions::max_iterations`] used without reaching the tolerance.
     MaxIterations,
+    /// The residual fell by less than [`STALL_FACTOR`] over the last [`STALL_WINDOW`]
+    /// iterations: the relative residual reached and that reduction.
+    Stalled { residual: f64, reduction: f64 },
     /// The line search found no decrease down to [`ShootingOptions::min_damping`].
     LineSearch,
     /// `Φ − I` is singular to working precision (a multiplier at +1: cyclic fold).
@@ -125,6 +141,14 @@ impl std::fmt::Display for ShootingFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             ShootingFailure::MaxIterations => write!(f, "iteration limit reached"),
+            ShootingFailure::Stalled {
+                residual,
+                reduction,
+            } => write!(
+                f,
+                "Newton stalled: the residual fell only {reduction:.2}× over the last \
+                 {STALL_WINDOW} iterations, to {residual:.2e} of the orbit size"
+            ),
             ShootingFailure::LineSearch => write!(f, "line search found no decrease"),
             ShootingFailure::SingularJacobian => {
                 write!(f, "Φ − I is singular (a multiplier at +1)")
@@ -590,9 +614,20 @@ impl Shooter {
         let mut ev = ev;
         let mut g: Vec<f64> = (0..nn).map(|i| ev.end[i] - x[i]).collect();
         let mut gnorm = self.norm(&g);
+        // Residual after each accepted iteration (index = iteration count), for the stall test.
+        let mut history = vec![gnorm];
         loop {
             let size = ev.size.max(opts.abs_scale);
             let converged = gnorm <= opts.tol * size;
+            if !converged && out.failure.is_none() && history.len() > STALL_WINDOW {
+                let reduction = history[history.len() - 1 - STALL_WINDOW] / gnorm;
+                if reduction < STALL_FACTOR {
+                    out.failure = Some(ShootingFailure::Stalled {
+                        residual: gnorm / size,
+                        reduction,
+                    });
+                }
+            }
             if converged || out.failure.is_some() || out.iterations >= opts.max_iterations {
                 self.finish(&mut out, &x, ev, gnorm)?;
                 out.converged = converged;
@@ -643,6 +678,7 @@ impl Shooter {
                     ev = et;
                     g = gt;
                     gnorm = gtn;
+                    history.push(gnorm);
                 }
                 None => out.failure = Some(ShootingFailure::LineSearch),
             }
