@@ -9,7 +9,7 @@
 //! the static equilibrium).
 
 use crate::analysis::order_tracking::{
-    bode_peaks, judge_peaks, track_order, BodePeak, PeakRule, Tracked,
+    bode_peaks, common_window_revs, judge_peaks, track_orders, BodePeak, PeakRule, Tracked,
 };
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
@@ -186,6 +186,13 @@ pub fn run_runup_with(
     mut progress: impl FnMut(f64),
 ) -> Result<RunupResult> {
     let start = std::time::Instant::now();
+    if let Some(o) = spec.orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
+        return Err(Error::input(format!(
+            "tracked order {o}: orders must be positive"
+        )));
+    }
+    // Checked before the run: the orders must close together over a short window.
+    common_window_revs(&spec.orders)?;
     let (a, b) = (spec.from_rpm, spec.to_rpm);
     let ramp = spec.profile_rpm.is_none();
     if !(a.is_finite() && b.is_finite() && a > 0.0 && b > 0.0 && (a != b || !ramp)) {
@@ -329,37 +336,47 @@ pub fn run_runup_with(
         }
     }
     r.stats = st.stats();
-    let one = track(&profile, &r, 1.0, &parts)?;
+    // Every order, 1X first, over the one window that closes for all (order_tracking).
+    let all: Vec<f64> = std::iter::once(1.0)
+        .chain(spec.orders.iter().copied())
+        .collect();
+    let nrev = all
+        .iter()
+        .map(|&o| 32.max((4.0 * o).ceil() as usize))
+        .max()
+        .unwrap_or(32);
+    let ys = track_orders(&profile, 0.0, r.dt, &r.y, &r.vy, &all, nrev)?;
+    let zs = track_orders(&profile, 0.0, r.dt, &r.z, &r.vz, &all, nrev)?;
+    let mut tracks = ys
+        .into_iter()
+        .zip(zs)
+        .zip(&all)
+        .map(|((y, z), &o)| track(&profile, y, z, o, &parts));
+    let one = tracks.next().expect("1X is tracked")?;
     (r.bode_y, r.bode_z, r.peaks) = (one.y, one.z, one.peaks);
     (r.unreliable_peaks, r.sync_fraction) = (one.unreliable_peaks, one.sync_fraction);
     r.segments = one.segments;
-    for &o in &spec.orders {
-        if !(o.is_finite() && o > 0.0) {
-            return Err(Error::input(format!(
-                "tracked order {o}: orders must be positive"
-            )));
-        }
-        r.orders.push(track(&profile, &r, o, &parts)?);
+    for t in tracks {
+        r.orders.push(t?);
     }
     r.wall_s = start.elapsed().as_secs_f64();
     Ok(r)
 }
 
-/// Track `order` in y and z (32 angles per revolution, enough for orders below 16) over the
-/// whole run, then in each monotone part `parts` find the maxima of the larger of the two
+/// The tracked `order` in y and z (tracked with every other order over their common window,
+/// with 32 angles per revolution or 4 per cycle of the highest order), then in each monotone
+/// part `parts` the maxima of the larger of the two
 /// amplitudes within ±1 % of the part's revolutions and sort them into resonances and
 /// unreliable maxima by [`PeakRule`] (its synchronous test for 1X only: a higher order is a
 /// small part of the signal by nature). The phase a peak is judged by is that of the
 /// direction larger at the peak. A revolution belongs to the part holding its middle time.
 fn track(
     profile: &SpeedProfile,
-    r: &RunupResult,
+    y: Tracked,
+    z: Tracked,
     order: f64,
     parts: &[Part],
 ) -> Result<OrderTrack> {
-    let nrev = 32.max((4.0 * order).ceil() as usize);
-    let y = track_order(profile, 0.0, r.dt, &r.y, &r.vy, order, nrev)?;
-    let z = track_order(profile, 0.0, r.dt, &r.z, &r.vz, order, nrev)?;
     let amp: Vec<f64> = y
         .amplitude
         .iter()

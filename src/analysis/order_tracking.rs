@@ -19,6 +19,18 @@
 //! (`q N` angles, the sum scaled by `2/(qN)`), over which it makes `p` whole cycles and is
 //! orthogonal to the mean and to every order `m/q`; windows that do not fit in the record are
 //! dropped. Integer orders keep the one-revolution window.
+//!
+//! Orders tracked **together** ([`track_orders`]) share one window of `Q` revolutions, the least
+//! common multiple of their `q`s ([`common_window_revs`]): over it every order `m/Q` makes a
+//! whole number of cycles, so each tracked order is orthogonal to the mean and to every other
+//! order `m/Q`. That is what a period-`q` motion needs: over one revolution `e^{−iφ}` is not
+//! orthogonal to `cos(φ/2 + ψ)` (a half order of amplitude `h` reads as `h/π·|8/3 cos ψ −
+//! 4i/3 sin ψ|`, 0.42–0.85 h at 1X by its phase ψ), so the 1X of a period-2 motion tracked
+//! alone carries its 1/2X; tracked beside
+//! 1/2X (`Q = 2`) it does not. The price is resolution: each point averages `Q` revolutions
+//! (a moving rectangular window, still one point per revolution), so a resonance whose
+//! half-power band spans `B` revolutions is smoothed over `Q/B` of its band (docs/theory.md,
+//! "Order tracking of a period-q motion").
 //! The phase convention is that of the `unbalance` command: response `|U| cos(Ωt + phase)`,
 //! unbalance loading as `cos(Ωt + β)`, a lag is a negative phase. The speed of a revolution is
 //! Ω at its middle angle.
@@ -123,10 +135,39 @@ pub fn window_revs(o: f64) -> usize {
         .unwrap_or(1)
 }
 
+/// The longest common window [`track_orders`] accepts (revolutions).
+pub const MAX_WINDOW_REVS: usize = 12;
+
+/// The window (revolutions) over which `orders` all close: the least common multiple of their
+/// [`window_revs`] (1 for integer orders alone; 2 with 1/2X; 6 with 1/2X and 1/3X). An error
+/// when it exceeds [`MAX_WINDOW_REVS`] (e.g. 1/5X beside 1/7X: 35 revolutions would smooth a
+/// run-up's resonances away).
+pub fn common_window_revs(orders: &[f64]) -> Result<usize> {
+    fn gcd(a: usize, b: usize) -> usize {
+        if b == 0 {
+            a
+        } else {
+            gcd(b, a % b)
+        }
+    }
+    let q = orders.iter().fold(1usize, |l, &o| {
+        let w = window_revs(o);
+        l / gcd(l, w) * w
+    });
+    if q > MAX_WINDOW_REVS {
+        return Err(Error::input(format!(
+            "order tracking: the orders {orders:?} close together only over {q} revolutions \
+             (more than {MAX_WINDOW_REVS}); track them in separate runs"
+        )));
+    }
+    Ok(q)
+}
+
 /// Track order `order` of `x` (with derivative `xd`), sampled at `t0 + k·dt`, over every whole
 /// revolution `φ ∈ [2πk, 2π(k+1))` inside the record, with `n_per_rev` angle samples per
 /// revolution; a fractional order over its [`window_revs`] revolutions centred there (module
-/// documentation).
+/// documentation). Alone, an integer order is taken over one revolution, where a sub-harmonic
+/// of the motion leaks into it; [`track_orders`] tracks several over a window common to all.
 pub fn track_order(
     profile: &SpeedProfile,
     t0: f64,
@@ -136,10 +177,49 @@ pub fn track_order(
     order: f64,
     n_per_rev: usize,
 ) -> Result<Tracked> {
+    let q = window_revs(order);
+    let mut v = track_window(profile, (t0, dt, x, xd), &[order], n_per_rev, q)?;
+    Ok(v.remove(0))
+}
+
+/// Track every order of `orders` over one window of [`common_window_revs`]`(orders)`
+/// revolutions centred on each revolution (module documentation): the same revolutions, and
+/// every order orthogonal to the others and to the mean, so that in a period-2 motion tracked
+/// with 1/2X the 1X carries none of it. One series per order, in the order given.
+pub fn track_orders(
+    profile: &SpeedProfile,
+    t0: f64,
+    dt: f64,
+    x: &[f64],
+    xd: &[f64],
+    orders: &[f64],
+    n_per_rev: usize,
+) -> Result<Vec<Tracked>> {
+    let q = common_window_revs(orders)?;
+    track_window(profile, (t0, dt, x, xd), orders, n_per_rev, q)
+}
+
+/// The record `(t0, dt, x, ẋ)` of [`track_window`].
+type Record<'a> = (f64, f64, &'a [f64], &'a [f64]);
+
+/// Every order of `orders` over windows of `q` revolutions (a multiple of each one's
+/// [`window_revs`]), centred on each revolution's middle angle.
+fn track_window(
+    profile: &SpeedProfile,
+    (t0, dt, x, xd): Record,
+    orders: &[f64],
+    n_per_rev: usize,
+    q: usize,
+) -> Result<Vec<Tracked>> {
     if x.len() < 2 || x.len() != xd.len() || n_per_rev < 4 || dt <= 0.0 {
         return Err(Error::input(
             "order tracking: needs ≥ 2 samples with derivatives, dt > 0 and ≥ 4 angles per rev",
         ));
+    }
+    if orders.is_empty() || orders.iter().any(|&o| q % window_revs(o) != 0) {
+        return Err(Error::input(format!(
+            "order tracking: a window of {q} revolutions does not close for the orders {orders:?}"
+        )));
     }
     let t_end = t0 + (x.len() - 1) as f64 * dt;
     let two_pi = 2.0 * std::f64::consts::PI;
@@ -147,15 +227,15 @@ pub fn track_order(
     let phi1 = profile.at(t_end).2;
     let k0 = (phi0 / two_pi).ceil() as i64;
     let k1 = (phi1 / two_pi).floor() as i64;
-    let mut out = Tracked::default();
-    let q = window_revs(order);
+    let mut out = vec![Tracked::default(); orders.len()];
     let n_win = q * n_per_rev;
     // Window of revolution k: [k + 1/2 − q/2, k + 1/2 + q/2) revolutions.
     let lead = 0.5 * (q as f64 - 1.0);
     let mut vals = Vec::with_capacity(n_win);
+    let mut phis = Vec::with_capacity(n_win);
     for k in k0..k1 {
-        let mut acc = c64::new(0.0, 0.0);
         vals.clear();
+        phis.clear();
         let mut ok = true;
         for j in 0..n_win {
             let phi = two_pi * (k as f64 - lead + j as f64 / n_per_rev as f64);
@@ -171,30 +251,38 @@ pub fn track_order(
                 ok = false;
                 break;
             };
-            let a = -order * phi;
-            acc += c64::new(a.cos(), a.sin()) * v;
             vals.push(v);
+            phis.push(phi);
         }
         if !ok {
             continue;
         }
-        let xk = acc * (2.0 / n_win as f64);
         let tm = profile
             .time_at_angle(two_pi * (k as f64 + 0.5))
             .unwrap_or(t0);
-        out.speed_rpm
-            .push(profile.omega(tm) * 30.0 / std::f64::consts::PI);
-        out.time_s.push(tm);
-        out.amplitude.push(xk.norm());
-        out.phase_deg.push(xk.arg().to_degrees());
-        out.coeff.push(xk);
+        let rpm = profile.omega(tm) * 30.0 / std::f64::consts::PI;
         // Two passes: the static offset can be 10⁴ times the vibration.
         let nn = n_win as f64;
         let mean = vals.iter().sum::<f64>() / nn;
-        out.power
-            .push(vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / nn);
+        let power = vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / nn;
+        for (tr, &order) in out.iter_mut().zip(orders) {
+            let acc = vals
+                .iter()
+                .zip(&phis)
+                .fold(c64::new(0.0, 0.0), |acc, (&v, &phi)| {
+                    let a = -order * phi;
+                    acc + c64::new(a.cos(), a.sin()) * v
+                });
+            let xk = acc * (2.0 / nn);
+            tr.speed_rpm.push(rpm);
+            tr.time_s.push(tm);
+            tr.amplitude.push(xk.norm());
+            tr.phase_deg.push(xk.arg().to_degrees());
+            tr.coeff.push(xk);
+            tr.power.push(power);
+        }
     }
-    if out.amplitude.is_empty() {
+    if out[0].amplitude.is_empty() {
         return Err(Error::input(
             "order tracking: the record holds no whole revolution",
         ));
