@@ -266,3 +266,35 @@ fn a_case_without_pedestal_skips_the_looseness_with_its_reason() {
         .unwrap()
         .starts_with("yes"));
 }
+
+/// Oil whirl shows in the quick atlas: above the film's onset every severity's largest line is
+/// a forward sub-synchronous whirl larger than 1X, below 1/2X, and at 1.1 N_th it lies in the
+/// handbook band 0.42–0.49X (session 7 read "no (0/3)": the steady runs stopped before the
+/// whirl grew, from a 1X orbit that quenched it; the template now runs 14 linear e-foldings
+/// from a 1X orbit of at most 0.25 c). Measured on this quick atlas: 0.458X, 0.438X, 0.396X
+/// (the last locked to the first mode: whip), 15.5, 18.3, 13.6 × 1X, backward share ≤ 0.009.
+#[test]
+fn oil_whirl_shows_sub_synchronous_whirl_above_the_onset() {
+    let (_, s) = atlas_dir();
+    let f = fault(s, "oil_whirl");
+    assert!(f["skipped"].is_null(), "{}", f["skipped"]);
+    assert_eq!(f["verdict"], "yes (3/3)", "{}", f["verdict"]);
+    let mut orders = Vec::new();
+    for v in f["severities"].as_array().unwrap() {
+        let l = &v["measures"]["largest_subsynchronous"];
+        let (o, ratio, bw) = (
+            l["order"].as_f64().unwrap(),
+            l["ratio_to_1x"].as_f64().unwrap(),
+            l["backward_share"].as_f64().unwrap(),
+        );
+        eprintln!(
+            "{}: {o:.3}X, {ratio:.1} × 1X, backward share {bw:.3}",
+            v["label"]
+        );
+        assert!(o > 0.3 && o < 0.49, "{o}");
+        assert!(ratio > 3.0, "{ratio}");
+        assert!(bw < 0.1, "{bw}");
+        orders.push(o);
+    }
+    assert!((0.42..=0.49).contains(&orders[0]), "{orders:?}");
+}

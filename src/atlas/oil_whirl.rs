@@ -33,6 +33,56 @@ const EPS0: f64 = 0.3;
 /// The speed factors (× `N_th`) of the three severities.
 pub const SPEED_FACTORS: [f64; 3] = [1.1, 1.2, 1.3];
 
+/// e-foldings of the unstable mode the steady transient (and the run-up's dwell) must last: the
+/// run starts on the linear steady state, where the whirl is seeded only by the film's
+/// nonlinearity and round-off (~1e-10 m), and it saturates at a fraction of the clearance
+/// (~1e-4 m): `ln(1e6) ≈ 14`.
+pub const GROWTH_EFOLDS: f64 = 14.0;
+
+/// At most this many revolutions of growth (a speed barely above the threshold would need
+/// thousands; the row then says the whirl had not grown, as the run shows).
+pub const MAX_GROWTH_REVS: usize = 1500;
+
+/// Largest synchronous orbit (semi-major axis of the linear unbalance response at the main
+/// disc, as a fraction of the film's radial clearance) the template lets the whirl start from.
+/// A large 1X orbit changes the film's averaged coefficients and quenches the whirl that the
+/// equilibrium's eigenvalues predict (Muszynska, *Rotordynamics*, 2005, ch. 4: unbalance can
+/// suppress fluid-induced instability): on `jeffcott_loose --quick` the case's unbalance (1X
+/// ≈ 1.7 c at the disc) leaves the whirl at ≤ 0.16 × 1X after 14 linear e-foldings at 1.1–1.3
+/// N_th, while a tenth or a fifth of it gives whirl at 0.40–0.46X, 11–29 × 1X (docs/atlas.md).
+/// Above this fraction the unbalances are scaled down.
+pub const WHIRL_ORBIT: f64 = 0.25;
+
+/// The growth rate `σ = max Re λ` (1/s) of the least stable oscillating mode of `model` at
+/// `rpm` (supports in contact), and that mode's frequency (Hz).
+fn growth_rate(model: &Model, rpm: f64) -> Result<(f64, f64)> {
+    let m = crate::linear::modal(model, rpm * RPM, crate::model::LinearSupport::Contact)?;
+    Ok(m.modes
+        .iter()
+        .map(|md| (md.eigenvalue.re, md.frequency_hz))
+        .fold(
+            (f64::NEG_INFINITY, 0.0),
+            |a, b| if b.0 > a.0 { b } else { a },
+        ))
+}
+
+/// Semi-major axis (m) of the linear unbalance response of `model` at `node` and `rpm`:
+/// `|R₊| + |R₋|`, `R± = (U_y ± … )/2` as [`Rig::linear_semi_major`].
+fn semi_major(model: &Model, node: usize, rpm: f64) -> Result<f64> {
+    use crate::model::NodeDof;
+    let u = crate::linear::unbalance::response_at(
+        model,
+        rpm * RPM,
+        crate::model::LinearSupport::Contact,
+    )?;
+    let (uy, uz) = (
+        u[model.dof(node, NodeDof::Y)],
+        u[model.dof(node, NodeDof::Z)],
+    );
+    let i = faer::c64::new(0.0, 1.0);
+    Ok(((uy + i * uz) * 0.5).norm() + ((uy.conj() + i * uz.conj()) * 0.5).norm())
+}
+
 /// How the bearings' radial clearance was chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Film {
@@ -143,33 +193,71 @@ impl Rig {
                 }
             ))
         })?;
+        let bg = match base.bearing[0].model {
+            BearingModel::Short(g) => g,
+            _ => unreachable!("every bearing was made short above"),
+        };
+        let base_model = Model::from_case(&base)?;
         let mut variants = Vec::new();
+        let mut growth_note = Vec::new();
         for (s, f) in SPEED_FACTORS.iter().enumerate() {
             let speed = f * th.speed_rpm;
+            // The synchronous orbit the whirl starts from, against the clearance.
+            let a = semi_major(&base_model, self.main_disc, speed)?;
+            let scale = if a > 0.0 {
+                (WHIRL_ORBIT * bg.radial_clearance / a).min(1.0)
+            } else {
+                1.0
+            };
+            let mut case = base.clone();
+            case.unbalance.iter_mut().for_each(|u| u.mr *= scale);
+            let model = Model::from_case(&case)?;
+            // Revolutions per e-folding of the whirl, Ω/(2πσ), from the linear model.
+            let (sigma, _) = growth_rate(&model, speed)?;
+            let per_efold = if sigma > 0.0 {
+                speed / 60.0 / sigma
+            } else {
+                f64::INFINITY
+            };
+            let growth_revs = (GROWTH_EFOLDS * per_efold)
+                .ceil()
+                .min(MAX_GROWTH_REVS as f64);
+            growth_note.push(format!(
+                "{f} N_th: 1X orbit {:.2} c at the disc{}, σ = {sigma:.2}/s, {per_efold:.1} \
+                 revolutions per e-folding, {} of growth",
+                a / bg.radial_clearance,
+                if scale < 1.0 {
+                    format!(" (unbalance × {scale:.3} → {WHIRL_ORBIT} c)")
+                } else {
+                    String::new()
+                },
+                growth_revs as usize
+            ));
             let mut v = self.variant(
                 FaultKind::OilWhirl,
                 s + 1,
                 format!("N = {f} N_th = {speed:.0} r/min"),
-                base.clone(),
+                case,
             );
             v.speed_rpm = speed;
             v.runup_rpm = (0.3 * self.n1_rpm, speed);
             v.transient_factor = 3;
             v.revs_factor = 2;
             v.lock_rpm = Some((60.0 * th.frequency_hz, 1.05 * self.n1_rpm));
+            v.growth_revs = growth_revs as usize;
             variants.push(v);
         }
-        let bg = match base.bearing[0].model {
-            BearingModel::Short(g) => g,
-            _ => unreachable!("every bearing was made short above"),
-        };
         Ok(Template::Variants {
             how: format!(
                 "{} short (Ocvirk, π-film) bearings at every bearing node (D = {:.1} mm, L = {:.1} \
                  mm, c = {:.1} µm, μ = {:.4} Pa·s at the first{}).{plain_note} The linearised \
                  model loses stability at N_th = {:.0} r/min = {:.2} N₁, in a forward mode at \
                  {:.2} Hz (whirl ratio {:.3} at onset). Severity: the speed, {} × N_th; the run-up \
-                 goes from 0.3 N₁ to that speed. Expected: whirl at about 1/2X below 2 N₁ = {:.0} \
+                 goes from 0.3 N₁ to that speed and dwells there. The whirl grows from the start \
+                 (the linear steady state) at the unstable mode's rate σ, so the steady run's \
+                 transient and the run-up's dwell last {GROWTH_EFOLDS} e-foldings (at most \
+                 {MAX_GROWTH_REVS} revolutions), from a 1X orbit at the disc of at most \
+                 {WHIRL_ORBIT} c (a larger one quenches it): {}. Expected: whirl at about 1/2X below 2 N₁ = {:.0} \
                  r/min; above it whip, locked to the first mode: between its frequency on the \
                  film at the onset and 1.05 N₁ (N₁ = {:.0} r/min = {:.2} Hz on the healthy \
                  supports).",
@@ -192,6 +280,7 @@ impl Rig {
                 th.frequency_hz,
                 th.whirl_ratio,
                 SPEED_FACTORS.map(|f| f.to_string()).join(", "),
+                growth_note.join("; "),
                 2.0 * self.n1_rpm,
                 self.n1_rpm,
                 self.n1_rpm / 60.0,

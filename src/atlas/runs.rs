@@ -64,8 +64,21 @@ impl Budget {
     }
 }
 
-/// The orders tracked in every run-up besides 1X.
-pub const TRACKED: [f64; 3] = [0.5, 2.0, 3.0];
+/// The orders tracked in a run-up besides 1X: 2X and 3X for every fault, and 1/2X for the
+/// faults whose motion is sub-harmonic (rub, oil whirl, looseness, clearance). Tracked together
+/// with 1/2X, every order shares its two-revolution window, so the 1X of a period-2 motion
+/// carries none of the 1/2X (`order_tracking::track_orders`); the period-1 faults keep the
+/// one-revolution window, whose resolution the crack's 2X resonance in a short run-up needs
+/// (the two-revolution mean lowers it by ≈ (2/B)²/3 for a band of B revolutions: on
+/// `jeffcott_loose --quick` its peak over the flanks fell from ≥ 1.5 to 1.45).
+pub fn tracked(f: FaultKind) -> &'static [f64] {
+    match f {
+        FaultKind::Rub | FaultKind::OilWhirl | FaultKind::Looseness | FaultKind::Clearance => {
+            &[0.5, 2.0, 3.0]
+        }
+        FaultKind::Healthy | FaultKind::Crack | FaultKind::Misalignment => &[2.0, 3.0],
+    }
+}
 
 /// One variant's runs; a failed run keeps its message (shown as failed, never as a result).
 #[derive(Debug)]
@@ -105,7 +118,7 @@ pub struct Atlas {
 fn steady_spec(v: &Variant, b: &Budget) -> RunSpec {
     let mut s = RunSpec::new(v.speed_rpm);
     s.revs = b.revs * v.revs_factor;
-    s.transient = b.transient * v.transient_factor;
+    s.transient = (b.transient * v.transient_factor).max(v.growth_revs);
     s.samples_per_rev = b.samples_per_rev;
     s.node = v.node;
     s.method = Method::Auto(b.implicit());
@@ -116,18 +129,27 @@ fn steady_spec(v: &Variant, b: &Budget) -> RunSpec {
 }
 
 /// The run-up of a variant: its range in `b.runup_revs` revolutions, `revs = (N₂² − N₁²) /
-/// (120 · rate)` for a constant rate in r/min/s.
+/// (120 · rate)` for a constant rate in r/min/s; then, for a variant with
+/// [`Variant::growth_revs`], a dwell of that many revolutions at the top speed (a speed table),
+/// so that a self-excited whirl that sets in near the top has the time to grow that the ramp
+/// does not give it.
 pub fn runup_spec(v: &Variant, b: &Budget) -> RunupSpec {
     let (from, to) = v.runup_rpm;
+    let rate = (to * to - from * from).abs() / (120.0 * b.runup_revs);
+    let profile_rpm = (v.growth_revs > 0).then(|| {
+        let t_ramp = (to - from).abs() / rate;
+        let t_dwell = v.growth_revs as f64 * 60.0 / to;
+        vec![(0.0, from), (t_ramp, to), (t_ramp + t_dwell, to)]
+    });
     RunupSpec {
         from_rpm: from,
         to_rpm: to,
-        rate_rpm_per_s: (to * to - from * from).abs() / (120.0 * b.runup_revs),
+        rate_rpm_per_s: rate,
         node: v.node,
         samples_per_rev: b.runup_samples_per_rev,
         implicit: b.implicit(),
-        orders: TRACKED.to_vec(),
-        profile_rpm: None,
+        orders: tracked(v.fault).to_vec(),
+        profile_rpm,
     }
 }
 

@@ -108,6 +108,10 @@ pub struct Variant {
     /// locks to the first mode, between its frequency on the film at the onset and `1.05 N₁`
     /// (on rigid supports); the table checks it.
     pub lock_rpm: Option<(f64, f64)>,
+    /// Revolutions the steady run's transient and the run-up's dwell at its top speed must
+    /// last at least, when the fault is a self-excited motion that grows from the start
+    /// (oil whirl: [`super::oil_whirl::GROWTH_EFOLDS`] e-foldings of the unstable mode).
+    pub growth_revs: usize,
 }
 
 /// What a template gives for one fault: its variants, or why it is skipped.
@@ -339,6 +343,7 @@ impl Rig {
             transient_factor: 1,
             revs_factor: 1,
             lock_rpm: None,
+            growth_revs: 0,
         }
     }
 
