@@ -338,3 +338,203 @@ fn rotor_with_two_loose_pedestals_slides_on_both_at_once() {
     );
     assert!(r.sliding_s > 0.0);
 }
+
+/// Masses 0 and 1 on dead stops (the stiff side's damping 30, as in `tests/sliding_tangent.rs`,
+/// so that impacts accumulate), each tied by a spring k_c = 2 to a free oscillator DOF 2
+/// (k = 4, c = 1), loads `30 + 40 cos t` and `30 + 35 cos t` on the stops only: two laws, one
+/// free DOF. After a transient the orbit is period-1 and each period is held on both stops
+/// for about 105 of its 256 samples (and on one alone for about 10), reached through a
+/// chatter that ends in sliding.
+fn two_stops_and_oscillator() -> PiecewiseSystem {
+    let mut sys = three_dofs();
+    sys.laws.truncate(2);
+    for l in &mut sys.laws {
+        l.regimes[1].c = 30.0;
+    }
+    sys.d[(2, 2)] = 1.0;
+    sys.f_harmonic[0] = c64::new(40.0, 0.0);
+    sys.f_harmonic[1] = c64::new(35.0, 0.0);
+    sys.f_const = vec![30.0, 30.0, 0.0];
+    sys
+}
+
+/// Eigenvalues of a real 2×2 matrix `[[a, b], [c, d]]`.
+fn eig2(a: f64, b: f64, c: f64, d: f64) -> [c64; 2] {
+    let (tr, det) = (a + d, a * d - b * c);
+    let disc = c64::new(0.25 * tr * tr - det, 0.0).sqrt();
+    [
+        c64::new(0.5 * tr, 0.0) + disc,
+        c64::new(0.5 * tr, 0.0) - disc,
+    ]
+}
+
+/// Issue 10: Floquet multipliers of a periodic orbit that slides on both laws every period.
+/// The monodromy from the tangent dynamics (impact saltations, the entry projection of both held
+/// DOFs, exact segments, identity exits) against central differences of the propagator's own
+/// period map; its multipliers against those of the difference quotient; and shooting, started
+/// off the orbit, converging onto it with the same multipliers.
+#[test]
+fn floquet_multipliers_of_an_orbit_held_on_both_stops_each_period() {
+    use rotorfault::analysis::shooting::{shoot, ShootingOptions};
+    let sys = two_stops_and_oscillator();
+    let period = 2.0 * std::f64::consts::PI;
+    let steps = 256;
+    let p = prop(&sys, period / steps as f64);
+    let x_t = flow(&p, &[1.0, 1.0, 0.4, 0.0, 0.0, 0.3], 100 * steps);
+    // One period from x_t: held on both for part of it, back on itself.
+    let mut st = p.stepper(0.0, &x_t).unwrap();
+    assert_eq!(
+        st.sliding_laws(),
+        vec![0, 1],
+        "t₀ lies in the two-law phase"
+    );
+    let mut both = 0;
+    while st.sample_index() < steps {
+        if let StepEvent::Sample { .. } = st.step().unwrap() {
+            both += usize::from(st.sliding_laws().len() == 2);
+        }
+    }
+    let mut x_p = vec![0.0; 6];
+    st.state(&mut x_p);
+    let ret = (0..6).map(|i| (x_p[i] - x_t[i]).abs()).fold(0.0, f64::max);
+    println!(
+        "held on both {both}/{steps} samples, {} switches a period, return {ret:.3e}",
+        st.switches()
+    );
+    assert!(both > 50, "both laws held each period: {both}");
+    assert!(ret < 1e-9, "period-1 orbit: {ret:e}");
+
+    let m = p.monodromy(0.0, &x_t, steps).unwrap();
+    for j in [0, 1, 3, 4] {
+        for i in 0..6 {
+            assert_eq!(m.phi[(i, j)], 0.0, "held direction {j}");
+        }
+    }
+    let mut fd = Mat::<f64>::zeros(6, 6);
+    for j in [2, 5] {
+        let mut errs = Vec::new();
+        for h in [1e-2, 1e-3, 1e-4] {
+            let (mut xp, mut xm) = (x_t.clone(), x_t.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (fp, fm) = (flow(&p, &xp, steps), flow(&p, &xm, steps));
+            let mut e = 0.0f64;
+            for i in 0..6 {
+                fd[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+                e = e.max((fd[(i, j)] - m.phi[(i, j)]).abs());
+            }
+            println!("column {j}, h = {h:.0e}: |FD − Φ| = {e:.3e}");
+            errs.push(e);
+        }
+        let scale = (0..6).map(|i| m.phi[(i, j)].abs()).fold(0.0, f64::max);
+        println!("column {j}: max |Φ| = {scale:.3e}");
+        // Measured (max |Φ| 4.1e-2, 4.5e-2): column 2: 2.1e-8, 1.2e-10, 2.1e-9 at h = 1e-2,
+        // 1e-3, 1e-4, and 1.3e-8, 1.7e-7 at 1e-5, 1e-6 (∝ 1/h below 1e-3: a floor of ~2e-13 in
+        // the period map itself, each perturbed run's chatter being cut into sliding at other
+        // impacts); column 5: 7.4e-11, 3.1e-10, 1.0e-9. Kept: the quotient at h = 1e-3.
+        assert!(errs[1] < 1e-9, "{errs:?}");
+        for i in 0..6 {
+            let (mut xp, mut xm) = (x_t.clone(), x_t.clone());
+            xp[j] += 1e-3;
+            xm[j] -= 1e-3;
+            fd[(i, j)] = (flow(&p, &xp, steps)[i] - flow(&p, &xm, steps)[i]) / 2e-3;
+        }
+    }
+    // The multipliers: four zeros (the held directions) and the two of the free block.
+    let mu = eig2(m.phi[(2, 2)], m.phi[(2, 5)], m.phi[(5, 2)], m.phi[(5, 5)]);
+    let mu_fd = eig2(fd[(2, 2)], fd[(2, 5)], fd[(5, 2)], fd[(5, 5)]);
+    let mut all: Vec<f64> = rotorfault::linalg::eigenvalues(&m.phi)
+        .unwrap()
+        .iter()
+        .map(|z| z.norm())
+        .collect();
+    all.sort_by(f64::total_cmp);
+    println!("μ = {mu:?}, from differences {mu_fd:?}; |μ| of Φ {all:?}");
+    assert!(all[3] < 1e-12 * all[5], "four zero multipliers: {all:?}");
+    let dmu = (mu[0] - mu_fd[0]).norm().max((mu[1] - mu_fd[1]).norm());
+    // Measured: μ = 0.042032261 ± 0.014758822i both ways, |Δμ| = 1.3e-10.
+    assert!(dmu < 5e-10, "{dmu:e}");
+
+    // Shooting from a start off the orbit (the oscillator displaced) converges onto it.
+    let mut x_s = x_t.clone();
+    x_s[2] += 0.05;
+    x_s[5] -= 0.05;
+    let sh = shoot(
+        &sys,
+        &x_s,
+        &ShootingOptions {
+            steps_per_period: steps as usize,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let dx = (0..6)
+        .map(|i| (sh.state[i] - x_t[i]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "shooting: converged {} in {} iterations, |x − orbit| {dx:.3e}, μ {:?}",
+        sh.converged,
+        sh.iterations,
+        &sh.multipliers[..2]
+    );
+    assert!(sh.converged, "{:?}", sh.failure);
+    // Measured: 2 Newton iterations, |x − orbit| 4.5e-11 (the orbit's own return 4.4e-11).
+    assert!(dx < 2e-10, "{dx:e}");
+    let mut ms = sh.multipliers[..2].to_vec();
+    ms.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    let mut mt = mu.to_vec();
+    mt.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    let dsh = (ms[0] - mt[0]).norm().max((ms[1] - mt[1]).norm());
+    // Measured: 1e-15.
+    assert!(dsh < 1e-11, "{ms:?} vs {mt:?}");
+    assert!(sh.multipliers[2].norm() < 1e-12 * mu[0].norm());
+}
+
+/// Issue 10, the stall of the two-loose-pedestal rotor: near t = 8.6921 s (revolution 406) the
+/// right pedestal, just released from sliding, touches δ1 within round-off (`s − δ1 = 3.5e-17 m`
+/// against `ε = 3.55e-17 m`, `ṡ = −2.5e-11 m/s`) and the motion returns into its band; the next
+/// event search located `d = 0` from that start, found the start itself (`d(a) < 0` there) and
+/// touched the same root again at the same instant, for ever (gdb: `switch` → `entry_at` →
+/// `search`, no progress in time; 347 290 touches at one instant in 40 s). The root refinement
+/// now locates the drop below `−ε` from such a start, the search's own crossing test. The run
+/// passes that instant.
+#[test]
+fn two_loose_pedestals_run_past_the_grazing_touch_that_stalled_them() {
+    use rotorfault::model::{load_case, Model};
+    use rotorfault::solve::{initial_state, Initial};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/jeffcott_two_loose.toml"
+    );
+    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
+    let omega = 2800.0 * std::f64::consts::PI / 30.0;
+    let sys = m.system(omega);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let p = ExactPropagator::new(
+        &sys,
+        &StepOptions {
+            dt: Some(period / 256.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let mut st = p.stepper(0.0, &x0).unwrap();
+    let revs = 410;
+    while st.sample_index() < revs * 256 {
+        st.step().unwrap();
+    }
+    println!(
+        "{revs} rev: t = {:.4} s, {} switches, slid {:.4} s, {} unresolved touches",
+        st.time(),
+        st.switches(),
+        st.sliding_time(),
+        st.unresolved_touches()
+    );
+    assert!(st.time() > 8.6921);
+    // Measured before the stall: 2.33 s slid of 8.57 s (27 %).
+    assert!(
+        st.sliding_time() > 0.2 * st.time(),
+        "slides every revolution"
+    );
+}

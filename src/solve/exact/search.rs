@@ -227,7 +227,21 @@ fn refine(
     let (tau_th, side) = (b.tau, b.side);
     let (da, _) = dist(&fa[l], tau_th, side);
     let (db, _) = dist(&fb[l], tau_th, side);
-    let da = da.max(0.0);
+    // The level whose downward crossing is located. The search counts the start as inside when
+    // `d(a) > −ε_l` or the bound was crossed (or touched) at `a` (`forced`), so a start on the
+    // wrong side within round-off (`d(a) < 0`: just after a grazing touch or a sliding exit)
+    // is inside too, and the crossing sought is a further drop by `ε_l`, to `d(a) − ε_l`.
+    // Locating `d = 0` there returned `a` itself (the first trial point has d(a) < 0); locating
+    // `−ε_l` returned it as soon as a touch had been located just below `−ε_l`: the same root,
+    // touched again at the same instant, for ever (issue 10, two loose pedestals hovering
+    // within 4e-17 m of δ1 after a sliding exit). From a start with `d(a) ≥ 0` — every
+    // transversal crossing — the level is 0, as before.
+    let level = if da < 0.0 {
+        da - prop.laws[l].noise
+    } else {
+        0.0
+    };
+    let (da, db) = ((da - level).max(0.0), db - level);
     let (mut lo, mut hi) = (0.0f64, h);
     // Secant start.
     let mut x = if da - db > 0.0 {
@@ -241,8 +255,8 @@ fn refine(
         let start = &sc.start[m];
         let (s, sd) = eval_at(ctx, start, a, x, l, &mut sc.root_z);
         let (d, dd) = match side {
-            Side::Lower => (s - tau_th, sd),
-            Side::Upper => (tau_th - s, -sd),
+            Side::Lower => (s - tau_th - level, sd),
+            Side::Upper => (tau_th - s - level, -sd),
         };
         last = (s, sd);
         if d >= 0.0 {

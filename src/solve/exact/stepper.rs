@@ -432,7 +432,25 @@ impl<'p> ExactStepper<'p> {
             }
             let stays = (r.bound.side == Side::Upper) == (rnew <= th);
             if stays {
-                // A touch: the motion returns into its band.
+                // A touch: the motion returns into its band. It must move on: a touch found
+                // again at the instant of the last one is a search that re-finds the root it
+                // has just passed (see `search::refine`), reported rather than looped on.
+                if r.t <= self.t && self.forced == Some((l, r.bound.side)) {
+                    return Err(Error::numerical(format!(
+                        "{}: the event search found the grazing touch at t = {:.15} s again",
+                        law.name(),
+                        r.t
+                    )));
+                }
+                // Touch after touch of one bound within one output step: the motion hovers on
+                // the threshold (within round-off, ṡ ≈ 0), an accumulation like chatter; it is
+                // counted with the switches, so that it ends in sliding where that holds.
+                if self.forced == Some((l, r.bound.side)) {
+                    self.switches_in_step += 1;
+                    if self.switches_in_step > prop.opts.max_switches_per_step {
+                        return self.accumulation(r, rold, rold).map(Some);
+                    }
+                }
                 std::mem::swap(&mut self.zeta, &mut self.sc.root_z);
                 self.age_tangent(r.t);
                 self.t = r.t;
