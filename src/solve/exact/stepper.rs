@@ -444,11 +444,22 @@ impl<'p> ExactStepper<'p> {
                 }
                 // Touch after touch of one bound within one output step: the motion hovers on
                 // the threshold (within round-off, ṡ ≈ 0), an accumulation like chatter; it is
-                // counted with the switches, so that it ends in sliding where that holds.
+                // counted with the switches, so that it ends in sliding where that holds. Where
+                // it does not (the force on the edge of its interval after a sliding exit) the
+                // hover is free motion in the regime chosen, and the touches go on.
                 if self.forced == Some((l, r.bound.side)) {
                     self.switches_in_step += 1;
-                    if self.switches_in_step > prop.opts.max_switches_per_step {
-                        return self.accumulation(r, rold, rold).map(Some);
+                    if self.switches_in_step > prop.opts.max_switches_per_step
+                        && !law.continuous[th]
+                    {
+                        if self.exit_from.is_some() {
+                            return self.accumulation(r, rold, rold).map(Some);
+                        }
+                        if self.sliding_holds(l, th, r.t) {
+                            let x = self.sc.x.clone();
+                            self.age_tangent(r.t);
+                            return self.begin_slide(l, th, &x, r.t).map(Some);
+                        }
                     }
                 }
                 std::mem::swap(&mut self.zeta, &mut self.sc.root_z);
@@ -507,6 +518,20 @@ impl<'p> ExactStepper<'p> {
         if let Some(tg) = self.tangent.as_mut() {
             tg.age += t - self.t;
         }
+    }
+
+    /// The sliding condition on threshold `th` of law `l` alone at the root state `sc.x`:
+    /// its constraint force inside `(F_a, F_b)`.
+    fn sliding_holds(&self, l: usize, th: usize, t: f64) -> bool {
+        let prop = self.prop;
+        let Ok(base) = prop.sliding_base(&[(l, th)]) else {
+            return false;
+        };
+        let mut xr = vec![0.0; 2 * base.nr()];
+        base.reduce(&self.sc.x, &mut xr);
+        let full = &prop.regimes[self.reg].regime;
+        let f = base.force(0, sliding_step::sub_index(base, full), &xr, t);
+        f > base.held[0].f_lo && f < base.held[0].f_up
     }
 
     /// Too many switches within one output step: an accumulation of impacts. On a force jump
