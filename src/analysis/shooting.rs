@@ -27,7 +27,8 @@
 //! rest).
 //!
 //! Newton that no longer contracts is stopped early ([`ShootingFailure::Stalled`]): when the
-//! residual has not fallen by [`STALL_FACTOR`] over the last [`STALL_WINDOW`] iterations. Near a
+//! residual has not fallen by [`STALL_FACTOR`] over the last [`ShootingOptions::stall_window`]
+//! iterations (default 8; continuation's correctors turn it off). Near a
 //! regular fixed point Newton gains digits every iteration, and a damped phase that ends in
 //! convergence halves the residual within a few steps; a residual that creeps (a motion that is
 //! not periodic with this period, such as the dry-friction whip of a rub: measured 1.07 → 1.26e-2
@@ -95,6 +96,10 @@ pub struct ShootingOptions {
     pub max_iterations: usize,
     /// Smallest line-search factor λ before the iteration is declared stuck. Default `2⁻¹⁰`.
     pub min_damping: f64,
+    /// Iterations over which the residual must fall by [`STALL_FACTOR`], else
+    /// [`ShootingFailure::Stalled`]; 0 turns the test off (continuation's correctors, where a
+    /// slow Newton may be crossing onto another part of the branch). Default [`STALL_WINDOW`].
+    pub stall_window: usize,
     /// Classification options of the multipliers. Default [`FloquetOptions::default`].
     pub floquet: FloquetOptions,
 }
@@ -110,12 +115,13 @@ impl Default for ShootingOptions {
             abs_scale: 1e-12,
             max_iterations: 40,
             min_damping: 1.0 / 1024.0,
+            stall_window: STALL_WINDOW,
             floquet: FloquetOptions::default(),
         }
     }
 }
 
-/// Iterations over which the residual must fall by [`STALL_FACTOR`] (module documentation).
+/// Default [`ShootingOptions::stall_window`] (module documentation).
 pub const STALL_WINDOW: usize = 8;
 /// Smallest residual reduction over [`STALL_WINDOW`] iterations before Newton is declared stalled.
 pub const STALL_FACTOR: f64 = 2.0;
@@ -125,8 +131,9 @@ pub const STALL_FACTOR: f64 = 2.0;
 pub enum ShootingFailure {
     /// [`ShootingOptions::max_iterations`] used without reaching the tolerance.
     MaxIterations,
-    /// The residual fell by less than [`STALL_FACTOR`] over the last [`STALL_WINDOW`]
-    /// iterations: the relative residual reached and that reduction.
+    /// The residual fell by less than [`STALL_FACTOR`] over the last
+    /// [`ShootingOptions::stall_window`] iterations: the relative residual reached and that
+    /// reduction.
     Stalled { residual: f64, reduction: f64 },
     /// The line search found no decrease down to [`ShootingOptions::min_damping`].
     LineSearch,
@@ -146,8 +153,8 @@ impl std::fmt::Display for ShootingFailure {
                 reduction,
             } => write!(
                 f,
-                "Newton stalled: the residual fell only {reduction:.2}× over the last \
-                 {STALL_WINDOW} iterations, to {residual:.2e} of the orbit size"
+                "Newton stalled: the residual fell only {reduction:.2}× in as many \
+                 iterations as the stall window, to {residual:.2e} of the orbit size"
             ),
             ShootingFailure::LineSearch => write!(f, "line search found no decrease"),
             ShootingFailure::SingularJacobian => {
@@ -619,8 +626,9 @@ impl Shooter {
         loop {
             let size = ev.size.max(opts.abs_scale);
             let converged = gnorm <= opts.tol * size;
-            if !converged && out.failure.is_none() && history.len() > STALL_WINDOW {
-                let reduction = history[history.len() - 1 - STALL_WINDOW] / gnorm;
+            let window = opts.stall_window;
+            if window > 0 && !converged && out.failure.is_none() && history.len() > window {
+                let reduction = history[history.len() - 1 - window] / gnorm;
                 if reduction < STALL_FACTOR {
                     out.failure = Some(ShootingFailure::Stalled {
                         residual: gnorm / size,

@@ -20,6 +20,11 @@ fn branch(integrator: &str) -> serde_json::Value {
             "--json",
             "--integrator",
             integrator,
+            // The first orbit is shot from the end of this time run: 100 revolutions put the
+            // implicit one's start as close as the default 500 (the branches agree alike) for
+            // 4 s less CPU.
+            "--transient",
+            "100",
         ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()

@@ -100,45 +100,83 @@ fn branch(reduce: &str) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// The full model's branch over 2e5 → 1.9e5 N/m at 1680 r/min (`rotorfault continue
+/// cases/ma2013.toml --param pedestal[0].support.kb1=2e5:1.9e5 --speed 1680 --json --reduce off`,
+/// 41 points, about 66 s CPU; recorded 2026-12-15 at 500c2e7): Neimark–Sacker then cyclic fold,
+/// stable then unstable, and the first point's amplitude at the journal. A recorded run of the
+/// other method, so that CI does not spend a minute re-running it on every change;
+/// `full_branch_is_the_recorded_one` re-runs it (`cargo test --release --test reduce --
+/// --ignored`), and any change of the full model shows there and here alike.
+const FULL_BIFURCATIONS: [(f64, &str); 2] = [
+    (195969.91567613196, "neimark-sacker"),
+    (195946.13694128388, "cyclic-fold"),
+];
+const FULL_STABLE: [bool; 2] = [true, false];
+const FULL_AMPLITUDE0: f64 = 0.00010585341753963515;
+
+fn bifurcations(b: &serde_json::Value) -> Vec<(f64, String)> {
+    b["bifurcations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| {
+            (
+                x["p"].as_f64().unwrap(),
+                x["kind"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect()
+}
+
+fn stabilities(b: &serde_json::Value) -> Vec<bool> {
+    b["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["stable"].as_bool().unwrap())
+        .collect()
+}
+
+/// A branch against the full model's recorded one: the same bifurcations within `tol_p`
+/// (relative), the same stability along it, the first amplitude within `tol_a` (relative).
+fn assert_matches_full(b: &serde_json::Value, tol_p: f64, tol_a: f64) {
+    let got = bifurcations(b);
+    assert_eq!(got.len(), FULL_BIFURCATIONS.len(), "{got:?}");
+    for ((p, kind), (pf, kf)) in got.iter().zip(FULL_BIFURCATIONS) {
+        assert_eq!(kind, kf);
+        assert!((p - pf).abs() <= tol_p * pf, "{kind}: {p} vs {pf}");
+    }
+    assert_eq!(stabilities(b), FULL_STABLE);
+    let a0 = b["points"][0]["amplitude_y"].as_f64().unwrap();
+    assert!(
+        (a0 - FULL_AMPLITUDE0).abs() <= tol_a * FULL_AMPLITUDE0,
+        "{a0} vs {FULL_AMPLITUDE0}"
+    );
+}
+
 /// The README's continuation over the part of its range with both bifurcations: the reduced
 /// branch has the bifurcations of the full one, at the same parameter values, and the same
-/// stability along it. Measured over the README's whole range (2e5…2e4): Neimark–Sacker at
-/// 195970.38 (reduced, 20 coordinates, certificate 8.1e-7) vs 195969.92 (full), cyclic fold
-/// 195946.59 vs 195946.14 (both 2.3e-6 relative); first-point amplitude 7.9e-7 relative; 3.7 s
-/// against 61 s CPU.
+/// stability along it. Measured: Neimark–Sacker 195970.37 (reduced, 20 coordinates, certificate
+/// 8.1e-7) vs 195969.92 (full), cyclic fold 195946.59 vs 195946.14 (both 2.3e-6 relative);
+/// first-point amplitude 7.9e-7 relative; about 3 s against 66 s CPU. Bounds 1e-5 and 3e-6.
 #[test]
 fn reduced_branch_matches_the_full_one() {
     let red = branch("auto");
-    let full = branch("off");
     assert_eq!(red["model"]["kind"], "reduced", "{}", red["model"]);
-    assert_eq!(full["model"]["kind"], "full");
     let eps = red["model"]["certified_error"].as_f64().unwrap();
-    let bifs = |b: &serde_json::Value| -> Vec<(f64, String)> {
-        b["bifurcations"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|x| (x["p"].as_f64().unwrap(), x["kind"].to_string()))
-            .collect()
-    };
-    let (br, bf) = (bifs(&red), bifs(&full));
-    eprintln!("reduced {br:?}\nfull    {bf:?}\ncertificate {eps:.1e}");
-    assert_eq!(br.len(), bf.len());
-    for ((pr, kr), (pf, kf)) in br.iter().zip(&bf) {
-        assert_eq!(kr, kf);
-        assert!((pr - pf).abs() <= 1e-5 * pf.abs(), "{pr} vs {pf}");
-    }
-    let segs = |b: &serde_json::Value| -> Vec<bool> {
-        b["segments"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|s| s["stable"].as_bool().unwrap())
-            .collect()
-    };
-    assert_eq!(segs(&red), segs(&full));
-    // The amplitude at the recorded node along the branch (a physical coordinate in both).
-    let amp = |b: &serde_json::Value, i: usize| b["points"][i]["amplitude_y"].as_f64().unwrap();
-    let (a0r, a0f) = (amp(&red, 0), amp(&full, 0));
-    assert!((a0r - a0f).abs() <= 3e-6 * a0f.abs(), "{a0r} vs {a0f}");
+    eprintln!(
+        "measured: reduced {:?} (certificate {eps:.1e}), full {FULL_BIFURCATIONS:?}",
+        bifurcations(&red)
+    );
+    assert_matches_full(&red, 1e-5, 3e-6);
+}
+
+/// The recorded full branch is what the full model gives now (to the bisection's 1e-3 N/m and
+/// round-off). About a minute: run with `--ignored`.
+#[test]
+#[ignore = "about 66 s CPU: the full model's branch behind FULL_BIFURCATIONS"]
+fn full_branch_is_the_recorded_one() {
+    let full = branch("off");
+    assert_eq!(full["model"]["kind"], "full");
+    assert_matches_full(&full, 1e-8, 1e-9);
 }

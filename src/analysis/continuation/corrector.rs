@@ -4,7 +4,7 @@
 
 use super::{BranchPoint, ContinuationOptions};
 use crate::analysis::shooting::PeriodicSystem;
-use crate::analysis::shooting::{Eval, Shooter, Shooting, ShootingFailure};
+use crate::analysis::shooting::{Eval, Shooter, Shooting, ShootingFailure, ShootingOptions};
 use crate::error::{Error, Result};
 use crate::solve::RegimeCache;
 use faer::linalg::solvers::Solve;
@@ -176,7 +176,14 @@ impl<F: Fn(f64) -> Result<PeriodicSystem>> Ctx<'_, F> {
     pub(super) fn shooter(&self, p: f64) -> Result<Attempt<Shooter>> {
         let sys = attempt!(family_at(self.family, p));
         let mut cache = self.regimes.borrow_mut();
-        soft(Shooter::of_cached(sys, &self.opts.shooting, &mut cache))
+        // No stall test here: from a predictor past a fold, a slow Newton may be crossing onto
+        // the branch's other part (the natural method's jump), and the step control handles
+        // a failure anyway.
+        let opts = ShootingOptions {
+            stall_window: 0,
+            ..self.opts.shooting.clone()
+        };
+        soft(Shooter::of_cached(sys, &opts, &mut cache))
     }
 
     /// Natural-parameter shooting at `p` from `x_pred`.

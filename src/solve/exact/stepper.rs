@@ -373,9 +373,14 @@ impl<'p> ExactStepper<'p> {
 
     fn check_state(&self, t: f64, pts: &Pts) -> Result<()> {
         let nk = self.prop.regimes[self.reg].nk();
+        // The full modal norm every 64 samples (it costs as much as a sample); in between, the
+        // law values already at hand: a functional beyond the norm bound means the state is too,
+        // and a state that grows by decades per sample makes the event search of the next steps
+        // thrash (22 s before the 64th sample of a diverging seed rig without gravity).
+        let bound = self.prop.opts.max_state_norm;
         let bad_s = pts[..self.prop.laws.len()]
             .iter()
-            .any(|p| !(p.s.is_finite() && p.sd.is_finite()));
+            .any(|p| !(p.s.is_finite() && p.sd.is_finite()) || p.s.abs() > bound);
         let check_all = bad_s || self.k % 64 == 0;
         if check_all {
             let norm: f64 = self.zeta[..nk]
