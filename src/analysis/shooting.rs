@@ -123,7 +123,8 @@ impl Default for ShootingOptions {
 
 /// Default [`ShootingOptions::stall_window`] (module documentation).
 pub const STALL_WINDOW: usize = 8;
-/// Smallest residual reduction over [`STALL_WINDOW`] iterations before Newton is declared stalled.
+/// Smallest residual reduction over [`ShootingOptions::stall_window`] iterations before Newton
+/// is declared stalled.
 pub const STALL_FACTOR: f64 = 2.0;
 
 /// Why shooting did not converge.
@@ -131,10 +132,14 @@ pub const STALL_FACTOR: f64 = 2.0;
 pub enum ShootingFailure {
     /// [`ShootingOptions::max_iterations`] used without reaching the tolerance.
     MaxIterations,
-    /// The residual fell by less than [`STALL_FACTOR`] over the last
-    /// [`ShootingOptions::stall_window`] iterations: the relative residual reached and that
+    /// The residual fell by less than [`STALL_FACTOR`] over the last `window`
+    /// ([`ShootingOptions::stall_window`]) iterations: the relative residual reached and that
     /// reduction.
-    Stalled { residual: f64, reduction: f64 },
+    Stalled {
+        residual: f64,
+        reduction: f64,
+        window: usize,
+    },
     /// The line search found no decrease down to [`ShootingOptions::min_damping`].
     LineSearch,
     /// `Φ − I` is singular to working precision (a multiplier at +1: cyclic fold).
@@ -151,10 +156,11 @@ impl std::fmt::Display for ShootingFailure {
             ShootingFailure::Stalled {
                 residual,
                 reduction,
+                window,
             } => write!(
                 f,
-                "Newton stalled: the residual fell only {reduction:.2}× in as many \
-                 iterations as the stall window, to {residual:.2e} of the orbit size"
+                "Newton stalled: the residual fell only {reduction:.2}× over the last {window} \
+                 iterations, to {residual:.2e} of the orbit size"
             ),
             ShootingFailure::LineSearch => write!(f, "line search found no decrease"),
             ShootingFailure::SingularJacobian => {
@@ -633,6 +639,7 @@ impl Shooter {
                     out.failure = Some(ShootingFailure::Stalled {
                         residual: gnorm / size,
                         reduction,
+                        window,
                     });
                 }
             }

@@ -566,19 +566,9 @@ impl<'p> ExactStepper<'p> {
             // A reduced stepper: the full stepper checks the force of the larger set.
             return Ok(self.request_join(l, th, &x, r.t, Some(fail)));
         }
-        match prop.sliding_base(&[(l, th)]) {
-            Ok(base) => {
-                let mut xr = vec![0.0; 2 * base.nr()];
-                base.reduce(&x, &mut xr);
-                let full = &prop.regimes[self.reg].regime;
-                let f = base.force(0, sliding_step::sub_index(base, full), &xr, r.t);
-                let h = &base.held[0];
-                if f > h.f_lo && f < h.f_up {
-                    return self.begin_slide(l, th, &x, r.t);
-                }
-                Err(Error::numerical(fail))
-            }
-            Err(_) => Err(Error::numerical(fail)),
+        if self.sliding_holds(l, th, r.t) {
+            return self.begin_slide(l, th, &x, r.t);
         }
+        Err(Error::numerical(fail))
     }
 }
