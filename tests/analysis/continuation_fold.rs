@@ -20,7 +20,9 @@
 //! up just below Ω_l.
 //!
 //! # What is independent of what
-//! The continuation (shooting + bordered Newton + tangents by finite differences in Ω) is
+//! The continuation's folds are checked against the closed-form orbit family
+//! (`common::pwl_closed_form`, which shares no code with the library) to 1.5e-9. The
+//! continuation (shooting + bordered Newton + tangents by finite differences in Ω) is also
 //! checked against plain time integration by the exact propagator (itself validated against RK4
 //! in `solver_exact.rs`): quasi-static sweeps up and down, the fate of runs started just either
 //! side of each fold, and the middle orbit as the separatrix between the two stable ones.
@@ -222,6 +224,8 @@ fn folds(br: &Branch) -> (f64, f64) {
 fn arclength_passes_both_folds_of_a_hardening_resonance() {
     let br = branch();
     let (wu, wl) = folds(&br);
+    // The closed form's folds are 1.203973280645 and 1.092826860930
+    // (`folds_are_the_extrema_of_the_closed_form_orbit_family` checks them to 1.5e-9).
     assert!((wu - 1.2040).abs() < 1e-3 && (wl - 1.0928).abs() < 1e-3);
     // The natural-parameter method stops just before the upper fold instead.
     let (x0, _, _) = run(W0, &[0.0, 0.0], 500);
@@ -365,4 +369,144 @@ fn the_middle_orbit_is_the_saddle_between_the_two_stable_ones() {
         println!("stable {upper}: time run {target:.5}, branch (interpolated) {interp:.5}");
         assert!((interp / target - 1.0).abs() < 2e-3);
     }
+}
+
+/// An oracle for the two folds that shares no code with the library (`common::pwl_closed_form`):
+/// the P1 orbits that go above the stop once a period, in closed form. An orbit that enters the
+/// stiff side at `t₁` with speed `v₁`, stays there for `τ` and leaves with speed `v₂` satisfies
+/// four closing equations in `y = (Ω, t₁, v₁, v₂, τ)`: a curve, followed here by its own
+/// pseudo-arclength steps from grazing (`τ → 0`). Along it Ω falls to a minimum, the lower fold,
+/// rises to a maximum, the upper fold, and falls again: the folds are the extrema of Ω.
+mod closed_form {
+    use super::{BETA, FORCE, GAP, ZETA};
+    use crate::common::pwl_closed_form::{flow, golden, newton, solve, Regime};
+    use std::f64::consts::PI;
+
+    const SOFT: Regime = Regime {
+        k: 1.0,
+        c: 2.0 * ZETA,
+        c0: 0.0,
+    };
+    /// Above the stop `(1 + β)u − βδ` restores: `c₀ = βδ` on the right-hand side.
+    const STIFF: Regime = Regime {
+        k: 1.0 + BETA,
+        c: 2.0 * ZETA,
+        c0: BETA * GAP,
+    };
+
+    fn closing([omega, t1, v1, v2, tau]: [f64; 5]) -> [f64; 4] {
+        let period = 2.0 * PI / omega;
+        let [ub, vb] = flow(STIFF, FORCE, omega, t1, GAP, v1, tau);
+        let [ua, va] = flow(SOFT, FORCE, omega, t1 + tau, GAP, v2, period - tau);
+        [ub - GAP, vb - v2, ua - GAP, va - v1]
+    }
+
+    /// The orbit on the curve where `t·(y − y_p) = 0`.
+    fn correct(y_p: [f64; 5], t: [f64; 5]) -> [f64; 5] {
+        let f = |y: [f64; 5]| {
+            let c = closing(y);
+            let d: f64 = (0..5).map(|i| t[i] * (y[i] - y_p[i])).sum();
+            [c[0], c[1], c[2], c[3], d]
+        };
+        newton(f, y_p, 1e-13).unwrap()
+    }
+
+    /// The unit tangent at `y`, oriented along `t_prev`.
+    fn tangent(y: [f64; 5], t_prev: [f64; 5]) -> [f64; 5] {
+        let c = closing(y);
+        let mut a = [[0.0; 5]; 5];
+        for j in 0..5 {
+            let h = 1e-7 * y[j].abs().max(1.0);
+            let mut yp = y;
+            yp[j] += h;
+            let cp = closing(yp);
+            for i in 0..4 {
+                a[i][j] = (cp[i] - c[i]) / h;
+            }
+        }
+        a[4] = t_prev;
+        let t = solve(a, [0.0, 0.0, 0.0, 0.0, 1.0]);
+        let n = t.iter().map(|x| x * x).sum::<f64>().sqrt();
+        t.map(|x| x / n)
+    }
+
+    /// Whether the orbit is what it claims: above the stop for `τ`, below it the rest.
+    pub fn admissible([omega, t1, v1, v2, tau]: [f64; 5]) -> bool {
+        let period = 2.0 * PI / omega;
+        let n = 400;
+        v1 > 0.0
+            && v2 < 0.0
+            && (1..n).all(|i| {
+                let f = i as f64 / n as f64;
+                flow(STIFF, FORCE, omega, t1, GAP, v1, f * tau)[0] > GAP
+                    && flow(SOFT, FORCE, omega, t1 + tau, GAP, v2, f * (period - tau))[0] < GAP
+            })
+    }
+
+    /// The extrema of Ω along the curve from grazing until Ω < `omega_min`: the folds, in
+    /// order, each refined by golden section along the chord of the step that contains it.
+    pub fn folds(ds: f64, omega_min: f64) -> Vec<[f64; 5]> {
+        // Grazing: the soft side's harmonic response of amplitude δ, above resonance.
+        let d = |w: f64| (1.0 - w * w).powi(2) + (2.0 * ZETA * w).powi(2);
+        let (mut lo, mut hi) = (1.0, 1.5);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if FORCE / d(mid).sqrt() > GAP {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        let wg = 0.5 * (lo + hi);
+        let (x, y) = (
+            FORCE * (1.0 - wg * wg) / d(wg),
+            FORCE * 2.0 * ZETA * wg / d(wg),
+        );
+        let tau0 = 0.01;
+        let v = GAP * wg * (0.5 * wg * tau0).sin();
+        // The first orbit at fixed τ, then the curve in the direction of growing τ.
+        let mut yk = correct(
+            [wg, y.atan2(x) / wg - 0.5 * tau0, v, -v, tau0],
+            [0.0, 0.0, 0.0, 0.0, 1.0],
+        );
+        let mut tk = tangent(yk, [0.0, 0.0, 0.0, 0.0, 1.0]);
+        let mut out = Vec::new();
+        while yk[0] >= omega_min {
+            let y_p: [f64; 5] = std::array::from_fn(|i| yk[i] + ds * tk[i]);
+            let y = correct(y_p, tk);
+            let t = tangent(y, tk);
+            if t[0] * tk[0] < 0.0 {
+                let (y0, t0) = (yk, tk);
+                let on = |sigma: f64| correct(std::array::from_fn(|i| y0[i] + sigma * t0[i]), t0);
+                let sigma = golden(|sg| on(sg)[0], 0.0, 1.5 * ds, t0[0] > 0.0);
+                out.push(on(sigma));
+            }
+            (yk, tk) = (y, t);
+        }
+        out
+    }
+}
+
+#[test]
+fn folds_are_the_extrema_of_the_closed_form_orbit_family() {
+    let f = closed_form::folds(0.01, W0);
+    assert_eq!(
+        f.len(),
+        2,
+        "the closed-form curve turns in Ω {} times",
+        f.len()
+    );
+    assert!(f.iter().all(|y| closed_form::admissible(*y)));
+    let (cl, cu) = (f[0][0], f[1][0]);
+    let (wu, wl) = folds(&branch());
+    println!(
+        "closed form: lower fold Ω = {cl:.12} (τ = {:.6}), upper fold Ω = {cu:.12} (τ = {:.6}); \
+         measured: continuation − closed form = {:.2e} (lower), {:.2e} (upper)",
+        f[0][4],
+        f[1][4],
+        wl - cl,
+        wu - cu
+    );
+    // Measured 4.45e-10 (lower) and −1.23e-11 (upper), 2026-12-23; 3x the larger.
+    assert!((wl - cl).abs() < 1.5e-9 && (wu - cu).abs() < 1.5e-9);
 }

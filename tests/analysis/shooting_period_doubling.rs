@@ -15,7 +15,9 @@
 //! so every orbit crosses the threshold and none grazes. The bilinear natural frequency is
 //! `ω_b = 2√β/(1 + √β) ≈ 1.52`; the parameter is the forcing frequency Ω ∈ [1.8, 3.0]. Near
 //! `Ω ≈ 2ω_b` the P1 orbit loses stability through μ = −1 and a stable P2 orbit (1/2
-//! subharmonic) is born: found by this continuation at Ω* ≈ 2.34913.
+//! subharmonic) is born: found by this continuation at Ω* ≈ 2.34913, and independently where
+//! the closed-form section map (`common::pwl_closed_form`, no library code) has the
+//! multiplier −1: Ω* = 2.349133853.
 
 use crate::common;
 
@@ -253,4 +255,99 @@ fn rk4_runs_agree_and_p2_orbit_shoots() {
     assert!(hit, "P2 orbit matches the time run's section points");
     let d12 = (p2.state[0] - p1.state[0]).abs();
     assert!(d12 > 1e-2, "P2 differs from the unstable P1 orbit");
+}
+
+/// The section map of the P1 orbit in closed form (`common::pwl_closed_form`, no library code):
+/// from `u = 0` rising at `t₁` with speed `v₁`, the stiff side's exact motion until `u` returns
+/// to 0, then the soft side's until it rises through 0 again at `t₁'` with `v₁'`.
+fn section_map(omega: f64, [t1, v1]: [f64; 2]) -> [f64; 2] {
+    use crate::common::pwl_closed_form::{first_return, flow, Regime};
+    let soft = Regime {
+        k: 1.0,
+        c: 2.0 * ZETA,
+        c0: 0.0,
+    };
+    let stiff = Regime {
+        k: BETA,
+        c: 2.0 * ZETA * BETA.sqrt(),
+        c0: 0.0,
+    };
+    let period = 2.0 * PI / omega;
+    let s1 = first_return(stiff, 1.0, omega, 0.0, t1, v1, 2.0 * period, 400).unwrap();
+    let v2 = flow(stiff, 1.0, omega, t1, 0.0, v1, s1)[1];
+    let s2 = first_return(soft, 1.0, omega, 0.0, t1 + s1, v2, 2.0 * period, 400).unwrap();
+    [
+        t1 + s1 + s2,
+        flow(soft, 1.0, omega, t1 + s1, 0.0, v2, s2)[1],
+    ]
+}
+
+/// The P1 fixed point of the section map at `omega` (one rise through 0 a period) from `guess`,
+/// and `1 + tr J + det J` of its Jacobian `J` (central differences): zero where a multiplier
+/// is −1.
+fn p1_and_flip_test(omega: f64, guess: [f64; 2]) -> ([f64; 2], f64) {
+    use crate::common::pwl_closed_form::newton;
+    let period = 2.0 * PI / omega;
+    let z = newton(
+        |z| {
+            let g = section_map(omega, z);
+            [g[0] - z[0] - period, g[1] - z[1]]
+        },
+        guess,
+        1e-13,
+    )
+    .unwrap();
+    let mut j = [[0.0; 2]; 2];
+    for c in 0..2 {
+        let h = 1e-5 * z[c].abs().max(1.0);
+        let (mut zp, mut zm) = (z, z);
+        zp[c] += h;
+        zm[c] -= h;
+        let (gp, gm) = (section_map(omega, zp), section_map(omega, zm));
+        for r in 0..2 {
+            j[r][c] = (gp[r] - gm[r]) / (2.0 * h);
+        }
+    }
+    let flip = 1.0 + j[0][0] + j[1][1] + (j[0][0] * j[1][1] - j[0][1] * j[1][0]);
+    (z, flip)
+}
+
+#[test]
+fn period_doubling_is_where_the_closed_form_section_map_has_multiplier_minus_one() {
+    // The stable P1 orbit at Ω = 2 by iterating the map from an arbitrary rise, then followed
+    // in Ω by Newton's method up to the sign change of 1 + tr J + det J.
+    let mut z = [0.0, 1.0];
+    for _ in 0..3000 {
+        z = section_map(2.0, z);
+    }
+    let period = 2.0 * PI / 2.0;
+    z[0] = z[0].rem_euclid(period);
+    let (mut w, mut flip) = (2.0, p1_and_flip_test(2.0, z));
+    z = flip.0;
+    while flip.1 > 0.0 {
+        w += 0.01;
+        assert!(w < 3.0, "no flip of the closed-form P1 orbit below Ω = 3");
+        flip = p1_and_flip_test(w, z);
+        z = flip.0;
+    }
+    let (mut lo, mut hi) = (w - 0.01, w);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if p1_and_flip_test(mid, z).1 > 0.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let closed = 0.5 * (lo + hi);
+    let (pstar, _) = locate_pd(ContinuationMethod::PseudoArclength);
+    println!(
+        "closed-form section map: multiplier −1 at Ω = {closed:.12}; measured: continuation − \
+         closed form = {:.2e}",
+        pstar - closed
+    );
+    // Measured −1.38e-8, 2026-12-23: the closed form lies inside the continuation's bracket
+    // (2.349133825, 2.349133853) of width 2.8e-8 (`locate_tol` 1e-7), 3e-10 from its upper end;
+    // the midpoint is reported. 3x.
+    assert!((pstar - closed).abs() < 4e-8);
 }

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod catalogue;
+pub mod pwl_closed_form;
 
 use rotorfault::model::case::*;
 

@@ -20,46 +20,66 @@ fn fixture(name: &str) -> (Model, Value) {
     (model, json)
 }
 
-/// Largest relative error of the natural frequencies against ROSS's, over every listed speed.
-fn worst_frequency_error(name: &str) -> f64 {
+/// Largest relative errors against ROSS over every listed speed: of the natural frequencies,
+/// and of the log decrements of the modes whose decrement is not round-off (|δ| > 1e-6; the
+/// undamped `rotor_example`'s are ~1e-13 in both programs).
+fn worst_errors(name: &str) -> (f64, f64) {
     let (model, json) = fixture(name);
-    let mut worst: f64 = 0.0;
+    let (mut worst_f, mut worst_d): (f64, f64) = (0.0, 0.0);
     for s in json["speeds"].as_array().unwrap() {
         let rpm = s["speed_rpm"].as_f64().unwrap();
         let m = linear::modal(&model, rpm * RPM, LinearSupport::Contact).unwrap();
-        let ours: Vec<f64> = m.modes.iter().map(|md| md.frequency_hz).collect();
+        let decs = s["log_decrement"].as_array().unwrap();
         for (k, f) in s["frequency_hz"].as_array().unwrap().iter().enumerate() {
             let f = f.as_f64().unwrap();
-            let e = (ours[k] - f).abs() / f;
+            let d = decs[k].as_f64().unwrap();
+            let e = (m.modes[k].frequency_hz - f).abs() / f;
+            let ed = if d.abs() > 1e-6 {
+                (m.modes[k].log_decrement - d).abs() / d.abs()
+            } else {
+                0.0
+            };
             eprintln!(
-                "{name} {rpm} r/min mode {}: ROSS {f:.6} Hz, rotorfault {:.6} Hz, {e:.2e}",
+                "{name} {rpm} r/min mode {}: ROSS {f:.6} Hz, rotorfault {:.6} Hz, {e:.2e}; \
+                 δ ROSS {d:.6e}, rotorfault {:.6e}, {ed:.2e}",
                 k + 1,
-                ours[k]
+                m.modes[k].frequency_hz,
+                m.modes[k].log_decrement
             );
-            worst = worst.max(e);
+            worst_f = worst_f.max(e);
+            worst_d = worst_d.max(ed);
         }
     }
-    worst
+    println!(
+        "measured: ross_import {name}: frequencies {worst_f:.2e}, log decrements {worst_d:.2e}"
+    );
+    (worst_f, worst_d)
 }
 
 #[test]
 fn rotor_example_frequencies_match_ross() {
-    // Measured: 5.7e-12 (same element, same formulation; the issue allows 0.1 %).
-    assert!(worst_frequency_error("rotor_example") < 1e-3);
+    // Measured 5.7e-12 (same element, same formulation; the issue allowed 0.1 %); 3x.
+    // Undamped: no decrement above round-off.
+    let (f, d) = worst_errors("rotor_example");
+    assert!(f < 2e-11 && d == 0.0, "{f:e} {d:e}");
 }
 
 #[test]
 fn hollow_cross_coupled_frequencies_match_ross() {
     // Hollow and solid sections, two materials, an Euler–Bernoulli element, cross-coupled
-    // damped bearings. Measured: 3.3e-11 (the issue allows 0.1 %).
-    assert!(worst_frequency_error("hollow_cross_coupled") < 1e-3);
+    // damped bearings. Measured: frequencies 3.3e-11 (the issue allowed 0.1 %), log
+    // decrements 1.0e-8 (2026-12-23); 3x.
+    let (f, d) = worst_errors("hollow_cross_coupled");
+    assert!(f < 1e-10 && d < 3e-8, "{f:e} {d:e}");
 }
 
 #[test]
 fn speed_dependent_bearings_match_ross() {
     // Bearing tables over seven frequencies, fitted by ROSS's smoothing spline (s = m) in
-    // both programs. Measured: 2.4e-12 (the issue allows 0.1 %).
-    assert!(worst_frequency_error("speed_dependent") < 1e-3);
+    // both programs. Measured: frequencies 2.4e-12 (the issue allowed 0.1 %), log decrements
+    // 5.1e-11 (2026-12-23); 3x.
+    let (f, d) = worst_errors("speed_dependent");
+    assert!(f < 8e-12 && d < 1.5e-10, "{f:e} {d:e}");
 }
 
 #[test]
@@ -67,9 +87,10 @@ fn compressor_example_with_layered_spans_matches_ross() {
     // ROSS's compressor_example: 91 shaft elements on 55 spans, 36 of them a steel core with
     // a 1-psi sleeve on the same element number (each layer its own Timoshenko element, as
     // ROSS assembles them), 7 disks, 2 bearings and 12 seals tabulated over six frequencies
-    // (ROSS's smoothing spline, extrapolated below 2000 r/min). Measured: 3.3e-9 (the issue
-    // allows 0.1 %).
-    assert!(worst_frequency_error("compressor_example") < 1e-3);
+    // (ROSS's smoothing spline, extrapolated below 2000 r/min). Measured: frequencies 3.3e-9
+    // (the issue allowed 0.1 %), log decrements 2.8e-8 (2026-12-23); 3x.
+    let (f, d) = worst_errors("compressor_example");
+    assert!(f < 1e-8 && d < 8e-8, "{f:e} {d:e}");
 }
 
 /// A layered row assembles to the sum of its layers as separate rotors on the same nodes:

@@ -126,8 +126,9 @@ fn check_switching(sys: &PiecewiseSystem, what: &str, bounds: [f64; 2]) {
         assert!(sw >= 2, "{sw} crossings");
         *e = worst;
     }
-    // Measured (session 8, 2026-12-15), T/64 and T/256: identical regimes 6.4e-6, 9.6e-8;
-    // continuous force 8.9e-6, 3.1e-8; force jump 3.8e-6, 4.0e-8 (2.8e-8 when set).
+    // Measured (session 9, 2026-12-23, as in session 8), T/64 and T/256: identical regimes
+    // 6.43e-6, 9.58e-8; continuous force 8.89e-6, 3.11e-8; force jump 3.83e-6, 3.97e-8. The
+    // bounds passed in are about 3x these.
     assert!(
         errs[0] < bounds[0] && errs[1] < bounds[1],
         "{what}: {errs:?}"
@@ -142,7 +143,7 @@ fn check_switching(sys: &PiecewiseSystem, what: &str, bounds: [f64; 2]) {
 fn tangent_matches_differences_across_identical_regimes() {
     let mut spec = ChainSpec::three_dof();
     spec.regimes[1] = spec.regimes[0];
-    check_switching(&spec.build(), "identical regimes", [3e-5, 3e-7]);
+    check_switching(&spec.build(), "identical regimes", [2e-5, 3e-7]);
 }
 
 /// The chain's contact spring: continuous force at the threshold (`f0 = 0` on both sides, the
@@ -152,7 +153,7 @@ fn tangent_matches_differences_across_continuous_force_switches() {
     check_switching(
         &ChainSpec::three_dof().build(),
         "continuous force",
-        [3e-5, 3e-7],
+        [2.7e-5, 1e-7],
     );
 }
 
@@ -161,7 +162,7 @@ fn tangent_matches_differences_across_continuous_force_switches() {
 fn tangent_matches_differences_across_force_jumps() {
     let mut spec = ChainSpec::three_dof();
     spec.regimes[1].f0 = 2.0;
-    check_switching(&spec.build(), "force jump", [3e-5, 3e-7]);
+    check_switching(&spec.build(), "force jump", [1.2e-5, 1.2e-7]);
 }
 
 /// A linear system (both regimes of the chain identical): the Lyapunov exponent of the

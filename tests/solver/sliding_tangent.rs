@@ -109,8 +109,8 @@ fn monodromy_through_sticking_and_release_is_the_closed_form() {
     }
     println!("switches {}, |Φ − closed form|max = {err:.3e}", m.switches);
     assert!(m.switches >= 1, "it leaves sliding (it starts in it)");
-    // Measured 1.1e-15.
-    assert!(err < 1e-12);
+    // Measured 9.6e-16 (2026-12-23; 1.1e-15 when set): round-off of entries of size ≤ 1; 3x.
+    assert!(err < 3e-15);
 }
 
 /// Held for good (a constant load inside the jump interval (1, 100)): the exponent is that of
@@ -191,7 +191,8 @@ fn tangent_through_sliding_and_exit_matches_central_differences() {
         // differences, O(h²)) down to round-off / h at h = 1e-4.
         println!("column {j}: max |Φ| = {scale:.3}");
         assert!(errs[1] < errs[0] / 30.0, "{errs:?}");
-        assert!(errs[2] < 3e-10 * scale.max(1.0), "{errs:?}");
+        // 3x the larger of the two round-off floors (6.5e-11).
+        assert!(errs[2] < 2e-10 * scale.max(1.0), "{errs:?}");
     }
 }
 
