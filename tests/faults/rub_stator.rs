@@ -199,7 +199,9 @@ fn a_stiff_stator_tends_to_the_rigid_rub() {
     eprintln!("flexible vs rigid rotor radius: {diffs:?}");
     assert!(diffs[0] < 1e-2 && diffs[0] > 1e-3, "{diffs:?}");
     let ratio = diffs[0] / diffs[1];
-    assert!((ratio - 10.0).abs() < 1.0, "1/k_s scaling: ratio {ratio}");
+    // Measured 10.04 (2026-12-15): the 1/k_s law exactly would give 10; the rest is the
+    // second-order term. 3x the measured 0.04.
+    assert!((ratio - 10.0).abs() < 0.15, "1/k_s scaling: ratio {ratio}");
 }
 
 /// Over one period of a settled partial-rub orbit (stator 0.4 mm below the rotor, one contact

@@ -114,6 +114,7 @@ fn eigenvalues_and_receptances_converge_in_every_regime() {
     //   4: 6.6e-3, 2.0e-2, 2.2e-2;   8: 3.6e-5, 8.2e-5, 9.6e-5;   16: 4.3e-6, 6.10e-7, 6.10e-7;
     //   32: 3.7e-6, 4.6e-7, 4.6e-7;  64: 4.5e-7, 3.6e-8, 3.6e-8;  99: 5.5e-10, 2.7e-11, 2.9e-9.
     let fmt = format!("{seen:?}");
+    eprintln!("measured: reduce_convergence (modes, eigenvalues, receptances, certificate) {fmt}");
     for w in seen.windows(2) {
         // Adding modes does not make the model worse (1.5: slack for a plateau).
         assert!(w[1].1 <= 1.5 * w[0].1 && w[1].2 <= 1.5 * w[0].2, "{fmt}");
@@ -164,6 +165,7 @@ fn p1_looseness_run_converges() {
     }
     let auto = run_point(&model, &short(speed, ReduceChoice::Auto)).unwrap();
     let e_auto = poincare_error(&auto.poincare, &full.poincare);
+    eprintln!("measured: reduce_convergence P1 Poincaré errors {errs:?}, auto {e_auto:.2e}");
     // Measured: 4 modes 1.1e-3, 8 modes 2.0e-5, 16 modes 2.4e-7; auto (14 modes, certificate
     // 6.4e-7) 2.1e-7.
     assert!(errs[0].1 > errs[1].1 && errs[1].1 > errs[2].1, "{errs:?}");
@@ -202,6 +204,14 @@ fn chaotic_run_agrees_over_its_first_revolutions_and_in_its_lyapunov_exponent() 
     // Measured (relative to the pedestal's range): 4e-12 over the first 2 revolutions (before
     // the first contact), 2.1e-7 over 4 (certificate 6.5e-7), then growing about e^1.8 per
     // revolution (1.3e-6 over 5, 8.9e-4 over 12): the chaos amplifies any difference.
+    eprintln!(
+        "measured: reduce_convergence chaotic run, error over 2, 4, 5, 12 rev: {:.2e} {:.2e} \
+         {:.2e} {:.2e}",
+        err_at(2),
+        err_at(4),
+        err_at(5),
+        err_at(12)
+    );
     assert!(err_at(4) < 6.5e-7, "{:e}", err_at(4));
     assert!(err_at(12) > 10.0 * err_at(4), "{:e}", err_at(12));
 
@@ -218,6 +228,10 @@ fn chaotic_run_agrees_over_its_first_revolutions_and_in_its_lyapunov_exponent() 
     // by 0.31 of the combined standard error.
     assert_eq!(rr.model.kind, rotorfault::solve::reduce::ModelKind::Reduced);
     let tol = 3.0 * lf.uncertainty_per_rev.hypot(lr.uncertainty_per_rev);
+    eprintln!(
+        "measured: reduce_convergence Lyapunov full {:.4} ± {:.4}, reduced {:.4} ± {:.4} per rev",
+        lf.per_rev, lf.uncertainty_per_rev, lr.per_rev, lr.uncertainty_per_rev
+    );
     assert!(lf.per_rev > 0.0 && lr.per_rev > 0.0, "{lf:?} {lr:?}");
     assert!((lf.per_rev - lr.per_rev).abs() <= tol, "{lf:?} {lr:?}");
 }

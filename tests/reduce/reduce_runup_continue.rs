@@ -66,10 +66,11 @@ fn reduced_runup_bode_matches_the_full_one() {
         red.stats.steps,
         full.stats.steps
     );
-    // Measured with the CLI at rtol 1e-6 (29 coordinates, 1 interior mode + the damping and
-    // residual blocks, certificate 4.3e-8): 1.8e-7 of the peak, 4.2× the certificate (the
-    // integrator's own error enters too). Bound: 15 × the certificate.
-    assert!(worst < 15.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
+    // Measured (session 9, 2026-12-23; 29 coordinates, 1 interior mode + the damping and
+    // residual blocks, rtol 1e-6): 3.42e-8 of the peak, certificate 4.9e-8 (0.7×; session 5
+    // measured 1.8e-7 with the integrator of then). Bound: 3 × the certificate, the factor the
+    // certificate test states (4.3× the measured error).
+    assert!(worst < 3.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
 }
 
 fn bin() -> Command {
