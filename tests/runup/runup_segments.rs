@@ -140,8 +140,12 @@ fn the_loose_pedestal_runup_has_one_reliable_peak() {
     assert_eq!(p.len(), 1, "{}", r["peaks"]);
     let s = p[0]["speed_rpm"].as_f64().unwrap();
     let af = p[0]["af"].as_f64().unwrap();
+    eprintln!("measured: loose seed rig run-up peak {s:.2} r/min, AF {af:.3}");
+    // A regression value (no closed form for the switching rig): 1656.58 r/min, AF 15.99 on
+    // 2026-12-23 (1654.8 and 15.56 at the session-6 integrator). Bounds ~3x smaller than that
+    // drift, so a change of the integrator or the peak rule that moves them is looked at.
     assert!(
-        (s - 1655.0).abs() < 5.0 && (af - 15.6).abs() < 0.5,
+        (s - 1656.58).abs() < 0.6 && (af - 15.99).abs() < 0.15,
         "{}",
         p[0]
     );
