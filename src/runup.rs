@@ -9,8 +9,9 @@
 //! the static equilibrium).
 
 use crate::analysis::order_tracking::{
-    bode_peaks, common_window_revs, judge_peaks, track_orders, BodePeak, PeakRule, Tracked,
+    bode_peaks, common_window_revs, judge_peaks, track_orders_over, BodePeak, PeakRule, Tracked,
 };
+use crate::analysis::runup_period::{self, WindowChoice};
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::implicit::{ImplicitStepper, StepperStats};
@@ -40,6 +41,10 @@ pub struct RunupSpec {
     /// `to_rpm` are then its first and last speeds and `rate_rpm_per_s` its mean rate
     /// `Σ|ΔN|/T`.
     pub profile_rpm: Option<Vec<(f64, f64)>>,
+    /// Also track `1/p` for every period `p ≥ 2` the run's own section detects
+    /// ([`runup_period::choose_window`]), after the orders of `orders`; the window is chosen
+    /// from those periods either way.
+    pub subharmonics: bool,
 }
 
 /// One further tracked order of a run-up: its Bode data in y and z and the peaks of the larger.
@@ -97,8 +102,12 @@ pub struct RunupResult {
     /// The monotone parts of the run, in time order (one for a ramp); `peaks` and
     /// `unreliable_peaks` above are theirs concatenated.
     pub segments: Vec<Segment>,
-    /// The further orders of [`RunupSpec::orders`], in that order.
+    /// The further orders of [`RunupSpec::orders`], in that order, then the detected
+    /// sub-harmonics when [`RunupSpec::subharmonics`] asks for them.
     pub orders: Vec<OrderTrack>,
+    /// The common tracking window of every order (1X included), chosen from the periods the
+    /// run's section shows ([`runup_period`]), with the stretches and the reason.
+    pub window: WindowChoice,
     pub dt: f64,
     pub profile: SpeedProfile,
     pub stats: StepperStats,
@@ -307,6 +316,12 @@ pub fn run_runup_with(
         sync_fraction: vec![],
         segments: vec![],
         orders: vec![],
+        window: WindowChoice {
+            revs: 1,
+            periods: vec![],
+            stretches: vec![],
+            reason: String::new(),
+        },
         dt,
         profile: profile.clone(),
         stats: StepperStats::default(),
@@ -336,17 +351,30 @@ pub fn run_runup_with(
         }
     }
     r.stats = st.stats();
-    // Every order, 1X first, over the one window that closes for all (order_tracking).
-    let all: Vec<f64> = std::iter::once(1.0)
+    // The window from the periods the run shows (runup_period), then every order, 1X first,
+    // over it.
+    let pts = runup_period::section_points(&profile, (0.0, r.dt), (&r.y, &r.vy), (&r.z, &r.vz));
+    let periods = runup_period::local_periods(&pts);
+    r.window = runup_period::choose_window(&spec.orders, runup_period::stretches(&pts, &periods));
+    let mut all: Vec<f64> = std::iter::once(1.0)
         .chain(spec.orders.iter().copied())
         .collect();
+    if spec.subharmonics {
+        for &p in &r.window.periods {
+            let o = 1.0 / p as f64;
+            if !all.iter().any(|&a| (a - o).abs() < 1e-12) {
+                all.push(o);
+            }
+        }
+    }
     let nrev = all
         .iter()
         .map(|&o| 32.max((4.0 * o).ceil() as usize))
         .max()
         .unwrap_or(32);
-    let ys = track_orders(&profile, 0.0, r.dt, &r.y, &r.vy, &all, nrev)?;
-    let zs = track_orders(&profile, 0.0, r.dt, &r.z, &r.vz, &all, nrev)?;
+    let q = r.window.revs;
+    let ys = track_orders_over(&profile, 0.0, r.dt, &r.y, &r.vy, &all, nrev, q)?;
+    let zs = track_orders_over(&profile, 0.0, r.dt, &r.z, &r.vz, &all, nrev, q)?;
     let mut tracks = ys
         .into_iter()
         .zip(zs)

@@ -15,15 +15,20 @@
 //!   orbit shape (ellipticity, precession, loops), sub-/super-harmonic ratios, DC shift.
 //! * [`resample`], [`measured`]: a measured record at equal shaft angles (constant speed or a
 //!   keyphasor), and every analysis above applied to it.
+//! * [`order_fraction`]: orders as written (`1/3`, `0.3333`), resolved to fractions `p/q`.
+//! * [`runup_period`]: the period of a run-up's motion revolution by revolution, and the
+//!   order-tracking window it calls for.
 //! * [`verdict`]: P`n` / quasi-periodic / chaotic / transient / undetermined from all of the
 //!   above, with the reason.
 
 pub mod continuation;
 pub mod floquet;
 pub mod measured;
+pub mod order_fraction;
 pub mod order_tracking;
 pub mod poincare;
 pub mod resample;
+pub mod runup_period;
 pub mod runup_waterfall;
 pub mod shooting;
 pub mod signatures;

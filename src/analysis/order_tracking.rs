@@ -107,7 +107,7 @@ impl Tracked {
 }
 
 /// Cubic Hermite value at `t` from uniformly sampled `(x, ẋ)` (start `t0`, step `dt`).
-fn hermite_at(t0: f64, dt: f64, x: &[f64], xd: &[f64], t: f64) -> Option<f64> {
+pub(crate) fn hermite_at(t0: f64, dt: f64, x: &[f64], xd: &[f64], t: f64) -> Option<f64> {
     let s = (t - t0) / dt;
     if s < 0.0 || s > (x.len() - 1) as f64 {
         return None;
@@ -196,6 +196,28 @@ pub fn track_orders(
     n_per_rev: usize,
 ) -> Result<Vec<Tracked>> {
     let q = common_window_revs(orders)?;
+    track_window(profile, (t0, dt, x, xd), orders, n_per_rev, q)
+}
+
+/// [`track_orders`] over a given window of `q` revolutions, a multiple of every order's
+/// [`window_revs`] and at most [`MAX_WINDOW_REVS`]: a run-up whose motion is period-`P` tracks
+/// over lcm(its orders' windows, `P`) (`analysis::runup_period`).
+#[allow(clippy::too_many_arguments)]
+pub fn track_orders_over(
+    profile: &SpeedProfile,
+    t0: f64,
+    dt: f64,
+    x: &[f64],
+    xd: &[f64],
+    orders: &[f64],
+    n_per_rev: usize,
+    q: usize,
+) -> Result<Vec<Tracked>> {
+    if q == 0 || q > MAX_WINDOW_REVS {
+        return Err(Error::input(format!(
+            "order tracking: a window of {q} revolutions (1 to {MAX_WINDOW_REVS})"
+        )));
+    }
     track_window(profile, (t0, dt, x, xd), orders, n_per_rev, q)
 }
 

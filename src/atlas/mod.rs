@@ -9,7 +9,7 @@
 //! parallel, [`table`] computes the signatures and checks, [`page`] writes the figures, the
 //! table (CSV), `index.html` and the JSON summary. `docs/atlas.md` describes each template.
 
-mod oil_whirl;
+pub mod oil_whirl;
 pub mod page;
 mod rub;
 pub mod runs;

@@ -205,7 +205,7 @@ impl Rig {
             // The synchronous orbit the whirl starts from, against the clearance.
             let a = semi_major(&base_model, self.main_disc, speed)?;
             let scale = if a > 0.0 {
-                (WHIRL_ORBIT * bg.radial_clearance / a).min(1.0)
+                (self.whirl_orbit * bg.radial_clearance / a).min(1.0)
             } else {
                 1.0
             };
@@ -219,7 +219,7 @@ impl Rig {
             } else {
                 f64::INFINITY
             };
-            let growth_revs = (GROWTH_EFOLDS * per_efold)
+            let growth_revs = (self.growth_efolds * per_efold)
                 .ceil()
                 .min(MAX_GROWTH_REVS as f64);
             growth_note.push(format!(
@@ -227,7 +227,7 @@ impl Rig {
                  revolutions per e-folding, {} of growth",
                 a / bg.radial_clearance,
                 if scale < 1.0 {
-                    format!(" (unbalance × {scale:.3} → {WHIRL_ORBIT} c)")
+                    format!(" (unbalance × {scale:.3} → {} c)", self.whirl_orbit)
                 } else {
                     String::new()
                 },
@@ -247,6 +247,7 @@ impl Rig {
             v.growth_revs = growth_revs as usize;
             variants.push(v);
         }
+        let (efolds, orbit) = (self.growth_efolds, self.whirl_orbit);
         Ok(Template::Variants {
             how: format!(
                 "{} short (Ocvirk, π-film) bearings at every bearing node (D = {:.1} mm, L = {:.1} \
@@ -255,9 +256,9 @@ impl Rig {
                  {:.2} Hz (whirl ratio {:.3} at onset). Severity: the speed, {} × N_th; the run-up \
                  goes from 0.3 N₁ to that speed and dwells there. The whirl grows from the start \
                  (the linear steady state) at the unstable mode's rate σ, so the steady run's \
-                 transient and the run-up's dwell last {GROWTH_EFOLDS} e-foldings (at most \
+                 transient and the run-up's dwell last {efolds} e-foldings (at most \
                  {MAX_GROWTH_REVS} revolutions), from a 1X orbit at the disc of at most \
-                 {WHIRL_ORBIT} c (a larger one quenches it): {}. Expected: whirl at about 1/2X below 2 N₁ = {:.0} \
+                 {orbit} c (a larger one quenches it): {}. Expected: whirl at about 1/2X below 2 N₁ = {:.0} \
                  r/min; above it whip, locked to the first mode: between its frequency on the \
                  film at the onset and 1.05 N₁ (N₁ = {:.0} r/min = {:.2} Hz on the healthy \
                  supports).",

@@ -23,15 +23,24 @@ pub struct Figures {
     pub full_spectrum: Option<String>,
     pub orbit: Option<String>,
     pub bode: Option<String>,
+    /// Amplitude against time through a run-up's dwell at its top speed (oil whirl): a Bode
+    /// plot against speed folds the whole dwell onto one speed.
+    pub dwell: Option<String>,
 }
 
 impl Figures {
     /// Every stem written.
     pub fn stems(&self) -> Vec<&String> {
-        [&self.spectrum, &self.full_spectrum, &self.orbit, &self.bode]
-            .into_iter()
-            .flatten()
-            .collect()
+        [
+            &self.spectrum,
+            &self.full_spectrum,
+            &self.orbit,
+            &self.bode,
+            &self.dwell,
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
     }
 }
 
@@ -97,7 +106,12 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
             r.bode_y.speed_rpm.clone(),
             um(&r.bode_y.amplitude),
         )];
-        let ord = v.fault.bode_order();
+        // A sub-harmonic fault draws the sub-harmonic its run tracked (the run's own period),
+        // if any.
+        let ord = match v.fault.bode_order() {
+            Some(k) if k < 1.0 => r.orders.iter().map(|o| o.order).find(|&o| o < 1.0),
+            k => k,
+        };
         if let Some(t) = ord.and_then(|k| r.orders.iter().find(|o| o.order == k)) {
             amp.push(
                 Series::new(
@@ -156,8 +170,70 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
         let name = format!("{stem}_bode");
         plot::line_plot(&dir.join(&name), &b)?;
         f.bode = Some(name);
+        if let Some(d) = super::table::dwell(spec, r) {
+            let name = format!("{stem}_dwell");
+            plot::line_plot(&dir.join(&name), &dwell_plot(v.node, r, &d, size))?;
+            f.dwell = Some(name);
+        }
     }
     Ok(f)
+}
+
+/// The run-up of a variant with a dwell against time: 1X and the non-synchronous rest of y
+/// (log) over the speed, the dwell shaded, its growth in the title.
+fn dwell_plot(
+    node: usize,
+    r: &crate::runup::RunupResult,
+    d: &super::table::Dwell,
+    size: (u32, u32),
+) -> LinePlot {
+    let t = &r.bode_y.time_s;
+    let um = |x: &[f64]| x.iter().map(|a| a * UM).collect::<Vec<f64>>();
+    let mut amp = vec![
+        Series::new("1X", t.clone(), um(&r.bode_y.amplitude)),
+        Series::new(
+            "non-1X √(2P − |X₁|²)",
+            t.clone(),
+            um(&super::table::non_synchronous(&r.bode_y)),
+        )
+        .dashed(),
+    ];
+    let top = amp
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .copied()
+        .fold(0.0, f64::max);
+    let floor = if top > 0.0 { 1e-4 * top } else { 1e-6 };
+    for s in &mut amp {
+        s.y.iter_mut().for_each(|y| *y = y.max(floor));
+    }
+    let mut p = LinePlot::new(
+        format!(
+            "Run-up of y, node {node}: dwell {:.0} rev at {:.0} r/min, non-1X {:.3} → {:.3} µm \
+             ({:.1} e-folds; last quarter {:.1})",
+            d.revolutions,
+            d.rpm,
+            d.start_m * UM,
+            d.end_m * UM,
+            d.efolds,
+            d.efolds_last_quarter
+        ),
+        "time (s)",
+        "0-peak (µm)",
+        amp,
+    );
+    p.panels[0].log_y = true;
+    p.panels.push(Panel::new(
+        "speed (r/min)",
+        vec![Series::new("speed", t.clone(), r.bode_y.speed_rpm.clone())],
+    ));
+    p.bands.push(plot::Band {
+        x0: d.from_s,
+        x1: d.to_s,
+        label: format!("dwell at {:.0} r/min", d.rpm),
+    });
+    p.size = size;
+    p
 }
 
 fn esc(s: &str) -> String {
@@ -322,8 +398,9 @@ pub fn write_page(
          rig N₁ = {:.0} r/min; rotor mass M = {:.3} kg; main disc at node {}. Steady runs: {} \
          revolutions recorded after {} (×3 for oil whirl) at {} samples per revolution, from the \
          linear steady state; run-ups: {:.0} revolutions from 0.3 N₁ to max(1.3 N₁, 1.05 N) (oil \
-         whirl: to its speed) at a constant rate, tracked at 1X, 1/2X, 2X and 3X. {} faults × \
-         severities ran in {:.1} s wall.</p>",
+         whirl: to its speed, then a dwell there) at a constant rate, tracked at 1X, 2X and 3X, and \
+         at 1/p over a window of p revolutions where the run's own section shows period p. {} \
+         faults × severities ran in {:.1} s wall.</p>",
         esc(command),
         atlas.speed_rpm,
         atlas.n1_rpm,

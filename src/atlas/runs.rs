@@ -64,21 +64,14 @@ impl Budget {
     }
 }
 
-/// The orders tracked in a run-up besides 1X: 2X and 3X for every fault, and 1/2X for the
-/// faults whose motion is sub-harmonic (rub, oil whirl, looseness, clearance). Tracked together
-/// with 1/2X, every order shares its two-revolution window, so the 1X of a period-2 motion
-/// carries none of the 1/2X (`order_tracking::track_orders`); the period-1 faults keep the
-/// one-revolution window, whose resolution the crack's 2X resonance in a short run-up needs
-/// (the two-revolution mean lowers it by ≈ (2/B)²/3 for a band of B revolutions: on
+/// The orders tracked in a run-up besides 1X, for every fault: 2X and 3X. A sub-harmonic
+/// `1/p` is added, and the common window of every order set to `p` revolutions, where the
+/// run's own section shows period `p ≥ 2` ([`crate::analysis::runup_period`]), whatever the
+/// fault: the 1X of a period-2 motion then carries none of its 1/2X, and a period-1 run keeps
+/// the one-revolution window, whose resolution the crack's 2X resonance in a short run-up
+/// needs (a two-revolution mean lowers it by ≈ (2/B)²/3 for a band of B revolutions: on
 /// `jeffcott_loose --quick` its peak over the flanks fell from ≥ 1.5 to 1.45).
-pub fn tracked(f: FaultKind) -> &'static [f64] {
-    match f {
-        FaultKind::Rub | FaultKind::OilWhirl | FaultKind::Looseness | FaultKind::Clearance => {
-            &[0.5, 2.0, 3.0]
-        }
-        FaultKind::Healthy | FaultKind::Crack | FaultKind::Misalignment => &[2.0, 3.0],
-    }
-}
+pub const TRACKED: [f64; 2] = [2.0, 3.0];
 
 /// One variant's runs; a failed run keeps its message (shown as failed, never as a result).
 #[derive(Debug)]
@@ -148,8 +141,9 @@ pub fn runup_spec(v: &Variant, b: &Budget) -> RunupSpec {
         node: v.node,
         samples_per_rev: b.runup_samples_per_rev,
         implicit: b.implicit(),
-        orders: tracked(v.fault).to_vec(),
+        orders: TRACKED.to_vec(),
         profile_rpm,
+        subharmonics: true,
     }
 }
 
@@ -207,6 +201,8 @@ pub fn rig(case: &Case, speed_rpm: f64, b: &Budget) -> Result<(Rig, Vec<String>)
         mass,
         main_disc: disc,
         healthy_at: vec![],
+        whirl_orbit: super::oil_whirl::WHIRL_ORBIT,
+        growth_efolds: super::oil_whirl::GROWTH_EFOLDS,
     };
     let probes = Rig::probe_nodes(&rig.case, &rig.model);
     let healthy = rig.healthy();

@@ -80,6 +80,76 @@ pub struct RunupMeasures {
     pub peak_1x_rpm: Option<f64>,
     pub peak_1x_m: Option<f64>,
     pub orders: Vec<OrderPeak>,
+    /// The tracking window (revolutions) the run's own periods chose, and why
+    /// ([`crate::analysis::runup_period`]).
+    pub window_revs: usize,
+    pub window: String,
+    /// The periods ≥ 2 detected along the run (each over at least four periods).
+    pub periods: Vec<usize>,
+    /// The dwell at the top speed, for a run-up that has one (oil whirl).
+    pub dwell: Option<Dwell>,
+}
+
+/// The non-synchronous motion through a run-up's dwell at its top speed: how much it grew and
+/// whether it had stopped growing (saturated) by the end.
+#[derive(Debug, Clone, Serialize)]
+pub struct Dwell {
+    pub rpm: f64,
+    /// Time span of the dwell (s).
+    pub from_s: f64,
+    pub to_s: f64,
+    pub revolutions: f64,
+    /// The non-1X amplitude of y ([`non_synchronous`]) over the first and the last tracked
+    /// revolution of the dwell (m).
+    pub start_m: f64,
+    pub end_m: f64,
+    /// `ln(end/start)`: e-foldings of growth seen during the dwell.
+    pub efolds: f64,
+    /// `ln` of the growth over the dwell's last quarter (≈ 0 once the whirl has saturated).
+    pub efolds_last_quarter: f64,
+}
+
+/// Per tracked revolution, the amplitude of everything in the signal but its tracked order,
+/// `√max(0, 2P − |X|²)` (m, the 0-peak of a sine of that power): in a run-up whose whirl is
+/// not an order of the speed, the whirl.
+pub fn non_synchronous(t: &crate::analysis::order_tracking::Tracked) -> Vec<f64> {
+    t.power
+        .iter()
+        .zip(&t.coeff)
+        .map(|(p, x)| (2.0 * p - x.norm_sqr()).max(0.0).sqrt())
+        .collect()
+}
+
+/// The dwell of a run-up whose speed table ends flat (module [`super::runs::runup_spec`]).
+pub fn dwell(spec: &crate::runup::RunupSpec, r: &RunupResult) -> Option<Dwell> {
+    let p = spec.profile_rpm.as_ref()?;
+    let (a, b) = (p.get(p.len().checked_sub(2)?)?, p.last()?);
+    if a.1 != b.1 || b.0 <= a.0 {
+        return None;
+    }
+    let (t0, t1) = (a.0 - p[0].0, b.0 - p[0].0);
+    let t = &r.bode_y.time_s;
+    let ns = non_synchronous(&r.bode_y);
+    let idx: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= t0 && t[k] <= t1).collect();
+    let (&first, &last) = (idx.first()?, idx.last()?);
+    let q = idx[(3 * idx.len()) / 4];
+    let ln = |x: f64, y: f64| {
+        if x > 0.0 && y > 0.0 {
+            (y / x).ln()
+        } else {
+            0.0
+        }
+    };
+    Some(Dwell {
+        rpm: b.1,
+        from_s: t0,
+        to_s: t1,
+        revolutions: (t1 - t0) * b.1 / 60.0,
+        start_m: ns[first],
+        end_m: ns[last],
+        efolds: ln(ns[first], ns[last]),
+        efolds_last_quarter: ln(ns[q], ns[last]),
+    })
 }
 
 /// The handbook check of one run: the number it rests on, the threshold, the verdict.
@@ -213,6 +283,10 @@ pub fn runup_measures(spec: &crate::runup::RunupSpec, r: &RunupResult, n1: f64) 
         peak_1x_rpm: best.map(|p| p.speed_rpm),
         peak_1x_m: best.map(|p| p.amplitude),
         orders,
+        window_revs: r.window.revs,
+        window: r.window.reason.clone(),
+        periods: r.window.periods.clone(),
+        dwell: dwell(spec, r),
     }
 }
 

@@ -304,6 +304,12 @@ pub struct Rig {
     /// Healthy 1X semi-major axis (m) and mean position `(y, z)` (m) at a node, at the running
     /// speed (from the healthy steady runs).
     pub healthy_at: Vec<(usize, f64, [f64; 2])>,
+    /// The oil-whirl template's measured choices (default
+    /// [`super::oil_whirl::WHIRL_ORBIT`] and [`super::oil_whirl::GROWTH_EFOLDS`]; docs/atlas.md
+    /// records how its rows change with them): the largest 1X orbit at the disc (× c) and the
+    /// e-foldings of growth.
+    pub whirl_orbit: f64,
+    pub growth_efolds: f64,
 }
 
 impl Rig {

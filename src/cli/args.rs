@@ -172,9 +172,11 @@ pub struct RunupArgs {
     #[arg(long = "orbit-at", value_name = "RPM", value_delimiter = ',')]
     pub orbit_at: Vec<f64>,
     /// Further orders to track besides 1X (e.g. `2,3`: a crack's 2X and 3X at 1/2 and 1/3 of
-    /// a critical speed); reported under "orders" in the JSON and drawn in orders.png.
+    /// a critical speed; `1/2,1/3` sub-harmonics): fractions `p/q` with q ≤ 12, or decimals
+    /// within 1e-3 of one (`0.3333` is taken as 1/3, and the output says so); reported under
+    /// "orders" in the JSON and drawn in orders.png.
     #[arg(long, value_name = "ORDER", value_delimiter = ',')]
-    pub orders: Vec<f64>,
+    pub orders: Vec<String>,
     #[command(flatten)]
     pub reduce: ReduceArgs,
 }

@@ -5,6 +5,7 @@ use super::args::RunupArgs;
 use super::linear_cmds::build;
 use super::output::{print_json, OutDir};
 use super::{CliError, CliResult};
+use crate::analysis::order_fraction::{fraction_of, parse_order, OrderRequest};
 use crate::analysis::runup_waterfall::{runup_waterfall, runup_waterfall_hz};
 use crate::io::{self, NpyArray};
 use crate::plot::{self, LinePlot, OrbitData, OrbitPlot, Series};
@@ -48,15 +49,7 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResu
             a.rtol, a.atol
         )));
     }
-    if let Some(o) = a
-        .orders
-        .iter()
-        .find(|o| !(o.is_finite() && **o > 0.0 && **o < 16.0))
-    {
-        return Err(CliError::usage(format!(
-            "--orders: {o} is not an order in (0, 16)"
-        )));
-    }
+    let orders = requested_orders(a)?;
     if a.samples_per_rev < 8 {
         return Err(CliError::usage("--samples-per-rev: at least 8"));
     }
@@ -71,9 +64,19 @@ pub fn runup_spec(a: &RunupArgs, n_nodes: usize, default_node: usize) -> CliResu
             atol: a.atol,
             h_max: None,
         },
-        orders: a.orders.clone(),
+        orders: orders.iter().map(|o| o.order).collect(),
         profile_rpm,
+        subharmonics: false,
     })
+}
+
+/// `--orders` resolved to fractions (`analysis::order_fraction`): a bad one is a usage error
+/// naming the flag and the value.
+pub fn requested_orders(a: &RunupArgs) -> CliResult<Vec<OrderRequest>> {
+    a.orders
+        .iter()
+        .map(|s| parse_order(s).map_err(|e| CliError::usage(format!("--orders: {e}"))))
+        .collect()
 }
 
 /// The rate of the `--from`/`--to` ramp, from `--rate` or `--duration`.
@@ -215,14 +218,22 @@ pub fn check_finite_runup(r: &RunupResult) -> CliResult<()> {
 
 /// The JSON report (DESIGN.md "Round 2 interfaces", `runup --json`), plus `method` and the
 /// integrator's work counters.
-pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
+/// Each tracked order gives its `fraction` and how it was asked for: `requested` (the text of
+/// `--orders`) and `snapped` (a decimal taken as the fraction). The CLI tracks only the orders
+/// asked for; the window (`window_revs`, `window`) comes from the run's own periods.
+pub fn report(spec: &RunupSpec, r: &RunupResult, requested: &[OrderRequest]) -> Value {
     let peaks: Vec<Value> = r.peaks.iter().map(peak_json).collect();
     let orders: Vec<Value> = r
         .orders
         .iter()
-        .map(|o| {
+        .enumerate()
+        .map(|(i, o)| {
+            let asked = requested.get(i).filter(|q| q.order == o.order);
             json!({
                 "order": o.order,
+                "fraction": fraction_of(o.order),
+                "requested": asked.map(|q| q.requested.clone()),
+                "snapped": asked.is_some_and(|q| q.snapped),
                 "speed_rpm": o.y.speed_rpm,
                 "amplitude_y": o.y.amplitude,
                 "phase_y_deg": o.y.phase_deg,
@@ -264,6 +275,10 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
             "unreliable_peaks": g.unreliable_peaks.iter().map(peak_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "orders": orders,
+        "window_revs": r.window.revs,
+        "window": r.window.reason,
+        "periods": r.window.periods,
+        "period_stretches": r.window.stretches,
         "method": "implicit",
         "model": r.model,
         "steps": r.stats.steps,
@@ -276,6 +291,16 @@ pub fn report(spec: &RunupSpec, r: &RunupResult) -> Value {
 pub fn runup(a: RunupArgs) -> CliResult<()> {
     let (case, model) = build(&a.common)?;
     let spec = runup_spec(&a, model.n_nodes(), case.default_record_node())?;
+    let requested = requested_orders(&a)?;
+    for o in requested.iter().filter(|o| o.snapped && a.common.json) {
+        eprintln!(
+            "note: --orders {} is taken as {} = {:.6} (within {} of it; the order tracked)",
+            o.requested,
+            o.fraction,
+            o.order,
+            crate::analysis::order_fraction::SNAP_TOL
+        );
+    }
     let out = OutDir::open(a.common.out.as_deref())?;
     let bar = progress_bar(a.common.json);
     let r = run_runup_with(&model, &spec, &a.reduce.options(), |f| {
@@ -283,7 +308,7 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
     })?;
     bar.finish_and_clear();
     check_finite_runup(&r)?;
-    let rep = report(&spec, &r);
+    let rep = report(&spec, &r, &requested);
     if let Some(out) = out {
         write_files(&out, &r)?;
         write_figures(&out, &spec, &r, &a.orbit_at)?;
@@ -311,6 +336,10 @@ pub fn runup(a: RunupArgs) -> CliResult<()> {
             r.wall_s
         );
         println!("  model: {}", r.model.describe());
+        println!("  tracking window: {}", r.window.reason);
+        for o in requested.iter().filter(|o| o.snapped) {
+            println!("  order {} tracked as {}", o.requested, o.fraction);
+        }
         if r.segments.len() > 1 {
             for g in &r.segments {
                 println!(

@@ -73,6 +73,7 @@ fn a_sagging_linear_rig_shows_no_half_order_in_a_runup() {
         },
         orders: vec![0.5, 1.0 / 3.0],
         profile_rpm: None,
+        subharmonics: false,
     };
     let r = rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap();
     let sag = r.y.iter().sum::<f64>().abs() / r.y.len() as f64;
@@ -188,10 +189,26 @@ fn a_rub_runups_1x_phase_is_smooth_through_its_period_2_motion() {
             atol: 1e-9,
             h_max: None,
         },
-        orders: vec![0.5],
+        // No order asked for: the window and the 1/2X come from the run's own period.
+        orders: vec![],
         profile_rpm: None,
+        subharmonics: true,
     };
     let r = rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap();
+    eprintln!("measured: window {} ({})", r.window.revs, r.window.reason);
+    // Measured: P2 over 6833–7716 r/min (108 revolutions) and 8043–8486 (62), P1 over
+    // 5766–6217 (46), no period over 6246–6824: a 2-revolution window, 1/2X tracked.
+    assert_eq!((r.window.revs, r.window.periods.clone()), (2, vec![2]));
+    assert_eq!(r.orders.len(), 1);
+    assert_eq!(r.orders[0].order, 0.5);
+    let p2: usize = r
+        .window
+        .stretches
+        .iter()
+        .filter(|s| s.period == Some(2) && s.from_rpm >= 6700.0)
+        .map(|s| s.revs[1] - s.revs[0])
+        .sum();
+    assert!(p2 >= 100, "{:?}", r.window.stretches);
     // Median and largest |Δφ| (deg, wrapped to ±180°) between successive revolutions in
     // [lo, hi] r/min.
     let jumps = |t: &Tracked, lo: f64, hi: f64| {
@@ -229,4 +246,49 @@ fn a_rub_runups_1x_phase_is_smooth_through_its_period_2_motion() {
     // Measured median 0.57°, max 10.5° (the P1 part below: median 0.02°, max 1.8°); bounds
     // about 3× those.
     assert!(m_new < 1.7 && x_new < 32.0, "{m_new} {x_new}");
+}
+
+/// The same rub below its period-2 speeds (5500 → 6200 r/min, period 1 after the start's
+/// transient): no sub-harmonic period, so the one-revolution window and no 1/2X, though the
+/// fault is a rub.
+#[test]
+fn a_period_1_rub_runup_keeps_the_one_revolution_window() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+    let sets = vec![
+        "fault[0].offset_y=-1.4e-4".to_string(),
+        "unbalance[0].mr=2e-5".to_string(),
+    ];
+    let case = rotorfault::model::load::load_case(&path, &sets).unwrap();
+    let model = rotorfault::model::Model::from_case(&case).unwrap();
+    let spec = rotorfault::runup::RunupSpec {
+        from_rpm: 5500.0,
+        to_rpm: 6200.0,
+        rate_rpm_per_s: 1000.0,
+        node: 3,
+        samples_per_rev: 32,
+        implicit: rotorfault::solve::ImplicitOptions {
+            rtol: 1e-5,
+            atol: 1e-9,
+            h_max: None,
+        },
+        orders: vec![2.0],
+        profile_rpm: None,
+        subharmonics: true,
+    };
+    let r = rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap();
+    let p1: usize = r
+        .window
+        .stretches
+        .iter()
+        .filter(|s| s.period == Some(1))
+        .map(|s| s.revs[1] - s.revs[0])
+        .sum();
+    eprintln!(
+        "measured: window {} ({}), {p1} revolutions P1",
+        r.window.revs, r.window.reason
+    );
+    assert_eq!(r.window.revs, 1, "{}", r.window.reason);
+    assert!(r.window.periods.is_empty());
+    assert_eq!(r.orders.len(), 1); // 2X only
+    assert!(p1 >= 30, "{:?}", r.window.stretches);
 }

@@ -298,3 +298,81 @@ fn oil_whirl_shows_sub_synchronous_whirl_above_the_onset() {
     }
     assert!((0.42..=0.49).contains(&orders[0]), "{orders:?}");
 }
+
+/// Every run-up's tracking window comes from the periods its own section showed, whatever the
+/// fault: the lcm of those periods (1 when none; 2X and 3X close over one revolution), and a
+/// detected sub-harmonic `1/p` is tracked; the period-1 faults (healthy, crack, misalignment)
+/// keep one revolution. Measured on this quick atlas: oil whirl s1 P2 over 15 revolutions of
+/// its dwell (the growing 0.458X whirl recurs every 2 revolutions within 5 % there), window 2;
+/// every other run no period ≥ 2 over four periods (the rub's 60-revolution run-up reaches its
+/// period-2 speeds in its last 16 revolutions), window 1.
+#[test]
+fn each_runups_window_comes_from_its_own_period() {
+    let (_, s) = atlas_dir();
+    for f in s["faults"].as_array().unwrap() {
+        for v in f["severities"].as_array().unwrap() {
+            let ru = &v["runup"];
+            let w = ru["window_revs"].as_u64().unwrap();
+            let periods: Vec<u64> = ru["periods"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p.as_u64().unwrap())
+                .collect();
+            let why = ru["window"].as_str().unwrap();
+            eprintln!("{} s{}: {w} ({why})", f["fault"], v["severity"]);
+            let lcm = periods.iter().fold(1, |l, &p| {
+                let g = (1..=l.min(p))
+                    .rev()
+                    .find(|g| l % g == 0 && p % g == 0)
+                    .unwrap();
+                l / g * p
+            });
+            assert_eq!(w, lcm, "{why}");
+            let tracked: Vec<f64> = ru["orders"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|o| o["order"].as_f64().unwrap())
+                .collect();
+            for p in &periods {
+                assert!(why.contains(&format!("P{p} over")), "{why}");
+                assert!(tracked.contains(&(1.0 / *p as f64)), "{tracked:?}");
+            }
+            if periods.is_empty() {
+                assert!(why.starts_with("no period"), "{why}");
+                assert_eq!(tracked, vec![2.0, 3.0]);
+            }
+            if ["healthy", "crack", "misalignment"].contains(&f["fault"].as_str().unwrap()) {
+                assert_eq!(w, 1, "{} {why}", f["fault"]);
+            }
+        }
+    }
+}
+
+/// The oil-whirl run-up's dwell at its top speed is drawn against time (a speed-axis Bode folds
+/// it onto one speed): a fifth figure per severity, and the summary says how much the
+/// non-synchronous motion grew in it. Measured on this quick atlas: 9.9, 10.6, 10.5 e-foldings
+/// (last quarter 0.06, 0.32, 2.08: s3 still growing at the dwell's end).
+#[test]
+fn the_oil_whirl_dwell_is_drawn_against_time() {
+    let (dir, s) = atlas_dir();
+    let f = fault(s, "oil_whirl");
+    for (k, v) in f["severities"].as_array().unwrap().iter().enumerate() {
+        let d = &v["runup"]["dwell"];
+        let e = d["efolds"].as_f64().unwrap();
+        assert!(e > 5.0, "{d}");
+        assert!(d["revolutions"].as_f64().unwrap() > 50.0, "{d}");
+        let figs: Vec<&str> = f["figures"][k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_str().unwrap())
+            .collect();
+        let dwell = format!("fig/oil_whirl_s{}_dwell.png", k + 1);
+        assert!(figs.contains(&dwell.as_str()), "{figs:?}");
+        assert!(dir.join(&dwell).is_file());
+    }
+    // A run-up without a dwell has no such figure.
+    assert!(fault(s, "crack")["severities"][0]["runup"]["dwell"].is_null());
+}

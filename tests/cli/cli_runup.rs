@@ -139,3 +139,60 @@ fn a_bad_speed_table_is_refused_with_its_line() {
         );
     }
 }
+
+/// `--orders` takes fractions and decimals: `0.3333` is tracked as 1/3 and says so
+/// (`requested`, `fraction`, `snapped`), `2/3` and `2` exactly; the window closes for all
+/// (a multiple of 3). A decimal near no fraction with denominator ≤ 12 is refused, exit 2,
+/// with the flag, the value and the nearest fraction named.
+#[test]
+fn orders_are_fractions_or_decimals_snapped_to_one() {
+    let r = runup_json(&[
+        "--from",
+        "1500",
+        "--to",
+        "4000",
+        "--rate",
+        "2000",
+        "--orders",
+        "0.3333,2/3,2",
+    ]);
+    let o = r["orders"].as_array().unwrap();
+    let got: Vec<(f64, &str, &str, bool)> = o
+        .iter()
+        .take(3)
+        .map(|x| {
+            (
+                x["order"].as_f64().unwrap(),
+                x["fraction"].as_str().unwrap(),
+                x["requested"].as_str().unwrap(),
+                x["snapped"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        got,
+        vec![
+            (1.0 / 3.0, "1/3", "0.3333", true),
+            (2.0 / 3.0, "2/3", "2/3", false),
+            (2.0, "2", "2", false),
+        ]
+    );
+    assert_eq!(r["window_revs"].as_u64().unwrap() % 3, 0, "{}", r["window"]);
+    let case = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/jeffcott_loose.toml");
+    for (bad, says) in [("0.37", "3/8"), ("1/13", "13"), ("0", "(0, 16)")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_rotorfault"))
+            .arg("runup")
+            .arg(&case)
+            .args([
+                "--from", "1500", "--to", "4000", "--rate", "2000", "--orders", bad,
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("--orders") && err.contains(bad) && err.contains(says),
+            "{bad}: {err}"
+        );
+    }
+}

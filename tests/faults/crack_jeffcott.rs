@@ -310,6 +310,7 @@ fn a_run_up_shows_2x_and_3x_at_half_and_a_third_of_the_critical() {
         implicit: ImplicitOptions::default(),
         orders: vec![2.0, 3.0],
         profile_rpm: None,
+        subharmonics: false,
     };
     let r = run_runup(&model, &spec, |_| {}).unwrap();
     for (o, want) in [(0usize, n1 / 2.0), (1, n1 / 3.0)] {

@@ -92,6 +92,7 @@ fn a_run_up_through_the_critical_is_held_by_the_stator() {
         implicit: ImplicitOptions::default(),
         orders: vec![],
         profile_rpm: None,
+        subharmonics: false,
     };
     let peak = |m: &Model| {
         let r = run_runup(m, &spec, |_| {}).unwrap();

@@ -41,6 +41,7 @@ fn reduced_runup_bode_matches_the_full_one() {
         },
         orders: vec![],
         profile_rpm: None,
+        subharmonics: false,
     };
     let red = run_runup_with(&model, &spec, &opts(ReduceChoice::Auto), |_| {}).unwrap();
     let full = run_runup_with(&model, &spec, &opts(ReduceChoice::Off), |_| {}).unwrap();

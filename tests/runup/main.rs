@@ -12,3 +12,4 @@ mod runup_jeffcott;
 mod runup_jump;
 mod runup_phase_unwrap;
 mod runup_segments;
+mod runup_window;

@@ -30,6 +30,7 @@ fn slow_runup_bode_equals_the_unbalance_response() {
         },
         orders: vec![],
         profile_rpm: None,
+        subharmonics: false,
     };
     let r = run_runup(&model, &spec, |_| {}).unwrap();
     let (dy, dz) = (model.dof(node, NodeDof::Y), model.dof(node, NodeDof::Z));

@@ -1,0 +1,260 @@
+//! The period of a run-up's motion, revolution by revolution, from its once-per-revolution
+//! (Poincaré) points, and the order-tracking window it calls for.
+//!
+//! A steady run's verdict counts the distinct points of a settled section
+//! ([`super::poincare`]); a run-up never settles, its section drifts with the speed. Here each
+//! revolution `k` has its section point `p_k = (y, z)` at `φ = 2πk` and the RMS radius `s_k` of
+//! its orbit about the revolution's mean. The motion near `k` is called period-`q` when, over
+//! the `4q` revolutions around `k`,
+//!
+//! ```text
+//! r_q = max_j |p_{j+q} − p_j| / max_j s_j ≤ LOCAL_TOL,
+//! ```
+//!
+//! for the least such `q ≤ MAX_LOCAL_PERIOD`; no such `q`: not periodic there (a passage, a
+//! beat, quasi-periodic or chaotic motion). A smooth drift of `d` per revolution gives
+//! `r_q ≈ q d`, so a drift that fails `q = 1` fails every `q` and is never read as a period;
+//! a sub-harmonic of amplitude `h` gives `r_1 ≈ 2h/s`, so one that passes as period 1 is below
+//! `LOCAL_TOL · s/2`, and the 1X it leaks into a one-revolution window is below `0.85 h`
+//! ([`super::order_tracking`]).
+//!
+//! The run's window ([`choose_window`]) is the least common multiple of the tracked orders'
+//! windows and of every period `p ≥ 2` that holds over a stretch of at least `4p`
+//! revolutions (two or more such periods: P2 and P3 → 6), at most
+//! [`MAX_WINDOW_REVS`](super::order_tracking::MAX_WINDOW_REVS).
+
+use super::order_tracking::{hermite_at, window_revs, MAX_WINDOW_REVS};
+use crate::solve::speed::SpeedProfile;
+
+/// Largest period looked for along a run-up (revolutions).
+pub const MAX_LOCAL_PERIOD: usize = 6;
+
+/// Recurrence tolerance, relative to the orbit's RMS radius (module documentation).
+pub const LOCAL_TOL: f64 = 0.05;
+
+/// A period `p` chooses the window when it holds over at least `MIN_PERIODS · p` revolutions.
+pub const MIN_PERIODS: usize = 4;
+
+/// One whole revolution of a run-up record: its section point and orbit size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionPoint {
+    /// Speed (r/min) and time (s) at the revolution's start `φ = 2πk`.
+    pub speed_rpm: f64,
+    pub time_s: f64,
+    /// `(y, z)` at `φ = 2πk` (m).
+    pub point: [f64; 2],
+    /// RMS distance of the revolution's orbit from its mean (m).
+    pub rms: f64,
+}
+
+/// A stretch of consecutive revolutions with one local period (`None`: not periodic).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PeriodStretch {
+    pub period: Option<usize>,
+    /// Revolutions `[start, end)` of the section.
+    pub revs: [usize; 2],
+    pub from_rpm: f64,
+    pub to_rpm: f64,
+}
+
+/// The order-tracking window of a run and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct WindowChoice {
+    /// Revolutions of the common window.
+    pub revs: usize,
+    /// The periods ≥ 2 that chose it (each over at least `MIN_PERIODS · p` revolutions).
+    pub periods: Vec<usize>,
+    /// The stretches of the run by local period.
+    pub stretches: Vec<PeriodStretch>,
+    /// One sentence: what was detected and what window follows.
+    pub reason: String,
+}
+
+/// The section points of every whole revolution of `(y, ẏ)`, `(z, ż)` sampled at `t0 + k·dt`
+/// under `profile` (the orbit's RMS from 32 angles of the revolution).
+pub fn section_points(
+    profile: &SpeedProfile,
+    (t0, dt): (f64, f64),
+    (y, vy): (&[f64], &[f64]),
+    (z, vz): (&[f64], &[f64]),
+) -> Vec<SectionPoint> {
+    const N: usize = 32;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    if y.len() < 2 || dt <= 0.0 {
+        return vec![];
+    }
+    let t_end = t0 + (y.len() - 1) as f64 * dt;
+    let (phi0, phi1) = (profile.at(t0).2, profile.at(t_end).2);
+    let (k0, k1) = (
+        (phi0 / two_pi).ceil() as i64,
+        (phi1 / two_pi).floor() as i64,
+    );
+    let at = |phi: f64| -> Option<(f64, [f64; 2])> {
+        let t = profile.time_at_angle(phi)?;
+        Some((
+            t,
+            [hermite_at(t0, dt, y, vy, t)?, hermite_at(t0, dt, z, vz, t)?],
+        ))
+    };
+    let mut out = Vec::new();
+    for k in k0..k1 {
+        let mut pts = Vec::with_capacity(N);
+        for j in 0..N {
+            match at(two_pi * (k as f64 + j as f64 / N as f64)) {
+                Some(p) => pts.push(p),
+                None => break,
+            }
+        }
+        if pts.len() < N {
+            continue;
+        }
+        let (my, mz) = pts
+            .iter()
+            .fold((0.0, 0.0), |a, p| (a.0 + p.1[0], a.1 + p.1[1]));
+        let (my, mz) = (my / N as f64, mz / N as f64);
+        let var = pts
+            .iter()
+            .map(|p| (p.1[0] - my).powi(2) + (p.1[1] - mz).powi(2))
+            .sum::<f64>()
+            / N as f64;
+        let (t, point) = pts[0];
+        out.push(SectionPoint {
+            speed_rpm: profile.omega(t) * 30.0 / std::f64::consts::PI,
+            time_s: t,
+            point,
+            rms: var.sqrt(),
+        });
+    }
+    out
+}
+
+/// The local period at each section point (module documentation): the least `q ≤`
+/// [`MAX_LOCAL_PERIOD`] whose recurrence residual over the `4q` revolutions around it is within
+/// [`LOCAL_TOL`] of the orbit's RMS radius; `None` if none is (or the record is too short).
+pub fn local_periods(pts: &[SectionPoint]) -> Vec<Option<usize>> {
+    let n = pts.len();
+    let dist = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    (0..n)
+        .map(|k| {
+            (1..=MAX_LOCAL_PERIOD).find(|&q| {
+                let w = 4 * q;
+                if n < w {
+                    return false;
+                }
+                let lo = k.saturating_sub(2 * q).min(n - w);
+                let hi = lo + w;
+                let s = pts[lo..hi].iter().map(|p| p.rms).fold(0.0, f64::max);
+                if s == 0.0 {
+                    return true; // no motion: period 1
+                }
+                (lo..hi - q).all(|j| dist(pts[j + q].point, pts[j].point) <= LOCAL_TOL * s)
+            })
+        })
+        .collect()
+}
+
+/// Consecutive revolutions of equal local period, in order.
+pub fn stretches(pts: &[SectionPoint], periods: &[Option<usize>]) -> Vec<PeriodStretch> {
+    let mut out: Vec<PeriodStretch> = Vec::new();
+    for (k, (p, &q)) in pts.iter().zip(periods).enumerate() {
+        match out.last_mut() {
+            Some(s) if s.period == q => {
+                s.revs[1] = k + 1;
+                s.to_rpm = p.speed_rpm;
+            }
+            _ => out.push(PeriodStretch {
+                period: q,
+                revs: [k, k + 1],
+                from_rpm: p.speed_rpm,
+                to_rpm: p.speed_rpm,
+            }),
+        }
+    }
+    out
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
+fn lcm(a: usize, b: usize) -> usize {
+    a / gcd(a, b) * b
+}
+
+/// The window for `orders` over a run whose stretches are `st` (module documentation): the
+/// lcm of the orders' windows and of each period `p ≥ 2` holding over at least
+/// [`MIN_PERIODS`]` · p` revolutions in one stretch, taken longest first while the lcm stays
+/// within [`MAX_WINDOW_REVS`] (a period that would exceed it is named in the reason and left
+/// out). `orders` must close together within `MAX_WINDOW_REVS` (checked by the caller).
+pub fn choose_window(orders: &[f64], st: Vec<PeriodStretch>) -> WindowChoice {
+    let base = orders.iter().fold(1, |l, &o| lcm(l, window_revs(o)));
+    let total: usize = st.iter().map(|s| s.revs[1] - s.revs[0]).sum();
+    // Per period ≥ 2, its longest qualifying stretch.
+    let mut cands: Vec<&PeriodStretch> = Vec::new();
+    for s in &st {
+        let Some(p) = s.period.filter(|&p| p >= 2) else {
+            continue;
+        };
+        if s.revs[1] - s.revs[0] < MIN_PERIODS * p {
+            continue;
+        }
+        match cands.iter_mut().find(|c| c.period == Some(p)) {
+            Some(c) if c.revs[1] - c.revs[0] < s.revs[1] - s.revs[0] => *c = s,
+            Some(_) => {}
+            None => cands.push(s),
+        }
+    }
+    cands.sort_by_key(|c| std::cmp::Reverse(c.revs[1] - c.revs[0]));
+    let (mut revs, mut periods, mut said, mut left) = (base, vec![], vec![], vec![]);
+    for c in cands {
+        let p = c.period.unwrap_or(1);
+        let n = c.revs[1] - c.revs[0];
+        let what = format!(
+            "P{p} over {:.0}–{:.0} r/min ({n} revolutions)",
+            c.from_rpm, c.to_rpm
+        );
+        if lcm(revs, p) <= MAX_WINDOW_REVS {
+            revs = lcm(revs, p);
+            periods.push(p);
+            said.push(what);
+        } else {
+            left.push(what);
+        }
+    }
+    periods.sort_unstable();
+    let share = |f: &dyn Fn(Option<usize>) -> bool| -> f64 {
+        let n: usize = st
+            .iter()
+            .filter(|s| f(s.period))
+            .map(|s| s.revs[1] - s.revs[0])
+            .sum();
+        100.0 * n as f64 / total.max(1) as f64
+    };
+    let mut reason = if said.is_empty() {
+        format!(
+            "no period of 2 to {MAX_LOCAL_PERIOD} revolutions holds over {MIN_PERIODS} periods \
+             (P1 over {:.0} % of the revolutions, no period over {:.0} %): the {revs}-revolution \
+             window of the orders tracked",
+            share(&|p| p == Some(1)),
+            share(&|p| p.is_none()),
+        )
+    } else {
+        format!("{}: a {revs}-revolution window", said.join(", "))
+    };
+    if !left.is_empty() {
+        reason.push_str(&format!(
+            "; {} left out (the window would exceed {MAX_WINDOW_REVS} revolutions)",
+            left.join(", ")
+        ));
+    }
+    WindowChoice {
+        revs,
+        periods,
+        stretches: st,
+        reason,
+    }
+}
