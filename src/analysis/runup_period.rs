@@ -5,18 +5,31 @@
 //! ([`super::poincare`]); a run-up never settles, its section drifts with the speed. Here each
 //! revolution `k` has its section point `p_k = (y, z)` at `φ = 2πk` and the RMS radius `s_k` of
 //! its orbit about the revolution's mean. The motion near `k` is called period-`q` when, over
-//! the `4q` revolutions around `k`,
+//! the `4q` revolutions around `k`, the second difference at lag `q` is small:
 //!
 //! ```text
-//! r_q = max_j |p_{j+q} − p_j| / max_j s_j ≤ LOCAL_TOL,
+//! r_q = max_j |p_{j+q} − 2 p_j + p_{j−q}| / max_j s_j ≤ LOCAL_TOL,
 //! ```
 //!
 //! for the least such `q ≤ MAX_LOCAL_PERIOD`; no such `q`: not periodic there (a passage, a
-//! beat, quasi-periodic or chaotic motion). A smooth drift of `d` per revolution gives
-//! `r_q ≈ q d`, so a drift that fails `q = 1` fails every `q` and is never read as a period;
-//! a sub-harmonic of amplitude `h` gives `r_1 ≈ 2h/s`, so one that passes as period 1 is below
-//! `LOCAL_TOL · s/2`, and the 1X it leaks into a one-revolution window is below `0.85 h`
-//! ([`super::order_tracking`]).
+//! beat, a transient, quasi-periodic or chaotic motion). A run-up's section drifts with the
+//! speed, by several percent of the orbit per revolution in a fast one (a first difference
+//! `|p_{j+q} − p_j|` called a linear rotor's quick atlas run-up "no period" throughout): the
+//! drift's linear part cancels here and its curvature `c` per revolution² leaves `q² c`, so a
+//! drift is read as period 1 except where the 1X changes quickly (at a critical passed in a few
+//! revolutions). A sub-harmonic `1/p` of section amplitude `h` leaves `4 sin²(πq/p) h` at lag
+//! `q`: `4h` for 1/2X at `q = 1`, so one that passes as period 1 is below `LOCAL_TOL · s/4`, and
+//! the 1X it leaks into a one-revolution window is below `0.85 h`
+//! ([`super::order_tracking`]). A whirl at a ratio near `1/p`, `ν = 1/p − δ`, turns by `2πpδ`
+//! per `p` revolutions, which the test takes for drift while `4 sin²(πpδ) h ≤ LOCAL_TOL · s`:
+//! a growing whirl at 0.458X passes as P2 while its section amplitude is below about 0.18 s,
+//! one at 0.438X as P5 (measured on the quick atlas's oil-whirl dwells, which chose windows of
+//! 2, 10 and 5 revolutions for a quasi-periodic motion). A period `q ≥ 2` must therefore also
+//! beat period 1 by [`CONTRAST`] over the same revolutions, `r_q ≤ CONTRAST · r_1`. For a whirl
+//! at ratio `ν` that ratio is `sin²(πqν)/sin²(πν)` whatever its size (0.069 for 0.458X at
+//! `q = 2`, 0.33 for 0.438X at `q = 5`); for a true period `q` it is the drift's curvature
+//! against the sub-harmonic, small unless the sub-harmonic is (a 1/2X of `h` gives `r_1 = 4h/s`,
+//! and one that small leaks at most `0.85 h` into a one-revolution 1X).
 //!
 //! The run's window ([`choose_window`]) is the least common multiple of the tracked orders'
 //! windows and of every period `p ≥ 2` that holds over a stretch of at least `4p`
@@ -31,6 +44,10 @@ pub const MAX_LOCAL_PERIOD: usize = 6;
 
 /// Recurrence tolerance, relative to the orbit's RMS radius (module documentation).
 pub const LOCAL_TOL: f64 = 0.05;
+
+/// A period `q ≥ 2` must also recur `1/CONTRAST` times better than period 1 over the same
+/// revolutions (module documentation).
+pub const CONTRAST: f64 = 0.02;
 
 /// A period `p` chooses the window when it holds over at least `MIN_PERIODS · p` revolutions.
 pub const MIN_PERIODS: usize = 4;
@@ -129,11 +146,14 @@ pub fn section_points(
 }
 
 /// The local period at each section point (module documentation): the least `q ≤`
-/// [`MAX_LOCAL_PERIOD`] whose recurrence residual over the `4q` revolutions around it is within
-/// [`LOCAL_TOL`] of the orbit's RMS radius; `None` if none is (or the record is too short).
+/// [`MAX_LOCAL_PERIOD`] whose lag-`q` second differences over the `4q` revolutions around it
+/// are within [`LOCAL_TOL`] of the orbit's RMS radius; `None` if none is (or the record is too
+/// short).
 pub fn local_periods(pts: &[SectionPoint]) -> Vec<Option<usize>> {
     let n = pts.len();
-    let dist = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let dd = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+        ((a[0] - 2.0 * b[0] + c[0]).powi(2) + (a[1] - 2.0 * b[1] + c[1]).powi(2)).sqrt()
+    };
     (0..n)
         .map(|k| {
             (1..=MAX_LOCAL_PERIOD).find(|&q| {
@@ -147,7 +167,14 @@ pub fn local_periods(pts: &[SectionPoint]) -> Vec<Option<usize>> {
                 if s == 0.0 {
                     return true; // no motion: period 1
                 }
-                (lo..hi - q).all(|j| dist(pts[j + q].point, pts[j].point) <= LOCAL_TOL * s)
+                // The largest lag-`l` second difference over the window.
+                let r = |l: usize| {
+                    (lo + l..hi - l)
+                        .map(|j| dd(pts[j + l].point, pts[j].point, pts[j - l].point))
+                        .fold(0.0, f64::max)
+                };
+                let rq = r(q);
+                rq <= LOCAL_TOL * s && (q == 1 || rq <= CONTRAST * r(1))
             })
         })
         .collect()

@@ -99,3 +99,34 @@ fn a_quasi_periodic_run_says_so_and_keeps_the_default_window() {
     // 1/2X asked for: its window of 2, and still no period detected.
     assert_eq!(window_of(&[0.5], |phi, _| (phi.cos(), -phi.sin())).revs, 2);
 }
+
+/// A whirl at 0.458X growing from 1e-3 to 2 × 1X over the run (7.6 e-foldings, as oil whirl
+/// grows in a dwell): while it is a few percent of the orbit its section turns by only 30° per
+/// two revolutions and passes the P2 recurrence test, but never beats period 1 by the contrast
+/// (`r_2/r_1 = sin²(2πν)/sin²(πν)` = 0.069 > 0.02): no period, window 1. A true 1/2X growing
+/// alike is P2 (window 2) over most of the run.
+#[test]
+fn a_growing_near_half_whirl_is_not_read_as_period_2() {
+    let grow = |t: f64| 1e-8 * (t * (2000f64).ln() / 4.0).exp();
+    let whirl = |o: f64| {
+        move |phi: f64, t: f64| {
+            let h = grow(t);
+            (
+                1e-5 * phi.cos() + h * (o * phi).cos(),
+                -1e-5 * phi.sin() - h * o * (o * phi).sin(),
+            )
+        }
+    };
+    let w = window_of(&[2.0, 3.0], whirl(0.458));
+    eprintln!("measured: 0.458X {}", w.reason);
+    assert_eq!((w.revs, w.periods.clone()), (1, vec![]), "{w:?}");
+    let w = window_of(&[2.0, 3.0], whirl(0.5));
+    let p2: usize = w
+        .stretches
+        .iter()
+        .filter(|s| s.period == Some(2))
+        .map(|s| s.revs[1] - s.revs[0])
+        .sum();
+    eprintln!("measured: 0.5X {} ({p2} revolutions P2)", w.reason);
+    assert_eq!((w.revs, w.periods.clone()), (2, vec![2]), "{w:?}");
+}
