@@ -170,9 +170,9 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
         let name = format!("{stem}_bode");
         plot::line_plot(&dir.join(&name), &b)?;
         f.bode = Some(name);
-        if let Some(d) = super::table::dwell(spec, r) {
+        if let Some((d, tr)) = super::table::dwell_with_track(spec, r) {
             let name = format!("{stem}_dwell");
-            plot::line_plot(&dir.join(&name), &dwell_plot(v.node, r, &d, size))?;
+            plot::line_plot(&dir.join(&name), &dwell_plot(v.node, &tr, &d, size))?;
             f.dwell = Some(name);
         }
     }
@@ -180,21 +180,26 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
 }
 
 /// The run-up of a variant with a dwell against time: 1X and the non-synchronous rest of y
-/// (log) over the speed, the dwell shaded, its growth in the title.
+/// (log) over the dwell's window ([`super::table::dwell_track`]), the speed below, the dwell
+/// shaded, its growth in the title.
 fn dwell_plot(
     node: usize,
-    r: &crate::runup::RunupResult,
+    tr: &crate::analysis::order_tracking::Tracked,
     d: &super::table::Dwell,
     size: (u32, u32),
 ) -> LinePlot {
-    let t = &r.bode_y.time_s;
+    let t = &tr.time_s;
     let um = |x: &[f64]| x.iter().map(|a| a * UM).collect::<Vec<f64>>();
     let mut amp = vec![
-        Series::new("1X", t.clone(), um(&r.bode_y.amplitude)),
         Series::new(
-            "non-1X √(2P − |X₁|²)",
+            format!("1X over {}-rev windows", d.window_revs),
             t.clone(),
-            um(&super::table::non_synchronous(&r.bode_y)),
+            um(&tr.amplitude),
+        ),
+        Series::new(
+            "non-1X: all of y but 1X",
+            t.clone(),
+            um(&super::table::non_synchronous(tr)),
         )
         .dashed(),
     ];
@@ -203,37 +208,61 @@ fn dwell_plot(
         .flat_map(|s| s.y.iter())
         .copied()
         .fold(0.0, f64::max);
-    let floor = if top > 0.0 { 1e-4 * top } else { 1e-6 };
+    let floor = if top > 0.0 { 1e-5 * top } else { 1e-6 };
     for s in &mut amp {
         s.y.iter_mut().for_each(|y| *y = y.max(floor));
     }
+    // Whole decades, with two and a half above the largest value for the legend (on a log axis
+    // the plot adds no headroom of its own, and the legend covered the ramp's curves).
+    let lo = amp
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let decade = |x: f64, up: bool| {
+        let e = x.log10();
+        10f64.powf(if up { e.ceil() } else { e.floor() })
+    };
+    let y_range =
+        (lo.is_finite() && top > 0.0).then(|| (decade(lo, false), decade(top * 300.0, true)));
     let mut p = LinePlot::new(
         format!(
-            "Run-up of y, node {node}: dwell {:.0} rev at {:.0} r/min, non-1X {:.3} → {:.3} µm \
-             ({:.1} e-folds; last quarter {:.1})",
-            d.revolutions,
+            "Dwell at {:.0} r/min ({:.0} rev), node {node}: non-1X {} → {} µm, {:.1} e-folds",
             d.rpm,
-            d.start_m * UM,
-            d.end_m * UM,
+            d.revolutions,
+            sig3(d.start_m * UM),
+            sig3(d.end_m * UM),
             d.efolds,
-            d.efolds_last_quarter
         ),
         "time (s)",
-        "0-peak (µm)",
+        "y, 0-peak (µm)",
         amp,
     );
     p.panels[0].log_y = true;
+    p.panels[0].y_range = y_range;
     p.panels.push(Panel::new(
         "speed (r/min)",
-        vec![Series::new("speed", t.clone(), r.bode_y.speed_rpm.clone())],
+        vec![Series::new("speed", t.clone(), tr.speed_rpm.clone())],
     ));
     p.bands.push(plot::Band {
         x0: d.from_s,
         x1: d.to_s,
-        label: format!("dwell at {:.0} r/min", d.rpm),
+        label: format!(
+            "dwell; {:.1} e-folds in its last quarter",
+            d.efolds_last_quarter
+        ),
     });
     p.size = size;
     p
+}
+
+/// Three significant digits (`0.0261`, `534`).
+fn sig3(x: f64) -> String {
+    if !(x.is_finite() && x > 0.0) {
+        return format!("{x}");
+    }
+    let dec = (2 - x.log10().floor() as i32).max(0) as usize;
+    format!("{x:.dec$}")
 }
 
 fn esc(s: &str) -> String {

@@ -91,7 +91,7 @@ pub struct RunupMeasures {
 }
 
 /// The non-synchronous motion through a run-up's dwell at its top speed: how much it grew and
-/// whether it had stopped growing (saturated) by the end.
+/// whether it had stopped growing (saturated) by the end, read over [`DWELL_WINDOW_REVS`].
 #[derive(Debug, Clone, Serialize)]
 pub struct Dwell {
     pub rpm: f64,
@@ -99,8 +99,10 @@ pub struct Dwell {
     pub from_s: f64,
     pub to_s: f64,
     pub revolutions: f64,
-    /// The non-1X amplitude of y ([`non_synchronous`]) over the first and the last tracked
-    /// revolution of the dwell (m).
+    /// The window (revolutions) of [`dwell_track`].
+    pub window_revs: usize,
+    /// The non-1X amplitude of y ([`non_synchronous`]) over the first and the last window
+    /// wholly inside the dwell (m).
     pub start_m: f64,
     pub end_m: f64,
     /// `ln(end/start)`: e-foldings of growth seen during the dwell.
@@ -108,6 +110,13 @@ pub struct Dwell {
     /// `ln` of the growth over the dwell's last quarter (≈ 0 once the whirl has saturated).
     pub efolds_last_quarter: f64,
 }
+
+/// Revolutions of the window a dwell is read over. The speed is constant there, so nothing is
+/// smoothed away, and a whirl at a ratio `ν` that is no order (oil whirl's 0.40–0.46X) leaks
+/// into 1X by `|sin(πQ(1 − ν))/(πQ(1 − ν))|`: at most 4.9 % of it for `Q = 12`, 50–58 % over
+/// the one revolution a run with no period tracks over (`jeffcott_loose --quick`, oil whirl s3
+/// saturated: 1X up to ≈ 400 µm over one revolution, 30–40 µm over twelve).
+pub const DWELL_WINDOW_REVS: usize = crate::analysis::order_tracking::MAX_WINDOW_REVS;
 
 /// Per tracked revolution, the amplitude of everything in the signal but its tracked order,
 /// `√max(0, 2P − |X|²)` (m, the 0-peak of a sine of that power): in a run-up whose whirl is
@@ -120,17 +129,43 @@ pub fn non_synchronous(t: &crate::analysis::order_tracking::Tracked) -> Vec<f64>
         .collect()
 }
 
-/// The dwell of a run-up whose speed table ends flat (module [`super::runs::runup_spec`]).
-pub fn dwell(spec: &crate::runup::RunupSpec, r: &RunupResult) -> Option<Dwell> {
+/// The 1X of the run's y over windows of [`DWELL_WINDOW_REVS`] revolutions (32 angles each).
+pub fn dwell_track(r: &RunupResult) -> Option<crate::analysis::order_tracking::Tracked> {
+    let (y, vy) = (&r.y, &r.vy);
+    crate::analysis::order_tracking::track_orders_over(
+        &r.profile,
+        0.0,
+        r.dt,
+        y,
+        vy,
+        &[1.0],
+        32,
+        DWELL_WINDOW_REVS,
+    )
+    .ok()
+    .map(|mut v| v.remove(0))
+}
+
+/// The dwell of a run-up whose speed table ends flat (module [`super::runs::runup_spec`]), read
+/// over [`dwell_track`] (also returned, for the figure).
+pub fn dwell_with_track(
+    spec: &crate::runup::RunupSpec,
+    r: &RunupResult,
+) -> Option<(Dwell, crate::analysis::order_tracking::Tracked)> {
     let p = spec.profile_rpm.as_ref()?;
     let (a, b) = (p.get(p.len().checked_sub(2)?)?, p.last()?);
-    if a.1 != b.1 || b.0 <= a.0 {
+    if a.1 != b.1 || b.0 <= a.0 || b.1 <= 0.0 {
         return None;
     }
     let (t0, t1) = (a.0 - p[0].0, b.0 - p[0].0);
-    let t = &r.bode_y.time_s;
-    let ns = non_synchronous(&r.bode_y);
-    let idx: Vec<usize> = (0..t.len()).filter(|&k| t[k] >= t0 && t[k] <= t1).collect();
+    let tr = dwell_track(r)?;
+    let t = &tr.time_s;
+    let ns = non_synchronous(&tr);
+    // Windows wholly inside the dwell: centres at least half a window from its start.
+    let half = 0.5 * DWELL_WINDOW_REVS as f64 * 60.0 / b.1;
+    let idx: Vec<usize> = (0..t.len())
+        .filter(|&k| t[k] >= t0 + half && t[k] <= t1)
+        .collect();
     let (&first, &last) = (idx.first()?, idx.last()?);
     let q = idx[(3 * idx.len()) / 4];
     let ln = |x: f64, y: f64| {
@@ -140,16 +175,23 @@ pub fn dwell(spec: &crate::runup::RunupSpec, r: &RunupResult) -> Option<Dwell> {
             0.0
         }
     };
-    Some(Dwell {
+    let d = Dwell {
         rpm: b.1,
         from_s: t0,
         to_s: t1,
         revolutions: (t1 - t0) * b.1 / 60.0,
+        window_revs: DWELL_WINDOW_REVS,
         start_m: ns[first],
         end_m: ns[last],
         efolds: ln(ns[first], ns[last]),
         efolds_last_quarter: ln(ns[q], ns[last]),
-    })
+    };
+    Some((d, tr))
+}
+
+/// [`dwell_with_track`] without the track.
+pub fn dwell(spec: &crate::runup::RunupSpec, r: &RunupResult) -> Option<Dwell> {
+    dwell_with_track(spec, r).map(|d| d.0)
 }
 
 /// The handbook check of one run: the number it rests on, the threshold, the verdict.

@@ -302,10 +302,11 @@ fn oil_whirl_shows_sub_synchronous_whirl_above_the_onset() {
 /// Every run-up's tracking window comes from the periods its own section showed, whatever the
 /// fault: the lcm of those periods (1 when none; 2X and 3X close over one revolution), and a
 /// detected sub-harmonic `1/p` is tracked; the period-1 faults (healthy, crack, misalignment)
-/// keep one revolution. Measured on this quick atlas: oil whirl s1 P2 over 15 revolutions of
-/// its dwell (the growing 0.458X whirl recurs every 2 revolutions within 5 % there), window 2;
-/// every other run no period ≥ 2 over four periods (the rub's 60-revolution run-up reaches its
-/// period-2 speeds in its last 16 revolutions), window 1.
+/// keep one revolution. Measured on this quick atlas: oil whirl s3 P5 over 22 revolutions of its
+/// dwell (its whirl at 0.396X is within 1 % of 2/5X, so it recurs every 5 revolutions and beats
+/// period 1 by far more than the contrast), window 5 with 1/5X tracked; every other run no
+/// period ≥ 2 over four periods, window 1 (healthy P1 over 60 % of its revolutions, the rest the
+/// fast passage of the critical; the oil whirl at 0.458X and 0.438X is refused by the contrast).
 #[test]
 fn each_runups_window_comes_from_its_own_period() {
     let (_, s) = atlas_dir();
@@ -352,8 +353,8 @@ fn each_runups_window_comes_from_its_own_period() {
 
 /// The oil-whirl run-up's dwell at its top speed is drawn against time (a speed-axis Bode folds
 /// it onto one speed): a fifth figure per severity, and the summary says how much the
-/// non-synchronous motion grew in it. Measured on this quick atlas: 9.9, 10.6, 10.5 e-foldings
-/// (last quarter 0.06, 0.32, 2.08: s3 still growing at the dwell's end).
+/// non-synchronous motion grew in it, over 12-revolution windows. Measured on this quick atlas:
+/// 9.25, 9.04, 8.73 e-foldings (last quarter 0.08, 0.16, 0.20: saturated).
 #[test]
 fn the_oil_whirl_dwell_is_drawn_against_time() {
     let (dir, s) = atlas_dir();
@@ -362,6 +363,9 @@ fn the_oil_whirl_dwell_is_drawn_against_time() {
         let d = &v["runup"]["dwell"];
         let e = d["efolds"].as_f64().unwrap();
         assert!(e > 5.0, "{d}");
+        // Saturated by the end of the dwell (measured ≤ 0.20; about 3×).
+        assert!(d["efolds_last_quarter"].as_f64().unwrap() < 0.6, "{d}");
+        assert_eq!(d["window_revs"].as_u64(), Some(12), "{d}");
         assert!(d["revolutions"].as_f64().unwrap() > 50.0, "{d}");
         let figs: Vec<&str> = f["figures"][k]
             .as_array()

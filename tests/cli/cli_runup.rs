@@ -157,9 +157,9 @@ fn orders_are_fractions_or_decimals_snapped_to_one() {
         "0.3333,2/3,2",
     ]);
     let o = r["orders"].as_array().unwrap();
+    assert_eq!(o.len(), 3, "only the orders asked for");
     let got: Vec<(f64, &str, &str, bool)> = o
         .iter()
-        .take(3)
         .map(|x| {
             (
                 x["order"].as_f64().unwrap(),
