@@ -298,3 +298,85 @@ fn oil_whirl_shows_sub_synchronous_whirl_above_the_onset() {
     }
     assert!((0.42..=0.49).contains(&orders[0]), "{orders:?}");
 }
+
+/// Every run-up's tracking window comes from the periods its own section showed, whatever the
+/// fault: the lcm of those periods (1 when none; 2X and 3X close over one revolution), and a
+/// detected sub-harmonic `1/p` is tracked; the period-1 faults (healthy, crack, misalignment)
+/// keep one revolution. Measured on this quick atlas: oil whirl s3 P5 over 22 revolutions of its
+/// dwell (its whirl at 0.396X is within 1 % of 2/5X, so it recurs every 5 revolutions and beats
+/// period 1 by far more than the contrast), window 5 with 1/5X tracked; every other run no
+/// period ≥ 2 over four periods, window 1 (healthy P1 over 60 % of its revolutions, the rest the
+/// fast passage of the critical; the oil whirl at 0.458X and 0.438X is refused by the contrast).
+#[test]
+fn each_runups_window_comes_from_its_own_period() {
+    let (_, s) = atlas_dir();
+    for f in s["faults"].as_array().unwrap() {
+        for v in f["severities"].as_array().unwrap() {
+            let ru = &v["runup"];
+            let w = ru["window_revs"].as_u64().unwrap();
+            let periods: Vec<u64> = ru["periods"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p.as_u64().unwrap())
+                .collect();
+            let why = ru["window"].as_str().unwrap();
+            eprintln!("{} s{}: {w} ({why})", f["fault"], v["severity"]);
+            let lcm = periods.iter().fold(1, |l, &p| {
+                let g = (1..=l.min(p))
+                    .rev()
+                    .find(|g| l % g == 0 && p % g == 0)
+                    .unwrap();
+                l / g * p
+            });
+            assert_eq!(w, lcm, "{why}");
+            let tracked: Vec<f64> = ru["orders"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|o| o["order"].as_f64().unwrap())
+                .collect();
+            for p in &periods {
+                assert!(why.contains(&format!("P{p} over")), "{why}");
+                assert!(tracked.contains(&(1.0 / *p as f64)), "{tracked:?}");
+            }
+            if periods.is_empty() {
+                assert!(why.starts_with("no period"), "{why}");
+                assert_eq!(tracked, vec![2.0, 3.0]);
+            }
+            if ["healthy", "crack", "misalignment"].contains(&f["fault"].as_str().unwrap()) {
+                assert_eq!(w, 1, "{} {why}", f["fault"]);
+            }
+        }
+    }
+}
+
+/// The oil-whirl run-up's dwell at its top speed is drawn against time (a speed-axis Bode folds
+/// it onto one speed): a fifth figure per severity, and the summary says how much the
+/// non-synchronous motion grew in it, over 12-revolution windows. Measured on this quick atlas:
+/// 9.25, 9.04, 8.73 e-foldings (last quarter 0.08, 0.16, 0.20: saturated).
+#[test]
+fn the_oil_whirl_dwell_is_drawn_against_time() {
+    let (dir, s) = atlas_dir();
+    let f = fault(s, "oil_whirl");
+    for (k, v) in f["severities"].as_array().unwrap().iter().enumerate() {
+        let d = &v["runup"]["dwell"];
+        let e = d["efolds"].as_f64().unwrap();
+        assert!(e > 5.0, "{d}");
+        // Saturated by the end of the dwell (measured ≤ 0.20; about 3×).
+        assert!(d["efolds_last_quarter"].as_f64().unwrap() < 0.6, "{d}");
+        assert_eq!(d["window_revs"].as_u64(), Some(12), "{d}");
+        assert!(d["revolutions"].as_f64().unwrap() > 50.0, "{d}");
+        let figs: Vec<&str> = f["figures"][k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_str().unwrap())
+            .collect();
+        let dwell = format!("fig/oil_whirl_s{}_dwell.png", k + 1);
+        assert!(figs.contains(&dwell.as_str()), "{figs:?}");
+        assert!(dir.join(&dwell).is_file());
+    }
+    // A run-up without a dwell has no such figure.
+    assert!(fault(s, "crack")["severities"][0]["runup"]["dwell"].is_null());
+}
