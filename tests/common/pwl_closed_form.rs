@@ -31,6 +31,7 @@ pub fn flow(r: Regime, force: f64, omega: f64, t0: f64, u0: f64, v0: f64, dt: f6
 
 /// The first `s` in `(0, s_max]` at which `u` returns to `threshold`, starting from
 /// `(threshold, v0)` at `t0` (`v0 ≠ 0`): a scan of `n` steps, then bisection to round-off.
+#[allow(clippy::too_many_arguments)]
 pub fn first_return(
     r: Regime,
     force: f64,
