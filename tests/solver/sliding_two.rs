@@ -538,3 +538,56 @@ fn two_loose_pedestals_run_past_the_grazing_touch_that_stalled_them() {
         "slides every revolution"
     );
 }
+
+/// The same rotor past t = 10.3421 s (revolution 482), where the default `simulate` stopped:
+/// both pedestals had just left their sliding set through `F_a`, a tangential departure in which
+/// the closed-form `s − δ1` of the right pedestal read +2.4e-16 m while both fields pushed it
+/// down, 6.8× the law's former round-off size `1e-13·scale = 3.55e-17 m`; the search counted
+/// those round-off crossings as switches until the 64-switch limit. At `1e-12·scale` they are
+/// round-off, and the run goes on sliding and leaving without a failure; whenever a pedestal is
+/// held it sits on δ1 exactly.
+#[test]
+fn two_loose_pedestals_run_past_the_tangential_departure_that_stopped_them() {
+    use rotorfault::model::{load_case, Model};
+    use rotorfault::solve::{initial_state, Initial};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/jeffcott_two_loose.toml"
+    );
+    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
+    let omega = 2800.0 * std::f64::consts::PI / 30.0;
+    let sys = m.system(omega);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let p = ExactPropagator::new(
+        &sys,
+        &StepOptions {
+            dt: Some(period / 256.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let mut st = p.stepper(0.0, &x0).unwrap();
+    let revs = 500;
+    let mut max_dev = 0.0f64;
+    while st.sample_index() < revs * 256 {
+        if let StepEvent::Sample { .. } = st.step().unwrap() {
+            for l in st.sliding_laws() {
+                let dof = sys.laws[l].functional.terms[0].0;
+                max_dev = max_dev.max((st.dof(dof).0 - 1e-5).abs());
+            }
+        }
+    }
+    println!(
+        "measured: {revs} rev: t = {:.4} s, {} switches, slid {:.4} s, held deviation {max_dev:e}",
+        st.time(),
+        st.switches(),
+        st.sliding_time()
+    );
+    assert!(st.time() > 10.7, "past the former stop at 10.3421 s");
+    assert!(
+        st.sliding_time() > 0.2 * st.time(),
+        "slides every revolution"
+    );
+    assert!(max_dev < 1e-18, "held exactly on δ1: {max_dev:e}");
+}

@@ -238,6 +238,9 @@ impl ExactPropagator {
         let mut laws: Vec<LawInfo> = Vec::new();
         for (l, law) in sys.laws.iter().enumerate().rev() {
             // Round-off size of s − τ: relative to the thresholds and the harmonic amplitudes.
+            // 1e-12, not 1e-13: after a sliding exit the closed-form s of a pedestal of
+            // tests/cases/jeffcott_two_loose.toml read 6.8·(1e-13·scale) above δ1 while both
+            // fields pushed it down, and those round-off crossings stopped the run.
             let scale = law
                 .thresholds
                 .iter()
@@ -248,7 +251,7 @@ impl ExactPropagator {
                 law,
                 stride,
                 (0..n).map(|i| mlu[(i, l)]).collect(),
-                1e-13 * scale,
+                1e-12 * scale,
             ));
             stride *= law.n_regimes();
         }
