@@ -275,28 +275,10 @@ fn tangent_across_a_two_law_segment_matches_central_differences() {
 /// slid instead of failing, with a defined Lyapunov exponent.
 #[test]
 fn rotor_with_two_loose_pedestals_slides_on_both_at_once() {
-    use rotorfault::model::{load_case, Model};
     use rotorfault::run::{run_point, RunSpec};
-    use rotorfault::solve::{initial_state, Initial};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/cases/jeffcott_two_loose.toml"
-    );
-    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
     let rpm = 2800.0;
-    let omega = rpm * std::f64::consts::PI / 30.0;
-    let sys = m.system(omega);
+    let (m, sys, p, x0) = two_loose_rotor(rpm);
     assert_eq!(sys.laws.len(), 2);
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let p = ExactPropagator::new(
-        &sys,
-        &StepOptions {
-            dt: Some(period / 256.0),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
     let mut st = p.stepper(0.0, &x0).unwrap();
     let revs = 40;
     let (mut both, mut one, mut samples) = (0usize, 0usize, 0usize);
@@ -500,25 +482,7 @@ fn floquet_multipliers_of_an_orbit_held_on_both_stops_each_period() {
 /// passes that instant.
 #[test]
 fn two_loose_pedestals_run_past_the_grazing_touch_that_stalled_them() {
-    use rotorfault::model::{load_case, Model};
-    use rotorfault::solve::{initial_state, Initial};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/cases/jeffcott_two_loose.toml"
-    );
-    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
-    let omega = 2800.0 * std::f64::consts::PI / 30.0;
-    let sys = m.system(omega);
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let p = ExactPropagator::new(
-        &sys,
-        &StepOptions {
-            dt: Some(period / 256.0),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let (_, _, p, x0) = two_loose_rotor(2800.0);
     let mut st = p.stepper(0.0, &x0).unwrap();
     let revs = 410;
     while st.sample_index() < revs * 256 {
@@ -548,25 +512,7 @@ fn two_loose_pedestals_run_past_the_grazing_touch_that_stalled_them() {
 /// held it sits on δ1 exactly.
 #[test]
 fn two_loose_pedestals_run_past_the_tangential_departure_that_stopped_them() {
-    use rotorfault::model::{load_case, Model};
-    use rotorfault::solve::{initial_state, Initial};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/cases/jeffcott_two_loose.toml"
-    );
-    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
-    let omega = 2800.0 * std::f64::consts::PI / 30.0;
-    let sys = m.system(omega);
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let p = ExactPropagator::new(
-        &sys,
-        &StepOptions {
-            dt: Some(period / 256.0),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    let (_, sys, p, x0) = two_loose_rotor(2800.0);
     let mut st = p.stepper(0.0, &x0).unwrap();
     let revs = 500;
     let mut max_dev = 0.0f64;
@@ -590,4 +536,36 @@ fn two_loose_pedestals_run_past_the_tangential_departure_that_stopped_them() {
         "slides every revolution"
     );
     assert!(max_dev < 1e-18, "held exactly on δ1: {max_dev:e}");
+}
+
+/// `tests/cases/jeffcott_two_loose.toml` at `rpm`: its model, its piecewise system, the exact
+/// propagator at 256 samples a revolution and the static equilibrium to start from.
+fn two_loose_rotor(
+    rpm: f64,
+) -> (
+    rotorfault::model::Model,
+    PiecewiseSystem,
+    ExactPropagator,
+    Vec<f64>,
+) {
+    use rotorfault::model::{load_case, Model};
+    use rotorfault::solve::{initial_state, Initial};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/cases/jeffcott_two_loose.toml"
+    );
+    let m = Model::from_case(&load_case(path.as_ref(), &[]).unwrap()).unwrap();
+    let omega = rpm * std::f64::consts::PI / 30.0;
+    let sys = m.system(omega);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let p = ExactPropagator::new(
+        &sys,
+        &StepOptions {
+            dt: Some(period / 256.0),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let x0 = initial_state(&sys, &Initial::Equilibrium).unwrap();
+    (m, sys, p, x0)
 }
