@@ -124,17 +124,7 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
         }
         // A log axis: the fault's order is often 1 % of 1X (a crack's 2X at N₁/2), invisible
         // on a linear one. Values below 1e-4 of the largest are clipped to that floor.
-        let top = amp
-            .iter()
-            .flat_map(|s| s.y.iter())
-            .copied()
-            .fold(0.0, f64::max);
-        let floor = if top > 0.0 { 1e-4 * top } else { 1e-6 };
-        for s in &mut amp {
-            for y in &mut s.y {
-                *y = y.max(floor);
-            }
-        }
+        clip_to_floor(&mut amp, 1e-4);
         let mut b = LinePlot::new(
             format!(
                 "Bode plot of y (log amplitude), node {}, run-up at {:.0} r/min/s",
@@ -203,15 +193,7 @@ fn dwell_plot(
         )
         .dashed(),
     ];
-    let top = amp
-        .iter()
-        .flat_map(|s| s.y.iter())
-        .copied()
-        .fold(0.0, f64::max);
-    let floor = if top > 0.0 { 1e-5 * top } else { 1e-6 };
-    for s in &mut amp {
-        s.y.iter_mut().for_each(|y| *y = y.max(floor));
-    }
+    let top = clip_to_floor(&mut amp, 1e-5);
     // Whole decades, with two and a half above the largest value for the legend (on a log axis
     // the plot adds no headroom of its own, and the legend covered the ramp's curves).
     let lo = amp
@@ -263,6 +245,21 @@ fn sig3(x: f64) -> String {
     }
     let dec = (2 - x.log10().floor() as i32).max(0) as usize;
     format!("{x:.dec$}")
+}
+
+/// Raise every value of `amp` to `rel` times the largest (1e-6 if all are zero), for a log
+/// axis; returns the largest.
+fn clip_to_floor(amp: &mut [Series], rel: f64) -> f64 {
+    let top = amp
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .copied()
+        .fold(0.0, f64::max);
+    let floor = if top > 0.0 { rel * top } else { 1e-6 };
+    for s in amp.iter_mut() {
+        s.y.iter_mut().for_each(|y| *y = y.max(floor));
+    }
+    top
 }
 
 fn esc(s: &str) -> String {

@@ -171,30 +171,8 @@ fn one_x_beside_large_sub_harmonics_is_read_exactly_over_the_common_window() {
 /// smooth: the revolution-to-revolution change of the 1X phase is measured in the P2 part.
 #[test]
 fn a_rub_runups_1x_phase_is_smooth_through_its_period_2_motion() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
-    let sets = vec![
-        "fault[0].offset_y=-1.4e-4".to_string(),
-        "unbalance[0].mr=2e-5".to_string(),
-    ];
-    let case = rotorfault::model::load::load_case(&path, &sets).unwrap();
-    let model = rotorfault::model::Model::from_case(&case).unwrap();
-    let spec = rotorfault::runup::RunupSpec {
-        from_rpm: 5500.0,
-        to_rpm: 8500.0,
-        rate_rpm_per_s: 1000.0,
-        node: 3,
-        samples_per_rev: 32,
-        implicit: rotorfault::solve::ImplicitOptions {
-            rtol: 1e-5,
-            atol: 1e-9,
-            h_max: None,
-        },
-        // No order asked for: the window and the 1/2X come from the run's own period.
-        orders: vec![],
-        profile_rpm: None,
-        subharmonics: true,
-    };
-    let r = rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap();
+    // No order asked for: the window and the 1/2X come from the run's own period.
+    let r = rub_runup(8500.0, vec![]);
     eprintln!("measured: window {} ({})", r.window.revs, r.window.reason);
     // Measured: P2 over 6833–7716 r/min (108 revolutions) and 8043–8486 (62), P1 over
     // 5766–6217 (46), no period over 6246–6824: a 2-revolution window, 1/2X tracked.
@@ -253,29 +231,7 @@ fn a_rub_runups_1x_phase_is_smooth_through_its_period_2_motion() {
 /// fault is a rub.
 #[test]
 fn a_period_1_rub_runup_keeps_the_one_revolution_window() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
-    let sets = vec![
-        "fault[0].offset_y=-1.4e-4".to_string(),
-        "unbalance[0].mr=2e-5".to_string(),
-    ];
-    let case = rotorfault::model::load::load_case(&path, &sets).unwrap();
-    let model = rotorfault::model::Model::from_case(&case).unwrap();
-    let spec = rotorfault::runup::RunupSpec {
-        from_rpm: 5500.0,
-        to_rpm: 6200.0,
-        rate_rpm_per_s: 1000.0,
-        node: 3,
-        samples_per_rev: 32,
-        implicit: rotorfault::solve::ImplicitOptions {
-            rtol: 1e-5,
-            atol: 1e-9,
-            h_max: None,
-        },
-        orders: vec![2.0],
-        profile_rpm: None,
-        subharmonics: true,
-    };
-    let r = rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap();
+    let r = rub_runup(6200.0, vec![2.0]);
     let p1: usize = r
         .window
         .stretches
@@ -291,4 +247,33 @@ fn a_period_1_rub_runup_keeps_the_one_revolution_window() {
     assert!(r.window.periods.is_empty());
     assert_eq!(r.orders.len(), 1); // 2X only
     assert!(p1 >= 30, "{:?}", r.window.stretches);
+}
+
+/// The rub run-up of `cases/jeffcott_rub.toml` with the stator 0.14 mm low and a fifth of the
+/// unbalance, 5500 r/min → `to_rpm` at 1000 r/min/s, node 3, tracking `orders` and the
+/// sub-harmonics of the periods the run shows.
+fn rub_runup(to_rpm: f64, orders: Vec<f64>) -> rotorfault::runup::RunupResult {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+    let sets = vec![
+        "fault[0].offset_y=-1.4e-4".to_string(),
+        "unbalance[0].mr=2e-5".to_string(),
+    ];
+    let case = rotorfault::model::load::load_case(&path, &sets).unwrap();
+    let model = rotorfault::model::Model::from_case(&case).unwrap();
+    let spec = rotorfault::runup::RunupSpec {
+        from_rpm: 5500.0,
+        to_rpm,
+        rate_rpm_per_s: 1000.0,
+        node: 3,
+        samples_per_rev: 32,
+        implicit: rotorfault::solve::ImplicitOptions {
+            rtol: 1e-5,
+            atol: 1e-9,
+            h_max: None,
+        },
+        orders,
+        profile_rpm: None,
+        subharmonics: true,
+    };
+    rotorfault::runup::run_runup(&model, &spec, |_| {}).unwrap()
 }
