@@ -13,8 +13,9 @@
 /// Largest distance of a decimal from the fraction it is taken as.
 pub const SNAP_TOL: f64 = 1e-3;
 
-/// Largest denominator of a tracked order (its window, revolutions).
-pub const MAX_DENOMINATOR: usize = 12;
+/// Largest denominator of a tracked order: its window in revolutions, at most the longest
+/// common window order tracking accepts.
+pub const MAX_DENOMINATOR: usize = super::order_tracking::MAX_WINDOW_REVS;
 
 /// Orders are below this (a run-up's sampling resolves them).
 pub const MAX_ORDER: f64 = 16.0;
