@@ -91,16 +91,29 @@ pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
     }
 }
 
+/// `1/(k+1)!` for `k = 0..16`: the coefficients of the series of [`phi1`].
+const PHI1_SERIES: [f64; 16] = {
+    let mut c = [0.0; 16];
+    let mut f = 1.0;
+    let mut k = 0;
+    while k < 16 {
+        f /= (k + 1) as f64;
+        c[k] = f;
+        k += 1;
+    }
+    c
+};
+
 /// `φ₁(z) = (e^z − 1)/z`, accurate for all `z` (Taylor series near 0).
 pub(crate) fn phi1(z: c64) -> c64 {
     // |z| < 1/4 as |z|² < 1/16: no hypot on the propagator's hot path.
     if z.norm_sqr() < 0.0625 {
-        // Σ z^k/(k+1)!, 16 terms: truncation < 0.25^16/17! ≈ 1e-24.
-        let mut term = c64::new(1.0, 0.0);
-        let mut sum = term;
-        for k in 1..16 {
-            term = term * z / (k as f64 + 1.0);
-            sum += term;
+        // Σ z^k/(k+1)!, 16 terms by Horner's rule: truncation < 0.25^16/17! ≈ 1e-24. The
+        // coefficients are tabulated: the former term-by-term `term·z/(k+1)` cost 32 divisions
+        // per call, 17 % of a 1000-revolution run's time (perf), in the event refinement.
+        let mut sum = c64::new(PHI1_SERIES[15], 0.0);
+        for &ck in PHI1_SERIES[..15].iter().rev() {
+            sum = sum * z + ck;
         }
         sum
     } else {
@@ -387,5 +400,29 @@ impl RegimeModal {
                 *xi += v.re * z.re - v.im * z.im;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The series branch against the closed form where both are accurate (|z| just below the
+    /// switch, where `(e^z − 1)/z` loses under one digit), and against its leading terms near 0.
+    #[test]
+    fn phi1_series_matches_the_closed_form_at_the_branch_switch() {
+        for k in 0..64 {
+            let a = std::f64::consts::TAU * k as f64 / 64.0;
+            let z = c64::new(0.2499 * a.cos(), 0.2499 * a.sin());
+            let closed = (z.exp() - c64::new(1.0, 0.0)) / z;
+            let rel = (phi1(z) - closed).norm() / closed.norm();
+            assert!(rel < 1e-15, "z = {z}: series vs closed form {rel:e}");
+            let e = z.exp();
+            assert_eq!(phi1_given_exp(z, e), phi1(z));
+        }
+        let z = c64::new(-1e-9, 3e-9);
+        let lead = c64::new(1.0, 0.0) + z * 0.5 + z * z / 6.0;
+        assert!((phi1(z) - lead).norm() < 1e-17);
+        assert_eq!(phi1(c64::new(0.0, 0.0)), c64::new(1.0, 0.0));
     }
 }
