@@ -196,7 +196,11 @@ impl ExactPropagator {
         let rot = rotation(self.omega, t);
         let mut out = [Pt::default(); MAX_LAWS];
         for (l, lm) in rm.laws.iter().enumerate() {
-            let (mut s, mut sd, mut q) = (0.0, 0.0, 0.0);
+            // Each sum in two lanes (the real and the imaginary parts of the products): six
+            // independent chains the compiler packs in pairs, instead of three sequential sums
+            // of mixed terms (a re-association: `s` moves at round-off, far below ε_l).
+            let ([mut s_re, mut s_im], [mut d_re, mut d_im], [mut q_re, mut q_im]) =
+                ([0.0f64; 2], [0.0f64; 2], [0.0f64; 2]);
             let c = &lm.c[..nk];
             let clam = &lm.clam[..nk];
             let lam = &rm.lambda[..nk];
@@ -204,10 +208,14 @@ impl ExactPropagator {
             let z = &z[..nk];
             for j in 0..nk {
                 let zd = lam[j] * z[j] + beta[j];
-                s += c[j].re * z[j].re - c[j].im * z[j].im;
-                sd += c[j].re * zd.re - c[j].im * zd.im;
-                q += clam[j] * (zd.re.abs() + zd.im.abs());
+                s_re += c[j].re * z[j].re;
+                s_im += c[j].im * z[j].im;
+                d_re += c[j].re * zd.re;
+                d_im += c[j].im * zd.im;
+                q_re += clam[j] * zd.re.abs();
+                q_im += clam[j] * zd.im.abs();
             }
+            let (mut s, mut sd, q) = (s_re - s_im, d_re - d_im, q_re + q_im);
             let h = lm.ah * rot;
             s += h.re;
             sd -= self.omega * h.im;
