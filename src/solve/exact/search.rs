@@ -192,6 +192,46 @@ pub(crate) fn search(
     search(ctx, sc, m + 1, amid, h2, fm, fb, None)
 }
 
+/// The root in `(0, h)` of the cubic Hermite interpolant of a distance with values `d0 > 0 > d1`
+/// and rates `g0`, `g1` at the ends of `[0, h]`: Newton's method on the cubic, kept inside its
+/// sign-change bracket by bisection.
+fn hermite_root(d0: f64, g0: f64, d1: f64, g1: f64, h: f64) -> f64 {
+    let (m0, m1) = (h * g0, h * g1);
+    let p = |u: f64| {
+        let (u2, u3) = (u * u, u * u * u);
+        (2.0 * u3 - 3.0 * u2 + 1.0) * d0
+            + (u3 - 2.0 * u2 + u) * m0
+            + (3.0 * u2 - 2.0 * u3) * d1
+            + (u3 - u2) * m1
+    };
+    let dp = |u: f64| {
+        let u2 = u * u;
+        6.0 * (u2 - u) * (d0 - d1) + (3.0 * u2 - 4.0 * u + 1.0) * m0 + (3.0 * u2 - 2.0 * u) * m1
+    };
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut u = d0 / (d0 - d1);
+    for _ in 0..60 {
+        let v = p(u);
+        if v >= 0.0 {
+            lo = u;
+        } else {
+            hi = u;
+        }
+        let next = u - v / dp(u);
+        let next = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - u).abs() <= 1e-15 || hi - lo <= 1e-15 {
+            u = next;
+            break;
+        }
+        u = next;
+    }
+    u * h
+}
+
 /// Evaluate the modal state at `a + tau` from the node start `start` into `out`, and return
 /// `(s, ṡ)` of law `l`.
 fn eval_at(ctx: &Ctx, start: &[c64], a: f64, tau: f64, l: usize, out: &mut [c64]) -> (f64, f64) {
@@ -243,8 +283,15 @@ fn refine(
     };
     let (da, db) = ((da - level).max(0.0), db - level);
     let (mut lo, mut hi) = (0.0f64, h);
-    // Secant start.
-    let mut x = if da - db > 0.0 {
+    // Start from the root of the cubic Hermite interpolant of the distance on the node (its
+    // values and rates at both ends are at hand): an error O(h⁴) instead of the secant's O(h²),
+    // one or two exact evaluations (24 complex exponentials each) fewer per switch. A start on
+    // the bound (da = 0) keeps the secant start, 0.
+    let (_, dda) = dist(&fa[l], tau_th, side);
+    let (_, ddb) = dist(&fb[l], tau_th, side);
+    let mut x = if da > 0.0 && da - db > 0.0 {
+        hermite_root(da, dda, db, ddb, h)
+    } else if da - db > 0.0 {
         h * da / (da - db)
     } else {
         0.5 * h
@@ -269,10 +316,20 @@ fn refine(
         }
         let newton = x - d / dd;
         if newton.is_finite() && (newton - x).abs() <= 0.25 * tol {
-            // Converged: the Newton point (kept inside the bracket).
-            x = newton.clamp(lo, hi);
-            let (s, sd) = eval_at(ctx, &sc.start[m], a, x, l, &mut sc.root_z);
-            last = (s, sd);
+            // Converged: the Newton point (kept inside the bracket), its state by one Euler
+            // step `ζ + δ ζ̇` from the last one: |δ| ≤ tol/4 (≈ 1e-14 s), so the neglected
+            // `δ² λ² ζ / 2` is below 1e-19 of ζ even for the fastest kept mode, and the
+            // 24 complex exponentials of an exact evaluation are saved.
+            let next = newton.clamp(lo, hi);
+            let delta = next - x;
+            let rm = &prop.regimes[ctx.reg];
+            for j in 0..rm.nk() {
+                let z = sc.root_z[j];
+                sc.root_z[j] = z + (rm.lambda[j] * z + rm.beta[j]) * delta;
+            }
+            x = next;
+            let p = prop.eval(ctx.reg, &sc.root_z, a + x);
+            last = (p[l].s, p[l].sd);
             break;
         }
         x = if newton > lo && newton < hi && newton.is_finite() {
