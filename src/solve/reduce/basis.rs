@@ -43,6 +43,9 @@ pub struct CbBasis {
     pub lambda: Vec<f64>,
     /// Interior mass matrix (for the M-orthogonalisation of the load vectors).
     m_ii: Mat<f64>,
+    /// `M_ii φ_j` of every mode, one row per mode (each trial mode count of the certificate
+    /// search reuses them instead of forming `n_i²` products per kept mode again).
+    m_phi: Vec<Vec<f64>>,
     /// Raw static interior load responses `K_ii⁻¹ f_i` (n_i × n_loads).
     loads: Mat<f64>,
 }
@@ -132,6 +135,12 @@ impl CbBasis {
             r = grown;
             block = &m_ii * &x;
         }
+        let m_phi = (0..ni)
+            .map(|j| {
+                let c: Vec<f64> = (0..ni).map(|i| phi[(i, j)]).collect();
+                m_times(&m_ii, &c)
+            })
+            .collect();
         Ok(CbBasis {
             boundary,
             interior,
@@ -139,8 +148,14 @@ impl CbBasis {
             phi,
             lambda,
             m_ii,
+            m_phi,
             loads: r,
         })
+    }
+
+    /// The number of fixed-interface modes with a frequency at most `omega` (rad/s).
+    pub fn modes_below(&self, omega: f64) -> usize {
+        self.lambda.iter().filter(|&&l| l <= omega * omega).count()
     }
 
     /// Number of interior DOFs (the most fixed-interface modes there are).
@@ -159,13 +174,9 @@ impl CbBasis {
             .map(|j| (0..ni).map(|i| self.phi[(i, j)]).collect())
             .collect();
         // M_ii times each kept column, for the M-inner products.
-        let mcol = |c: &[f64]| -> Vec<f64> {
-            (0..ni)
-                .map(|i| (0..ni).map(|j| self.m_ii[(i, j)] * c[j]).sum())
-                .collect()
-        };
+        let mcol = |c: &[f64]| m_times(&self.m_ii, c);
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let mut mcols: Vec<Vec<f64>> = cols.iter().map(|c| mcol(c)).collect();
+        let mut mcols: Vec<Vec<f64>> = self.m_phi[..mm].to_vec();
         for l in 0..self.loads.ncols() {
             let mut x: Vec<f64> = (0..ni).map(|i| self.loads[(i, l)]).collect();
             let norm0 = dot(&x, &mcol(&x)).sqrt();
@@ -203,4 +214,12 @@ impl CbBasis {
         }
         t
     }
+}
+
+/// `M c` (row by row, in column order).
+fn m_times(m: &Mat<f64>, c: &[f64]) -> Vec<f64> {
+    let n = c.len();
+    (0..n)
+        .map(|i| (0..n).map(|j| m[(i, j)] * c[j]).sum())
+        .collect()
 }

@@ -322,6 +322,11 @@ impl<'a> Reducer<'a> {
         })
     }
 
+    /// The top of the certified frequency band (rad/s).
+    pub fn top_frequency(&self) -> f64 {
+        self.grid.last().copied().unwrap_or(0.0)
+    }
+
     /// The boundary DOFs (physical, ascending), the first coordinates of every reduction.
     pub fn boundary(&self) -> &[usize] {
         &self.basis.boundary
@@ -360,16 +365,27 @@ impl<'a> Reducer<'a> {
     /// on the whole grid; `modes` is reported as its fixed-interface mode count.
     pub fn reduce_on(&self, t: Mat<f64>, modes: usize) -> Result<ReducedSystem> {
         let (system, certificate) = self.certified_projection(&t, false)?;
+        Ok(self.assemble(t, system, certificate, modes))
+    }
+
+    /// The reduced system of basis `t`, from its projection and certificate.
+    fn assemble(
+        &self,
+        t: Mat<f64>,
+        system: PiecewiseSystem,
+        certificate: Certificate,
+        modes: usize,
+    ) -> ReducedSystem {
         let mt = self.sys.m.as_ref() * &t;
         let projector = system.m.partial_piv_lu().solve(mt.transpose().to_owned());
-        Ok(ReducedSystem {
+        ReducedSystem {
             system,
             t,
             boundary: self.basis.boundary.clone(),
             modes,
             certificate,
             projector,
-        })
+        }
     }
 
     /// The reduced system with `modes` fixed-interface modes, certified.
@@ -381,13 +397,24 @@ impl<'a> Reducer<'a> {
     /// True when `modes` modes are certified below `tol`: screened on the sub-grid first (a
     /// failure there is a failure on the whole grid), then on the whole grid; with the error
     /// found (the sub-grid's when screened out).
-    fn passes(&self, modes: usize, tol: f64) -> Result<(bool, f64)> {
+    /// A count that passes leaves its reduced system in `kept` (the search's answer is the last
+    /// count that passed: it is not projected and certified a second time).
+    fn passes(
+        &self,
+        modes: usize,
+        tol: f64,
+        kept: &mut Option<ReducedSystem>,
+    ) -> Result<(bool, f64)> {
         let t = self.basis.transformation(modes);
         let (_, c) = self.certified_projection(&t, true)?;
         if c.error > tol {
             return Ok((false, c.error));
         }
-        let (_, c) = self.certified_projection(&t, false)?;
+        let (system, c) = self.certified_projection(&t, false)?;
+        if c.error <= tol {
+            let m = modes.min(self.basis.n_interior());
+            *kept = Some(self.assemble(t, system, c, m));
+        }
         Ok((c.error <= tol, c.error))
     }
 
@@ -402,9 +429,14 @@ impl<'a> Reducer<'a> {
             self.basis.boundary.len(),
             self.basis.n_interior(),
         );
-        match smallest_passing(n, nb, ni, |m| Ok(self.passes(m, tol)?.0))? {
+        let guess = self.basis.modes_below(self.top_frequency());
+        let mut last: Option<ReducedSystem> = None;
+        match smallest_passing(n, nb, ni, guess, |m| Ok(self.passes(m, tol, &mut last)?.0))? {
             Some(m) => {
-                let keep = self.reduce(m)?;
+                let keep = match last {
+                    Some(r) if r.modes == m.min(ni) => r,
+                    _ => self.reduce(m)?,
+                };
                 let e = keep.certificate.error;
                 Ok((Some(keep), Some(e)))
             }
@@ -434,32 +466,61 @@ fn trial_counts(n: usize, nb: usize, ni: usize) -> Vec<usize> {
     out
 }
 
-/// The smallest mode count that `passes`, found by trying [`trial_counts`] and bisecting down
-/// between the last failing count and the first passing one (the certificate falls with the
-/// mode count); `None` when no trial count passes.
+/// The smallest mode count that `passes`, found on the ladder of [`trial_counts`] and by
+/// bisecting down between the last failing count and the first passing one (the certificate
+/// falls with the mode count); `None` when no trial count passes.
+///
+/// The ladder is entered at its largest count not above `guess` (the fixed-interface modes
+/// below the top of the certified band: [`CbBasis::modes_below`]) and walked down while the
+/// counts pass, up while they fail. Where the certificate falls monotonically along the
+/// ladder this is the bracket a walk up from the bottom finds, in fewer trials: on the seed
+/// rig 5–6 instead of 8–11 (the low counts, far below the band, always failed).
 pub(crate) fn smallest_passing(
     n: usize,
     nb: usize,
     ni: usize,
+    guess: usize,
     mut passes: impl FnMut(usize) -> Result<bool>,
 ) -> Result<Option<usize>> {
-    let mut last_fail = 0usize;
-    for m in trial_counts(n, nb, ni) {
-        if passes(m)? {
-            let (mut lo, mut hi) = (last_fail, m);
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if passes(mid)? {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Ok(Some(hi));
-        }
-        last_fail = m;
+    let ladder = trial_counts(n, nb, ni);
+    if ladder.is_empty() {
+        return Ok(None);
     }
-    Ok(None)
+    let mut i = ladder.iter().rposition(|&m| m <= guess).unwrap_or(0);
+    let (lo, hi) = if passes(ladder[i])? {
+        let mut hi = ladder[i];
+        loop {
+            if i == 0 {
+                break (0, hi);
+            }
+            i -= 1;
+            if passes(ladder[i])? {
+                hi = ladder[i];
+            } else {
+                break (ladder[i], hi);
+            }
+        }
+    } else {
+        loop {
+            i += 1;
+            let Some(&m) = ladder.get(i) else {
+                return Ok(None);
+            };
+            if passes(m)? {
+                break (ladder[i - 1], m);
+            }
+        }
+    };
+    let (mut lo, mut hi) = (lo, hi);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if passes(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(Some(hi))
 }
 
 /// The largest count [`smallest_passing`] tries.

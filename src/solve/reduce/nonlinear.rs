@@ -211,7 +211,12 @@ pub fn choose_nonlinear(
             let passes = |m: usize| -> Result<bool> {
                 Ok(worst(m, true)? <= opts.tol && worst(m, false)? <= opts.tol)
             };
-            match super::smallest_passing(n, nb, ni, passes)? {
+            let top = reducers
+                .iter()
+                .map(|r| r.top_frequency())
+                .fold(0.0, f64::max);
+            let guess = r0.basis.modes_below(top);
+            match super::smallest_passing(n, nb, ni, guess, passes)? {
                 Some(m) => m,
                 None => {
                     let best = super::largest_tried(n, nb, ni)
