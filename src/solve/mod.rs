@@ -206,6 +206,8 @@ pub fn simulate_exact_with_lyapunov(
     let span = ((lyap.discard_intervals + lyap.intervals) * lyap.renormalise_every) as u64;
     let begin = total.saturating_sub(span);
     let mut st = prop.stepper(opts.t0, &x0)?;
+    // Stride over the transient up to where the perturbation starts to be carried.
+    st.coarse_until(begin.min(opts.discard_samples as u64));
     let mut ben: Option<tangent::Benettin> = None;
     let mut tr = run_loop(
         opts,
@@ -231,6 +233,7 @@ pub fn simulate_exact_with_lyapunov(
 
 fn run_exact(prop: &ExactPropagator, x0: &[f64], opts: &RunOptions) -> Result<Trajectory> {
     let mut st = prop.stepper(opts.t0, x0)?;
+    st.coarse_until(opts.discard_samples as u64);
     let mut tr = run_loop(
         opts,
         x0.len() / 2,
@@ -276,8 +279,9 @@ fn run_loop<S>(
     let mut done = 0usize;
     while done < total {
         match step(st)? {
-            StepEvent::Sample { t, .. } => {
-                done += 1;
+            StepEvent::Sample { k, t } => {
+                // The sample index, not a count: an exact run strides over its transient.
+                done = k as usize;
                 if done > opts.discard_samples {
                     tr.t.push(t);
                     for (i, &d) in opts.record.iter().enumerate() {

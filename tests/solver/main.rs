@@ -22,3 +22,4 @@ mod switching_linear_limit;
 mod switching_saltation;
 mod switching_sliding;
 mod switching_sweep;
+mod transient_stride;

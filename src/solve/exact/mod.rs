@@ -95,6 +95,11 @@ pub struct StepOptions {
     /// Event time tolerance as a fraction of the forcing period (of `dt` when Ω = 0).
     /// Default `1e-12`.
     pub time_tolerance: f64,
+    /// Output steps per step over a transient that is not recorded
+    /// ([`ExactStepper::coarse_until`]): a power of two from 1 to 64. Default 8. The event
+    /// search is exact on any segment, so this changes only the round-off of the transient,
+    /// and most of its cost, which is the per-sample evaluation of the laws.
+    pub transient_stride: u32,
 }
 
 impl Default for StepOptions {
@@ -104,6 +109,7 @@ impl Default for StepOptions {
             max_switches_per_step: 64,
             max_state_norm: 1e6,
             time_tolerance: 1e-12,
+            transient_stride: 8,
         }
     }
 }
@@ -118,7 +124,11 @@ pub struct ExactPropagator {
     pub(crate) omega: f64,
     pub(crate) dt: f64,
     pub(crate) regimes: Vec<RegimeModal>,
+    /// `levels[reg][i]`: the step table of regime `reg` for `dt·2^coarse / 2^i`; the output
+    /// step's own tables start at `i = coarse` ([`Self::level`]).
     pub(crate) levels: Vec<Vec<LevelTable>>,
+    /// `log₂` of [`StepOptions::transient_stride`].
+    pub(crate) coarse: usize,
     pub(crate) laws: Vec<LawInfo>,
     /// `bands[reg][l]`: the admissible band of law `l` in regime combination `reg`.
     pub(crate) bands: Vec<[[Option<Bound>; 2]; MAX_LAWS]>,
@@ -207,6 +217,12 @@ impl ExactPropagator {
                 "output step dt = {dt} must be positive"
             )));
         }
+        let stride = opts.transient_stride;
+        if !(1..=64).contains(&stride) || !stride.is_power_of_two() {
+            return Err(Error::input(format!(
+                "transient stride {stride} must be a power of two from 1 to 64"
+            )));
+        }
         for law in &sys.laws {
             if law.thresholds.windows(2).any(|w| w[0] >= w[1])
                 || law.thresholds.iter().any(|t| !t.is_finite())
@@ -224,7 +240,8 @@ impl ExactPropagator {
             .iter()
             .map(|r| regime(sys, r))
             .collect::<Result<Vec<_>>>()?;
-        let levels = level_tables(&regimes, dt, 2 * n);
+        let coarse = stride.trailing_zeros() as usize;
+        let levels = level_tables(&regimes, dt * f64::from(stride), coarse + NLEV, 2 * n);
         let mlu = faer::linalg::solvers::Solve::solve(&sys.m.partial_piv_lu(), {
             let mut w = faer::Mat::<f64>::zeros(n, sys.laws.len());
             for (l, law) in sys.laws.iter().enumerate() {
@@ -272,6 +289,7 @@ impl ExactPropagator {
             dt,
             regimes,
             levels,
+            coarse,
             laws,
             bands: Vec::new(),
             tol_t,
@@ -296,6 +314,11 @@ impl ExactPropagator {
                 b
             })
             .collect();
+    }
+
+    /// The step table of regime `reg` for `dt/2^m` (`m < NLEV`).
+    pub(crate) fn level(&self, reg: usize, m: usize) -> &LevelTable {
+        &self.levels[reg][self.coarse + m]
     }
 
     /// Output step (s).
@@ -330,16 +353,21 @@ impl ExactPropagator {
     }
 }
 
-/// The step tables of every regime for `dt/2^m`, `m < NLEV`.
-pub(crate) fn level_tables(regimes: &[RegimeModal], dt: f64, nmax: usize) -> Vec<Vec<LevelTable>> {
+/// The step tables of every regime for `len/2^m`, `m < count`.
+pub(crate) fn level_tables(
+    regimes: &[RegimeModal],
+    len: f64,
+    count: usize,
+    nmax: usize,
+) -> Vec<Vec<LevelTable>> {
     regimes
         .iter()
         .enumerate()
         .map(|(ri, rm)| {
-            (0..NLEV)
+            (0..count)
                 .map(|m| {
                     let mut t = LevelTable::empty(nmax);
-                    t.fill(rm, ri, dt / f64::powi(2.0, m as i32));
+                    t.fill(rm, ri, len / f64::powi(2.0, m as i32));
                     t
                 })
                 .collect()

@@ -3,7 +3,7 @@
 //! [`super`]).
 
 use super::bases::{dist, fill_level, Bound, Pts};
-use super::{ExactPropagator, Side, MAXDEPTH, NLEV};
+use super::{ExactPropagator, Side, MAXDEPTH};
 use crate::error::{Error, Result};
 use crate::solve::modal::phi1_given_exp;
 use faer::c64;
@@ -77,8 +77,48 @@ enum Status {
 pub(crate) struct Ctx<'a> {
     pub prop: &'a ExactPropagator,
     pub reg: usize,
+    /// The segment has a precomputed length: its depth-`m` tables are `levels[reg][lev0 + m]`.
     pub full: bool,
+    /// Index in `levels[reg]` of the segment's own length (when `full`).
+    pub lev0: usize,
     pub seg: f64,
+}
+
+impl Ctx<'_> {
+    /// The precomputed table of depth `m`, if the segment has one.
+    fn table(&self, m: usize) -> Option<&super::bases::LevelTable> {
+        if self.full {
+            self.prop.levels[self.reg].get(self.lev0 + m)
+        } else {
+            None
+        }
+    }
+}
+
+/// True when no bound of regime `reg` can be crossed on a segment of length `h` that starts
+/// at a sample (`fa`, no bound forced) and ends with `fb`, the curvature bound of the segment
+/// being `fa.q · growth`: the exclusion test of [`search`] at its top node, alone.
+pub(crate) fn excluded(
+    prop: &ExactPropagator,
+    reg: usize,
+    growth: f64,
+    fa: &Pts,
+    fb: &Pts,
+    h: f64,
+) -> bool {
+    for l in 0..prop.laws.len() {
+        let q = fa[l].q * growth;
+        let noise = prop.laws[l].noise;
+        for b in prop.bounds(reg, l).into_iter().flatten() {
+            let (da, dda) = dist(&fa[l], b.tau, b.side);
+            let da = da.max(0.0);
+            let (db, ddb) = dist(&fb[l], b.tau, b.side);
+            if db < -noise || reach(da + noise, dda, q) + reach(db + noise, -ddb, q) < h {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// First crossing in `[a, a+h]` (node at depth `m`, start state in `sc.start[m]`). A distance
@@ -97,12 +137,9 @@ pub(crate) fn search(
     forced: Option<(usize, Side)>,
 ) -> Result<Option<Root>> {
     let prop = ctx.prop;
-    let growth = if ctx.full && m < NLEV {
-        prop.levels[ctx.reg][m].growth
-    } else {
-        // Level tables of this depth were filled by the parent (or by `step` for m = 0).
-        sc.lev[m].growth
-    };
+    // Level tables of a depth without a precomputed one were filled by the parent (or by
+    // `step` for m = 0).
+    let growth = ctx.table(m).map_or(sc.lev[m].growth, |t| t.growth);
     let mut n_open = 0;
     let mut mono: Option<(usize, Bound)> = None;
     let mut crossing: Option<(usize, Bound)> = None;
@@ -160,17 +197,12 @@ pub(crate) fn search(
     let h2 = 0.5 * h;
     let rm = &prop.regimes[ctx.reg];
     let nk = rm.nk();
-    let use_pre = ctx.full && m + 1 < NLEV;
-    if !use_pre {
+    if ctx.table(m + 1).is_none() {
         let len = ctx.seg / f64::powi(2.0, (m + 1) as i32);
         fill_level(&mut sc.lev[m + 1], rm, ctx.reg, len);
     }
     {
-        let tab = if use_pre {
-            &prop.levels[ctx.reg][m + 1]
-        } else {
-            &sc.lev[m + 1]
-        };
+        let tab = ctx.table(m + 1).unwrap_or(&sc.lev[m + 1]);
         let (za, zm) = (&sc.start[m], &mut sc.mid[m]);
         for j in 0..nk {
             zm[j] = tab.e[j] * za[j] + tab.pb[j];

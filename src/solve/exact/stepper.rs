@@ -3,7 +3,7 @@
 
 use super::bases::{fill_level, rotation, Pts, ZERO};
 use super::saltation::Tangent;
-use super::search::{search, Ctx, Root, Scratch};
+use super::search::{excluded, search, Ctx, Root, Scratch};
 use super::threshold::Entry;
 use super::{ExactPropagator, Side, StepEvent};
 use crate::error::{Error, Result};
@@ -45,6 +45,25 @@ pub struct ExactStepper<'p> {
     exit_at: Option<Root>,
     /// A reduced stepper of a sliding motion: a free law asks to be held too.
     join: Option<Join>,
+    /// Steps of [`super::StepOptions::transient_stride`] output steps while they end at or
+    /// before this sample ([`Self::coarse_until`]); 0: every step is one output step.
+    coarse_to: u64,
+    /// Look-ahead over the recorded samples ([`Self::step_in_window`]).
+    win: Window,
+}
+
+/// The states at the next `len` samples, computed ahead when the segment they span was shown
+/// free of crossings by one bound evaluation at its end.
+#[derive(Debug, Clone)]
+struct Window {
+    /// `len` modal states, one per sample, `nk` apart.
+    z: Vec<c64>,
+    len: usize,
+    pos: usize,
+    /// The laws at the last state and its harmonic phasor.
+    end: Option<(Pts, c64)>,
+    /// No window is tried before this sample (the last one could not be excluded).
+    retry_at: u64,
 }
 
 impl<'p> ExactStepper<'p> {
@@ -138,7 +157,27 @@ impl<'p> ExactStepper<'p> {
             exit_from: None,
             exit_at: None,
             join: None,
+            coarse_to: 0,
+            win: Window {
+                z: Vec::new(),
+                len: 0,
+                pos: 0,
+                end: None,
+                retry_at: 0,
+            },
         }
+    }
+
+    /// Step over the samples up to index `k_end` in strides of
+    /// [`super::StepOptions::transient_stride`] output steps: the samples inside a stride are
+    /// not visited (no [`StepEvent::Sample`], no state to read there), for a transient that is
+    /// not recorded. The motion is the same exact solution (the event search is exact on any
+    /// segment); only its round-off differs. Switches and sliding are handled as on single
+    /// steps: after a switch the motion goes on to the next output instant.
+    pub fn coarse_until(&mut self, k_end: u64) {
+        self.coarse_to = k_end;
+        self.win.len = 0;
+        self.win.pos = 0;
     }
 
     /// Set the modal coordinates from the physical state `x` in the current regime.
@@ -153,6 +192,8 @@ impl<'p> ExactStepper<'p> {
             &mut self.zeta[..nk],
         );
         self.last = None;
+        self.win.len = 0;
+        self.win.pos = 0;
     }
 
     /// Current time (s).
@@ -293,22 +334,35 @@ impl<'p> ExactStepper<'p> {
                 return self.step_sliding();
             }
             let prop = self.prop;
-            let t_next = self.t0 + (self.k + 1) as f64 * prop.dt;
+            let stride = u64::from(prop.opts.transient_stride);
+            let coarse = self.at_sample && stride > 1 && self.k + stride <= self.coarse_to;
+            let k_next = if coarse {
+                self.k + stride
+            } else {
+                self.next_sample()
+            };
+            if !coarse && self.exit_from.is_none() {
+                if let Some(ev) = self.step_in_window()? {
+                    return Ok(ev);
+                }
+            }
+            let t_next = self.t0 + k_next as f64 * prop.dt;
             let h = t_next - self.t;
             let reg = self.reg;
             let rm = &prop.regimes[reg];
             let nk = rm.nk();
             if h <= 0.0 {
-                return Ok(self.finish_sample(t_next, None));
+                return Ok(self.finish_sample(k_next, t_next, None));
             }
             let full = self.at_sample;
+            let lev0 = if coarse { 0 } else { prop.coarse };
             // ζ at the end of the segment.
             if !full {
                 fill_level(&mut self.sc.lev[0], rm, reg, h);
             }
             {
                 let tab = if full {
-                    &prop.levels[reg][0]
+                    &prop.levels[reg][lev0]
                 } else {
                     &self.sc.lev[0]
                 };
@@ -328,6 +382,7 @@ impl<'p> ExactStepper<'p> {
                 prop,
                 reg,
                 full,
+                lev0,
                 seg: h,
             };
             match search(&ctx, &mut self.sc, 0, self.t, h, fa, fb, self.forced)? {
@@ -336,9 +391,9 @@ impl<'p> ExactStepper<'p> {
                     if let Some(tg) = self.tangent.as_mut() {
                         tg.age += h;
                     }
-                    self.check_state(t_next, &fb)?;
+                    self.check_state(k_next, t_next, &fb)?;
                     self.rot = (t_next, rot_b);
-                    return Ok(self.finish_sample(t_next, Some(fb)));
+                    return Ok(self.finish_sample(k_next, t_next, Some(fb)));
                 }
                 Some(r) if self.exit_from.is_some_and(|e| r.law >= e) => {
                     self.exit_at = Some(r);
@@ -358,8 +413,92 @@ impl<'p> ExactStepper<'p> {
         }
     }
 
-    fn finish_sample(&mut self, t_next: f64, fb: Option<Pts>) -> StepEvent {
-        self.k += 1;
+    /// The next sample from a window of [`super::StepOptions::transient_stride`] samples
+    /// computed ahead, if there is one or one can be opened here: at a sample, the states at
+    /// the next `w` samples are the same sequential steps `ζ ← e^{λ dt} ζ + dt φ₁ β` as single
+    /// steps take, and when the laws at the last one exclude a crossing on the whole segment
+    /// ([`search::excluded`]) the samples are handed out without evaluating the laws at each.
+    /// The motion is bitwise that of single steps; a segment not excluded is stepped singly,
+    /// and no window is tried again before its end.
+    fn step_in_window(&mut self) -> Result<Option<StepEvent>> {
+        let prop = self.prop;
+        let rm = &prop.regimes[self.reg];
+        let nk = rm.nk();
+        if self.win.pos >= self.win.len {
+            let w = prop.opts.transient_stride as usize;
+            if w <= 1 || !self.at_sample || self.k < self.win.retry_at {
+                return Ok(None);
+            }
+            let tab = prop.level(self.reg, 0);
+            self.win.z.resize(w * 2 * prop.n, ZERO);
+            for i in 0..w {
+                let (done, rest) = self.win.z.split_at_mut(i * nk);
+                let za = if i == 0 {
+                    &self.zeta[..nk]
+                } else {
+                    &done[(i - 1) * nk..]
+                };
+                let zb = &mut rest[..nk];
+                for j in 0..nk {
+                    zb[j] = tab.e[j] * za[j] + tab.pb[j];
+                }
+            }
+            let t_end = self.t0 + (self.k + w as u64) as f64 * prop.dt;
+            let fa = match self.last {
+                Some(p) => p,
+                None => prop.eval(self.reg, &self.zeta, self.t),
+            };
+            let (fb, rot) = prop.eval_rot(self.reg, &self.win.z[(w - 1) * nk..w * nk], t_end);
+            let growth = prop.levels[self.reg][0].growth;
+            if !excluded(prop, self.reg, growth, &fa, &fb, t_end - self.t) {
+                self.win.retry_at = self.k + w as u64;
+                return Ok(None);
+            }
+            self.win.len = w;
+            self.win.pos = 0;
+            self.win.end = Some((fb, rot));
+        }
+        let i = self.win.pos;
+        self.win.pos += 1;
+        let k_next = self.k + 1;
+        let t_next = self.t0 + k_next as f64 * prop.dt;
+        self.zeta[..nk].copy_from_slice(&self.win.z[i * nk..(i + 1) * nk]);
+        if let Some(tg) = self.tangent.as_mut() {
+            tg.age += t_next - self.t;
+        }
+        let last = if self.win.pos == self.win.len {
+            self.win.end.take()
+        } else {
+            None
+        };
+        let rot = match last {
+            Some((fb, rot)) => {
+                self.check_state(k_next, t_next, &fb)?;
+                rot
+            }
+            None => {
+                if k_next / 64 != self.k / 64 {
+                    self.check_norm(t_next)?;
+                }
+                rotation(prop.omega, t_next)
+            }
+        };
+        self.rot = (t_next, rot);
+        Ok(Some(self.finish_sample(k_next, t_next, last.map(|l| l.0))))
+    }
+
+    /// The index of the first output instant after the current time: `k + 1`, unless a switch
+    /// inside a stride ([`Self::coarse_until`]) left the motion past it.
+    fn next_sample(&self) -> u64 {
+        let mut k = self.k + 1;
+        while self.t0 + k as f64 * self.prop.dt < self.t && !self.at_sample {
+            k += 1;
+        }
+        k
+    }
+
+    fn finish_sample(&mut self, k_next: u64, t_next: f64, fb: Option<Pts>) -> StepEvent {
+        self.k = k_next;
         self.t = t_next;
         self.at_sample = true;
         self.forced = None;
@@ -371,8 +510,7 @@ impl<'p> ExactStepper<'p> {
         }
     }
 
-    fn check_state(&self, t: f64, pts: &Pts) -> Result<()> {
-        let nk = self.prop.regimes[self.reg].nk();
+    fn check_state(&self, k_next: u64, t: f64, pts: &Pts) -> Result<()> {
         // The full modal norm every 64 samples (it costs as much as a sample); in between, the
         // law values already at hand: a functional beyond the norm bound means the state is too,
         // and a state that grows by decades per sample makes the event search of the next steps
@@ -381,8 +519,16 @@ impl<'p> ExactStepper<'p> {
         let bad_s = pts[..self.prop.laws.len()]
             .iter()
             .any(|p| !(p.s.is_finite() && p.sd.is_finite()) || p.s.abs() > bound);
-        let check_all = bad_s || self.k % 64 == 0;
-        if check_all {
+        if bad_s || k_next / 64 != self.k / 64 {
+            self.check_norm(t)?;
+        }
+        Ok(())
+    }
+
+    /// The modal-norm bound on the state.
+    fn check_norm(&self, t: f64) -> Result<()> {
+        let nk = self.prop.regimes[self.reg].nk();
+        {
             let norm: f64 = self.zeta[..nk]
                 .iter()
                 .map(|z| z.re.abs() + z.im.abs())

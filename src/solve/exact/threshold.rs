@@ -65,7 +65,7 @@ impl ExactPropagator {
                     continue;
                 }
                 let reg = regs[c];
-                let tab = &self.levels[reg][m];
+                let tab = self.level(reg, m);
                 let nk = self.regimes[reg].nk();
                 for j in 0..nk {
                     sc.end[j] = tab.e[j] * sc.cand[c][j] + tab.pb[j];
