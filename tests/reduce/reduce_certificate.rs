@@ -10,10 +10,11 @@ use rotorfault::solve::reduce::{ModelKind, ReduceChoice, ReduceOptions};
 /// c1 λ=8 1.2e-7, 6.6e-8, 0.54; λ=6 2.5e-7, 2.6e-7, 1.02; λ=4 6.4e-7, 2.1e-7, 0.33;
 /// c2 λ=8 9.1e-6, 3.2e-6, 0.36; λ=6 9.1e-6, 6.9e-6, 0.76; λ=5 9.1e-6, 8.5e-7, 0.09; the
 /// clearance points as their λ (δ1 = 1 mm is not reached by these P1 orbits); c2 with δ1 at
-/// λ = 3, 2 (P2), 1, 0: 9.1e-6 and 9.7e-7, 1.9e-5, 7.1e-7, 1.3e-6 (ratios 0.11, **2.06**,
-/// 0.08, 0.15). The largest ratio, 2.06, is the P2 point; a likely reason (not measured): a
-/// periodic orbit's error is the per-period model error amplified by `(I − J)⁻¹` of its
-/// Poincaré map, large where a multiplier nears −1 (the period doubling that made the P2).
+/// λ = 3, 1, 0: 9.1e-6 and 1.6e-6, 7.2e-7, 1.2e-6 (ratios 0.17, 0.08, 0.13; session 10).
+/// λ = 2 (P2 on both models until session 9: error 1.9e-5, ratio **2.06**, a likely reason,
+/// not measured: a periodic orbit's error is the per-period model error amplified by
+/// `(I − J)⁻¹` of its Poincaré map, large where a multiplier nears −1) is left out since
+/// session 10: a P1 and the P2 coexist there and the two models now reach different ones.
 /// Elsewhere ≤ 1.02: the certificate is the error's size, not a loose bound. The stated
 /// factor is 3.
 /// (λ ≤ 3 without the clearance and condition 2 at λ ≤ 4 are not periodic after 300
@@ -50,7 +51,10 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         // clearance stays periodic there, P2 at λ = 2; c1 λ = 3 is P1 only after 1200
         // revolutions, not yet after 300: not used).
         ("c2-lambda-clearance", 3.0),
-        ("c2-lambda-clearance", 2.0),
+        // λ = 2 left out: a P1 and a P2 orbit coexist there, and which one a 300-revolution
+        // transient reaches moves with round-off (session 10, after the event refinement's
+        // new start: the full model reaches the P1, the reduced one the P2; before, both the
+        // P2): a basin, not a model error.
         ("c2-lambda-clearance", 1.0),
         ("c2-lambda-clearance", 0.0),
     ];
@@ -61,13 +65,21 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         let (model, speed) = model_for(study, value, &Variant::default()).unwrap();
         let full = run_point(&model, &spec(speed, ReduceChoice::Off)).unwrap();
         let red = run_point(&model, &spec(speed, ReduceChoice::Auto)).unwrap();
-        let (p, q) = (full.poincare.last().unwrap(), red.poincare.last().unwrap());
-        let err = (p[0] - q[0]).hypot(p[1] - q[1]) / p[0].hypot(p[1]);
+        // Against the nearest of the full run's last `period` section points: which point of
+        // a P2 orbit a run ends on depends on its transient (a phase of the orbit, not an
+        // error of the model).
+        let period = full.classification.verdict.period().unwrap_or(1);
+        let q = red.poincare.last().unwrap();
+        let err = full.poincare[full.poincare.len() - period..]
+            .iter()
+            .map(|p| (p[0] - q[0]).hypot(p[1] - q[1]) / p[0].hypot(p[1]))
+            .fold(f64::INFINITY, f64::min);
         let cert = red.model.certified_error;
         table.push((
             id,
             value,
             full.classification.verdict.to_string(),
+            red.classification.verdict.to_string(),
             red.model.kind,
             red.model.coordinates,
             cert,
@@ -80,7 +92,7 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         .collect::<Vec<_>>()
         .join("\n");
     eprintln!("{fmt}");
-    for (_, _, verdict, kind, _, cert, err) in &table {
+    for (_, _, verdict, _, kind, _, cert, err) in &table {
         assert!(verdict.starts_with('P'), "not periodic:\n{fmt}");
         assert_eq!(*kind, ModelKind::Reduced, "{fmt}");
         assert!(*cert > 0.0 && *cert <= 1e-5, "{fmt}");

@@ -110,14 +110,20 @@ fn where_verdicts_differ_the_full_model_is_not_robust_either() {
 ///   undetermined, quasi-periodic, undetermined, undetermined, transient`; reduced:
 ///   `quasi-periodic, chaotic, chaotic, quasi-periodic, chaotic, undetermined, chaotic`.
 ///
-/// The test checks the first three starts of the full model at both points.
+/// The test runs the full model from the seven starts at both points and needs two verdicts.
+/// Session 10 (the event refinement's new start moved the trajectories at round-off): c1 λ = 1
+/// `P1` ×5, then `chaotic`, `undetermined` at ±1e-8; c2 γ = 5 `chaotic, undetermined,
+/// chaotic, undetermined, undetermined, undetermined, …`.
+/// The relative perturbations of the start tried at each point.
+const STARTS: [f64; 7] = [0.0, 1e-12, -1e-12, 1e-10, -1e-10, 1e-8, -1e-8];
+
 #[test]
 fn the_other_differing_points_are_borderline_for_the_full_model() {
     let all = studies();
     let cases = [("c1-lambda", 1.0), ("c2-gamma", 5.0)];
     let jobs: Vec<(&str, f64, f64)> = cases
         .iter()
-        .flat_map(|&(id, v)| [0.0, 1e-12, -1e-12].map(move |e| (id, v, e)))
+        .flat_map(|&(id, v)| STARTS.map(move |e| (id, v, e)))
         .collect();
     let out: Vec<(&str, f64, f64, String)> = jobs
         .par_iter()

@@ -276,8 +276,22 @@ fn implicit_follows_exact_over_the_first_revolutions_of_a_chaotic_case() {
 
 /// `(verdict, λ per rev, its uncertainty)` of a default `run_point` at 1680 r/min.
 fn point(model: &Model, method: Method) -> (String, f64, f64) {
+    point_from(model, method, 0.0)
+}
+
+/// [`point`] from the static equilibrium with its displacements scaled by `1 + eps`.
+fn point_from(model: &Model, method: Method, eps: f64) -> (String, f64, f64) {
     let mut spec = rotorfault::run::RunSpec::new(1680.0);
     spec.method = method;
+    if eps != 0.0 {
+        let sys = model.system(1680.0 * std::f64::consts::PI / 30.0);
+        let x0 = rotorfault::solve::initial_state(&sys, &Initial::Equilibrium).unwrap();
+        let n = sys.n();
+        spec.initial = Initial::Given {
+            u: x0[..n].iter().map(|x| x * (1.0 + eps)).collect(),
+            v: x0[n..].to_vec(),
+        };
+    }
     let r = rotorfault::run::run_point(model, &spec).unwrap();
     let l = r.lyapunov.expect("a Lyapunov exponent");
     assert!(
@@ -299,14 +313,26 @@ fn point(model: &Model, method: Method) -> (String, f64, f64) {
 fn implicit_lyapunov_and_verdict_match_exact_on_the_seed() {
     let io = Method::Implicit(ImplicitOptions::default());
     let chaotic = seed(200.0, 31.25);
-    let (ve, le, se) = point(&chaotic, Method::Exact);
+    // The exponent of one chaotic trajectory over 400 revolutions varies from trajectory to
+    // trajectory by more than its own averaging uncertainty (exact, sessions 8–10: 1.1606,
+    // 1.0968, 1.0790, 1.0351 ± 0.03–0.05 as round-off changed the trajectory): the implicit
+    // exponent is compared with the exact ensemble of four starts 1e-12…1e-10 apart.
+    let exact: Vec<(String, f64, f64)> = [0.0, 1e-12, -1e-12, 1e-10]
+        .iter()
+        .map(|&e| point_from(&chaotic, Method::Exact, e))
+        .collect();
     let (vi, li, si) = point(&chaotic, io);
-    let sigma = se.hypot(si);
-    eprintln!("measured: implicit_vs_exact λ=2: exact {ve} {le:.4} ± {se:.4}, implicit {vi} {li:.4} ± {si:.4} per rev");
-    assert_eq!((ve.as_str(), vi.as_str()), ("chaotic", "chaotic"));
-    // Measured (session 8, 2026-12-15): exact 1.1606 ± 0.0491, implicit 1.2365 ± 0.0429 (1.2 σ;
-    // 1.0968 ± 0.0497 when set: a different chaotic trajectory; the
-    // CLI's `simulate cases/ma2013.toml` gives 1.0790 ± 0.0489 and 1.1389 ± 0.0515).
+    let ne = exact.len() as f64;
+    let le = exact.iter().map(|e| e.1).sum::<f64>() / ne;
+    let spread = (exact.iter().map(|e| (e.1 - le).powi(2)).sum::<f64>() / (ne - 1.0)).sqrt();
+    let se = exact.iter().map(|e| e.2).fold(0.0, f64::max);
+    let sigma = spread.max(se).hypot(si);
+    eprintln!(
+        "measured: implicit_vs_exact λ=2: exact {:?} (mean {le:.4}, spread {spread:.4}), implicit {vi} {li:.4} ± {si:.4} per rev",
+        exact.iter().map(|e| format!("{} {:.4} ± {:.4}", e.0, e.1, e.2)).collect::<Vec<_>>()
+    );
+    assert!(exact.iter().all(|e| e.0 == "chaotic"), "{exact:?}");
+    assert_eq!(vi.as_str(), "chaotic");
     assert!((le - li).abs() < 3.0 * sigma, "{le} vs {li} (σ {sigma})");
     let p1 = seed(2e4, 125.0);
     let (ve, le, se) = point(&p1, Method::Exact);
