@@ -108,10 +108,13 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
 /// receptance term 6.8e-7, load term 3.35e-6 (3.1e-6 at 34 modes, 1.3e-6 at 50). Adding the
 /// exact fixed-interface response `Z_ii(Ω)⁻¹ f_i`, `Z = K − Ω²M + iΩD` (real and imaginary
 /// parts, 2 vectors) drops the load term to 9.9e-10 and the certificate to 6.7e-7 at 40
-/// coordinates (6.0e-8 at 48). Tried in `auto` (added only when no plain basis is certified):
-/// condition 2 at λ = 8 then ran on 40 coordinates, observed Poincaré error 1.7e-11; but c2
-/// with δ1 at λ = 2 read P1 (reduced) against P2 (full), both confirmed stable by shooting,
-/// not yet explained, so the vectors are not in the basis. This test pins the diagnosis.
+/// coordinates (6.0e-8 at 48). Tried in `auto` in session 8 (added only when no plain basis
+/// is certified): condition 2 at λ = 8 then ran on 40 coordinates, observed Poincaré error
+/// 1.7e-11; but c2 with δ1 at λ = 2 read P1 (reduced) against P2 (full), both confirmed stable
+/// by shooting. Session 10 explained it: the two orbits coexist there, and the full model
+/// itself reaches the P1 after a change of round-off in its transient; `auto` now adds the
+/// vectors when no plain basis is certified ([`Reducer::new_dynamic`]; test below). This
+/// test pins the diagnosis.
 #[test]
 fn condition_2_certificate_is_the_harmonic_load_term() {
     use faer::linalg::solvers::Solve;
@@ -161,4 +164,35 @@ fn condition_2_certificate_is_the_harmonic_load_term() {
     // With: the load term vanishes (9.9e-10) and the certificate is below 1e-6 (6.7e-7).
     assert!(enriched.load < 3e-9, "{enriched:?}");
     assert!(enriched.error < 1e-6, "{enriched:?}");
+}
+
+/// At the default tolerance (1e-6) `auto` certifies condition 2 (6450 r/min) with the dynamic
+/// load vectors `Z_ii(Ω)⁻¹ f_i` in the basis, and the certificate bounds the observed error
+/// there too. Measured (session 10): λ = 8 and 5, 40 coordinates, certificate 6.7e-7, observed
+/// Poincaré errors 1.6e-11 and 8.5e-10 (the static-only basis: best 1.3e-6 at 52 coordinates).
+#[test]
+fn condition_2_is_certified_with_the_dynamic_load_vectors() {
+    let all = studies();
+    let study = all.iter().find(|s| s.id == "c2-lambda").unwrap();
+    for value in [8.0, 5.0] {
+        let (model, speed) = model_for(study, value, &Variant::default()).unwrap();
+        let full = run_point(&model, &spec(speed, ReduceChoice::Off)).unwrap();
+        let mut s = spec(speed, ReduceChoice::Auto);
+        s.reduce.tol = 1e-6;
+        let red = run_point(&model, &s).unwrap();
+        let (p, q) = (full.poincare.last().unwrap(), red.poincare.last().unwrap());
+        let err = (p[0] - q[0]).hypot(p[1] - q[1]) / p[0].hypot(p[1]);
+        let cert = red.model.certified_error;
+        eprintln!(
+            "measured: c2 λ = {value}: {:?} {} coordinates, certificate {cert:e}, error {err:e}",
+            red.model.kind, red.model.coordinates
+        );
+        assert_eq!(red.model.kind, ModelKind::Reduced, "λ = {value}");
+        assert!(cert > 0.0 && cert <= 1e-6, "λ = {value}: {cert:e}");
+        assert_eq!(
+            full.classification.verdict.to_string(),
+            red.classification.verdict.to_string()
+        );
+        assert!(err <= FACTOR * cert, "λ = {value}: {err:e} vs {cert:e}");
+    }
 }

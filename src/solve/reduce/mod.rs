@@ -258,6 +258,31 @@ impl<'a> Reducer<'a> {
         tangents: &[Vec<(usize, usize, f64, f64)>],
         damping: &[&Mat<f64>],
     ) -> Result<Self> {
+        Self::build(sys, record, samples_per_rev, tangents, damping, false)
+    }
+
+    /// [`Reducer::new`] with the interior's *dynamic* response to the harmonic load at `Ω`,
+    /// `Z_ii(Ω)⁻¹ f_i` (`Z = K − Ω²M + iΩD`; its real and imaginary parts), in the basis beside
+    /// the static one. Near a critical speed the static load vectors reach the interior's
+    /// response at `Ω` only slowly through the fixed-interface modes, and the certificate's
+    /// load term stays above the tolerance (condition 2 of the seed at 6450 r/min: 1.3e-6 at
+    /// 52 coordinates; with these two vectors 6.7e-7 at 40).
+    pub fn new_dynamic(
+        sys: &'a PiecewiseSystem,
+        record: &[usize],
+        samples_per_rev: usize,
+    ) -> Result<Self> {
+        Self::build(sys, record, samples_per_rev, &[], &[], true)
+    }
+
+    fn build(
+        sys: &'a PiecewiseSystem,
+        record: &[usize],
+        samples_per_rev: usize,
+        tangents: &[Vec<(usize, usize, f64, f64)>],
+        damping: &[&Mat<f64>],
+        dynamic: bool,
+    ) -> Result<Self> {
         let mut boundary: Vec<usize> = sys
             .laws
             .iter()
@@ -267,7 +292,7 @@ impl<'a> Reducer<'a> {
         boundary.sort_unstable();
         boundary.dedup();
         let (loads, n_harmonic_loads) = loads_of(sys);
-        let real_loads: Vec<Vec<f64>> = loads
+        let mut real_loads: Vec<Vec<f64>> = loads
             .iter()
             .flat_map(|f| {
                 [
@@ -276,6 +301,9 @@ impl<'a> Reducer<'a> {
                 ]
             })
             .collect();
+        if dynamic && n_harmonic_loads > 0 {
+            real_loads.extend(dynamic_loads(sys, &boundary)?);
+        }
         let basis = CbBasis::new_damped(
             &sys.m,
             &sys.k,
@@ -584,6 +612,39 @@ fn project_vec(t: &Mat<f64>, f: &[f64]) -> Vec<f64> {
 
 /// The loads of a system as complex vectors: the harmonic load (when non-zero) first, then the
 /// constant load (when non-zero); with the number of harmonic ones.
+/// Loads `g` whose static interior responses `K_ii⁻¹ g` are the real and imaginary parts of
+/// the dynamic one, `z = Z_ii(Ω)⁻¹ f_i`: `g_i = K_ii Re z`, `K_ii Im z` (zero on the boundary),
+/// so that [`CbBasis`] takes them in as it takes the static load vectors.
+fn dynamic_loads(sys: &PiecewiseSystem, boundary: &[usize]) -> Result<Vec<Vec<f64>>> {
+    let n = sys.n();
+    let interior: Vec<usize> = (0..n)
+        .filter(|i| boundary.binary_search(i).is_err())
+        .collect();
+    let ni = interior.len();
+    let w = sys.omega;
+    let z = Mat::<c64>::from_fn(ni, ni, |i, j| {
+        let (p, q) = (interior[i], interior[j]);
+        c64::new(sys.k[(p, q)] - w * w * sys.m[(p, q)], w * sys.d[(p, q)])
+    });
+    let f = Mat::<c64>::from_fn(ni, 1, |i, _| sys.f_harmonic[interior[i]]);
+    let x = z.partial_piv_lu().solve(f);
+    if !(0..ni).all(|i| x[(i, 0)].re.is_finite() && x[(i, 0)].im.is_finite()) {
+        return Err(Error::numerical(
+            "reduction: the interior's dynamic stiffness at Ω is singular",
+        ));
+    }
+    let out = [|c: c64| c.re, |c: c64| c.im].map(|part| {
+        let mut g = vec![0.0; n];
+        for &p in &interior {
+            g[p] = (0..ni)
+                .map(|j| sys.k[(p, interior[j])] * part(x[(j, 0)]))
+                .sum();
+        }
+        g
+    });
+    Ok(out.to_vec())
+}
+
 fn loads_of(sys: &PiecewiseSystem) -> (Vec<Vec<c64>>, usize) {
     let mut loads = Vec::new();
     let mut nh = 0;
@@ -741,7 +802,18 @@ fn choose_uncached(
                 Err(Error::Numerical(why)) => return Ok((None, ModelInfo::full(n, Some(why)))),
                 Err(e) => return Err(e),
             };
-            match red.smallest_certified(opts.tol)? {
+            let mut found = red.smallest_certified(opts.tol)?;
+            if found.0.is_none() {
+                // The static load vectors were not enough: with the dynamic ones.
+                if let Ok(dynamic) = Reducer::new_dynamic(sys, record, samples_per_rev) {
+                    let again = dynamic.smallest_certified(opts.tol)?;
+                    let best = |b: Option<f64>| b.unwrap_or(f64::INFINITY);
+                    if again.0.is_some() || best(again.1) < best(found.1) {
+                        found = again;
+                    }
+                }
+            }
+            match found {
                 (Some(r), _) => {
                     let info = r.info();
                     Ok((Some(r), info))
