@@ -20,16 +20,32 @@
 //! revolutions). A sub-harmonic `1/p` of section amplitude `h` leaves `4 sin²(πq/p) h` at lag
 //! `q`: `4h` for 1/2X at `q = 1`, so one that passes as period 1 is below `LOCAL_TOL · s/4`, and
 //! the 1X it leaks into a one-revolution window is below `0.85 h`
-//! ([`super::order_tracking`]). A whirl at a ratio near `1/p`, `ν = 1/p − δ`, turns by `2πpδ`
-//! per `p` revolutions, which the test takes for drift while `4 sin²(πpδ) h ≤ LOCAL_TOL · s`:
+//! ([`super::order_tracking`]). A whirl at a ratio near `k/q`, `ν = k/q − δ`, turns by `2πqδ`
+//! per `q` revolutions, which the test takes for drift while `4 sin²(πqν) h ≤ LOCAL_TOL · s`:
 //! a growing whirl at 0.458X passes as P2 while its section amplitude is below about 0.18 s,
 //! one at 0.438X as P5 (measured on the quick atlas's oil-whirl dwells, which chose windows of
 //! 2, 10 and 5 revolutions for a quasi-periodic motion). A period `q ≥ 2` must therefore also
-//! beat period 1 by [`CONTRAST`] over the same revolutions, `r_q ≤ CONTRAST · r_1`. For a whirl
-//! at ratio `ν` that ratio is `sin²(πqν)/sin²(πν)` whatever its size (0.069 for 0.458X at
-//! `q = 2`, 0.33 for 0.438X at `q = 5`); for a true period `q` it is the drift's curvature
-//! against the sub-harmonic, small unless the sub-harmonic is (a 1/2X of `h` gives `r_1 = 4h/s`,
-//! and one that small leaks at most `0.85 h` into a one-revolution 1X).
+//! pass a contrast that tells the two apart. The lag-`q` second difference
+//! `D_q(j) = p_{j+q} − 2p_j + p_{j−q}` of a true period `q` is the drift's alone, `q²` times
+//! its curvature, the same at neighbouring `j`; a whirl leaves in it `4 sin²(πqν) h`, turning
+//! by `2πν` from one revolution to the next. Its change
+//!
+//! ```text
+//! e_q = max_j |D_q(j+1) − D_q(j)| / max_j s_j ≤ CONTRAST · r_1
+//! ```
+//!
+//! has neither a quadratic drift nor a period-`q` pattern (the operator `(E^q − 1)²(E − 1)`
+//! in the shift `E` cancels both; a cubic drift `d k³` leaves `6 d q²`), and for a whirl
+//! `e_q/r_1 = 2 sin²(πqν)/|sin πν|` when it dominates `r_1` (0.136 for 0.458X at `q = 2`, 0.65
+//! for 0.438X at `q = 5`, 0.008 for 0.396X at `q = 5`). A drift only adds to `r_1`, but then
+//! it is bounded by the recurrence test, `q² · 2c ≤ LOCAL_TOL · s`, while `r_1 > LOCAL_TOL · s`
+//! (not period 1): the whirl carries about `1 − 1/q²` of `r_1` or more and is refused
+//! whatever its size (tests/analysis/runup_period_detector.rs scans seven decades). A true
+//! period `q` passes whatever the size of its sub-harmonic, since `e_q` holds neither. The
+//! first contrast (session 9), `r_q ≤ 0.02 r_1`, compared the drift at lag `q` with the
+//! sub-harmonic at lag 1 and refused a true P2 whose 1/2X was below ≈ 50 times the drift's
+//! curvature; it accepted about the same band of saturated whirls near 1/2X (`|qν − k| ≤
+//! 0.045` against `≤ 0.050` here).
 //!
 //! The run's window ([`choose_window`]) is the least common multiple of the tracked orders'
 //! windows and of every period `p ≥ 2` that holds over a stretch of at least `4p`
@@ -45,9 +61,10 @@ pub const MAX_LOCAL_PERIOD: usize = 6;
 /// Recurrence tolerance, relative to the orbit's RMS radius (module documentation).
 pub const LOCAL_TOL: f64 = 0.05;
 
-/// A period `q ≥ 2` must also recur `1/CONTRAST` times better than period 1 over the same
+/// A period `q ≥ 2` must also have the change of its lag-`q` second difference from one
+/// revolution to the next within `CONTRAST` times the lag-1 second difference over the same
 /// revolutions (module documentation).
-pub const CONTRAST: f64 = 0.02;
+pub const CONTRAST: f64 = 0.05;
 
 /// A period `p` chooses the window when it holds over at least `MIN_PERIODS · p` revolutions.
 pub const MIN_PERIODS: usize = 4;
@@ -147,8 +164,9 @@ pub fn section_points(
 
 /// The local period at each section point (module documentation): the least `q ≤`
 /// [`MAX_LOCAL_PERIOD`] whose lag-`q` second differences over the `4q` revolutions around it
-/// are within [`LOCAL_TOL`] of the orbit's RMS radius; `None` if none is (or the record is too
-/// short).
+/// are within [`LOCAL_TOL`] of the orbit's RMS radius and, for `q ≥ 2`, change from one
+/// revolution to the next by at most [`CONTRAST`] times the lag-1 second differences; `None`
+/// if none is (or the record is too short).
 pub fn local_periods(pts: &[SectionPoint]) -> Vec<Option<usize>> {
     let n = pts.len();
     let dd = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
@@ -174,7 +192,24 @@ pub fn local_periods(pts: &[SectionPoint]) -> Vec<Option<usize>> {
                         .fold(0.0, f64::max)
                 };
                 let rq = r(q);
-                rq <= LOCAL_TOL * s && (q == 1 || rq <= CONTRAST * r(1))
+                if rq > LOCAL_TOL * s {
+                    return false;
+                }
+                if q == 1 {
+                    return true;
+                }
+                // The change of the lag-`q` second difference from one revolution to the next.
+                let d = |j: usize| {
+                    let (a, b, c) = (pts[j + q].point, pts[j].point, pts[j - q].point);
+                    [a[0] - 2.0 * b[0] + c[0], a[1] - 2.0 * b[1] + c[1]]
+                };
+                let eq = (lo + q..hi - q - 1)
+                    .map(|j| {
+                        let (a, b) = (d(j + 1), d(j));
+                        (a[0] - b[0]).hypot(a[1] - b[1])
+                    })
+                    .fold(0.0, f64::max);
+                eq <= CONTRAST * r(1)
             })
         })
         .collect()

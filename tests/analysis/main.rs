@@ -18,6 +18,7 @@ mod continuation_fold;
 mod continue_loose_implicit;
 mod continue_smooth;
 mod order_tracking_fractional;
+mod runup_period_detector;
 mod shooting_floquet_lyapunov;
 mod shooting_linear;
 mod shooting_period_doubling;

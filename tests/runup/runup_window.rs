@@ -102,9 +102,10 @@ fn a_quasi_periodic_run_says_so_and_keeps_the_default_window() {
 
 /// A whirl at 0.458X growing from 1e-3 to 2 × 1X over the run (7.6 e-foldings, as oil whirl
 /// grows in a dwell): while it is a few percent of the orbit its section turns by only 30° per
-/// two revolutions and passes the P2 recurrence test, but never beats period 1 by the contrast
-/// (`r_2/r_1 = sin²(2πν)/sin²(πν)` = 0.069 > 0.02): no period, window 1. A true 1/2X growing
-/// alike is P2 (window 2) over most of the run.
+/// two revolutions and passes the P2 recurrence test, but its lag-2 second difference turns
+/// from one revolution to the next, which the contrast refuses (`e_2/r_1 = 2 sin²(2πν)/sin πν`
+/// = 0.136 > 0.05; session 9's `r_2/r_1 = sin²(2πν)/sin²(πν)` = 0.069 > 0.02 gave the same):
+/// no period, window 1. A true 1/2X growing alike is P2 (window 2) over most of the run.
 #[test]
 fn a_growing_near_half_whirl_is_not_read_as_period_2() {
     let grow = |t: f64| 1e-8 * (t * (2000f64).ln() / 4.0).exp();
