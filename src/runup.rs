@@ -41,9 +41,11 @@ pub struct RunupSpec {
     /// `to_rpm` are then its first and last speeds and `rate_rpm_per_s` its mean rate
     /// `Σ|ΔN|/T`.
     pub profile_rpm: Option<Vec<(f64, f64)>>,
-    /// Also track `1/p` for every period `p ≥ 2` the run's own section detects
-    /// ([`runup_period::choose_window`]), after the orders of `orders`; the window is chosen
-    /// from those periods either way.
+    /// Also track every `k/p < 1` in lowest terms for each period `p ≥ 2` the run's own
+    /// section detects ([`runup_period::choose_window`], [`runup_period::subharmonic_orders`]),
+    /// after the orders of `orders`, and name the largest over the period's stretch in the
+    /// window's reason ([`WindowChoice::leading`]); the window is chosen from those periods
+    /// either way.
     pub subharmonics: bool,
 }
 
@@ -321,6 +323,7 @@ pub fn run_runup_with(
             periods: vec![],
             stretches: vec![],
             reason: String::new(),
+            leading: vec![],
         },
         dt,
         profile: profile.clone(),
@@ -360,8 +363,7 @@ pub fn run_runup_with(
         .chain(spec.orders.iter().copied())
         .collect();
     if spec.subharmonics {
-        for &p in &r.window.periods {
-            let o = 1.0 / p as f64;
+        for o in runup_period::subharmonic_orders(&r.window.periods) {
             if !all.iter().any(|&a| (a - o).abs() < 1e-12) {
                 all.push(o);
             }
@@ -387,8 +389,60 @@ pub fn run_runup_with(
     for t in tracks {
         r.orders.push(t?);
     }
+    if spec.subharmonics {
+        name_leading(&mut r, &pts);
+    }
     r.wall_s = start.elapsed().as_secs_f64();
     Ok(r)
+}
+
+/// Per period `p` of the run's window, the tracked `k/p` whose amplitude (the larger of y and
+/// z) is largest over the revolutions of that period's longest stretch (section points `pts`),
+/// into [`WindowChoice::leading`] and the reason: the line a period-`p` motion carries need
+/// not be `1/p` (a whirl at 0.396X is P5 with its line at 2/5X).
+fn name_leading(r: &mut RunupResult, pts: &[runup_period::SectionPoint]) {
+    let mut said = Vec::new();
+    for &p in &r.window.periods {
+        let Some(st) = r
+            .window
+            .stretches
+            .iter()
+            .filter(|s| s.period == Some(p))
+            .max_by_key(|s| s.revs[1] - s.revs[0])
+        else {
+            continue;
+        };
+        let (t0, t1) = (pts[st.revs[0]].time_s, pts[st.revs[1] - 1].time_s);
+        let mine = runup_period::subharmonic_orders(&[p]);
+        let best = r
+            .orders
+            .iter()
+            .filter(|o| mine.iter().any(|&m| (m - o.order).abs() < 1e-12))
+            .map(|o| {
+                let a = (0..o.y.amplitude.len())
+                    .filter(|&k| (t0..=t1).contains(&o.y.time_s[k]))
+                    .map(|k| o.y.amplitude[k].max(o.z.amplitude[k]))
+                    .fold(0.0, f64::max);
+                (o.order, a)
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((o, a)) = best {
+            let label = |x: f64| crate::plot::order_label(x);
+            r.window.leading.push(o);
+            said.push(format!(
+                "{} tracked, {} the largest over the P{p} stretch ({:.3} µm)",
+                mine.iter()
+                    .map(|&m| label(m))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                label(o),
+                a * 1e6
+            ));
+        }
+    }
+    if !said.is_empty() {
+        r.window.reason.push_str(&format!("; {}", said.join("; ")));
+    }
 }
 
 /// The tracked `order` in y and z (tracked with every other order over their common window,

@@ -100,8 +100,30 @@ pub struct WindowChoice {
     pub periods: Vec<usize>,
     /// The stretches of the run by local period.
     pub stretches: Vec<PeriodStretch>,
-    /// One sentence: what was detected and what window follows.
+    /// One sentence: what was detected and what window follows (and, from a run-up that
+    /// tracks the sub-harmonics, which of them is the largest).
     pub reason: String,
+    /// Per period of `periods`, the sub-harmonic `k/p` whose tracked amplitude is largest
+    /// over that period's stretch, when the run-up tracks them ([`subharmonic_orders`]);
+    /// empty from [`choose_window`].
+    pub leading: Vec<f64>,
+}
+
+/// The sub-harmonics of the periods `p ≥ 2` in `periods`: every `k/p < 1` in lowest terms,
+/// ascending, each once (P5: 1/5, 2/5, 3/5, 4/5; P4: 1/4, 3/4, its 1/2 being P2's). A period-`p`
+/// motion's section repeats every `p` revolutions, so its lines are at the multiples of
+/// `1/p`, and which of them carries the motion is the run's, not the period's (a whirl within
+/// 1 % of 2/5X is P5 with its line at 2/5X). Over the run's window, a multiple of `p`, each
+/// makes whole cycles and is orthogonal to the others.
+pub fn subharmonic_orders(periods: &[usize]) -> Vec<f64> {
+    let mut out: Vec<(usize, usize)> = periods
+        .iter()
+        .filter(|&&p| p >= 2)
+        .flat_map(|&p| (1..p).filter(move |&k| gcd(k, p) == 1).map(move |k| (k, p)))
+        .collect();
+    out.sort_by(|a, b| (a.0 * b.1).cmp(&(b.0 * a.1)));
+    out.dedup();
+    out.into_iter().map(|(k, p)| k as f64 / p as f64).collect()
 }
 
 /// The section points of every whole revolution of `(y, ẏ)`, `(z, ż)` sampled at `t0 + k·dt`
@@ -318,5 +340,6 @@ pub fn choose_window(orders: &[f64], st: Vec<PeriodStretch>) -> WindowChoice {
         periods,
         stretches: st,
         reason,
+        leading: vec![],
     }
 }

@@ -107,9 +107,21 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
             um(&r.bode_y.amplitude),
         )];
         // A sub-harmonic fault draws the sub-harmonic its run tracked (the run's own period),
-        // if any.
+        // if any: each period's largest over its stretch (`WindowChoice::leading`: 2X/5 for a
+        // P5 whirl at 0.396X, not 1X/5), and of those the largest over the run.
+        let peak = |k: f64| {
+            r.orders
+                .iter()
+                .find(|o| o.order == k)
+                .map_or(0.0, |o| o.y.amplitude.iter().copied().fold(0.0, f64::max))
+        };
         let ord = match v.fault.bode_order() {
-            Some(k) if k < 1.0 => r.orders.iter().map(|o| o.order).find(|&o| o < 1.0),
+            Some(k) if k < 1.0 => r
+                .window
+                .leading
+                .iter()
+                .copied()
+                .max_by(|a, b| peak(*a).total_cmp(&peak(*b))),
             k => k,
         };
         if let Some(t) = ord.and_then(|k| r.orders.iter().find(|o| o.order == k)) {

@@ -64,8 +64,9 @@ impl Budget {
     }
 }
 
-/// The orders tracked in a run-up besides 1X, for every fault: 2X and 3X. A sub-harmonic
-/// `1/p` is added, and the common window of every order set to `p` revolutions, where the
+/// The orders tracked in a run-up besides 1X, for every fault: 2X and 3X. The sub-harmonics
+/// `k/p < 1` are added ([`crate::analysis::runup_period::subharmonic_orders`]), and the common
+/// window of every order set to `p` revolutions, where the
 /// run's own section shows period `p ≥ 2` ([`crate::analysis::runup_period`]), whatever the
 /// fault: the 1X of a period-2 motion then carries none of its 1/2X, and a period-1 run keeps
 /// the one-revolution window, whose resolution the crack's 2X resonance in a short run-up

@@ -86,6 +86,9 @@ pub struct RunupMeasures {
     pub window: String,
     /// The periods ≥ 2 detected along the run (each over at least four periods).
     pub periods: Vec<usize>,
+    /// Per period, its tracked sub-harmonic `k/p` largest over the period's stretch (every
+    /// `k/p < 1` in lowest terms is tracked; `RunupResult::window`).
+    pub leading: Vec<f64>,
     /// The dwell at the top speed, for a run-up that has one (oil whirl).
     pub dwell: Option<Dwell>,
 }
@@ -328,6 +331,7 @@ pub fn runup_measures(spec: &crate::runup::RunupSpec, r: &RunupResult, n1: f64) 
         window_revs: r.window.revs,
         window: r.window.reason.clone(),
         periods: r.window.periods.clone(),
+        leading: r.window.leading.clone(),
         dwell: dwell(spec, r),
     }
 }
