@@ -436,8 +436,10 @@ pub fn write_page(
          rig N₁ = {:.0} r/min; rotor mass M = {:.3} kg; main disc at node {}. Steady runs: {} \
          revolutions recorded after {} (×3 for oil whirl) at {} samples per revolution, from the \
          linear steady state; run-ups: {:.0} revolutions from 0.3 N₁ to max(1.3 N₁, 1.05 N) (oil \
-         whirl: to its speed, then a dwell there) at a constant rate, tracked at 1X, 2X and 3X, and \
-         at 1/p over a window of p revolutions where the run's own section shows period p. {} \
+         whirl: to its speed, then a dwell there; rub: to its speed, over five times as many \
+         revolutions) at a constant rate, tracked at 1X, 2X and 3X, and at every k/p below 1X over \
+         a window of p revolutions where the run's own section shows period p (the Bode draws the \
+         largest of them). {} \
          faults × severities ran in {:.1} s wall.</p>",
         esc(command),
         atlas.speed_rpm,

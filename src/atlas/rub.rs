@@ -17,8 +17,8 @@
 //! response of the healthy rig, whose supports are linear): a ring of radius
 //! [`RING_FACTOR`]` · R₁` whose top the healthy orbit would penetrate by a fraction `p` of its
 //! diameter. The run-up goes from 0.3 N₁ to
-//! `N_r`, through the first critical, and its 1/2X Bode curve shows where the half order
-//! starts.
+//! `N_r`, through the first critical, [`RUB_RUNUP_FACTOR`] times slower than the budget's, and
+//! its 1/2X Bode curve shows where the half order starts.
 
 use super::templates::{checked, FaultKind, Rig, Template, RPM};
 use crate::error::{Error, Result};
@@ -36,6 +36,16 @@ pub const RUB_SPEED_FACTOR: f64 = 2.8;
 /// a synchronous full rub (in contact 100 %, 1X 3.8–5.3 R₁, no fractional order), while the
 /// ring of `6 R₁` gives the period-2 bounce (docs/atlas.md).
 pub const RING_FACTOR: f64 = 6.0;
+
+/// The rub run-up's revolutions in the budget's ([`super::templates::Variant::runup_factor`]).
+/// The period-2 motion sets in only once the contacts lock to every second revolution, which
+/// takes tens of revolutions; a run-up must hold it over four periods for its window to
+/// follow (`analysis::runup_period`). On `jeffcott_loose --quick` (0.3 → 2.8 N₁) the
+/// budget's 60 revolutions showed no period 2 at any severity, 150–240 showed it at s1 and
+/// only at some of those rates at s2 and s3 (8–27 revolutions, or none), and 270–420 at all
+/// three (at least 21 revolutions; 300: 79, 31, 24). Five times the budget, 0.3 s of CPU per
+/// run-up there.
+pub const RUB_RUNUP_FACTOR: usize = 5;
 
 /// The three penetrations, as fractions of the healthy orbit's diameter at `N_r`.
 pub const PENETRATIONS: [f64; 3] = [0.15, 0.3, 0.5];
@@ -117,6 +127,7 @@ impl Rig {
             v.speed_rpm = speed;
             v.runup_rpm = (0.3 * self.n1_rpm, speed);
             v.transient_factor = 3;
+            v.runup_factor = RUB_RUNUP_FACTOR;
             variants.push(v);
         }
         Ok(Template::Variants {
@@ -131,7 +142,8 @@ impl Rig {
                  healthy mean position, so that the healthy orbit would enter it at the top by \
                  a fraction p of its diameter. Contact stiffness k_c = 10 M ω₁² = {k_c:.3e} N/m (M = {:.3} kg), 5 % \
                  contact damping, friction μ = 0.1. Severity: p = {}; the run-up goes from 0.3 \
-                 N₁ to N_r.",
+                 N₁ to N_r in {RUB_RUNUP_FACTOR} times the budget's revolutions, so that the \
+                 period-2 motion holds over four periods and chooses the tracking window.",
                 self.n1_rpm,
                 clearance * 1e6,
                 r1 * 1e6,

@@ -122,14 +122,15 @@ fn steady_spec(v: &Variant, b: &Budget) -> RunSpec {
     s
 }
 
-/// The run-up of a variant: its range in `b.runup_revs` revolutions, `revs = (N₂² − N₁²) /
-/// (120 · rate)` for a constant rate in r/min/s; then, for a variant with
+/// The run-up of a variant: its range in `b.runup_revs · v.runup_factor` revolutions,
+/// `revs = (N₂² − N₁²) / (120 · rate)` for a constant rate in r/min/s; then, for a variant with
 /// [`Variant::growth_revs`], a dwell of that many revolutions at the top speed (a speed table),
 /// so that a self-excited whirl that sets in near the top has the time to grow that the ramp
 /// does not give it.
 pub fn runup_spec(v: &Variant, b: &Budget) -> RunupSpec {
     let (from, to) = v.runup_rpm;
-    let rate = (to * to - from * from).abs() / (120.0 * b.runup_revs);
+    let revs = b.runup_revs * v.runup_factor as f64;
+    let rate = (to * to - from * from).abs() / (120.0 * revs);
     let profile_rpm = (v.growth_revs > 0).then(|| {
         let t_ramp = (to - from).abs() / rate;
         let t_dwell = v.growth_revs as f64 * 60.0 / to;

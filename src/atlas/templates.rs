@@ -104,6 +104,10 @@ pub struct Variant {
     /// Recorded revolutions relative to the budget's (oil whirl: 2, so that the whirl's order
     /// is resolved to 1/96 and the band 0.42–0.49X can be told from 1/2X).
     pub revs_factor: usize,
+    /// Run-up revolutions relative to the budget's, at the same range: a slower ramp (rub: 5,
+    /// so that its period-2 motion, which sets in only once the contacts lock, holds over
+    /// four periods; [`super::rub::RUB_RUNUP_FACTOR`]).
+    pub runup_factor: usize,
     /// The band (r/min) a sub-synchronous line locks into, when the fault has one: oil whip
     /// locks to the first mode, between its frequency on the film at the onset and `1.05 N₁`
     /// (on rigid supports); the table checks it.
@@ -348,6 +352,7 @@ impl Rig {
             runup_rpm: self.runup(self.speed_rpm),
             transient_factor: 1,
             revs_factor: 1,
+            runup_factor: 1,
             lock_rpm: None,
             growth_revs: 0,
         }

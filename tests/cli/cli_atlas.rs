@@ -300,13 +300,17 @@ fn oil_whirl_shows_sub_synchronous_whirl_above_the_onset() {
 }
 
 /// Every run-up's tracking window comes from the periods its own section showed, whatever the
-/// fault: the lcm of those periods (1 when none; 2X and 3X close over one revolution), and a
-/// detected sub-harmonic `1/p` is tracked; the period-1 faults (healthy, crack, misalignment)
-/// keep one revolution. Measured on this quick atlas: oil whirl s3 P5 over 22 revolutions of its
-/// dwell (its whirl at 0.396X is within 1 % of 2/5X, so it recurs every 5 revolutions and beats
-/// period 1 by far more than the contrast), window 5 with 1/5X tracked; every other run no
-/// period ≥ 2 over four periods, window 1 (healthy P1 over 60 % of its revolutions, the rest the
-/// fast passage of the critical; the oil whirl at 0.458X and 0.438X is refused by the contrast).
+/// fault: the lcm of those periods (1 when none; 2X and 3X close over one revolution), and
+/// every `k/p < 1` in lowest terms of a detected period `p` is tracked; the one the reason
+/// names the largest over the period's stretch is the fraction nearest the steady run's largest
+/// sub-synchronous line (the run-up and the steady run see the same motion); the period-1
+/// faults (healthy, crack, misalignment) keep one revolution. Measured on this quick atlas: oil
+/// whirl s3 P5 over 22 revolutions of its dwell (its whirl at 0.396X is within 1 % of 2/5X),
+/// window 5, 1/5X…4/5X tracked, 2/5X the largest (636 µm); the rub, whose run-up is five times
+/// slower than the budget's, P2 at every severity (79, 31, 24 revolutions), window 2, 1/2X
+/// tracked; every other run no period ≥ 2 over four periods, window 1 (healthy P1 over 60 % of
+/// its revolutions, the rest the fast passage of the critical; the oil whirl at 0.458X and
+/// 0.438X is refused by the contrast).
 #[test]
 fn each_runups_window_comes_from_its_own_period() {
     let (_, s) = atlas_dir();
@@ -322,13 +326,8 @@ fn each_runups_window_comes_from_its_own_period() {
                 .collect();
             let why = ru["window"].as_str().unwrap();
             eprintln!("{} s{}: {w} ({why})", f["fault"], v["severity"]);
-            let lcm = periods.iter().fold(1, |l, &p| {
-                let g = (1..=l.min(p))
-                    .rev()
-                    .find(|g| l % g == 0 && p % g == 0)
-                    .unwrap();
-                l / g * p
-            });
+            let gcd = |a: u64, b: u64| (1..=a.min(b)).rev().find(|g| a % g == 0 && b % g == 0);
+            let lcm = periods.iter().fold(1, |l, &p| l / gcd(l, p).unwrap() * p);
             assert_eq!(w, lcm, "{why}");
             let tracked: Vec<f64> = ru["orders"]
                 .as_array()
@@ -336,19 +335,65 @@ fn each_runups_window_comes_from_its_own_period() {
                 .iter()
                 .map(|o| o["order"].as_f64().unwrap())
                 .collect();
-            for p in &periods {
+            let leading: Vec<f64> = ru["leading"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|o| o.as_f64().unwrap())
+                .collect();
+            assert_eq!(leading.len(), periods.len(), "{leading:?} {periods:?}");
+            for (p, lead) in periods.iter().zip(&leading) {
                 assert!(why.contains(&format!("P{p} over")), "{why}");
-                assert!(tracked.contains(&(1.0 / *p as f64)), "{tracked:?}");
+                let mine: Vec<f64> = (1..*p)
+                    .filter(|&k| gcd(k, *p) == Some(1))
+                    .map(|k| k as f64 / *p as f64)
+                    .collect();
+                for m in &mine {
+                    assert!(
+                        tracked.iter().any(|t| (t - m).abs() < 1e-12),
+                        "{m} {tracked:?}"
+                    );
+                }
+                assert!(
+                    mine.iter().any(|m| (m - lead).abs() < 1e-12),
+                    "{lead} {mine:?}"
+                );
+                // The steady run's sub-synchronous line, where there is one, is nearest it.
+                let line = &v["measures"]["largest_subsynchronous"]["order"];
+                if let Some(l) = line.as_f64() {
+                    let near = mine
+                        .iter()
+                        .min_by(|a, b| (*a - l).abs().total_cmp(&(*b - l).abs()))
+                        .unwrap();
+                    assert!((near - lead).abs() < 1e-12, "line {l}: {lead} {why}");
+                }
+                assert!(why.contains("the largest over the P"), "{why}");
             }
             if periods.is_empty() {
                 assert!(why.starts_with("no period"), "{why}");
                 assert_eq!(tracked, vec![2.0, 3.0]);
             }
-            if ["healthy", "crack", "misalignment"].contains(&f["fault"].as_str().unwrap()) {
-                assert_eq!(w, 1, "{} {why}", f["fault"]);
+            let name = f["fault"].as_str().unwrap();
+            if ["healthy", "crack", "misalignment"].contains(&name) {
+                assert_eq!(w, 1, "{name} {why}");
+            }
+            // The rub's period 2 (its run-up five times slower than the budget's).
+            if name == "rub" {
+                assert_eq!((w, periods.clone()), (2, vec![2]), "{why}");
             }
         }
     }
+    // The oil whirl at 0.396X (s3) is P5 with its line at 2/5X, which is drawn.
+    let ow = &fault(s, "oil_whirl")["severities"][2]["runup"];
+    assert_eq!(ow["periods"], serde_json::json!([5]), "{ow}");
+    assert_eq!(ow["leading"], serde_json::json!([0.4]), "{ow}");
+    let svg = std::fs::read_to_string(atlas_dir().0.join("fig/oil_whirl_s3_bode.svg")).unwrap();
+    assert!(
+        svg.contains("2X/5") && !svg.contains("1X/5"),
+        "the Bode draws 2X/5"
+    );
+    let svg = std::fs::read_to_string(atlas_dir().0.join("fig/rub_s1_bode.svg")).unwrap();
+    assert!(svg.contains("1X/2"), "the rub's Bode draws 1X/2");
 }
 
 /// The oil-whirl run-up's dwell at its top speed is drawn against time (a speed-axis Bode folds
