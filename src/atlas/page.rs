@@ -107,9 +107,21 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
             um(&r.bode_y.amplitude),
         )];
         // A sub-harmonic fault draws the sub-harmonic its run tracked (the run's own period),
-        // if any.
+        // if any: each period's largest over its stretch (`WindowChoice::leading`: 2X/5 for a
+        // P5 whirl at 0.396X, not 1X/5), and of those the largest over the run.
+        let peak = |k: f64| {
+            r.orders
+                .iter()
+                .find(|o| o.order == k)
+                .map_or(0.0, |o| o.y.amplitude.iter().copied().fold(0.0, f64::max))
+        };
         let ord = match v.fault.bode_order() {
-            Some(k) if k < 1.0 => r.orders.iter().map(|o| o.order).find(|&o| o < 1.0),
+            Some(k) if k < 1.0 => r
+                .window
+                .leading
+                .iter()
+                .copied()
+                .max_by(|a, b| peak(*a).total_cmp(&peak(*b))),
             k => k,
         };
         if let Some(t) = ord.and_then(|k| r.orders.iter().find(|o| o.order == k)) {
@@ -424,8 +436,10 @@ pub fn write_page(
          rig N₁ = {:.0} r/min; rotor mass M = {:.3} kg; main disc at node {}. Steady runs: {} \
          revolutions recorded after {} (×3 for oil whirl) at {} samples per revolution, from the \
          linear steady state; run-ups: {:.0} revolutions from 0.3 N₁ to max(1.3 N₁, 1.05 N) (oil \
-         whirl: to its speed, then a dwell there) at a constant rate, tracked at 1X, 2X and 3X, and \
-         at 1/p over a window of p revolutions where the run's own section shows period p. {} \
+         whirl: to its speed, then a dwell there; rub: to its speed, over five times as many \
+         revolutions) at a constant rate, tracked at 1X, 2X and 3X, and at every k/p below 1X over \
+         a window of p revolutions where the run's own section shows period p (the Bode draws the \
+         largest of them). {} \
          faults × severities ran in {:.1} s wall.</p>",
         esc(command),
         atlas.speed_rpm,
