@@ -31,10 +31,15 @@
 //! the interval that together cover it, `d` has no root in `[a, b]` (the interval is
 //! *excluded*). If `d(b) < 0` and `|ḋ(a)| > Q H`, `d` is monotone and has exactly one root,
 //! which is refined by safeguarded Newton iteration with the analytic derivative to
-//! [`ExactPropagator::time_tolerance`]. Otherwise the interval is halved (left half first, so
-//! the first root is found). Fast modes excited by a switch give a large `Q` at first, hence
-//! short sub-intervals just after the switch; once they have decayed a whole output step is
-//! excluded with one bound evaluation.
+//! [`ExactPropagator::time_tolerance`], started at the root of the cubic Hermite interpolant of
+//! `d` on the interval (values and rates at both ends). Otherwise the interval is halved (left
+//! half first, so the first root is found). Fast modes excited by a switch give a large `Q` at
+//! first, hence short sub-intervals just after the switch; once they have decayed a whole
+//! output step is excluded with one bound evaluation. Nothing in this needs the interval to be
+//! one output step: an unrecorded transient is crossed in strides of
+//! [`StepOptions::transient_stride`] steps ([`ExactStepper::coarse_until`]), and recorded
+//! samples are computed ahead in windows of as many, the laws evaluated at the window's end
+//! only (docs/theory.md, "Strides over a transient and windows of samples").
 //!
 //! An interval shorter than the time tolerance on which neither exclusion nor a sign change can
 //! be shown is a tangency below resolution (the two roots of a grazing pair are closer than the
