@@ -147,12 +147,14 @@ pub fn outcome_figures(dir: &Path, o: &Outcome, n1: f64) -> Result<Figures> {
             amp,
         );
         b.panels[0].log_y = true;
+        // Unwrapped along the run, as `runup` draws it: the lag of a response past a critical
+        // grows beyond −180° instead of jumping to +180° where arg X wraps.
         b.panels.push(Panel::new(
-            "1X phase (°)",
+            "1X phase, unwrapped (°)",
             vec![Series::new(
                 "1X",
                 r.bode_y.speed_rpm.clone(),
-                r.bode_y.phase_deg.clone(),
+                r.bode_y.phase_unwrapped_deg(),
             )],
         ));
         let (lo, hi) = (
