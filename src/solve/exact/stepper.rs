@@ -426,7 +426,9 @@ impl<'p> ExactStepper<'p> {
         let nk = rm.nk();
         if self.win.pos >= self.win.len {
             let w = prop.opts.transient_stride as usize;
-            if w <= 1 || !self.at_sample || self.k < self.win.retry_at {
+            // Not on a bound crossed or touched at this instant (a start on a threshold): the
+            // search takes its distance as 0 there, the window test does not.
+            if w <= 1 || !self.at_sample || self.forced.is_some() || self.k < self.win.retry_at {
                 return Ok(None);
             }
             let tab = prop.level(self.reg, 0);
