@@ -113,7 +113,7 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
 /// 1.7e-11; but c2 with δ1 at λ = 2 read P1 (reduced) against P2 (full), both confirmed stable
 /// by shooting. Session 10 explained it: the two orbits coexist there, and the full model
 /// itself reaches the P1 after a change of round-off in its transient; `auto` now adds the
-/// vectors when no plain basis is certified ([`Reducer::new_dynamic`]; test below). This
+/// vectors when no plain basis is certified ([`Reducer::with_dynamic_loads`]; test below). This
 /// test pins the diagnosis.
 #[test]
 fn condition_2_certificate_is_the_harmonic_load_term() {

@@ -28,6 +28,7 @@
 pub mod basis;
 pub mod certificate;
 pub mod nonlinear;
+mod search;
 
 pub use basis::CbBasis;
 pub use certificate::{BoundaryStiffness, Certificate};
@@ -39,6 +40,7 @@ use crate::solve::{Initial, PiecewiseSystem};
 use certificate::{certify, frequency_grid, responses, RegimeLoad, Responses};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
+pub(crate) use search::{largest_tried, smallest_passing};
 use serde::Serialize;
 
 /// Residual-flexibility blocks in the basis (see [`basis`]).
@@ -258,21 +260,35 @@ impl<'a> Reducer<'a> {
         tangents: &[Vec<(usize, usize, f64, f64)>],
         damping: &[&Mat<f64>],
     ) -> Result<Self> {
-        Self::build(sys, record, samples_per_rev, tangents, damping, false)
+        Self::build(sys, record, samples_per_rev, tangents, damping)
     }
 
-    /// [`Reducer::new`] with the interior's *dynamic* response to the harmonic load at `Ω`,
+    /// This reducer with the interior's *dynamic* response to the harmonic load at `Ω`,
     /// `Z_ii(Ω)⁻¹ f_i` (`Z = K − Ω²M + iΩD`; its real and imaginary parts), in the basis beside
-    /// the static one. Near a critical speed the static load vectors reach the interior's
-    /// response at `Ω` only slowly through the fixed-interface modes, and the certificate's
-    /// load term stays above the tolerance (condition 2 of the seed at 6450 r/min: 1.3e-6 at
-    /// 52 coordinates; with these two vectors 6.7e-7 at 40).
-    pub fn new_dynamic(
-        sys: &'a PiecewiseSystem,
-        record: &[usize],
-        samples_per_rev: usize,
-    ) -> Result<Self> {
-        Self::build(sys, record, samples_per_rev, &[], &[], true)
+    /// the static one; the full model's side of the certificate (its receptances and load
+    /// responses, which do not depend on the basis) is kept. Near a critical speed the static
+    /// load vectors reach the interior's response at `Ω` only slowly through the fixed-interface
+    /// modes, and the certificate's load term stays above the tolerance (condition 2 of the
+    /// seed at 6450 r/min: 1.3e-6 at 52 coordinates; with these two vectors 6.7e-7 at 40).
+    /// `None` when the system has no harmonic load.
+    pub fn with_dynamic_loads(&self) -> Result<Option<Self>> {
+        if self.n_harmonic_loads == 0 {
+            return Ok(None);
+        }
+        let sys = self.sys;
+        let mut loads = real_loads(&loads_of(sys).0);
+        loads.extend(dynamic_loads(sys, &self.basis.boundary)?);
+        let basis = CbBasis::new(&sys.m, &sys.k, &self.basis.boundary, &loads, KRYLOV_BLOCKS)?;
+        Ok(Some(Reducer {
+            sys,
+            basis,
+            grid: self.grid.clone(),
+            regimes: self.regimes.clone(),
+            full: self.full.clone(),
+            coarse_grid: self.coarse_grid.clone(),
+            full_coarse: self.full_coarse.clone(),
+            n_harmonic_loads: self.n_harmonic_loads,
+        }))
     }
 
     fn build(
@@ -281,7 +297,6 @@ impl<'a> Reducer<'a> {
         samples_per_rev: usize,
         tangents: &[Vec<(usize, usize, f64, f64)>],
         damping: &[&Mat<f64>],
-        dynamic: bool,
     ) -> Result<Self> {
         let mut boundary: Vec<usize> = sys
             .laws
@@ -292,24 +307,12 @@ impl<'a> Reducer<'a> {
         boundary.sort_unstable();
         boundary.dedup();
         let (loads, n_harmonic_loads) = loads_of(sys);
-        let mut real_loads: Vec<Vec<f64>> = loads
-            .iter()
-            .flat_map(|f| {
-                [
-                    f.iter().map(|z| z.re).collect::<Vec<f64>>(),
-                    f.iter().map(|z| z.im).collect(),
-                ]
-            })
-            .collect();
-        if dynamic && n_harmonic_loads > 0 {
-            real_loads.extend(dynamic_loads(sys, &boundary)?);
-        }
         let basis = CbBasis::new_damped(
             &sys.m,
             &sys.k,
             damping,
             &boundary,
-            &real_loads,
+            &real_loads(&loads),
             KRYLOV_BLOCKS,
         )?;
         let mut regimes = regime_loads(sys, &basis.boundary);
@@ -482,80 +485,6 @@ impl<'a> Reducer<'a> {
     }
 }
 
-/// The mode counts the search of [`smallest_passing`] tries before bisecting: 2, then ×1.5 (at
-/// least +2), while the reduced model has at most half the `n` coordinates of the full one.
-fn trial_counts(n: usize, nb: usize, ni: usize) -> Vec<usize> {
-    let mut out = Vec::new();
-    let mut m = 2usize;
-    while m <= ni && nb + m <= n / 2 {
-        out.push(m);
-        m = (m * 3).div_ceil(2).max(m + 2);
-    }
-    out
-}
-
-/// The smallest mode count that `passes`, found on the ladder of [`trial_counts`] and by
-/// bisecting down between the last failing count and the first passing one (the certificate
-/// falls with the mode count); `None` when no trial count passes.
-///
-/// The ladder is entered at its largest count not above `guess` (the fixed-interface modes
-/// below the top of the certified band: [`CbBasis::modes_below`]) and walked down while the
-/// counts pass, up while they fail. Where the certificate falls monotonically along the
-/// ladder this is the bracket a walk up from the bottom finds, in fewer trials: on the seed
-/// rig 5–6 instead of 8–11 (the low counts, far below the band, always failed).
-pub(crate) fn smallest_passing(
-    n: usize,
-    nb: usize,
-    ni: usize,
-    guess: usize,
-    mut passes: impl FnMut(usize) -> Result<bool>,
-) -> Result<Option<usize>> {
-    let ladder = trial_counts(n, nb, ni);
-    if ladder.is_empty() {
-        return Ok(None);
-    }
-    let mut i = ladder.iter().rposition(|&m| m <= guess).unwrap_or(0);
-    let (lo, hi) = if passes(ladder[i])? {
-        let mut hi = ladder[i];
-        loop {
-            if i == 0 {
-                break (0, hi);
-            }
-            i -= 1;
-            if passes(ladder[i])? {
-                hi = ladder[i];
-            } else {
-                break (ladder[i], hi);
-            }
-        }
-    } else {
-        loop {
-            i += 1;
-            let Some(&m) = ladder.get(i) else {
-                return Ok(None);
-            };
-            if passes(m)? {
-                break (ladder[i - 1], m);
-            }
-        }
-    };
-    let (mut lo, mut hi) = (lo, hi);
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if passes(mid)? {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok(Some(hi))
-}
-
-/// The largest count [`smallest_passing`] tries.
-pub(crate) fn largest_tried(n: usize, nb: usize, ni: usize) -> Option<usize> {
-    trial_counts(n, nb, ni).last().copied()
-}
-
 /// `sys` projected on the basis `t` (n × r) whose first `boundary.len()` columns are the unit
 /// vectors of the physical DOFs `boundary` (ascending): `TᵀMT, TᵀDT, TᵀKT, Tᵀf`, the laws'
 /// functionals renumbered to the boundary coordinates.
@@ -643,6 +572,19 @@ fn dynamic_loads(sys: &PiecewiseSystem, boundary: &[usize]) -> Result<Vec<Vec<f6
         g
     });
     Ok(out.to_vec())
+}
+
+/// The real and imaginary parts of each load, the static load vectors of the basis.
+fn real_loads(loads: &[Vec<c64>]) -> Vec<Vec<f64>> {
+    loads
+        .iter()
+        .flat_map(|f| {
+            [
+                f.iter().map(|z| z.re).collect::<Vec<f64>>(),
+                f.iter().map(|z| z.im).collect(),
+            ]
+        })
+        .collect()
 }
 
 fn loads_of(sys: &PiecewiseSystem) -> (Vec<Vec<c64>>, usize) {
@@ -805,7 +747,7 @@ fn choose_uncached(
             let mut found = red.smallest_certified(opts.tol)?;
             if found.0.is_none() {
                 // The static load vectors were not enough: with the dynamic ones.
-                if let Ok(dynamic) = Reducer::new_dynamic(sys, record, samples_per_rev) {
+                if let Ok(Some(dynamic)) = red.with_dynamic_loads() {
                     let again = dynamic.smallest_certified(opts.tol)?;
                     let best = |b: Option<f64>| b.unwrap_or(f64::INFINITY);
                     if again.0.is_some() || best(again.1) < best(found.1) {
