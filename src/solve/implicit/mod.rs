@@ -9,6 +9,7 @@
 //!
 //! Why Radau IIA written here rather than a crate: see docs/theory.md, "Implicit integrator".
 
+mod dense;
 mod period;
 mod problem;
 mod radau;

@@ -2,15 +2,32 @@
 //! and factorised (band or dense, [`crate::solve::implicit::sparse`]) and cached per (modes,
 //! step level); and the system's matrices as sparse or dense products.
 
-use super::{ElemInfo, ImplicitStepper, NonlinearSystem};
+use super::{gemv_add, ElemInfo, ImplicitStepper, NonlinearSystem};
+use crate::solve::implicit::dense::cgemv;
 use crate::solve::implicit::sparse::{BandLayout, BandLu, Op};
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
+use std::cell::RefCell;
 use std::rc::Rc;
 
-/// The Newton matrices `E₁, E₂` factorised, band or dense (see [`super::sparse`]).
+/// The Newton matrices `E₁, E₂` factorised: band LU (a finite-element model), or the explicit
+/// inverses of dense ones (a reduced model's modal matrices).
+///
+/// A dense `E` is inverted once per (modes, step level) — tens of times a run — and applied
+/// hundreds of thousands of times, so each solve is one product `E⁻¹w` (`n²` multiply-adds in
+/// contiguous columns, which vectorise) instead of two triangular solves with their row
+/// permutation (the same count in dependent chains, through a library call that allocates
+/// its scratch). The inverse is formed from the partial-pivoting LU; its forward error,
+/// like the LU solve's, is of order `κ(E)·ε` (Higham, *Accuracy and Stability of Numerical
+/// Algorithms*, §14.1), far below the integrator's tolerances.
 pub(super) enum Lus {
-    Dense(PartialPivLu<f64>, PartialPivLu<c64>),
+    Inverse {
+        e1: Mat<f64>,
+        /// `E₂⁻¹ = R + iI` as its real and imaginary parts.
+        e2: [Mat<f64>; 2],
+        /// `[Re w, Im w, Re out, Im out]` scratch.
+        work: RefCell<[Vec<f64>; 4]>,
+    },
     Band(BandLu<f64>, BandLu<c64>),
 }
 
@@ -24,20 +41,34 @@ pub(super) struct Factor {
 impl Factor {
     /// `w ← E₁⁻¹ w` (a column).
     pub(super) fn solve1(&self, w: &mut Mat<f64>) {
+        let w = w.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
         match &self.lus {
-            Lus::Dense(e1, _) => e1.solve_in_place(w.as_mut()),
-            Lus::Band(e1, _) => {
-                e1.solve_in_place(w.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut())
+            Lus::Inverse { e1, work, .. } => {
+                let x = &mut work.borrow_mut()[0];
+                x.copy_from_slice(w);
+                w.fill(0.0);
+                gemv_add(e1, x, 1.0, w);
             }
+            Lus::Band(e1, _) => e1.solve_in_place(w),
         }
     }
     /// `w ← E₂⁻¹ w` (a column).
     pub(super) fn solve2(&self, w: &mut Mat<c64>) {
+        let w = w.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut();
         match &self.lus {
-            Lus::Dense(_, e2) => e2.solve_in_place(w.as_mut()),
-            Lus::Band(_, e2) => {
-                e2.solve_in_place(w.col_mut(0).try_as_col_major_mut().unwrap().as_slice_mut())
+            Lus::Inverse {
+                e2: [r, i], work, ..
+            } => {
+                let [xr, xi, yr, yi] = &mut *work.borrow_mut();
+                for (k, z) in w.iter().enumerate() {
+                    (xr[k], xi[k]) = (z.re, z.im);
+                }
+                cgemv((r, i), (xr, xi), (yr, yi));
+                for (k, z) in w.iter_mut().enumerate() {
+                    *z = c64::new(yr[k], yi[k]);
+                }
             }
+            Lus::Band(_, e2) => e2.solve_in_place(w),
         }
     }
 }
@@ -111,10 +142,17 @@ impl<'s> ImplicitStepper<'s> {
             .filter(|b| b.covers(&ct) && b.covers(&kt));
         let lus = match band {
             Some(b) => Lus::Band(BandLu::new(b.clone(), e1), BandLu::new(b.clone(), e2)),
-            None => Lus::Dense(
-                Mat::<f64>::from_fn(n, n, e1).partial_piv_lu(),
-                Mat::<c64>::from_fn(n, n, e2).partial_piv_lu(),
-            ),
+            None => {
+                let inv2 = Mat::<c64>::from_fn(n, n, e2).partial_piv_lu().inverse();
+                Lus::Inverse {
+                    e1: Mat::<f64>::from_fn(n, n, e1).partial_piv_lu().inverse(),
+                    e2: [
+                        Mat::from_fn(n, n, |i, j| inv2[(i, j)].re),
+                        Mat::from_fn(n, n, |i, j| inv2[(i, j)].im),
+                    ],
+                    work: RefCell::new(std::array::from_fn(|_| vec![0.0; n])),
+                }
+            }
         };
         self.n_factor += 1;
         Factor {

@@ -18,6 +18,9 @@
 //! `F_i = (V_i, A_i)`, filtered by `(I − hγ₀J)⁻¹`, which in second-order form is
 //! `E₁ e_v = M r_v − hγ₀ K̃ r_u`, `e_u = r_u + hγ₀ e_v`. Weighted RMS norm with
 //! `atol + rtol |x|` (velocities: `atol·ω_ref`). Step factor `0.9 err^{−1/4}` in `[0.2, 4]`.
+//! After a switch the first step is at most one level above the first step accepted after
+//! the last switch into the same modes: the controller's level is that of the old modes, and
+//! entering a stiff contact from it was rejected three times per switch on the seed rig.
 //!
 //! **Dense output and events.** Between step ends the quintic Hermite interpolant on
 //! `(u, u̇, ü)` at both ends gives samples exactly at the requested instants. Event functions
@@ -36,6 +39,7 @@ use faer::{c64, Mat};
 use std::collections::HashMap;
 use std::rc::Rc;
 
+mod collocation;
 mod events;
 mod factor;
 mod forces;
@@ -44,46 +48,16 @@ use events::{hermite_vec, interpolate, interpolate_all};
 use factor::{Factor, Ops};
 use tangent::TangentState;
 
-/// `out += alpha · a x` (column-major dense matrix).
-pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
-    for (j, &xj) in x.iter().enumerate() {
-        let s = alpha * xj;
-        if s != 0.0 {
-            let c = a.col(j).try_as_col_major().unwrap().as_slice();
-            for (o, cij) in out.iter_mut().zip(c) {
-                *o += cij * s;
-            }
-        }
-    }
-}
-
-/// `V_i = v + h Σ a_ij A_j` and `U_i = u + h c_i v + h² Σ (A²)_ij A_j` (module documentation)
-/// for the three stage accelerations `sa = [A_1; A_2; A_3]`: the step's own stages and, with
-/// the perturbations `(δu, δv, δA)`, the tangent's.
-pub(crate) fn stage_states(
-    tb: &Tableau,
-    h: f64,
-    (u, v): (&[f64], &[f64]),
-    sa: &[f64],
-    su: &mut [f64],
-    sv: &mut [f64],
-) {
-    let n = u.len();
-    for i in 0..3 {
-        for d in 0..n {
-            let (a0, a1, a2) = (sa[d], sa[n + d], sa[2 * n + d]);
-            sv[i * n + d] = v[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
-            su[i * n + d] = u[d]
-                + h * tb.c[i] * v[d]
-                + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
-        }
-    }
-}
+pub(crate) use super::dense::gemv_add;
+pub(crate) use collocation::stage_states;
 
 struct ElemInfo {
     dofs: Vec<usize>,
     n_ev: usize,
 }
+
+/// Levels above the remembered first step at which the first step after a switch is tried.
+const RESTART_PROBE: i64 = 1;
 
 /// Step level of a length: `h = 2^{ℓ/4}`.
 fn level_of(h: f64) -> i64 {
@@ -162,6 +136,10 @@ pub struct ImplicitStepper<'s> {
     last_accepted: Option<(f64, f64)>,
     refresh_next: bool,
     prev_h: Option<f64>,
+    /// Per combination of modes, the level of the first step accepted after the last switch
+    /// into it, and whether the current step is such a first step.
+    restart: HashMap<Vec<usize>, i64>,
+    after_switch: bool,
     switches: usize,
     switches_since_sample: usize,
     n_steps: usize,
@@ -276,6 +254,8 @@ impl<'s> ImplicitStepper<'s> {
             last_accepted: None,
             refresh_next: false,
             prev_h: None,
+            restart: HashMap::new(),
+            after_switch: false,
             switches: 0,
             switches_since_sample: 0,
             n_steps: 0,
@@ -302,218 +282,6 @@ impl<'s> ImplicitStepper<'s> {
                 self.sys.elements[e].initial_mode(&x)
             })
             .collect()
-    }
-
-    /// Stage velocities and displacements from the stage accelerations.
-    fn stages(&mut self, h: f64) {
-        stage_states(
-            &self.tb,
-            h,
-            (&self.u, &self.v),
-            &self.sa,
-            &mut self.su,
-            &mut self.sv,
-        );
-    }
-
-    /// Collocation residuals `R_i = −(f_i − C V_i − K U_i) + M A_i` into `sr`.
-    fn residuals(&mut self, h: f64) {
-        let n = self.n;
-        let mut f = std::mem::take(&mut self.tmp);
-        let (su, sv) = (std::mem::take(&mut self.su), std::mem::take(&mut self.sv));
-        for i in 0..3 {
-            let ti = self.t + self.tb.c[i] * h;
-            self.net_force(ti, &su[i * n..(i + 1) * n], &sv[i * n..(i + 1) * n], &mut f);
-            let r = &mut self.sr[i * n..(i + 1) * n];
-            for (rd, fd) in r.iter_mut().zip(&f) {
-                *rd = -fd;
-            }
-            self.ops.m.mul_add(&self.sa[i * n..(i + 1) * n], 1.0, r);
-        }
-        self.su = su;
-        self.sv = sv;
-        self.tmp = f;
-    }
-
-    /// The residuals at the start `A_i = a` of an affine stage system (exact Jacobian) from
-    /// three products instead of nine: with `V_i = v + h c_i a` and `U_i = u + h c_i v +
-    /// (h c_i)²/2 a` (the rows of `A` sum to `c`, those of `A²` to `c²/2`),
-    /// `R_i = p₀ + h c_i (C̄ a + K v) + (h c_i)²/2 K a − f(t_i, U_i, V_i)` with
-    /// `p₀ = M a + C̄ v + K u = f(t, u, v)`, the acceleration being consistent at every step
-    /// start (an accepted affine step solves its stages to round-off; a start or a switch
-    /// recomputes it). `C̄ = C + ΩG`, Ω constant when the Jacobian is exact.
-    fn residuals_affine(&mut self, h: f64) {
-        let n = self.n;
-        let [mut p0, mut q1, mut q2, mut fs] = std::mem::take(&mut self.aff);
-        let (u, v, a) = (
-            std::mem::take(&mut self.u),
-            std::mem::take(&mut self.v),
-            std::mem::take(&mut self.a),
-        );
-        self.external_force(self.t, &u, &v, &mut p0);
-        q1.fill(0.0);
-        q2.fill(0.0);
-        self.ops.c.mul_add(&a, 1.0, &mut q1);
-        if let Some(g) = &self.ops.g {
-            g.mul_add(&a, self.sys.speed.omega(self.t), &mut q1);
-        }
-        self.ops.k.mul_add(&v, 1.0, &mut q1);
-        self.ops.k.mul_add(&a, 1.0, &mut q2);
-        (self.u, self.v, self.a) = (u, v, a);
-        let (su, sv) = (std::mem::take(&mut self.su), std::mem::take(&mut self.sv));
-        for i in 0..3 {
-            let hc = h * self.tb.c[i];
-            let r = i * n..(i + 1) * n;
-            self.external_force(self.t + hc, &su[r.clone()], &sv[r.clone()], &mut fs);
-            let (b1, b2) = (hc, 0.5 * hc * hc);
-            for (d, rd) in self.sr[r].iter_mut().enumerate() {
-                *rd = p0[d] + b1 * q1[d] + b2 * q2[d] - fs[d];
-            }
-        }
-        (self.su, self.sv) = (su, sv);
-        self.aff = [p0, q1, q2, fs];
-    }
-
-    fn scale_u(&self, d: f64, x0: f64, x1: f64) -> f64 {
-        d / (self.opts.atol + self.opts.rtol * x0.abs().max(x1.abs()))
-    }
-    fn scale_v(&self, d: f64, x0: f64, x1: f64) -> f64 {
-        d / (self.atol_v + self.opts.rtol * x0.abs().max(x1.abs()))
-    }
-
-    /// One Newton solve of the stages for step `h`. Returns the contraction rate of the
-    /// last iteration (exact Jacobian: the correction's norm) and the number of iterations, or
-    /// `None` when the iteration diverged or did not converge in time.
-    ///
-    /// The start is the previous step's collocation polynomial of the accelerations (the
-    /// quadratic through its stages), extrapolated to the new stages, when that step ended
-    /// without a switch (RADAU5's starting values, Hairer & Wanner §IV.8); otherwise the
-    /// constant `A_i = a`. An affine stage system (exact Jacobian) is solved in one iteration
-    /// from any start.
-    fn newton(&mut self, h: f64, fac: &Factor) -> Option<(f64, usize)> {
-        let n = self.n;
-        match self.prev_h.filter(|_| !self.exact_jac) {
-            Some(hp) => {
-                let c = self.tb.c;
-                let mut w = [[0.0; 3]; 3];
-                for (i, wi) in w.iter_mut().enumerate() {
-                    let th = 1.0 + c[i] * h / hp;
-                    for (j, wij) in wi.iter_mut().enumerate() {
-                        *wij = (0..3)
-                            .filter(|&k| k != j)
-                            .map(|k| (th - c[k]) / (c[j] - c[k]))
-                            .product();
-                    }
-                }
-                for d in 0..n {
-                    let p = [self.sa[d], self.sa[n + d], self.sa[2 * n + d]];
-                    for i in 0..3 {
-                        self.sa[i * n + d] = w[i][0] * p[0] + w[i][1] * p[1] + w[i][2] * p[2];
-                    }
-                }
-            }
-            None => {
-                for i in 0..3 {
-                    self.sa[i * n..(i + 1) * n].copy_from_slice(&self.a);
-                }
-            }
-        }
-        let tb = self.tb.clone();
-        let max_it = if self.exact_jac { 1 } else { 10 };
-        let mut prev = f64::INFINITY;
-        for it in 0..max_it {
-            self.stages(h);
-            if self.exact_jac {
-                self.residuals_affine(h);
-            } else {
-                self.residuals(h);
-            }
-            for d in 0..n {
-                let r = [self.sr[d], self.sr[n + d], self.sr[2 * n + d]];
-                self.w1[(d, 0)] = -(0..3).map(|i| tb.tinv[0][i].re * r[i]).sum::<f64>();
-                self.w2[(d, 0)] = -(0..3).map(|i| tb.tinv[1][i] * r[i]).sum::<c64>();
-            }
-            fac.solve1(&mut self.w1);
-            fac.solve2(&mut self.w2);
-            let mut norm = 0.0;
-            for d in 0..n {
-                let (x1, x2) = (self.w1[(d, 0)], self.w2[(d, 0)]);
-                let mut da = [0.0; 3];
-                for (i, dai) in da.iter_mut().enumerate() {
-                    *dai = tb.t[i][0].re * x1 + 2.0 * (tb.t[i][1] * x2).re;
-                    self.sa[i * n + d] += *dai;
-                }
-                let du = h * h * (0..3).map(|j| tb.a2[2][j] * da[j]).sum::<f64>();
-                let dv = h * (0..3).map(|j| tb.a[2][j] * da[j]).sum::<f64>();
-                let (uu, vv) = (self.u[d], self.v[d]);
-                norm += self.scale_u(du, uu, uu).powi(2) + self.scale_v(dv, vv, vv).powi(2);
-            }
-            let norm = (norm / (2 * n) as f64).sqrt();
-            if !norm.is_finite() {
-                return None;
-            }
-            if self.exact_jac {
-                self.stages(h);
-                return Some((norm, 1));
-            }
-            if it > 0 {
-                let rate = norm / prev;
-                if rate >= 0.9 {
-                    return None;
-                }
-                if rate / (1.0 - rate) * norm < 0.03 {
-                    self.stages(h);
-                    return Some((rate, it + 1));
-                }
-                // Hopeless at this rate within the iterations left (RADAU5's test).
-                if rate.powi((max_it - 1 - it) as i32) / (1.0 - rate) * norm > 1.0 {
-                    return None;
-                }
-            } else if norm < 1e-12 {
-                self.stages(h);
-                return Some((0.0, 1));
-            }
-            prev = norm;
-        }
-        None
-    }
-
-    /// The filtered embedded error estimate of the step just solved (scaled RMS norm).
-    fn error(&mut self, h: f64, fac: &Factor) -> f64 {
-        let n = self.n;
-        let tb = &self.tb;
-        let l = tb.lambda_re;
-        let (mut ru, mut rv) = (
-            std::mem::take(&mut self.tmp),
-            std::mem::take(&mut self.tmp2),
-        );
-        for d in 0..n {
-            ru[d] = h * ((0..3).map(|i| tb.e[i] * self.sv[i * n + d]).sum::<f64>() - l * self.v[d]);
-            rv[d] = h * ((0..3).map(|i| tb.e[i] * self.sa[i * n + d]).sum::<f64>() - l * self.a[d]);
-        }
-        self.w1.col_mut(0).fill(0.0);
-        {
-            let w = self
-                .w1
-                .col_mut(0)
-                .try_as_col_major_mut()
-                .unwrap()
-                .as_slice_mut();
-            self.ops.m.mul_add(&rv, 1.0, w);
-            fac.ktil.mul_add(&ru, -h * l, w);
-        }
-        fac.solve1(&mut self.w1);
-        let mut err = 0.0;
-        for d in 0..n {
-            let ev = self.w1[(d, 0)];
-            let eu = ru[d] + h * l * ev;
-            let (u1, v1) = (self.su[2 * n + d], self.sv[2 * n + d]);
-            err +=
-                self.scale_u(eu, self.u[d], u1).powi(2) + self.scale_v(ev, self.v[d], v1).powi(2);
-        }
-        self.tmp = ru;
-        self.tmp2 = rv;
-        (err / (2 * n) as f64).sqrt()
     }
 
     /// Take one accepted step (with retries) from the current state and set the segment.
@@ -601,6 +369,9 @@ impl<'s> ImplicitStepper<'s> {
             }
             self.level = level;
             self.n_steps += 1;
+            if std::mem::take(&mut self.after_switch) {
+                self.restart.insert(self.modes.clone(), level_of(h));
+            }
             // Segment: start data, end data.
             let mut x = std::mem::take(&mut self.spare);
             x[0].copy_from_slice(&self.u);
@@ -655,6 +426,14 @@ impl<'s> ImplicitStepper<'s> {
                         self.tangent_at_switch(e, j, from, to, h, th);
                     }
                     self.modes[e] = to;
+                    // The first step in the new modes: no longer than the first step accepted
+                    // after the last switch into them (the new modes' fast dynamics, a
+                    // contact's ringing, start there; the controller's level is the old
+                    // modes').
+                    if let Some(&l) = self.restart.get(&self.modes) {
+                        self.level = self.level.min(l + RESTART_PROBE);
+                    }
+                    self.after_switch = true;
                     self.consistent_acceleration();
                     self.tangent_after_switch();
                     self.switches += 1;
