@@ -25,6 +25,7 @@
 //! and to its constant load at `ω = 0`, in every regime.
 
 use crate::error::{Error, Result};
+use crate::fault::SwitchingLaw;
 use crate::linalg::{eigen, ScaledStateSpace};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
@@ -309,6 +310,52 @@ pub fn frequency_grid(omega: f64, samples_per_rev: usize) -> Vec<f64> {
         .collect()
 }
 
+/// How far the certified band reaches beyond the laws' ringing frequency ([`law_frequency`]).
+pub const LAW_BAND_MARGIN: f64 = 1.0;
+
+/// The highest ringing frequency of the switching laws' regimes (rad/s; 0 without laws): per
+/// law and regime the Rayleigh quotient of the law's functional direction `w`,
+///
+/// ```text
+/// ω_r² = (wᵀKw + k_r (wᵀw)²) / wᵀMw,
+/// ```
+///
+/// the frequency at which the law's DOFs oscillate on the regime's stiffness with the rest of
+/// the structure held (the loose pedestal on its base contact: 2.0 kHz on the seed rig). Every
+/// switch excites it, whatever the run's output sampling: a certificate whose band stops
+/// below it certifies a reduced model that rings differently after each switch (the seed
+/// rig's 16-sample run-up, docs/validation.md).
+pub fn law_frequency(m: &Mat<f64>, k: &Mat<f64>, laws: &[SwitchingLaw]) -> f64 {
+    let quad = |a: &Mat<f64>, t: &[(usize, f64)]| -> f64 {
+        t.iter()
+            .flat_map(|&(i, wi)| t.iter().map(move |&(j, wj)| wi * wj * a[(i, j)]))
+            .sum()
+    };
+    let mut top = 0.0f64;
+    for law in laws {
+        let t = &law.functional.terms;
+        let (wmw, wkw) = (quad(m, t), quad(k, t));
+        let ww: f64 = t.iter().map(|&(_, w)| w * w).sum();
+        if wmw <= 0.0 {
+            continue;
+        }
+        for r in &law.regimes {
+            top = top.max(((wkw + r.k * ww * ww) / wmw).max(0.0).sqrt());
+        }
+    }
+    top
+}
+
+/// Samples per revolution at `omega` whose band (half of them, in harmonics of `omega`) reaches
+/// both the run's own resolution `samples_per_rev` and [`LAW_BAND_MARGIN`] times the laws'
+/// ringing frequency `law_omega` (rad/s).
+pub fn band_samples_per_rev(omega: f64, samples_per_rev: usize, law_omega: f64) -> usize {
+    let laws = (2.0 * LAW_BAND_MARGIN * law_omega / omega).ceil();
+    samples_per_rev
+        .max(2)
+        .max(if laws.is_finite() { laws as usize } else { 0 })
+}
+
 /// What a certificate found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Certificate {
@@ -457,4 +504,39 @@ pub fn certify(
     }
     cert.error = cert.receptance.max(cert.load);
     cert
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fault::{Functional, Regime};
+
+    /// Two masses on a spring, a law on the first: its ringing frequency with the second held is
+    /// `√((k₁ + k_r)/m₁)` in the stiffest regime; a relative functional `u₀ − u₁` (weights ±1)
+    /// gives `(wᵀKw + k_r (wᵀw)²)/wᵀMw = (4k₁ + 4k_r)/(m₁ + m₂)`.
+    #[test]
+    fn law_frequency_is_the_stiffest_regimes_rayleigh_quotient() {
+        let (m1, m2, k1) = (2.0, 3.0, 50.0);
+        let m = Mat::from_fn(2, 2, |i, j| [[m1, 0.0], [0.0, m2]][i][j]);
+        let k = Mat::from_fn(2, 2, |i, j| [[k1, -k1], [-k1, k1]][i][j]);
+        let regime = |k: f64| Regime { k, c: 1.0, f0: 0.0 };
+        let law = |f: Functional| SwitchingLaw {
+            name: "test".into(),
+            functional: f,
+            thresholds: vec![0.1],
+            regimes: vec![regime(0.0), regime(400.0)],
+        };
+        let w = law_frequency(&m, &k, &[law(Functional::dof(0))]);
+        assert!((w - ((k1 + 400.0) / m1).sqrt()).abs() < 1e-12, "{w}");
+        let rel = Functional {
+            terms: vec![(0, 1.0), (1, -1.0)],
+        };
+        let w = law_frequency(&m, &k, &[law(rel)]);
+        assert!((w - ((4.0 * k1 + 4.0 * 400.0) / (m1 + m2)).sqrt()).abs() < 1e-12);
+        assert_eq!(law_frequency(&m, &k, &[]), 0.0);
+        // The band: the run's own samples, or twice the ringing over Ω, whichever is more.
+        assert_eq!(band_samples_per_rev(10.0, 256, 100.0), 256);
+        assert_eq!(band_samples_per_rev(10.0, 16, 100.0), 20);
+        assert_eq!(band_samples_per_rev(10.0, 16, 0.0), 16);
+    }
 }

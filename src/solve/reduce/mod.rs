@@ -17,7 +17,9 @@
 //! **The certificate** ([`certificate`]), computed before the run: the largest scaled error of
 //! the reduced boundary receptances against the full ones, over every regime combination and
 //! every harmonic and half-harmonic `kΩ/2` up to the run's Nyquist frequency
-//! (`samples_per_rev/2 · Ω`), and the relative error of the boundary response to the system's
+//! (`samples_per_rev/2 · Ω`) or the laws' ringing frequency, whichever is higher
+//! ([`certificate::law_frequency`]: every switch rings it, whatever the output's sampling),
+//! and the relative error of the boundary response to the system's
 //! harmonic load at `Ω` and its constant load, in every regime. `ReduceChoice::Auto` takes the
 //! smallest `m` whose certificate is below the tolerance and the full model when none is
 //! (the search stops where the reduced model would no longer be smaller than half the full one);
@@ -37,7 +39,9 @@ pub use nonlinear::{choose_nonlinear, NonlinearReduceSpec, ReducedNonlinear};
 use crate::error::{Error, Result};
 use crate::fault::{Functional, SwitchingLaw};
 use crate::solve::{Initial, PiecewiseSystem};
-use certificate::{certify, frequency_grid, responses, RegimeLoad, Responses};
+use certificate::{
+    band_samples_per_rev, certify, frequency_grid, law_frequency, responses, RegimeLoad, Responses,
+};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
 pub(crate) use search::{largest_tried, smallest_passing};
@@ -332,7 +336,11 @@ impl<'a> Reducer<'a> {
             }
         }
         regimes.extend(extra);
-        let grid = frequency_grid(sys.omega, samples_per_rev.max(2));
+        let law_omega = law_frequency(&sys.m, &sys.k, &sys.laws);
+        let grid = frequency_grid(
+            sys.omega,
+            band_samples_per_rev(sys.omega, samples_per_rev, law_omega),
+        );
         let full_bs = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
         let full = responses(&full_bs, &regimes, &grid)?;
         let nf = grid.len();

@@ -236,6 +236,11 @@ pub fn choose_nonlinear(
     };
     let t = r0.basis.transformation(modes);
     let error = worst(modes, false)?;
+    // The band certified: the run's resolution or the laws' ringing, whichever is higher.
+    let band = reducers
+        .iter()
+        .map(|r| r.top_frequency())
+        .fold(0.0, f64::max);
     let boundary = r0.boundary().to_vec();
     let system = project_nonlinear(ns, &t, &boundary);
     let mt = ns.m.as_ref() * &t;
@@ -254,7 +259,7 @@ pub fn choose_nonlinear(
         spec.speeds.len(),
         rpm(lo),
         rpm(top),
-        top * spec.samples_per_rev as f64 / 2.0 / (2.0 * std::f64::consts::PI),
+        band / (2.0 * std::f64::consts::PI),
         spec.laws.len()
     );
     if !smooth.is_empty() {
