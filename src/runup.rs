@@ -258,30 +258,6 @@ pub fn run_runup_with(
     let speeds: Vec<f64> = (0..ns)
         .map(|i| (lo + (hi - lo) * i as f64 / (ns - 1) as f64) * RPM)
         .collect();
-    // A switching law with distinct regimes keeps `auto` on the full model: on the seed rig's
-    // loose-pedestal run-up the reduced and full first resonances differ by 6 % although the
-    // certificate is 4.3e-8 (docs/validation.md, open); the linear limit agrees to 1.8e-7.
-    let switching = laws
-        .iter()
-        .any(|l| l.regimes.windows(2).any(|w| w[0] != w[1]));
-    if switching && reduce.choice == reduce::ReduceChoice::Auto {
-        let why = "a run-up with switching laws runs on the full model under --reduce auto: \
-                   reduced and full run-ups of the loose pedestal disagree beyond the \
-                   certificate (docs/validation.md); --reduce N forces a reduction";
-        return run_runup_with(
-            model,
-            spec,
-            &ReduceOptions {
-                choice: reduce::ReduceChoice::Off,
-                ..*reduce
-            },
-            progress,
-        )
-        .map(|mut r| {
-            r.model.reason = Some(why.to_string());
-            r
-        });
-    }
     let (reduced, model_info) = reduce::choose_nonlinear(
         &sys,
         &NonlinearReduceSpec {

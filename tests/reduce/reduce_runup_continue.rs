@@ -74,6 +74,76 @@ fn reduced_runup_bode_matches_the_full_one() {
     assert!(worst < 3.0 * eps, "{worst:.2e} vs certificate {eps:.1e}");
 }
 
+/// The loose pedestal's run-up (λ = 4) through 1500–1900 r/min at 200 r/min/s, 16 samples per
+/// revolution. The pedestal starts to switch at 1541 r/min; over the next 20 revolutions the 1X
+/// amplitude is sensitive to any error (the full model moves by up to 70 % between atol 1e-9
+/// and 1e-12), so both models run tightly (rtol 1e-7, atol 1e-11) and the reduced one is judged
+/// against the full model's own integration error (atol 1e-11 against 1e-12).
+///
+/// The certificate's band must reach the laws' ringing frequency, not only the output's
+/// Nyquist frequency (253 Hz here): each switch rings the pedestal on its base. Certified to
+/// 253 Hz (29 coordinates, before session 11) the reduced curve left the full one by 0.50 of
+/// the peak; to the ringing frequency (3.77 kHz, 37 coordinates) by 0.051, against the full
+/// model's own 0.042 (2026-12-24).
+#[test]
+fn reduced_switching_runup_matches_the_full_one() {
+    let model = Model::from_case(&seed_case()).unwrap();
+    let spec = |atol: f64| RunupSpec {
+        from_rpm: 1500.0,
+        to_rpm: 1900.0,
+        rate_rpm_per_s: 200.0,
+        node: 26,
+        samples_per_rev: 16,
+        implicit: ImplicitOptions {
+            rtol: 1e-7,
+            atol,
+            h_max: None,
+        },
+        orders: vec![],
+        profile_rpm: None,
+        subharmonics: false,
+    };
+    let red = run_runup_with(&model, &spec(1e-11), &opts(ReduceChoice::Auto), |_| {}).unwrap();
+    let full = run_runup_with(&model, &spec(1e-11), &opts(ReduceChoice::Off), |_| {}).unwrap();
+    let finer = run_runup_with(&model, &spec(1e-12), &opts(ReduceChoice::Off), |_| {}).unwrap();
+    assert_eq!(red.model.kind, ModelKind::Reduced, "{:?}", red.model);
+    assert!(
+        red.stats.switches > 100,
+        "the pedestal switches: {}",
+        red.stats.switches
+    );
+    let certifies = red.model.certifies.clone().unwrap();
+    let hz: f64 = certifies
+        .split("up to ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no band in {certifies:?}"));
+    assert!(
+        hz > 2000.0,
+        "the band reaches the pedestal's ringing: {certifies}"
+    );
+    let top = full.bode_y.amplitude.iter().copied().fold(0.0, f64::max);
+    let worst = |a: &rotorfault::runup::RunupResult| -> f64 {
+        let mut w = 0.0f64;
+        for (ta, tf) in [(&a.bode_y, &full.bode_y), (&a.bode_z, &full.bode_z)] {
+            assert_eq!(ta.amplitude.len(), tf.amplitude.len());
+            for (x, y) in ta.amplitude.iter().zip(&tf.amplitude) {
+                w = w.max((x - y).abs() / top);
+            }
+        }
+        w
+    };
+    let (e_red, e_full) = (worst(&red), worst(&finer));
+    eprintln!(
+        "switching run-up: reduced ({}, {certifies}) {e_red:.3e} of the peak from the full \
+         model; the full model at atol 1e-12 {e_full:.3e}",
+        red.model.describe()
+    );
+    assert!(e_full < 0.1, "the full model's own error: {e_full:.3e}");
+    assert!(e_red <= 2.0 * e_full, "{e_red:.3e} vs {e_full:.3e}");
+}
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rotorfault"))
 }
