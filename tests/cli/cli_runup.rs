@@ -57,10 +57,12 @@ fn profile_file(name: &str, text: &str) -> std::path::PathBuf {
 
 /// `--profile`: a two-row table is the `--rate` ramp itself (the same Ω(t), so bit-identical
 /// peaks), and a collinear third row changes only where the integrator stops on the knot, so
-/// the two runs differ by what the error control lets through (rtol 1e-6): measured 1.1e-9
-/// relative on the peak amplitudes since the session-7 step controller (2.4e-11 before, when
-/// the step after the knot happened to repeat the ramp's), bound 4e-9; 1.5e-8 r/min on their
-/// speeds, bound 5e-8.
+/// the two runs differ by what the error control lets through (rtol 1e-6) as the switching
+/// response carries it on: measured 1.1e-9 relative on the peak amplitudes with the session-7
+/// step controller (2.4e-11 before, when the step after the knot happened to repeat the
+/// ramp's), 2.0e-8 since session 11 (the first step after a switch starts from the level that
+/// passed after the last one, and the run is on the reduced model); bound 2e-7, a fifth of
+/// rtol. Speeds: 1.5e-8 r/min (session 7), 2.8e-7 (session 11); bound 2e-6 r/min.
 ///
 /// The two maxima of this fast, strongly loose run-up (2000 r/min/s, about 45 r/min per
 /// revolution) are jags of a switching response: their half-power bands hold 1 revolution, so
@@ -102,13 +104,12 @@ fn a_speed_table_reproduces_the_ramp_it_describes() {
             (a - b).abs() / a,
             (p["speed_rpm"].as_f64().unwrap() - q["speed_rpm"].as_f64().unwrap()).abs()
         );
-        assert!((a - b).abs() <= 4e-9 * a, "{a} vs {b}");
+        assert!((a - b).abs() <= 2e-7 * a, "{a} vs {b}");
         let (s, u) = (
             p["speed_rpm"].as_f64().unwrap(),
             q["speed_rpm"].as_f64().unwrap(),
         );
-        // measured 1.5e-8 r/min (session 7)
-        assert!((s - u).abs() <= 5e-8, "{s} vs {u}");
+        assert!((s - u).abs() <= 2e-6, "{s} vs {u}");
     }
 }
 

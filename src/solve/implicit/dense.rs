@@ -6,8 +6,27 @@
 //! entries takes four multiply-adds per pass, in contiguous arrays the compiler vectorises.
 //! The complex product `E₂⁻¹ w` (real and imaginary parts stored apart) reads each column of
 //! both parts once for both parts of the result.
+//!
+//! The crate is built for the x86-64 baseline (two doubles per SSE2 register); where the CPU
+//! has AVX2 the same loops run from a copy compiled for it (four doubles per register). Every
+//! entry of the result takes the same operations in the same order in both (no fused
+//! multiply-add is formed: Rust does not contract `a·b + c`), so the numbers are the same
+//! whichever copy runs.
 
 use faer::Mat;
+
+/// Whether the AVX2 copies of the kernels can run here (detected once).
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *HAS.get_or_init(|| std::arch::is_x86_feature_detected!("avx2"))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 /// The columns of a column-major matrix as one contiguous slice (`n·m`).
 fn columns<'a>(a: &'a Mat<f64>) -> impl Fn(usize) -> &'a [f64] {
@@ -18,6 +37,22 @@ fn columns<'a>(a: &'a Mat<f64>) -> impl Fn(usize) -> &'a [f64] {
 
 /// `out += alpha · A x`.
 pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the CPU has AVX2 (checked above).
+        return unsafe { gemv_add_avx2(a, x, alpha, out) };
+    }
+    gemv_add_body(a, x, alpha, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn gemv_add_avx2(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
+    gemv_add_body(a, x, alpha, out)
+}
+
+#[inline(always)]
+fn gemv_add_body(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
     let (n, m) = (a.nrows(), a.ncols());
     debug_assert!(x.len() == m && out.len() == n);
     let col = columns(a);
@@ -45,7 +80,23 @@ pub(crate) fn gemv_add(a: &Mat<f64>, x: &[f64], alpha: f64, out: &mut [f64]) {
 }
 
 /// `y = (R + iI)(x_r + i x_i)`: `y_r = R x_r − I x_i`, `y_i = R x_i + I x_r` (overwritten).
-pub(crate) fn cgemv(
+pub(crate) fn cgemv(a: (&Mat<f64>, &Mat<f64>), x: (&[f64], &[f64]), y: (&mut [f64], &mut [f64])) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        // SAFETY: the CPU has AVX2 (checked above).
+        return unsafe { cgemv_avx2(a, x, y) };
+    }
+    cgemv_body(a, x, y)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn cgemv_avx2(a: (&Mat<f64>, &Mat<f64>), x: (&[f64], &[f64]), y: (&mut [f64], &mut [f64])) {
+    cgemv_body(a, x, y)
+}
+
+#[inline(always)]
+fn cgemv_body(
     (r, im): (&Mat<f64>, &Mat<f64>),
     (xr, xi): (&[f64], &[f64]),
     (yr, yi): (&mut [f64], &mut [f64]),
@@ -88,6 +139,26 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         })
+    }
+
+    /// The baseline and the AVX2 copies give the same bits.
+    #[test]
+    fn both_copies_agree_bitwise() {
+        if !avx2() {
+            return;
+        }
+        let (a, b) = (pseudo(24, 24, 3), pseudo(24, 24, 4));
+        let x: Vec<f64> = (0..24).map(|j| (j as f64 * 0.37).sin()).collect();
+        let mut o1 = vec![0.25; 24];
+        let mut o2 = o1.clone();
+        gemv_add_body(&a, &x, 1.5, &mut o1);
+        gemv_add(&a, &x, 1.5, &mut o2);
+        assert_eq!(o1, o2);
+        let (mut r1, mut i1, mut r2, mut i2) =
+            (vec![0.0; 24], vec![0.0; 24], vec![0.0; 24], vec![0.0; 24]);
+        cgemv_body((&a, &b), (&x, &o1), (&mut r1, &mut i1));
+        cgemv((&a, &b), (&x, &o1), (&mut r2, &mut i2));
+        assert_eq!((r1, i1), (r2, i2));
     }
 
     /// Both products against the textbook sums, for every remainder of the column blocks.

@@ -101,13 +101,6 @@ impl<'s> ImplicitStepper<'s> {
         self.aff = [p0, q1, q2, fs];
     }
 
-    pub(super) fn scale_u(&self, d: f64, x0: f64, x1: f64) -> f64 {
-        d / (self.opts.atol + self.opts.rtol * x0.abs().max(x1.abs()))
-    }
-    pub(super) fn scale_v(&self, d: f64, x0: f64, x1: f64) -> f64 {
-        d / (self.atol_v + self.opts.rtol * x0.abs().max(x1.abs()))
-    }
-
     /// One Newton solve of the stages for step `h`. Returns the contraction rate of the
     /// last iteration (exact Jacobian: the correction's norm) and the number of iterations, or
     /// `None` when the iteration diverged or did not converge in time.
@@ -147,6 +140,14 @@ impl<'s> ImplicitStepper<'s> {
         }
         let tb = self.tb.clone();
         let max_it = if self.exact_jac { 1 } else { 10 };
+        // The weights of the correction's norm, `1/(atol + rtol|x|)` at the step's start, in
+        // one elementwise pass (divisions that pipeline, instead of two per DOF inside the
+        // reduction below).
+        let (atol, atol_v, rtol) = (self.opts.atol, self.atol_v, self.opts.rtol);
+        for d in 0..n {
+            self.wt[d] = 1.0 / (atol + rtol * self.u[d].abs());
+            self.wt[n + d] = 1.0 / (atol_v + rtol * self.v[d].abs());
+        }
         let mut prev = f64::INFINITY;
         for it in 0..max_it {
             self.stages(h);
@@ -172,8 +173,7 @@ impl<'s> ImplicitStepper<'s> {
                 }
                 let du = h * h * (0..3).map(|j| tb.a2[2][j] * da[j]).sum::<f64>();
                 let dv = h * (0..3).map(|j| tb.a[2][j] * da[j]).sum::<f64>();
-                let (uu, vv) = (self.u[d], self.v[d]);
-                norm += self.scale_u(du, uu, uu).powi(2) + self.scale_v(dv, vv, vv).powi(2);
+                norm += (du * self.wt[d]).powi(2) + (dv * self.wt[n + d]).powi(2);
             }
             let norm = (norm / (2 * n) as f64).sqrt();
             if !norm.is_finite() {
@@ -230,14 +230,15 @@ impl<'s> ImplicitStepper<'s> {
             fac.ktil.mul_add(&ru, -h * l, w);
         }
         fac.solve1(&mut self.w1);
-        let mut err = 0.0;
+        // Scaled error components in one elementwise pass, then their sum of squares.
+        let (atol, atol_v, rtol) = (self.opts.atol, self.atol_v, self.opts.rtol);
         for d in 0..n {
             let ev = self.w1[(d, 0)];
-            let eu = ru[d] + h * l * ev;
             let (u1, v1) = (self.su[2 * n + d], self.sv[2 * n + d]);
-            err +=
-                self.scale_u(eu, self.u[d], u1).powi(2) + self.scale_v(ev, self.v[d], v1).powi(2);
+            ru[d] = (ru[d] + h * l * ev) / (atol + rtol * self.u[d].abs().max(u1.abs()));
+            rv[d] = ev / (atol_v + rtol * self.v[d].abs().max(v1.abs()));
         }
+        let err: f64 = ru.iter().chain(&rv[..]).map(|e| e * e).sum();
         self.tmp = ru;
         self.tmp2 = rv;
         (err / (2 * n) as f64).sqrt()

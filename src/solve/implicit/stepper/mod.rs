@@ -120,6 +120,8 @@ pub struct ImplicitStepper<'s> {
     w2: Mat<c64>,
     tmp: Vec<f64>,
     tmp2: Vec<f64>,
+    /// Weights `1/(atol + rtol|x|)` of `[u; v]` at the step's start (Newton's norm).
+    wt: Vec<f64>,
     /// Scratch of [`Self::residuals_affine`].
     aff: [Vec<f64>; 4],
     loc: Local,
@@ -244,6 +246,7 @@ impl<'s> ImplicitStepper<'s> {
             w2: Mat::zeros(n, 1),
             tmp: z(),
             tmp2: z(),
+            wt: vec![0.0; 2 * n],
             aff: [z(), z(), z(), z()],
             loc,
             seg: None,
