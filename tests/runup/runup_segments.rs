@@ -143,13 +143,15 @@ fn the_loose_pedestal_runup_has_one_reliable_peak() {
     eprintln!("measured: loose seed rig run-up peak {s:.2} r/min, AF {af:.3}");
     // No closed form for the switching rig, and the stretch the peak stands in is aperiodic:
     // its value moves with any change of the integration. Measured 2026-12-24 (session 11) at
-    // rtol 1e-6, 5e-7, 2e-7: full model 1658.03, 1657.12, 1654.97 r/min, AF 14.70, 15.74,
-    // 15.73; reduced (`auto`, 37 coordinates) 1658.73, 1658.16, 1657.69, AF 14.58, 15.38,
-    // 14.80 (session 10's full model at 1e-6: 1656.58, 15.99). The bounds hold that spread
-    // with a margin of a third of it; what they check is one reliable resonance near the
-    // critical speed with an AF of about 15.
+    // rtol 1e-6, 5e-7, 2e-7, with steps quantised to 2^(l/4): full model 1658.03, 1657.12,
+    // 1654.97 r/min, AF 14.70, 15.74, 15.73; reduced (`auto`, 37 coordinates) 1658.73,
+    // 1658.16, 1657.69, AF 14.58, 15.38, 14.80. With 2^(l/8): full 1654.76, 1654.87, 1654.81,
+    // AF 15.53, 15.70, 15.63; reduced 1657.83, 1658.10, 1657.20, AF 16.65, 14.69, 16.40
+    // (session 10's full model at 1e-6: 1656.58, 15.99). The bounds hold that spread (1654.8-
+    // 1658.7 r/min, AF 14.6-16.7) with a margin; what they check is one reliable resonance
+    // near the critical speed with an AF of about 15.
     assert!(
-        (s - 1656.9).abs() < 2.6 && (af - 15.2).abs() < 0.9,
+        (s - 1656.8).abs() < 3.5 && (af - 15.6).abs() < 1.6,
         "{}",
         p[0]
     );

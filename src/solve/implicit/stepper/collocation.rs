@@ -102,7 +102,7 @@ impl<'s> ImplicitStepper<'s> {
     }
 
     /// One Newton solve of the stages for step `h`. Returns the contraction rate of the
-    /// last iteration (exact Jacobian: the correction's norm) and the number of iterations, or
+    /// last iteration (exact Jacobian: 0, its single iteration solves the stages) and the number of iterations, or
     /// `None` when the iteration diverged or did not converge in time.
     ///
     /// The start is the previous step's collocation polynomial of the accelerations (the
@@ -143,10 +143,13 @@ impl<'s> ImplicitStepper<'s> {
         // The weights of the correction's norm, `1/(atol + rtol|x|)` at the step's start, in
         // one elementwise pass (divisions that pipeline, instead of two per DOF inside the
         // reduction below).
+        // An affine system's single iteration needs no norm, only a finite correction.
         let (atol, atol_v, rtol) = (self.opts.atol, self.atol_v, self.opts.rtol);
-        for d in 0..n {
-            self.wt[d] = 1.0 / (atol + rtol * self.u[d].abs());
-            self.wt[n + d] = 1.0 / (atol_v + rtol * self.v[d].abs());
+        if !self.exact_jac {
+            for d in 0..n {
+                self.wt[d] = 1.0 / (atol + rtol * self.u[d].abs());
+                self.wt[n + d] = 1.0 / (atol_v + rtol * self.v[d].abs());
+            }
         }
         let mut prev = f64::INFINITY;
         for it in 0..max_it {
@@ -164,6 +167,7 @@ impl<'s> ImplicitStepper<'s> {
             fac.solve1(&mut self.w1);
             fac.solve2(&mut self.w2);
             let mut norm = 0.0;
+            let mut finite = true;
             for d in 0..n {
                 let (x1, x2) = (self.w1[(d, 0)], self.w2[(d, 0)]);
                 let mut da = [0.0; 3];
@@ -171,17 +175,24 @@ impl<'s> ImplicitStepper<'s> {
                     *dai = tb.t[i][0].re * x1 + 2.0 * (tb.t[i][1] * x2).re;
                     self.sa[i * n + d] += *dai;
                 }
+                if self.exact_jac {
+                    finite &= da.iter().all(|x| x.is_finite());
+                    continue;
+                }
                 let du = h * h * (0..3).map(|j| tb.a2[2][j] * da[j]).sum::<f64>();
                 let dv = h * (0..3).map(|j| tb.a[2][j] * da[j]).sum::<f64>();
                 norm += (du * self.wt[d]).powi(2) + (dv * self.wt[n + d]).powi(2);
             }
+            if self.exact_jac {
+                if !finite {
+                    return None;
+                }
+                self.stages(h);
+                return Some((0.0, 1));
+            }
             let norm = (norm / (2 * n) as f64).sqrt();
             if !norm.is_finite() {
                 return None;
-            }
-            if self.exact_jac {
-                self.stages(h);
-                return Some((norm, 1));
             }
             if it > 0 {
                 let rate = norm / prev;

@@ -9,7 +9,7 @@
 //! `E₂ = M + hλ₂C̃ + h²λ₂²K̃`, each n×n. No 2n first-order form is ever built.
 //!
 //! **Factorisations** are cached per (modes of the elements, step level): steps are quantised
-//! to `h = 2^{ℓ/4}` s, so a piecewise-affine case refactorises only when it meets a new
+//! to `h = 2^{ℓ/8}` s, so a piecewise-affine case refactorises only when it meets a new
 //! (regime, level) pair, and its Newton iteration — the Jacobian being exact — takes one
 //! solve per step. Otherwise (smooth nonlinear elements, a varying speed) the simplified Newton
 //! iteration runs to convergence and the Jacobian is refreshed when it contracts slowly.
@@ -59,12 +59,16 @@ struct ElemInfo {
 /// Levels above the remembered first step at which the first step after a switch is tried.
 const RESTART_PROBE: i64 = 1;
 
-/// Step level of a length: `h = 2^{ℓ/4}`.
+/// Step levels per halving of the step: lengths are quantised to `h = 2^{ℓ/L}` so that a
+/// piecewise-affine case meets few (modes, level) pairs to factorise.
+const LEVELS: i64 = 8;
+
+/// Step level of a length: `h = 2^{ℓ/L}`, rounded down.
 fn level_of(h: f64) -> i64 {
-    (4.0 * h.log2()).floor() as i64
+    (LEVELS as f64 * h.log2()).floor() as i64
 }
 fn h_of(level: i64) -> f64 {
-    (level as f64 / 4.0).exp2()
+    (level as f64 / LEVELS as f64).exp2()
 }
 
 /// Per-element scratch (local DOF values, forces and Jacobians).
@@ -323,7 +327,7 @@ impl<'s> ImplicitStepper<'s> {
                     refresh = true;
                     continue;
                 }
-                self.level = level - 4;
+                self.level = level - LEVELS;
                 continue;
             };
             let err = self.error(h, &fac);
@@ -331,7 +335,7 @@ impl<'s> ImplicitStepper<'s> {
                 self.n_rejected += 1;
                 self.rejected_last = true;
                 self.prev_h = None;
-                self.level = level - 4;
+                self.level = level - LEVELS;
                 continue;
             }
             // Safety factor lowered when Newton needed many iterations (RADAU5), and
