@@ -15,6 +15,7 @@ use crate::solve::{
     self, ExactPropagator, Initial, LyapunovOptions, Method, RunOptions, StepOptions,
 };
 use serde::Serialize;
+use std::mem::take;
 
 /// What to run. Defaults in [`RunSpec::new`].
 #[derive(Debug, Clone)]
@@ -467,10 +468,13 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             ));
         }
     }
-    let (y, z) = (tr.disp[0].clone(), tr.disp[1].clone());
-    let (vy, vz) = (tr.vel[0].clone(), tr.vel[1].clone());
-    let yp = model.pedestals.first().map(|_| tr.disp[2].clone());
     let contacts = contact_reports(model, &contact_idx, contact_first, &tr, omega, spec.node);
+    // The records move into the result (no copies: each is 2 MB at 1000 revolutions, and a
+    // fresh copy costs its page faults, a tenth of a run's time for the five of them).
+    let mut tr = tr;
+    let (y, z) = (take(&mut tr.disp[0]), take(&mut tr.disp[1]));
+    let (vy, vz) = (take(&mut tr.vel[0]), take(&mut tr.vel[1]));
+    let yp = model.pedestals.first().map(|_| take(&mut tr.disp[2]));
     if y.iter().chain(&z).any(|v| !v.is_finite()) {
         return Err(Error::numerical(format!(
             "at {} r/min: non-finite displacement",
@@ -484,8 +488,9 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         analysis::poincare::peak_to_peak(&y),
         analysis::poincare::peak_to_peak(&z),
     ];
-    let spectrum_y = analysis::amplitude_spectrum(&y, spr, analysis::Window::Rectangular)?;
-    let spectrum_z = analysis::amplitude_spectrum(&z, spr, analysis::Window::Rectangular)?;
+    // One analyser for both (one plan and one set of buffers; the same spectra).
+    let [spectrum_y, spectrum_z] =
+        analysis::amplitude_spectra([&y, &z], spr, analysis::Window::Rectangular)?;
 
     if tr.unresolved_touches > 0 {
         warnings.push(format!(
@@ -549,7 +554,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         spec_node: spec.node,
         speed_rpm: spec.speed_rpm,
         samples_per_rev: spr,
-        t: tr.t.clone(),
+        t: take(&mut tr.t),
         y,
         z,
         vy,

@@ -44,7 +44,8 @@ pub use floquet::{classify_multipliers, Bifurcation, FloquetClassification, Floq
 pub use poincare::{PoincareAnalysis, PoincareOptions};
 pub use shooting::{shoot, PeriodicSystem, Shooter, Shooting, ShootingFailure, ShootingOptions};
 pub use spectrum::{
-    amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer, Window,
+    amplitude_spectra, amplitude_spectrum, cascade, Cascade, Peak, Spectrum, SpectrumAnalyzer,
+    Window,
 };
 pub use verdict::{
     classify, Classification, Evidence, FloquetEvidence, Lyapunov, SpectralEvidence, Verdict,

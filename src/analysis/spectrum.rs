@@ -203,6 +203,9 @@ pub struct SpectrumAnalyzer {
     n_revs: usize,
     window: Window,
     fft: Arc<dyn RealToComplex<f64>>,
+    len: usize,
+    /// The window's values; empty for [`Window::Rectangular`] (all 1: `1·x = x` exactly, and
+    /// their sum is `len` exactly), which then costs no 8-byte-per-sample table.
     weights: Vec<f64>,
     weight_sum: f64,
     input: Vec<f64>,
@@ -223,8 +226,15 @@ impl SpectrumAnalyzer {
         }
         let n = samples_per_rev * n_revs;
         let fft = forward_plan(n);
-        let weights: Vec<f64> = (0..n).map(|i| window.value(i, n)).collect();
-        let weight_sum = weights.iter().sum();
+        let weights: Vec<f64> = match window {
+            Window::Rectangular => Vec::new(),
+            _ => (0..n).map(|i| window.value(i, n)).collect(),
+        };
+        let weight_sum = if weights.is_empty() {
+            n as f64
+        } else {
+            weights.iter().sum()
+        };
         Ok(Self {
             samples_per_rev,
             n_revs,
@@ -233,6 +243,7 @@ impl SpectrumAnalyzer {
             output: fft.make_output_vec(),
             scratch: fft.make_scratch_vec(),
             fft,
+            len: n,
             weights,
             weight_sum,
         })
@@ -240,12 +251,12 @@ impl SpectrumAnalyzer {
 
     /// Record length this analyser expects.
     pub fn len(&self) -> usize {
-        self.weights.len()
+        self.len
     }
 
     /// Always false (a record has at least 2 samples).
     pub fn is_empty(&self) -> bool {
-        self.weights.is_empty()
+        self.len == 0
     }
 
     /// Spectrum of `signal` (length must be [`Self::len`]).
@@ -265,8 +276,14 @@ impl SpectrumAnalyzer {
             )));
         }
         let mean = signal.iter().sum::<f64>() / n as f64;
-        for ((dst, &x), &w) in self.input.iter_mut().zip(signal).zip(&self.weights) {
-            *dst = w * (x - mean);
+        if self.weights.is_empty() {
+            for (dst, &x) in self.input.iter_mut().zip(signal) {
+                *dst = x - mean;
+            }
+        } else {
+            for ((dst, &x), &w) in self.input.iter_mut().zip(signal).zip(&self.weights) {
+                *dst = w * (x - mean);
+            }
         }
         self.fft
             .process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)
@@ -308,6 +325,29 @@ pub fn amplitude_spectrum(
 ) -> Result<Spectrum> {
     let n_revs = whole_revs(signal.len(), samples_per_rev)?;
     SpectrumAnalyzer::new(samples_per_rev, n_revs, window)?.analyze(signal)
+}
+
+/// [`amplitude_spectrum`] of `N` records of one length, through one [`SpectrumAnalyzer`]
+/// (one FFT plan and one set of buffers): the same spectra, bitwise.
+pub fn amplitude_spectra<const N: usize>(
+    signals: [&[f64]; N],
+    samples_per_rev: usize,
+    window: Window,
+) -> Result<[Spectrum; N]> {
+    let len = signals.first().map_or(0, |s| s.len());
+    if let Some(s) = signals.iter().find(|s| s.len() != len) {
+        return Err(Error::input(format!(
+            "spectrum: records of {len} and {} samples in one call",
+            s.len()
+        )));
+    }
+    let n_revs = whole_revs(len, samples_per_rev)?;
+    let mut an = SpectrumAnalyzer::new(samples_per_rev, n_revs, window)?;
+    let out: Vec<Spectrum> = signals
+        .iter()
+        .map(|s| an.analyze(s))
+        .collect::<Result<_>>()?;
+    Ok(out.try_into().expect("one spectrum per record"))
 }
 
 fn whole_revs(len: usize, samples_per_rev: usize) -> Result<usize> {

@@ -265,8 +265,14 @@ fn run_loop<S>(
     let mut tr = Trajectory {
         t: Vec::with_capacity(opts.n_samples),
         record: opts.record.clone(),
-        disp: vec![Vec::with_capacity(opts.n_samples); nrec],
-        vel: vec![Vec::with_capacity(opts.n_samples); nrec],
+        // One `with_capacity` per record: `vec![v; n]` clones `v`, and a clone of an empty
+        // vector has no capacity (all but the first grew by doubling, copying as they went).
+        disp: (0..nrec)
+            .map(|_| Vec::with_capacity(opts.n_samples))
+            .collect(),
+        vel: (0..nrec)
+            .map(|_| Vec::with_capacity(opts.n_samples))
+            .collect(),
         switches: 0,
         switches_recorded: 0,
         final_time: opts.t0,

@@ -2,7 +2,8 @@
 //! order, amplitude and phase, window behaviour, cascades.
 
 use rotorfault::analysis::spectrum::{
-    amplitude_spectrum, cascade, revs_for_periods, Spectrum, Window, DEFAULT_PEAK_THRESHOLD,
+    amplitude_spectra, amplitude_spectrum, cascade, revs_for_periods, Spectrum, Window,
+    DEFAULT_PEAK_THRESHOLD,
 };
 use std::f64::consts::PI;
 
@@ -266,4 +267,19 @@ fn cascade_preserves_line_heights_on_a_common_grid() {
     assert!(cascade(&[&a[..100]], 32, Window::Rectangular, 240, 3.0)
         .unwrap_err()
         .is_input());
+}
+
+/// Several records through one analyser (`amplitude_spectra`) are bitwise the spectra of one
+/// analyser each, in both windows (the rectangular one keeps no table of ones).
+#[test]
+fn shared_analyser_gives_the_spectra_of_separate_ones() {
+    let mut rng = SplitMix64::new(14);
+    let a: Vec<f64> = (0..64 * 12).map(|_| rng.next_f64() - 0.3).collect();
+    let b: Vec<f64> = (0..64 * 12).map(|_| 2.0 * rng.next_f64() + 1.0).collect();
+    for window in [Window::Rectangular, Window::Hann] {
+        let [sa, sb] = amplitude_spectra([&a, &b], 64, window).unwrap();
+        assert_eq!(sa, amplitude_spectrum(&a, 64, window).unwrap());
+        assert_eq!(sb, amplitude_spectrum(&b, 64, window).unwrap());
+    }
+    assert!(amplitude_spectra([&a[..], &b[..64]], 64, Window::Rectangular).is_err());
 }
