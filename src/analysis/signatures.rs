@@ -193,10 +193,23 @@ pub fn order_coefficients(
     match period {
         Some(np) => {
             let table: Vec<c64> = (0..np.min(len)).map(factor).collect();
-            for (acc, x) in acc.iter_mut().zip(xs) {
-                for chunk in x.chunks(np) {
-                    for (w, &v) in table.iter().zip(chunk) {
-                        *acc += w * v;
+            if let [y, z] = xs {
+                // Two records (y and z): both sums in one pass, two independent chains instead
+                // of one after the other; each is the same sum in the same order (bitwise).
+                let (mut ay, mut az) = (acc[0], acc[1]);
+                for (cy, cz) in y.chunks(np).zip(z.chunks(np)) {
+                    for ((w, &vy), &vz) in table.iter().zip(cy).zip(cz) {
+                        ay += w * vy;
+                        az += w * vz;
+                    }
+                }
+                (acc[0], acc[1]) = (ay, az);
+            } else {
+                for (acc, x) in acc.iter_mut().zip(xs) {
+                    for chunk in x.chunks(np) {
+                        for (w, &v) in table.iter().zip(chunk) {
+                            *acc += w * v;
+                        }
                     }
                 }
             }
