@@ -151,7 +151,7 @@ pub fn simulate(
                 n,
                 |st: &mut NewmarkStepper| st.step(),
                 &mut st,
-                |s, d| s.dof(d),
+                each_dof(|s: &NewmarkStepper, d| s.dof(d)),
             )?;
             st.state(&mut tr.final_state);
             tr.final_time = st.time();
@@ -223,7 +223,7 @@ pub fn simulate_exact_with_lyapunov(
             Ok(ev)
         },
         &mut st,
-        |s, d| s.dof(d),
+        |s: &ExactStepper, ds: &[usize], out: &mut [(f64, f64)]| s.dofs(ds, out),
     )?;
     finish_exact(&st, &mut tr);
     let ben = ben.ok_or_else(|| Error::input("Lyapunov: the run has no samples"))?;
@@ -239,7 +239,7 @@ fn run_exact(prop: &ExactPropagator, x0: &[f64], opts: &RunOptions) -> Result<Tr
         x0.len() / 2,
         |st: &mut ExactStepper| st.step(),
         &mut st,
-        |s, d| s.dof(d),
+        |s: &ExactStepper, ds: &[usize], out: &mut [(f64, f64)]| s.dofs(ds, out),
     )?;
     finish_exact(&st, &mut tr);
     Ok(tr)
@@ -254,12 +254,23 @@ fn finish_exact(st: &ExactStepper, tr: &mut Trajectory) {
     tr.sliding_s = st.sliding_time();
 }
 
+/// The recorded values of [`run_loop`] from a stepper's one-DOF read.
+pub(crate) fn each_dof<S>(
+    dof: impl Fn(&S, usize) -> (f64, f64),
+) -> impl Fn(&S, &[usize], &mut [(f64, f64)]) {
+    move |s, ds, out| {
+        for (o, &d) in out.iter_mut().zip(ds) {
+            *o = dof(s, d);
+        }
+    }
+}
+
 fn run_loop<S>(
     opts: &RunOptions,
     n: usize,
     mut step: impl FnMut(&mut S) -> Result<StepEvent>,
     st: &mut S,
-    dof: impl Fn(&S, usize) -> (f64, f64),
+    dofs: impl Fn(&S, &[usize], &mut [(f64, f64)]),
 ) -> Result<Trajectory> {
     let nrec = opts.record.len();
     let mut tr = Trajectory {
@@ -282,6 +293,7 @@ fn run_loop<S>(
         sliding_s: 0.0,
     };
     let total = opts.discard_samples + opts.n_samples;
+    let mut values = vec![(0.0, 0.0); nrec];
     let mut done = 0usize;
     while done < total {
         match step(st)? {
@@ -290,8 +302,8 @@ fn run_loop<S>(
                 done = k as usize;
                 if done > opts.discard_samples {
                     tr.t.push(t);
-                    for (i, &d) in opts.record.iter().enumerate() {
-                        let (u, v) = dof(st, d);
+                    dofs(st, &opts.record, &mut values);
+                    for (i, &(u, v)) in values.iter().enumerate() {
                         tr.disp[i].push(u);
                         tr.vel[i].push(v);
                     }

@@ -63,15 +63,22 @@ pub(crate) struct RegimeModal {
     pub vw: Mat<c64>,
     /// The same, row-major and conjugated (`vw_rows[i·nk + j] = conj(vw[(i, j)])`): one DOF's
     /// row is contiguous for the per-sample output of recorded DOFs, and
-    /// `Re(v ζ) = v.re ζ.re + (−v.im) ζ.im` is a two-lane dot product ([`Self::row_dot`]).
+    /// `Re(v ζ) = v.re ζ.re + (−v.im) ζ.im` is a lane-wise dot product ([`Self::row_dot`]).
     pub vw_rows: Vec<c64>,
-    /// The same, flat column-major (`vw_cols[j·2n + i] = vw[(i, j)]`), for [`Self::physical`].
-    pub vw_cols: Vec<c64>,
+    /// The same, flat column-major and split into real and imaginary parts
+    /// (`vw_re[j·2n + i] + i·vw_im[j·2n + i] = vw[(i, j)]`), for [`Self::physical`]: the update
+    /// of `x` by one column is then packed arithmetic on contiguous `f64`.
+    pub vw_re: Vec<f64>,
+    /// See [`Self::vw_re`].
+    pub vw_im: Vec<f64>,
     /// Rows of `V⁻¹` of the kept modes, nk × 2n.
     pub w: Mat<c64>,
-    /// The same, row-major (`w_rows[r·2n + i] = w[(r, i)]`): contiguous rows for
-    /// [`Self::project`] (the same products in the same order as through `w`).
-    pub w_rows: Vec<c64>,
+    /// The same, flat column-major with the real and imaginary parts interleaved
+    /// (`w_cols[2(i·nk + r)] + i·w_cols[2(i·nk + r) + 1] = w[(r, i)]`): [`Self::project`] adds
+    /// column `i` times `x_i` to all of `ζ` at once as packed `f64` arithmetic (each `ζ_r` is
+    /// the same sum in the same order as along row `r`, with 2nk independent chains instead of
+    /// two).
+    pub w_cols: Vec<f64>,
     /// `β = V⁻¹ b_r` (kept modes).
     pub beta: Vec<c64>,
     /// Harmonic particular amplitude `X_r = [U; iΩU]` (2n).
@@ -89,6 +96,199 @@ pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
     } else {
         (e - c64::new(1.0, 0.0)) / z
     }
+}
+
+/// Lanes `at..at + L` of `Σ_i t_i w_cols[i·stride ..][..]` (`L/2` modes of [`RegimeModal::project`],
+/// `L` even), each summed in the order of `i` from 0: `L` accumulators that stay in registers
+/// across the pass over `t`, written into `z` as `(re, im)` pairs.
+#[inline]
+fn project_block<const L: usize>(
+    w_cols: &[f64],
+    stride: usize,
+    at: usize,
+    t: &[f64],
+    z: &mut [c64],
+) {
+    let mut acc = [0.0f64; L];
+    for (i, &ti) in t.iter().enumerate() {
+        let w: &[f64; L] = w_cols[i * stride + at..][..L].try_into().expect("L lanes");
+        for k in 0..L {
+            acc[k] += w[k] * ti;
+        }
+    }
+    for (z, a) in z.iter_mut().zip(acc.chunks_exact(2)) {
+        *z = c64::new(a[0], a[1]);
+    }
+}
+
+/// `Re(Σ_j conj(a_j) b_j) = Σ_j (a_j.re b_j.re + a_j.im b_j.im)` (the lengths must agree),
+/// summed in eight lanes: the real and the imaginary products of the elements `j ≡ m (mod 4)`
+/// in lane pair `m`, the lanes added at the end. Eight independent chains (packed two-wide,
+/// four deep) instead of one sequential sum, whose additions each waited for the last: a
+/// re-association, so the value differs from the sequential sum at round-off (a few ulps of
+/// `Σ |a_j| |b_j|`). [`re_dot_many`] of one row.
+#[inline]
+pub(crate) fn re_dot(a: &[c64], b: &[c64]) -> f64 {
+    re_dot_many([a], b)[0]
+}
+
+/// [`re_dot`] of each of the `R` rows `a[r]` with one `b`, in one pass over `b` (each element of
+/// `b` is loaded once for all rows): bitwise `[re_dot(a[0], b), …]`, the same lanes in the same
+/// order per row. On x86_64 the lanes are SSE2 registers (the architecture's baseline), one
+/// `(re, im)` pair per register, `4R` accumulators; with AVX (detected at run time) two pairs
+/// per register, so half the loads. Either way the products and sums are those of
+/// [`re_dot_many_portable`], lane by lane and in the same order (no fused multiply-add), so
+/// the values are bitwise the same on every machine.
+#[inline]
+pub(crate) fn re_dot_many<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: AVX is available (just detected).
+            unsafe { re_dot_many_avx(a, b) }
+        } else {
+            re_dot_many_sse2(a, b)
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        re_dot_many_portable(a, b)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+type Lanes<const R: usize> = [[std::arch::x86_64::__m128d; 4]; R];
+
+/// Element `j` of `s` as one SSE2 register `(re, im)` (bounds checked).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn load1(s: &[c64], j: usize) -> std::arch::x86_64::__m128d {
+    let e: &c64 = &s[j];
+    // SAFETY: SSE2 is in the x86_64 baseline; `e` is a `#[repr(C)] { re, im }`, two adjacent
+    // initialised f64 (an unaligned load is allowed).
+    unsafe { std::arch::x86_64::_mm_loadu_pd(std::ptr::from_ref(e).cast::<f64>()) }
+}
+
+/// The elements `whole..` of `b` (fewer than four, one per lane pair from pair 0) into `acc`,
+/// and the final sums: (pair 0 + pair 1) + (pair 2 + pair 3), then re + im.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn finish_lanes<const R: usize>(
+    mut acc: Lanes<R>,
+    a: &[&[c64]; R],
+    b: &[c64],
+    whole: usize,
+) -> [f64; R] {
+    use std::arch::x86_64::{_mm_add_pd, _mm_cvtsd_f64, _mm_mul_pd, _mm_unpackhi_pd};
+    // SAFETY: SSE2 is in the x86_64 baseline; register arithmetic only.
+    unsafe {
+        for (m, j) in (whole..b.len()).enumerate() {
+            let bm = load1(b, j);
+            for r in 0..R {
+                acc[r][m] = _mm_add_pd(acc[r][m], _mm_mul_pd(load1(a[r], j), bm));
+            }
+        }
+        let mut out = [0.0; R];
+        for (o, acc) in out.iter_mut().zip(&acc) {
+            let s = _mm_add_pd(_mm_add_pd(acc[0], acc[1]), _mm_add_pd(acc[2], acc[3]));
+            *o = _mm_cvtsd_f64(s) + _mm_cvtsd_f64(_mm_unpackhi_pd(s, s));
+        }
+        out
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn re_dot_many_sse2<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R] {
+    use std::arch::x86_64::{_mm_add_pd, _mm_mul_pd, _mm_setzero_pd};
+    let n = b.len();
+    let a = a.map(|r| &r[..n]);
+    let whole = n - n % 4;
+    // SAFETY: SSE2 is in the x86_64 baseline; register arithmetic only.
+    unsafe {
+        let mut acc = [[_mm_setzero_pd(); 4]; R];
+        for j in (0..whole).step_by(4) {
+            for m in 0..4 {
+                let bm = load1(b, j + m);
+                for r in 0..R {
+                    acc[r][m] = _mm_add_pd(acc[r][m], _mm_mul_pd(load1(a[r], j + m), bm));
+                }
+            }
+        }
+        finish_lanes(acc, &a, b, whole)
+    }
+}
+
+/// [`re_dot_many_sse2`] with the lane pairs 0, 1 and 2, 3 of each row in one AVX register each.
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn re_dot_many_avx<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R] {
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu_pd,
+        _mm256_mul_pd, _mm256_setzero_pd,
+    };
+    // No closures or array maps here: they would not be inlined into this AVX function.
+    let n = b.len();
+    let whole = n - n % 4;
+    let mut lo = [_mm256_setzero_pd(); R];
+    let mut hi = [_mm256_setzero_pd(); R];
+    for j in (0..whole).step_by(4) {
+        let b4 = &b[j..j + 4];
+        // SAFETY: each load reads two adjacent `c64` (four f64) inside a four-element slice.
+        unsafe {
+            let b01 = _mm256_loadu_pd(b4.as_ptr().cast::<f64>());
+            let b23 = _mm256_loadu_pd(b4[2..].as_ptr().cast::<f64>());
+            for r in 0..R {
+                let a4 = &a[r][j..j + 4];
+                let a01 = _mm256_loadu_pd(a4.as_ptr().cast::<f64>());
+                let a23 = _mm256_loadu_pd(a4[2..].as_ptr().cast::<f64>());
+                lo[r] = _mm256_add_pd(lo[r], _mm256_mul_pd(a01, b01));
+                hi[r] = _mm256_add_pd(hi[r], _mm256_mul_pd(a23, b23));
+            }
+        }
+    }
+    let mut acc: Lanes<R> = [[std::arch::x86_64::_mm_setzero_pd(); 4]; R];
+    for r in 0..R {
+        acc[r] = [
+            _mm256_castpd256_pd128(lo[r]),
+            _mm256_extractf128_pd::<1>(lo[r]),
+            _mm256_castpd256_pd128(hi[r]),
+            _mm256_extractf128_pd::<1>(hi[r]),
+        ];
+    }
+    finish_lanes(acc, &a, b, whole)
+}
+
+/// [`re_dot_many`] in plain arithmetic (the kernel of targets other than x86_64, and the
+/// reference of its test).
+#[cfg(any(test, not(target_arch = "x86_64")))]
+fn re_dot_many_portable<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R] {
+    let n = b.len();
+    let a = a.map(|r| &r[..n]);
+    let mut acc = [[[0.0f64; 2]; 4]; R];
+    let whole = n - n % 4;
+    for j in (0..whole).step_by(4) {
+        for (acc, a) in acc.iter_mut().zip(&a) {
+            for m in 0..4 {
+                acc[m][0] += a[j + m].re * b[j + m].re;
+                acc[m][1] += a[j + m].im * b[j + m].im;
+            }
+        }
+    }
+    for (acc, a) in acc.iter_mut().zip(&a) {
+        for (m, j) in (whole..n).enumerate() {
+            acc[m][0] += a[j].re * b[j].re;
+            acc[m][1] += a[j].im * b[j].im;
+        }
+    }
+    acc.map(|acc| {
+        let re = (acc[0][0] + acc[1][0]) + (acc[2][0] + acc[3][0]);
+        let im = (acc[0][1] + acc[1][1]) + (acc[2][1] + acc[3][1]);
+        re + im
+    })
 }
 
 /// `1/(k+1)!` for `k = 0..16`: the coefficients of the series of [`phi1`].
@@ -322,22 +522,22 @@ impl RegimeModal {
             .flat_map(|i| (0..nk).map(move |j| (i, j)))
             .map(|(i, j)| vw[(i, j)].conj())
             .collect();
-        let vw_cols = (0..nk)
-            .flat_map(|j| (0..nn).map(move |i| (i, j)))
-            .map(|(i, j)| vw[(i, j)])
-            .collect();
-        let w_rows = (0..nk)
-            .flat_map(|r| (0..nn).map(move |i| (r, i)))
-            .map(|(r, i)| w[(r, i)])
+        let vw_col_major = || (0..nk).flat_map(|j| (0..nn).map(move |i| (i, j)));
+        let vw_re = vw_col_major().map(|(i, j)| vw[(i, j)].re).collect();
+        let vw_im = vw_col_major().map(|(i, j)| vw[(i, j)].im).collect();
+        let w_cols = (0..nn)
+            .flat_map(|i| (0..nk).map(move |r| (r, i)))
+            .flat_map(|(r, i)| [w[(r, i)].re, w[(r, i)].im])
             .collect();
         Ok(RegimeModal {
             regime: regime.to_vec(),
             lambda,
             vw,
             vw_rows,
-            vw_cols,
+            vw_re,
+            vw_im,
             w,
-            w_rows,
+            w_cols,
             beta,
             xh,
             laws,
@@ -358,32 +558,27 @@ impl RegimeModal {
         for (i, ti) in tmp.iter_mut().enumerate() {
             *ti = x[i] - (self.xh[i] * rot).re;
         }
-        let nn = tmp.len();
-        for (z, row) in zeta.iter_mut().zip(self.w_rows.chunks_exact(nn)) {
-            // The real and imaginary parts are two independent sums, each in the order of `i`.
-            let mut acc = c64::new(0.0, 0.0);
-            for (wi, ti) in row.iter().zip(tmp.iter()) {
-                acc += wi * ti;
-            }
-            *z = acc;
+        // ζ_r = Σ_i w_ri t_i, summed in the order of `i` for every `r` (bitwise the row-by-row
+        // sums), one column of `w` at a time.
+        // In blocks of eight lanes (four modes) held in registers over the whole pass.
+        let nk = self.nk();
+        let zeta = &mut zeta[..nk];
+        let (whole, rest) = zeta.split_at_mut(nk - nk % 4);
+        for (b, z4) in whole.chunks_exact_mut(4).enumerate() {
+            project_block::<8>(&self.w_cols, 2 * nk, 8 * b, tmp, z4);
+        }
+        for (r, z) in rest.iter_mut().enumerate() {
+            let at = 2 * (nk - nk % 4 + r);
+            project_block::<2>(&self.w_cols, 2 * nk, at, tmp, std::slice::from_mut(z));
         }
     }
 
-    /// `Re(Σ_j v_ij ζ_j)` of row `i` of `V_w`: the real-part products `v.re ζ.re` and
-    /// `(−v.im) ζ.im` are summed in two lanes and added at the end. This re-associates the
-    /// sum (it differs from the sequential `Σ (v.re ζ.re − v.im ζ.im)` at round-off, ~1e-16
-    /// of the terms), which lets it run as packed two-wide arithmetic; it is used for the
-    /// recorded output only, never for the motion itself.
+    /// `Re(Σ_j v_ij ζ_j)` of row `i` of `V_w` ([`re_dot`] of the stored conjugate row). It is
+    /// used for the recorded output only, never for the motion itself.
     #[inline]
     pub fn row_dot(&self, i: usize, zeta: &[c64]) -> f64 {
         let nk = self.nk();
-        let row = &self.vw_rows[i * nk..(i + 1) * nk];
-        let (mut a, mut b) = (0.0f64, 0.0f64);
-        for (v, z) in row.iter().zip(&zeta[..nk]) {
-            a += v.re * z.re;
-            b += v.im * z.im;
-        }
-        a + b
+        re_dot(&self.vw_rows[i * nk..(i + 1) * nk], &zeta[..nk])
     }
 
     /// Physical state `x = Re(V_w ζ) + Re(X e^{iΩt})`.
@@ -393,11 +588,13 @@ impl RegimeModal {
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = (self.xh[i] * rot).re;
         }
-        // Contiguous columns (the same products in the same order as through `vw`).
+        // Contiguous columns, real and imaginary parts apart (the same products in the same
+        // order as through `vw`).
         let nn = x.len();
-        for (z, col) in zeta.iter().zip(self.vw_cols.chunks_exact(nn)) {
-            for (xi, v) in x.iter_mut().zip(col) {
-                *xi += v.re * z.re - v.im * z.im;
+        let cols = self.vw_re.chunks_exact(nn).zip(self.vw_im.chunks_exact(nn));
+        for (z, (cre, cim)) in zeta.iter().zip(cols) {
+            for ((xi, &vr), &vi) in x.iter_mut().zip(cre).zip(cim) {
+                *xi += vr * z.re - vi * z.im;
             }
         }
     }
@@ -409,6 +606,121 @@ mod tests {
 
     /// The series branch against the closed form where both are accurate (|z| just below the
     /// switch, where `(e^z − 1)/z` loses under one digit), and against its leading terms near 0.
+    /// [`RegimeModal::physical`] (columns of `V_w` split into real and imaginary parts) and
+    /// [`RegimeModal::project`] (column by column of `V⁻¹`) bitwise against the sums along the
+    /// matrices `vw`, `w` in the order of the former row and column loops.
+    #[test]
+    fn physical_and_project_are_the_sums_along_the_matrices() {
+        use crate::fault::{Functional, Looseness, LoosenessModel};
+        let n = 3;
+        let law = Looseness {
+            model: LoosenessModel::Simplified,
+            kb: 4.0,
+            cb: 0.04,
+            kb1: 0.5,
+            cb1: 0.02,
+            kb2: 0.0,
+            cb2: 0.0,
+            clearance: f64::INFINITY,
+        }
+        .law("pedestal", Functional::dof(2));
+        let band = |d: f64, o: f64| Mat::from_fn(n, n, |i, j| if i == j { d } else { o });
+        let sys = PiecewiseSystem {
+            m: Mat::from_fn(n, n, |i, j| if i == j { 1.0 + i as f64 } else { 0.0 }),
+            d: band(0.03, -0.01),
+            k: band(2.0, -1.0),
+            laws: vec![law],
+            omega: 1.3,
+            f_harmonic: vec![c64::new(0.4, 0.1), c64::new(0.0, 0.0), c64::new(-0.2, 0.0)],
+            f_const: vec![0.0, 0.1, 0.0],
+        };
+        for regime in [[0usize], [1]] {
+            let rm = RegimeModal::new(&sys, &regime).unwrap();
+            let (nn, nk) = (2 * n, rm.nk());
+            let t = 0.77;
+            let zeta: Vec<c64> = (0..nk)
+                .map(|j| c64::new(0.1 * j as f64 - 0.3, 0.05 * (j * j) as f64 + 0.01))
+                .collect();
+            let mut x = vec![0.0; nn];
+            rm.physical(&zeta, t, sys.omega, &mut x);
+            let rot = c64::new((sys.omega * t).cos(), (sys.omega * t).sin());
+            for i in 0..nn {
+                let mut xi = (rm.xh[i] * rot).re;
+                for j in 0..nk {
+                    let v = rm.vw[(i, j)];
+                    xi += v.re * zeta[j].re - v.im * zeta[j].im;
+                }
+                assert_eq!(x[i].to_bits(), xi.to_bits(), "x[{i}]");
+            }
+            let (mut tmp, mut z) = (vec![0.0; nn], vec![c64::new(9.0, 9.0); nk]);
+            rm.project(&x, t, sys.omega, &mut tmp, &mut z);
+            for r in 0..nk {
+                let mut acc = c64::new(0.0, 0.0);
+                for i in 0..nn {
+                    acc += rm.w[(r, i)] * (x[i] - (rm.xh[i] * rot).re);
+                }
+                assert_eq!(z[r], acc, "zeta[{r}]");
+                assert!((z[r] - zeta[r]).norm() < 1e-12, "round trip {r}");
+            }
+        }
+    }
+
+    /// The eight-lane sum against the sequential one, on every length from 0 to 37 (whole
+    /// chunks of four and every remainder): equal within a few ulps of `Σ |a_j| |b_j|`.
+    #[test]
+    fn re_dot_matches_the_sequential_sum() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in 0..38 {
+            let a: Vec<c64> = (0..n).map(|_| c64::new(next(), next() * 1e3)).collect();
+            let b: Vec<c64> = (0..n).map(|_| c64::new(next() * 1e-6, next())).collect();
+            let (mut seq, mut size) = (0.0f64, 0.0f64);
+            for (x, y) in a.iter().zip(&b) {
+                seq += (x.conj() * y).re;
+                size += x.norm() * y.norm();
+            }
+            let d = (re_dot(&a, &b) - seq).abs();
+            assert!(
+                d <= 4.0 * n as f64 * f64::EPSILON * size,
+                "n = {n}: {d:e} vs {size:e}"
+            );
+        }
+        assert_eq!(re_dot(&[], &[]), 0.0);
+        // Several rows in one pass: bitwise the rows one by one.
+        for n in [0, 3, 24, 25, 26, 27] {
+            let rows: Vec<Vec<c64>> = (0..3)
+                .map(|_| (0..n).map(|_| c64::new(next(), next())).collect())
+                .collect();
+            let b: Vec<c64> = (0..n).map(|_| c64::new(next(), next())).collect();
+            let many = re_dot_many([&rows[0], &rows[1], &rows[2]], &b);
+            let rows3 = [&rows[0][..], &rows[1][..], &rows[2][..]];
+            let portable = re_dot_many_portable(rows3, &b);
+            #[cfg(target_arch = "x86_64")]
+            {
+                let sse2 = re_dot_many_sse2(rows3, &b);
+                assert_eq!(
+                    sse2.map(f64::to_bits),
+                    portable.map(f64::to_bits),
+                    "n = {n}"
+                );
+                if std::arch::is_x86_feature_detected!("avx") {
+                    // SAFETY: AVX was just detected.
+                    let avx = unsafe { re_dot_many_avx(rows3, &b) };
+                    assert_eq!(avx.map(f64::to_bits), portable.map(f64::to_bits), "n = {n}");
+                }
+            }
+            for r in 0..3 {
+                assert_eq!(many[r].to_bits(), re_dot(&rows[r], &b).to_bits(), "n = {n}");
+                assert_eq!(many[r].to_bits(), portable[r].to_bits(), "n = {n}");
+            }
+        }
+    }
+
     #[test]
     fn phi1_series_matches_the_closed_form_at_the_branch_switch() {
         for k in 0..64 {

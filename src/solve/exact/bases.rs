@@ -60,6 +60,68 @@ impl LevelTable {
     }
 }
 
+/// One step of every mode, `zb_j = e_j za_j + p_j` (`e_j = e^{λ_j h}`, `p_j = h φ₁(λ_j h) β_j`;
+/// the lengths must agree): bitwise the complex arithmetic `e * za + p`. With AVX (detected
+/// at run time) two modes per register, the products paired by `addsub` exactly as the complex
+/// product forms them (`re = e.re z.re − e.im z.im`, `im = e.re z.im + e.im z.re`; no fused
+/// multiply-add), so the motion is the same on every machine.
+#[inline]
+pub(crate) fn affine_step(e: &[c64], p: &[c64], za: &[c64], zb: &mut [c64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: AVX is available (just detected).
+        unsafe { affine_step_avx(e, p, za, zb) };
+        return;
+    }
+    affine_step_portable(e, p, za, zb);
+}
+
+#[inline]
+fn affine_step_portable(e: &[c64], p: &[c64], za: &[c64], zb: &mut [c64]) {
+    let n = zb.len();
+    let (e, p, za) = (&e[..n], &p[..n], &za[..n]);
+    for j in 0..n {
+        zb[j] = e[j] * za[j] + p[j];
+    }
+}
+
+/// [`affine_step`] on AVX registers.
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn affine_step_avx(e: &[c64], p: &[c64], za: &[c64], zb: &mut [c64]) {
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_addsub_pd, _mm256_loadu_pd, _mm256_movedup_pd, _mm256_mul_pd,
+        _mm256_permute_pd, _mm256_storeu_pd,
+    };
+    let n = zb.len();
+    let whole = n - n % 2;
+    for j in (0..whole).step_by(2) {
+        let (e2, p2, z2) = (&e[j..j + 2], &p[j..j + 2], &za[j..j + 2]);
+        let out = &mut zb[j..j + 2];
+        // SAFETY: every load and the store cover two adjacent `c64` (four f64) of a
+        // two-element slice.
+        unsafe {
+            let ev = _mm256_loadu_pd(e2.as_ptr().cast::<f64>());
+            let zv = _mm256_loadu_pd(z2.as_ptr().cast::<f64>());
+            let pv = _mm256_loadu_pd(p2.as_ptr().cast::<f64>());
+            // (e.re, e.re) · (z.re, z.im) and (e.im, e.im) · (z.im, z.re) per mode.
+            let t1 = _mm256_mul_pd(_mm256_movedup_pd(ev), zv);
+            let t2 = _mm256_mul_pd(
+                _mm256_permute_pd::<0b1111>(ev),
+                _mm256_permute_pd::<0b0101>(zv),
+            );
+            let prod = _mm256_addsub_pd(t1, t2);
+            _mm256_storeu_pd(out.as_mut_ptr().cast::<f64>(), _mm256_add_pd(prod, pv));
+        }
+    }
+    for j in whole..n {
+        zb[j] = e[j] * za[j] + p[j];
+    }
+}
+
 /// Fill `t` for `(reg, len)` unless it already holds them.
 pub(crate) fn fill_level(t: &mut LevelTable, rm: &RegimeModal, reg: usize, len: f64) {
     if t.len != len || t.reg != reg {
@@ -263,5 +325,37 @@ impl ExactPropagator {
     /// The admissible band of law `l` in regime combination `reg`.
     pub(crate) fn bounds(&self, reg: usize, l: usize) -> [Option<Bound>; 2] {
         self.bands[reg][l]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The vector kernel bitwise against the complex arithmetic, on every length to 9 (whole
+    /// pairs and a remainder), values spanning many decades.
+    #[test]
+    fn affine_step_is_the_complex_arithmetic() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            u * 10f64.powi((seed % 13) as i32 - 6)
+        };
+        for n in 0..10 {
+            let mut v = |_| c64::new(next(), next());
+            let e: Vec<c64> = (0..n).map(&mut v).collect();
+            let p: Vec<c64> = (0..n).map(&mut v).collect();
+            let za: Vec<c64> = (0..n).map(&mut v).collect();
+            let mut zb = vec![ZERO; n];
+            affine_step(&e, &p, &za, &mut zb);
+            for j in 0..n {
+                let want = e[j] * za[j] + p[j];
+                assert_eq!(zb[j].re.to_bits(), want.re.to_bits(), "n = {n}, j = {j}");
+                assert_eq!(zb[j].im.to_bits(), want.im.to_bits(), "n = {n}, j = {j}");
+            }
+        }
     }
 }

@@ -1,7 +1,8 @@
 //! [`ExactStepper`]: the state of an exact run and its step to the next output instant or
 //! switch.
 
-use super::bases::{fill_level, rotation, Pts, ZERO};
+use super::super::modal::re_dot_many;
+use super::bases::{affine_step, fill_level, rotation, Pts, ZERO};
 use super::saltation::Tangent;
 use super::search::{excluded, search, Ctx, Root, Scratch};
 use super::threshold::Entry;
@@ -272,11 +273,55 @@ impl<'p> ExactStepper<'p> {
         } else {
             rotation(self.prop.omega, self.t)
         };
-        // Two-lane dot products over the contiguous rows of V_w (the motion is untouched; the
-        // recorded value moves at round-off against a sequential sum, see `row_dot`).
+        // Eight-lane dot products over the contiguous rows of V_w (the motion is untouched; the
+        // recorded value moves at round-off against a sequential sum, see `modal::re_dot`).
         let u = (rm.xh[dof] * rot).re + rm.row_dot(dof, &self.zeta);
         let v = (rm.xh[n + dof] * rot).re + rm.row_dot(n + dof, &self.zeta);
         (u, v)
+    }
+
+    /// [`Self::dof`] of every DOF of `dofs` into `out` (the same length), bitwise: the rows of
+    /// `V_w` are read three at a time in one pass over `ζ` ([`re_dot_many`]), the
+    /// displacement and velocity rows of each DOF in turn.
+    pub fn dofs(&self, dofs: &[usize], out: &mut [(f64, f64)]) {
+        if self.slide.is_some() {
+            for (o, &d) in out.iter_mut().zip(dofs) {
+                *o = self.dof(d);
+            }
+            return;
+        }
+        let rm = &self.prop.regimes[self.reg];
+        let (n, nk) = (self.prop.n, rm.nk());
+        let rot = if self.rot.0 == self.t {
+            self.rot.1
+        } else {
+            rotation(self.prop.omega, self.t)
+        };
+        let out = &mut out[..dofs.len()];
+        let z = &self.zeta[..nk];
+        // Value q: the displacement (q even) or the velocity (q odd) of DOF q/2.
+        let row_of = |q: usize| dofs[q / 2] + if q % 2 == 0 { 0 } else { n };
+        let row = |q: usize| &rm.vw_rows[row_of(q) * nk..(row_of(q) + 1) * nk];
+        let mut set = |q: usize, dot: f64| {
+            let v = (rm.xh[row_of(q)] * rot).re + dot;
+            if q % 2 == 0 {
+                out[q / 2].0 = v;
+            } else {
+                out[q / 2].1 = v;
+            }
+        };
+        let total = 2 * dofs.len();
+        let mut q = 0;
+        while q + 3 <= total {
+            let d = re_dot_many([row(q), row(q + 1), row(q + 2)], z);
+            for (k, d) in d.into_iter().enumerate() {
+                set(q + k, d);
+            }
+            q += 3;
+        }
+        for q in q..total {
+            set(q, re_dot_many([row(q)], z)[0]);
+        }
     }
 
     /// Start carrying `p` perturbation vectors, the columns of `y0` (2n × p), from now. While
@@ -366,11 +411,7 @@ impl<'p> ExactStepper<'p> {
                 } else {
                     &self.sc.lev[0]
                 };
-                let za = &self.zeta[..nk];
-                let zb = &mut self.sc.end[..nk];
-                for j in 0..nk {
-                    zb[j] = tab.e[j] * za[j] + tab.pb[j];
-                }
+                affine_step(&tab.e, &tab.pb, &self.zeta[..nk], &mut self.sc.end[..nk]);
             }
             let fa = match (full, self.last) {
                 (true, Some(p)) => p,
@@ -440,10 +481,7 @@ impl<'p> ExactStepper<'p> {
                 } else {
                     &done[(i - 1) * nk..]
                 };
-                let zb = &mut rest[..nk];
-                for j in 0..nk {
-                    zb[j] = tab.e[j] * za[j] + tab.pb[j];
-                }
+                affine_step(&tab.e, &tab.pb, za, &mut rest[..nk]);
             }
             let t_end = self.t0 + (self.k + w as u64) as f64 * prop.dt;
             let fa = match self.last {

@@ -21,7 +21,7 @@ pub use radau::{hermite5, Tableau};
 pub use stepper::{ImplicitStepper, StepperStats};
 
 use super::tangent::{Benettin, Lyapunov, LyapunovOptions};
-use super::{run_loop, RunOptions, StepEvent, Trajectory};
+use super::{each_dof, run_loop, RunOptions, StepEvent, Trajectory};
 use crate::error::Result;
 
 /// Tolerances of the implicit integrator.
@@ -84,7 +84,7 @@ pub fn simulate_implicit_with_lyapunov(
             Ok(ev)
         },
         &mut st,
-        |s, d| s.dof(d),
+        each_dof(|s: &ImplicitStepper, d| s.dof(d)),
     )?;
     st.state(&mut tr.final_state);
     tr.final_time = st.time();
@@ -114,7 +114,7 @@ pub fn simulate_implicit(
         n,
         |st: &mut ImplicitStepper| st.step(),
         &mut st,
-        |s, d| s.dof(d),
+        each_dof(|s: &ImplicitStepper, d| s.dof(d)),
     )?;
     st.state(&mut tr.final_state);
     tr.final_time = st.time();
