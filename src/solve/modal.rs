@@ -230,12 +230,19 @@ unsafe fn re_dot_many_avx<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R]
         _mm256_add_pd, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu_pd,
         _mm256_mul_pd, _mm256_setzero_pd,
     };
-    // No closures or array maps here: they would not be inlined into this AVX function.
+    // No closures, array maps or `step_by` here: they were not reduced to plain code in this
+    // AVX function.
     let n = b.len();
     let whole = n - n % 4;
+    let mut rows = a;
+    for r in 0..R {
+        rows[r] = &a[r][..n];
+    }
+    let a = rows;
     let mut lo = [_mm256_setzero_pd(); R];
     let mut hi = [_mm256_setzero_pd(); R];
-    for j in (0..whole).step_by(4) {
+    let mut j = 0;
+    while j < whole {
         let b4 = &b[j..j + 4];
         // SAFETY: each load reads two adjacent `c64` (four f64) inside a four-element slice.
         unsafe {
@@ -249,6 +256,7 @@ unsafe fn re_dot_many_avx<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R]
                 hi[r] = _mm256_add_pd(hi[r], _mm256_mul_pd(a23, b23));
             }
         }
+        j += 4;
     }
     let mut acc: Lanes<R> = [[std::arch::x86_64::_mm_setzero_pd(); 4]; R];
     for r in 0..R {

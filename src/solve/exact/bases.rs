@@ -96,11 +96,16 @@ unsafe fn affine_step_avx(e: &[c64], p: &[c64], za: &[c64], zb: &mut [c64]) {
         _mm256_add_pd, _mm256_addsub_pd, _mm256_loadu_pd, _mm256_movedup_pd, _mm256_mul_pd,
         _mm256_permute_pd, _mm256_storeu_pd,
     };
+    // Chunks of two modes (no `step_by`: it was not reduced to a plain loop in this AVX
+    // function, and the chunks need no bounds checks).
     let n = zb.len();
     let whole = n - n % 2;
-    for j in (0..whole).step_by(2) {
-        let (e2, p2, z2) = (&e[j..j + 2], &p[j..j + 2], &za[j..j + 2]);
-        let out = &mut zb[j..j + 2];
+    let (e, p, za) = (&e[..n], &p[..n], &za[..n]);
+    let pairs = e
+        .chunks_exact(2)
+        .zip(p.chunks_exact(2))
+        .zip(za.chunks_exact(2));
+    for (((e2, p2), z2), out) in pairs.zip(zb.chunks_exact_mut(2)) {
         // SAFETY: every load and the store cover two adjacent `c64` (four f64) of a
         // two-element slice.
         unsafe {
