@@ -275,6 +275,14 @@ pub fn circles(y: c64, z: c64) -> (c64, c64) {
     ((y + i * z) * 0.5, (y.conj() + i * z.conj()) * 0.5)
 }
 
+/// `(|R₊|, |R₋|)` of bin `k` of the one-sided spectra `sy`, `sz` ([`FullSpectrum::from_spectra`]).
+fn bin_radii(sy: &Spectrum, sz: &Spectrum, k: usize) -> (f64, f64) {
+    let y = c64::from_polar(sy.amplitude[k], sy.phase[k]);
+    let z = c64::from_polar(sz.amplitude[k], sz.phase[k]);
+    let (rp, rm) = circles(y, z);
+    (rp.norm(), rm.norm())
+}
+
 /// The full spectrum on the bins of a record: forward and backward circle radii per order
 /// `k / n_revs`, `k = 0..=N/2` (bin 0 is zero: the means are removed).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -294,13 +302,12 @@ impl FullSpectrum {
                 "full spectrum: the y and z spectra are of different records",
             ));
         }
-        let (mut fw, mut bw) = (Vec::new(), Vec::new());
-        for k in 0..sy.amplitude.len() {
-            let y = c64::from_polar(sy.amplitude[k], sy.phase[k]);
-            let z = c64::from_polar(sz.amplitude[k], sz.phase[k]);
-            let (rp, rm) = circles(y, z);
-            fw.push(rp.norm());
-            bw.push(rm.norm());
+        let n = sy.amplitude.len();
+        let (mut fw, mut bw) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for k in 0..n {
+            let (f, b) = bin_radii(sy, sz, k);
+            fw.push(f);
+            bw.push(b);
         }
         Ok(FullSpectrum {
             orders: sy.orders(),
@@ -469,8 +476,7 @@ impl Signatures {
                 (&own.0, &own.1)
             }
         };
-        let full = FullSpectrum::from_spectra(sy, sz)?;
-        let (sub, sup, largest) = ratios(&full, one.ellipse.semi_major, n_revs);
+        let (sub, sup, largest) = ratios::of_spectra(sy, sz, one.ellipse.semi_major, n_revs)?;
         let period = period_revs.filter(|&p| p >= 1 && p <= n_revs.min(MAX_LOOP_PERIOD));
         let span = period.unwrap_or(1) * samples_per_rev;
         let (ty, tz) = (&y[y.len() - span..], &z[z.len() - span..]);
@@ -555,45 +561,8 @@ fn order_name(o: f64) -> String {
 /// Longest period (revolutions) over which loops are counted (O(M²) in the samples).
 pub const MAX_LOOP_PERIOD: usize = 16;
 
-/// Sub-, super-harmonic ratios and the largest sub-synchronous line (module documentation).
-fn ratios(
-    full: &FullSpectrum,
-    one_x: f64,
-    n_revs: usize,
-) -> (Option<f64>, Option<f64>, Option<Line>) {
-    let major: Vec<f64> = full
-        .forward
-        .iter()
-        .zip(&full.backward)
-        .map(|(f, b)| f + b)
-        .collect();
-    let top = major.iter().copied().fold(0.0, f64::max);
-    let thr = DEFAULT_PEAK_THRESHOLD * top;
-    let half_bin = 0.5 / n_revs as f64;
-    let (mut sub, mut sup) = (0.0, 0.0);
-    let mut largest: Option<Line> = None;
-    for (k, &a) in major.iter().enumerate().skip(1) {
-        if top <= 0.0 || a < thr {
-            continue;
-        }
-        let o = full.orders[k];
-        if o < 1.0 - half_bin {
-            sub += a;
-            if largest.is_none_or(|l| a > l.amplitude) {
-                largest = Some(Line {
-                    order: o,
-                    amplitude: a,
-                    forward: full.forward[k],
-                    backward: full.backward[k],
-                });
-            }
-        } else if o > 1.0 + half_bin {
-            sup += a;
-        }
-    }
-    let ratio = |s: f64| (one_x > 0.0).then(|| s / one_x);
-    (ratio(sub), ratio(sup), largest)
-}
+#[path = "signatures_ratios.rs"]
+mod ratios;
 
 /// Self-crossings of the polyline through `(y_n, z_n)` (closed back to its start when
 /// `closed`): pairs of non-adjacent segments that intersect properly.
