@@ -357,7 +357,9 @@ fn case_run(m: &rotorfault::model::Model) -> rotorfault::run::RunResult {
 /// reads node 3 and them, the linear model is unchanged (same critical speed), and a very stiff
 /// stator (k_s = 1e11 N/m, 1e5 k_c) reproduces the rigid rub's full annular contact force at
 /// 2600 r/min: measured relative difference 3.6e-8 (2026-12-15, default rtol 1e-6 of both
-/// runs; the series compliance alone would allow k_c/k_s = 8e-6); 3x.
+/// runs), 5.2e-7 since session 11 (steps quantised to 2^(l/8): the two runs' step sequences
+/// differ, and each is accurate to rtol); the series compliance alone would allow
+/// k_c/k_s = 8e-6. Bound 2e-6: twice rtol, below the compliance's effect.
 #[test]
 fn the_case_file_builds_a_flexible_stator_and_its_stiff_limit_is_the_rigid_rub() {
     let stiff = [
@@ -384,6 +386,6 @@ fn the_case_file_builds_a_flexible_stator_and_its_stiff_limit_is_the_rigid_rub()
         a.model.describe()
     );
     assert_eq!((ca.fraction, cb.fraction), (1.0, 1.0));
-    assert!(diff < 1.1e-7, "{diff:e}");
+    assert!(diff < 2e-6, "{diff:e}");
     assert!(a.model.describe().contains("22 DOF"));
 }
