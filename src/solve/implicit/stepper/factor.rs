@@ -8,6 +8,7 @@ use crate::solve::implicit::sparse::{BandLayout, BandLu, Op};
 use faer::linalg::solvers::DenseSolveCore;
 use faer::{c64, Mat};
 use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
 use std::rc::Rc;
 
 /// The Newton matrices `E₁, E₂` factorised: band LU (a finite-element model), or the explicit
@@ -169,8 +170,7 @@ impl<'s> ImplicitStepper<'s> {
         let Some(lv) = level else {
             return Rc::new(self.build_factor(h));
         };
-        let key = (self.modes.clone(), lv);
-        if let Some(f) = self.cache.get(&key) {
+        if let Some(f) = self.cache.get(&self.modes, lv) {
             let stale = !self.exact_jac
                 && self.sys.gyro.is_some()
                 && (f.omega - om).abs() > 0.02 * om.abs().max(1e-9);
@@ -185,7 +185,37 @@ impl<'s> ImplicitStepper<'s> {
             self.cache.clear();
         }
         let f = Rc::new(self.build_factor(h));
-        self.cache.insert(key, f.clone());
+        self.cache.insert(&self.modes, lv, f.clone());
         f
+    }
+}
+
+/// Factorisations by (modes, level), looked up without allocating: the modes index a map of
+/// levels (a lookup per step attempt; a `(Vec, level)` key cloned the modes each time).
+#[derive(Default)]
+pub(super) struct FactorCache {
+    by_modes: HashMap<Vec<usize>, BTreeMap<i64, Rc<Factor>>>,
+    len: usize,
+}
+
+impl FactorCache {
+    fn get(&self, modes: &[usize], level: i64) -> Option<&Rc<Factor>> {
+        self.by_modes.get(modes)?.get(&level)
+    }
+    fn insert(&mut self, modes: &[usize], level: i64, f: Rc<Factor>) {
+        let levels = match self.by_modes.get_mut(modes) {
+            Some(l) => l,
+            None => self.by_modes.entry(modes.to_vec()).or_default(),
+        };
+        if levels.insert(level, f).is_none() {
+            self.len += 1;
+        }
+    }
+    fn len(&self) -> usize {
+        self.len
+    }
+    fn clear(&mut self) {
+        self.by_modes.clear();
+        self.len = 0;
     }
 }

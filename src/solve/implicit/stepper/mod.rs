@@ -37,7 +37,6 @@ use crate::solve::{StepEvent, StepOptions};
 use faer::linalg::solvers::PartialPivLu;
 use faer::{c64, Mat};
 use std::collections::HashMap;
-use std::rc::Rc;
 
 mod collocation;
 mod events;
@@ -114,7 +113,7 @@ pub struct ImplicitStepper<'s> {
     v: Vec<f64>,
     a: Vec<f64>,
     level: i64,
-    cache: HashMap<(Vec<usize>, i64), Rc<Factor>>,
+    cache: factor::FactorCache,
     // Stage buffers (3n each, stage-major).
     sa: Vec<f64>,
     sv: Vec<f64>,
@@ -241,7 +240,7 @@ impl<'s> ImplicitStepper<'s> {
             v: x0[n..].to_vec(),
             a: z(),
             level: level_of(h_max / 16.0),
-            cache: HashMap::new(),
+            cache: Default::default(),
             sa: vec![0.0; 3 * n],
             sv: vec![0.0; 3 * n],
             su: vec![0.0; 3 * n],
