@@ -5,7 +5,7 @@ use crate::common;
 
 use common::*;
 use rotorfault::model::Model;
-use rotorfault::runup::{run_runup_with, RunupSpec};
+use rotorfault::runup::{run_runup_with, RunupResult, RunupSpec};
 use rotorfault::solve::reduce::{ModelKind, ReduceChoice, ReduceOptions};
 use rotorfault::solve::ImplicitOptions;
 use std::process::Command;
@@ -15,6 +15,48 @@ fn opts(choice: ReduceChoice) -> ReduceOptions {
         choice,
         ..Default::default()
     }
+}
+
+/// The seed rig's run-up 1500 → 1900 r/min at 200 r/min/s, node 26, 16 samples per
+/// revolution, rtol 1e-7 and the given atol.
+fn seed_runup(atol: f64) -> RunupSpec {
+    RunupSpec {
+        from_rpm: 1500.0,
+        to_rpm: 1900.0,
+        rate_rpm_per_s: 200.0,
+        node: 26,
+        samples_per_rev: 16,
+        implicit: ImplicitOptions {
+            rtol: 1e-7,
+            atol,
+            h_max: None,
+        },
+        orders: vec![],
+        profile_rpm: None,
+        subharmonics: false,
+    }
+}
+
+/// The largest 1X amplitude difference of `a` from `reference` over both directions and every
+/// tracked revolution, relative to the reference's peak in y.
+fn worst_deviation(a: &RunupResult, reference: &RunupResult) -> f64 {
+    let top = reference
+        .bode_y
+        .amplitude
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
+    let mut w = 0.0f64;
+    for (ta, tf) in [
+        (&a.bode_y, &reference.bode_y),
+        (&a.bode_z, &reference.bode_z),
+    ] {
+        assert_eq!(ta.amplitude.len(), tf.amplitude.len());
+        for (x, y) in ta.amplitude.iter().zip(&tf.amplitude) {
+            w = w.max((x - y).abs() / top);
+        }
+    }
+    w
 }
 
 /// A 2 s run-up of the seed rig through 1500–1900 r/min in the linear limit of the looseness
@@ -28,21 +70,7 @@ fn reduced_runup_bode_matches_the_full_one() {
     s.kb1 = Some(2e8);
     s.cb1 = Some(200.0);
     let model = Model::from_case(&case).unwrap();
-    let spec = RunupSpec {
-        from_rpm: 1500.0,
-        to_rpm: 1900.0,
-        rate_rpm_per_s: 200.0,
-        node: 26,
-        samples_per_rev: 16,
-        implicit: ImplicitOptions {
-            rtol: 1e-7,
-            atol: 1e-11,
-            h_max: None,
-        },
-        orders: vec![],
-        profile_rpm: None,
-        subharmonics: false,
-    };
+    let spec = seed_runup(1e-11);
     let red = run_runup_with(&model, &spec, &opts(ReduceChoice::Auto), |_| {}).unwrap();
     let full = run_runup_with(&model, &spec, &opts(ReduceChoice::Off), |_| {}).unwrap();
     assert_eq!(red.model.kind, ModelKind::Reduced, "{:?}", red.model);
@@ -51,15 +79,7 @@ fn reduced_runup_bode_matches_the_full_one() {
     assert!(red.model.certifies.is_some());
     let eps = red.model.certified_error;
     assert!(eps > 0.0 && eps <= 1e-6, "{eps}");
-    let n = full.bode_y.amplitude.len();
-    assert_eq!(red.bode_y.amplitude.len(), n);
-    let top = full.bode_y.amplitude.iter().copied().fold(0.0, f64::max);
-    let mut worst = 0.0f64;
-    for (tr, tf) in [(&red.bode_y, &full.bode_y), (&red.bode_z, &full.bode_z)] {
-        for k in 0..n {
-            worst = worst.max((tr.amplitude[k] - tf.amplitude[k]).abs() / top);
-        }
-    }
+    let worst = worst_deviation(&red, &full);
     eprintln!(
         "run-up reduced ({}) vs full: worst 1X deviation {worst:.2e} of the peak, certificate \
          {eps:.1e}; {} vs {} steps",
@@ -88,24 +108,17 @@ fn reduced_runup_bode_matches_the_full_one() {
 #[test]
 fn reduced_switching_runup_matches_the_full_one() {
     let model = Model::from_case(&seed_case()).unwrap();
-    let spec = |atol: f64| RunupSpec {
-        from_rpm: 1500.0,
-        to_rpm: 1900.0,
-        rate_rpm_per_s: 200.0,
-        node: 26,
-        samples_per_rev: 16,
-        implicit: ImplicitOptions {
-            rtol: 1e-7,
-            atol,
-            h_max: None,
-        },
-        orders: vec![],
-        profile_rpm: None,
-        subharmonics: false,
-    };
-    let red = run_runup_with(&model, &spec(1e-11), &opts(ReduceChoice::Auto), |_| {}).unwrap();
-    let full = run_runup_with(&model, &spec(1e-11), &opts(ReduceChoice::Off), |_| {}).unwrap();
-    let finer = run_runup_with(&model, &spec(1e-12), &opts(ReduceChoice::Off), |_| {}).unwrap();
+    let red = run_runup_with(
+        &model,
+        &seed_runup(1e-11),
+        &opts(ReduceChoice::Auto),
+        |_| {},
+    )
+    .unwrap();
+    let full =
+        run_runup_with(&model, &seed_runup(1e-11), &opts(ReduceChoice::Off), |_| {}).unwrap();
+    let finer =
+        run_runup_with(&model, &seed_runup(1e-12), &opts(ReduceChoice::Off), |_| {}).unwrap();
     assert_eq!(red.model.kind, ModelKind::Reduced, "{:?}", red.model);
     assert!(
         red.stats.switches > 100,
@@ -123,18 +136,7 @@ fn reduced_switching_runup_matches_the_full_one() {
         hz > 2000.0,
         "the band reaches the pedestal's ringing: {certifies}"
     );
-    let top = full.bode_y.amplitude.iter().copied().fold(0.0, f64::max);
-    let worst = |a: &rotorfault::runup::RunupResult| -> f64 {
-        let mut w = 0.0f64;
-        for (ta, tf) in [(&a.bode_y, &full.bode_y), (&a.bode_z, &full.bode_z)] {
-            assert_eq!(ta.amplitude.len(), tf.amplitude.len());
-            for (x, y) in ta.amplitude.iter().zip(&tf.amplitude) {
-                w = w.max((x - y).abs() / top);
-            }
-        }
-        w
-    };
-    let (e_red, e_full) = (worst(&red), worst(&finer));
+    let (e_red, e_full) = (worst_deviation(&red, &full), worst_deviation(&finer, &full));
     eprintln!(
         "switching run-up: reduced ({}, {certifies}) {e_red:.3e} of the peak from the full \
          model; the full model at atol 1e-12 {e_full:.3e}",

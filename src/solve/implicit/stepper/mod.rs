@@ -376,7 +376,12 @@ impl<'s> ImplicitStepper<'s> {
             self.level = level;
             self.n_steps += 1;
             if std::mem::take(&mut self.after_switch) {
-                self.restart.insert(self.modes.clone(), level_of(h));
+                match self.restart.get_mut(&self.modes) {
+                    Some(l) => *l = level_of(h),
+                    None => {
+                        self.restart.insert(self.modes.clone(), level_of(h));
+                    }
+                }
             }
             // Segment: start data, end data.
             let mut x = std::mem::take(&mut self.spare);
