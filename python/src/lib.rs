@@ -372,8 +372,14 @@ impl Case {
             "amplitude_z_m",
             PyArray1::from_slice(py, &r.spectrum_z.amplitude),
         )?;
-        spectrum.set_item("phase_y_rad", PyArray1::from_slice(py, &r.spectrum_y.phase))?;
-        spectrum.set_item("phase_z_rad", PyArray1::from_slice(py, &r.spectrum_z.phase))?;
+        spectrum.set_item(
+            "phase_y_rad",
+            PyArray1::from_slice(py, &r.spectrum_y.phases()),
+        )?;
+        spectrum.set_item(
+            "phase_z_rad",
+            PyArray1::from_slice(py, &r.spectrum_z.phases()),
+        )?;
         let evidence = serde_json::to_value(&r.evidence)
             .map_err(|e| NumericalError::new_err(format!("evidence: {e}")))?;
         d.set_item("evidence", convert::to_py_plain(py, &evidence)?)?;

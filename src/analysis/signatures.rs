@@ -277,9 +277,7 @@ pub fn circles(y: c64, z: c64) -> (c64, c64) {
 
 /// `(|R₊|, |R₋|)` of bin `k` of the one-sided spectra `sy`, `sz` ([`FullSpectrum::from_spectra`]).
 fn bin_radii(sy: &Spectrum, sz: &Spectrum, k: usize) -> (f64, f64) {
-    let y = c64::from_polar(sy.amplitude[k], sy.phase[k]);
-    let z = c64::from_polar(sz.amplitude[k], sz.phase[k]);
-    let (rp, rm) = circles(y, z);
+    let (rp, rm) = circles(sy.coefficient(k), sz.coefficient(k));
     (rp.norm(), rm.norm())
 }
 

@@ -97,7 +97,7 @@ pub struct Peak {
 }
 
 /// One-sided amplitude spectrum on an order axis. See the module documentation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Spectrum {
     /// Samples per revolution of the input.
     pub samples_per_rev: usize,
@@ -109,11 +109,28 @@ pub struct Spectrum {
     pub mean: f64,
     /// One-sided amplitudes, bins `0..=N/2`; `amplitude[0] = 0` (mean removed).
     pub amplitude: Vec<f64>,
-    /// Phases (rad), same bins.
-    pub phase: Vec<f64>,
+    /// The complex amplitudes `A_k e^{iφ_k}` of the same bins (the transform scaled in place):
+    /// phases are formed from them on demand ([`Self::phase`]), since most records need a few
+    /// (an `atan2` per bin was a tenth of a 1000-revolution `simulate`'s analyses).
+    coefficients: Vec<Complex<f64>>,
 }
 
 impl Spectrum {
+    /// The phase `φ_k` (rad) of bin `k` (0 for bin 0).
+    pub fn phase(&self, k: usize) -> f64 {
+        self.coefficients[k].arg()
+    }
+
+    /// Every bin's phase (rad).
+    pub fn phases(&self) -> Vec<f64> {
+        self.coefficients.iter().map(|c| c.arg()).collect()
+    }
+
+    /// The complex amplitude `A_k e^{iφ_k}` of bin `k`.
+    pub fn coefficient(&self, k: usize) -> Complex<f64> {
+        self.coefficients[k]
+    }
+
     /// Order of bin `k`.
     pub fn order(&self, k: usize) -> f64 {
         k as f64 / self.n_revs as f64
@@ -158,7 +175,7 @@ impl Spectrum {
                 out.push(Peak {
                     order: self.order(k),
                     amplitude: a[k],
-                    phase: self.phase[k],
+                    phase: self.phase(k),
                     bin: k,
                 });
             }
@@ -285,34 +302,45 @@ impl SpectrumAnalyzer {
                 *dst = w * (x - mean);
             }
         }
-        self.fft
-            .process_with_scratch(&mut self.input, &mut self.output, &mut self.scratch)
-            .map_err(|e| Error::numerical(format!("spectrum: FFT failed: {e}")))?;
-        let nyquist_exact = n % 2 == 0;
-        let last = self.output.len() - 1;
-        let mut amplitude = Vec::with_capacity(self.output.len());
-        let mut phase = Vec::with_capacity(self.output.len());
-        for (k, c) in self.output.iter().enumerate() {
-            let one_sided = if k == 0 || (nyquist_exact && k == last) {
-                1.0
-            } else {
-                2.0
-            };
-            amplitude.push(if k == 0 {
-                0.0
-            } else {
-                one_sided * c.norm() / self.weight_sum
-            });
-            phase.push(if k == 0 { 0.0 } else { c.arg() });
+        // The transform is scaled in place and moves into the spectrum (a fresh buffer for the
+        // next record: the same allocation as a separate array of coefficients would be).
+        let mut coefficients = std::mem::take(&mut self.output);
+        if coefficients.len() != self.fft.complex_len() {
+            coefficients = self.fft.make_output_vec();
         }
+        self.fft
+            .process_with_scratch(&mut self.input, &mut coefficients, &mut self.scratch)
+            .map_err(|e| Error::numerical(format!("spectrum: FFT failed: {e}")))?;
+        let last = coefficients.len() - 1;
+        let two_sided = 2.0 / self.weight_sum;
+        let one_sided = 1.0 / self.weight_sum;
+        coefficients[0] = Complex::new(0.0, 0.0);
+        for c in &mut coefficients[1..last] {
+            *c *= two_sided;
+        }
+        // The last bin is the Nyquist bin only for an even length.
+        coefficients[last] *= if n % 2 == 0 { one_sided } else { two_sided };
+        let amplitude = coefficients.iter().map(|&c| modulus(c)).collect();
         Ok(Spectrum {
             samples_per_rev: self.samples_per_rev,
             n_revs: self.n_revs,
             window: self.window,
             mean,
             amplitude,
-            phase,
+            coefficients,
         })
+    }
+}
+
+/// `|c|` as `√(re² + im²)` (a packed square root, where `hypot` is a libm call per bin: a
+/// tenth of a 1000-revolution `simulate`'s analyses), by `hypot` only where the squares
+/// leave the normal range.
+fn modulus(c: Complex<f64>) -> f64 {
+    let q = c.re * c.re + c.im * c.im;
+    if (f64::MIN_POSITIVE..f64::INFINITY).contains(&q) {
+        q.sqrt()
+    } else {
+        c.re.hypot(c.im)
     }
 }
 

@@ -81,8 +81,8 @@ fn fft_matches_naive_dft_oracle() {
             let mut err = 0.0_f64;
             for (k, &(re, im)) in o.iter().enumerate() {
                 let (fr, fi) = (
-                    s.amplitude[k] * s.phase[k].cos(),
-                    s.amplitude[k] * s.phase[k].sin(),
+                    s.amplitude[k] * s.phase(k).cos(),
+                    s.amplitude[k] * s.phase(k).sin(),
                 );
                 err = err.max((fr - re).hypot(fi - im));
             }
@@ -195,7 +195,7 @@ fn sine_phase_and_nyquist_normalisation() {
     let s = amplitude_spectrum(&x, spr, Window::Rectangular).unwrap();
     let k = s.bin_of(1.0).unwrap();
     assert!((s.amplitude[k] - 1.0).abs() < 1e-13);
-    assert!((s.phase[k] + PI / 2.0).abs() < 1e-12);
+    assert!((s.phase(k) + PI / 2.0).abs() < 1e-12);
     let last = s.amplitude.len() - 1;
     assert!((s.order(last) - 4.0).abs() < 1e-15);
     assert!((s.amplitude[last] - 0.25).abs() < 1e-13);
