@@ -20,6 +20,7 @@ pub mod exact;
 pub mod implicit;
 pub mod initial;
 pub mod modal;
+mod modal_step;
 pub mod newmark;
 pub mod reduce;
 pub mod regime_cache;

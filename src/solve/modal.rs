@@ -81,21 +81,16 @@ pub(crate) struct RegimeModal {
     pub w_cols: Vec<f64>,
     /// `β = V⁻¹ b_r` (kept modes).
     pub beta: Vec<c64>,
+    /// `β_j/λ_j` (0 where `λ_j = 0`), for [`step_terms`].
+    pub beta_per_lambda: Vec<c64>,
+    /// `max_j |λ_j|` (1/s), the reach of [`advance_short`].
+    pub lambda_max: f64,
     /// Harmonic particular amplitude `X_r = [U; iΩU]` (2n).
     pub xh: Vec<c64>,
     /// Per switching law.
     pub laws: Vec<LawModal>,
     /// `‖V‖_F ‖V⁻¹‖_F` of the column-normalised eigenvector matrix.
     pub condition: f64,
-}
-
-/// [`phi1`] given `e = e^z` already computed (the same value, one exponential fewer).
-pub(crate) fn phi1_given_exp(z: c64, e: c64) -> c64 {
-    if z.norm_sqr() < 0.0625 {
-        phi1(z)
-    } else {
-        (e - c64::new(1.0, 0.0)) / z
-    }
 }
 
 /// Lanes `at..at + L` of `Σ_i t_i w_cols[i·stride ..][..]` (`L/2` modes of [`RegimeModal::project`],
@@ -297,36 +292,6 @@ fn re_dot_many_portable<const R: usize>(a: [&[c64]; R], b: &[c64]) -> [f64; R] {
         let im = (acc[0][1] + acc[1][1]) + (acc[2][1] + acc[3][1]);
         re + im
     })
-}
-
-/// `1/(k+1)!` for `k = 0..16`: the coefficients of the series of [`phi1`].
-const PHI1_SERIES: [f64; 16] = {
-    let mut c = [0.0; 16];
-    let mut f = 1.0;
-    let mut k = 0;
-    while k < 16 {
-        f /= (k + 1) as f64;
-        c[k] = f;
-        k += 1;
-    }
-    c
-};
-
-/// `φ₁(z) = (e^z − 1)/z`, accurate for all `z` (Taylor series near 0).
-pub(crate) fn phi1(z: c64) -> c64 {
-    // |z| < 1/4 as |z|² < 1/16: no hypot on the propagator's hot path.
-    if z.norm_sqr() < 0.0625 {
-        // Σ z^k/(k+1)!, 16 terms by Horner's rule: truncation < 0.25^16/17! ≈ 1e-24. The
-        // coefficients are tabulated: the former term-by-term `term·z/(k+1)` cost 32 divisions
-        // per call, 17 % of a 1000-revolution run's time (perf), in the event refinement.
-        let mut sum = c64::new(PHI1_SERIES[15], 0.0);
-        for &ck in PHI1_SERIES[..15].iter().rev() {
-            sum = sum * z + ck;
-        }
-        sum
-    } else {
-        (z.exp() - c64::new(1.0, 0.0)) / z
-    }
 }
 
 /// Solve `(K − Ω²M + iΩD) U = f_h` (the steady harmonic response of one linear regime).
@@ -537,8 +502,16 @@ impl RegimeModal {
             .flat_map(|i| (0..nk).map(move |r| (r, i)))
             .flat_map(|(r, i)| [w[(r, i)].re, w[(r, i)].im])
             .collect();
+        let beta_per_lambda = beta
+            .iter()
+            .zip(&lambda)
+            .map(|(&b, &l)| if l == c64::new(0.0, 0.0) { l } else { b / l })
+            .collect();
+        let lambda_max = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
         Ok(RegimeModal {
             regime: regime.to_vec(),
+            beta_per_lambda,
+            lambda_max,
             lambda,
             vw,
             vw_rows,
@@ -727,22 +700,5 @@ mod tests {
                 assert_eq!(many[r].to_bits(), portable[r].to_bits(), "n = {n}");
             }
         }
-    }
-
-    #[test]
-    fn phi1_series_matches_the_closed_form_at_the_branch_switch() {
-        for k in 0..64 {
-            let a = std::f64::consts::TAU * k as f64 / 64.0;
-            let z = c64::new(0.2499 * a.cos(), 0.2499 * a.sin());
-            let closed = (z.exp() - c64::new(1.0, 0.0)) / z;
-            let rel = (phi1(z) - closed).norm() / closed.norm();
-            assert!(rel < 1e-15, "z = {z}: series vs closed form {rel:e}");
-            let e = z.exp();
-            assert_eq!(phi1_given_exp(z, e), phi1(z));
-        }
-        let z = c64::new(-1e-9, 3e-9);
-        let lead = c64::new(1.0, 0.0) + z * 0.5 + z * z / 6.0;
-        assert!((phi1(z) - lead).norm() < 1e-17);
-        assert_eq!(phi1(c64::new(0.0, 0.0)), c64::new(1.0, 0.0));
     }
 }

@@ -14,7 +14,8 @@
 //! law, `y_p = 0` of the simplified one) the force is continuous in the state, and only its
 //! velocity part jumps, by `Δc·ṡ`.
 
-use super::super::modal::{phi1_given_exp, RegimeModal};
+use super::super::modal::RegimeModal;
+use super::super::modal_step::step_terms;
 use super::{ExactPropagator, Side, MAX_LAWS};
 use crate::fault::{Regime, SwitchingLaw};
 use faer::c64;
@@ -48,10 +49,9 @@ impl LevelTable {
         let nk = rm.nk();
         let mut growth = 1.0f64;
         for j in 0..nk {
-            let z = rm.lambda[j] * len;
-            let e = z.exp();
+            let (e, p) = step_terms(rm.lambda[j], rm.beta[j], rm.beta_per_lambda[j], len);
             self.e[j] = e;
-            self.pb[j] = phi1_given_exp(z, e) * len * rm.beta[j];
+            self.pb[j] = p;
             growth = growth.max(e.norm());
         }
         self.len = len;

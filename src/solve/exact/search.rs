@@ -5,7 +5,7 @@
 use super::bases::{dist, fill_level, Bound, Pts};
 use super::{ExactPropagator, Side, MAXDEPTH};
 use crate::error::{Error, Result};
-use crate::solve::modal::phi1_given_exp;
+use crate::solve::modal_step::{advance_short, step_terms, SHORT_REACH};
 use faer::c64;
 
 /// A located crossing.
@@ -49,6 +49,9 @@ impl Scratch {
         }
     }
 }
+
+/// Largest `|λ δ|` of the Euler step that ends the event refinement.
+const EULER_REACH: f64 = 1e-8;
 
 /// Time over which `g0 + g1 τ − q τ²/2` stays positive (`g0 ≥ 0`).
 fn reach(g0: f64, g1: f64, q: f64) -> f64 {
@@ -270,10 +273,8 @@ fn eval_at(ctx: &Ctx, start: &[c64], a: f64, tau: f64, l: usize, out: &mut [c64]
     let rm = &ctx.prop.regimes[ctx.reg];
     let nk = rm.nk();
     for j in 0..nk {
-        let z = rm.lambda[j] * tau;
-        // One exponential per mode (φ₁ from it: the same value as `phi1(z)`).
-        let e = z.exp();
-        out[j] = e * start[j] + phi1_given_exp(z, e) * tau * rm.beta[j];
+        let (e, p) = step_terms(rm.lambda[j], rm.beta[j], rm.beta_per_lambda[j], tau);
+        out[j] = e * start[j] + p;
     }
     let p = ctx.prop.eval(ctx.reg, out, a + tau);
     (p[l].s, p[l].sd)
@@ -317,8 +318,8 @@ fn refine(
     let (mut lo, mut hi) = (0.0f64, h);
     // Start from the root of the cubic Hermite interpolant of the distance on the node (its
     // values and rates at both ends are at hand): an error O(h⁴) instead of the secant's O(h²),
-    // one or two exact evaluations (24 complex exponentials each) fewer per switch. A start on
-    // the bound (da = 0) keeps the secant start, 0.
+    // one or two Newton corrections fewer per switch. A start on the bound (da = 0) keeps the
+    // secant start, 0.
     let (_, dda) = dist(&fa[l], tau_th, side);
     let (_, ddb) = dist(&fb[l], tau_th, side);
     let mut x = if da > 0.0 && da - db > 0.0 {
@@ -330,9 +331,22 @@ fn refine(
     };
     let tol = prop.tol_t;
     let mut last = (f64::NAN, f64::NAN);
+    let rm = &prop.regimes[ctx.reg];
+    // The instant (from `a`) whose state `sc.root_z` holds: a trial point this close to it
+    // is reached by the short series from there ([`advance_short`]), without the 24
+    // exponentials of an evaluation from the node's start (every Newton correction after
+    // the first evaluation on the seed rig).
+    let mut held: Option<f64> = None;
     for _ in 0..100 {
-        let start = &sc.start[m];
-        let (s, sd) = eval_at(ctx, start, a, x, l, &mut sc.root_z);
+        let (s, sd) = match held {
+            Some(xp) if (x - xp).abs() * rm.lambda_max <= SHORT_REACH => {
+                advance_short(&rm.lambda, &rm.beta, &mut sc.root_z, x - xp);
+                let p = prop.eval(ctx.reg, &sc.root_z, a + x);
+                (p[l].s, p[l].sd)
+            }
+            _ => eval_at(ctx, &sc.start[m], a, x, l, &mut sc.root_z),
+        };
+        held = Some(x);
         let (d, dd) = match side {
             Side::Lower => (s - tau_th - level, sd),
             Side::Upper => (tau_th - s - level, -sd),
@@ -348,16 +362,19 @@ fn refine(
         }
         let newton = x - d / dd;
         if newton.is_finite() && (newton - x).abs() <= 0.25 * tol {
-            // Converged: the Newton point (kept inside the bracket), its state by one Euler
-            // step `ζ + δ ζ̇` from the last one: |δ| ≤ tol/4 (≈ 1e-14 s), so the neglected
-            // `δ² λ² ζ / 2` is below 1e-19 of ζ even for the fastest kept mode, and the
-            // 24 complex exponentials of an exact evaluation are saved.
+            // Converged: the Newton point (kept inside the bracket), its state from the last
+            // one by one Euler step `ζ + δ ζ̇` where the neglected `(λδ)²/2` of ζ is below
+            // `EULER_REACH²/2` = 5e-17 for every mode (|δ| ≤ tol/4 ≈ 1e-14 s: modes up to
+            // 1e6 rad/s), by the short series beyond.
             let next = newton.clamp(lo, hi);
             let delta = next - x;
-            let rm = &prop.regimes[ctx.reg];
-            for j in 0..rm.nk() {
-                let z = sc.root_z[j];
-                sc.root_z[j] = z + (rm.lambda[j] * z + rm.beta[j]) * delta;
+            if delta.abs() * rm.lambda_max <= EULER_REACH {
+                for j in 0..rm.nk() {
+                    let z = sc.root_z[j];
+                    sc.root_z[j] = z + (rm.lambda[j] * z + rm.beta[j]) * delta;
+                }
+            } else {
+                advance_short(&rm.lambda, &rm.beta, &mut sc.root_z, delta);
             }
             x = next;
             let p = prop.eval(ctx.reg, &sc.root_z, a + x);

@@ -280,9 +280,9 @@ impl<'p> ExactStepper<'p> {
         (u, v)
     }
 
-    /// [`Self::dof`] of every DOF of `dofs` into `out` (the same length), bitwise: the rows of
-    /// `V_w` are read three at a time in one pass over `ζ` ([`re_dot_many`]), the
-    /// displacement and velocity rows of each DOF in turn.
+    /// [`Self::dof`] of every DOF of `dofs` into `out` (the same length), bitwise: the
+    /// displacement and velocity rows of `V_w` of three DOFs are read in one pass over `ζ`
+    /// ([`re_dot_many`]; the rest two at a time).
     pub fn dofs(&self, dofs: &[usize], out: &mut [(f64, f64)]) {
         if self.slide.is_some() {
             for (o, &d) in out.iter_mut().zip(dofs) {
@@ -297,30 +297,25 @@ impl<'p> ExactStepper<'p> {
         } else {
             rotation(self.prop.omega, self.t)
         };
-        let out = &mut out[..dofs.len()];
         let z = &self.zeta[..nk];
-        // Value q: the displacement (q even) or the velocity (q odd) of DOF q/2.
-        let row_of = |q: usize| dofs[q / 2] + if q % 2 == 0 { 0 } else { n };
-        let row = |q: usize| &rm.vw_rows[row_of(q) * nk..(row_of(q) + 1) * nk];
-        let mut set = |q: usize, dot: f64| {
-            let v = (rm.xh[row_of(q)] * rot).re + dot;
-            if q % 2 == 0 {
-                out[q / 2].0 = v;
-            } else {
-                out[q / 2].1 = v;
-            }
-        };
-        let total = 2 * dofs.len();
-        let mut q = 0;
-        while q + 3 <= total {
-            let d = re_dot_many([row(q), row(q + 1), row(q + 2)], z);
-            for (k, d) in d.into_iter().enumerate() {
-                set(q + k, d);
-            }
-            q += 3;
+        let rows = &rm.vw_rows[..];
+        let row = |r: usize| &rows[r * nk..(r + 1) * nk];
+        // `(X_r e^{iΩt}).re`, as the complex product forms it (the same value).
+        let harmonic = |r: usize| rm.xh[r].re * rot.re - rm.xh[r].im * rot.im;
+        let out = &mut out[..dofs.len()];
+        // The displacement and velocity rows of three DOFs in one pass over ζ, then pairs.
+        let mut i = 0;
+        while i + 3 <= dofs.len() {
+            let (a, b, c) = (dofs[i], dofs[i + 1], dofs[i + 2]);
+            let d = re_dot_many([a, n + a, b, n + b, c, n + c].map(row), z);
+            out[i] = (harmonic(a) + d[0], harmonic(n + a) + d[1]);
+            out[i + 1] = (harmonic(b) + d[2], harmonic(n + b) + d[3]);
+            out[i + 2] = (harmonic(c) + d[4], harmonic(n + c) + d[5]);
+            i += 3;
         }
-        for q in q..total {
-            set(q, re_dot_many([row(q)], z)[0]);
+        for (o, &a) in out[i..].iter_mut().zip(&dofs[i..]) {
+            let d = re_dot_many([row(a), row(n + a)], z);
+            *o = (harmonic(a) + d[0], harmonic(n + a) + d[1]);
         }
     }
 
