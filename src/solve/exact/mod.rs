@@ -69,6 +69,7 @@ pub(crate) mod search;
 pub(crate) mod sliding;
 pub(crate) mod stepper;
 pub(crate) mod threshold;
+mod transition;
 
 pub use stepper::ExactStepper;
 
@@ -77,6 +78,7 @@ use super::PiecewiseSystem;
 use crate::error::{Error, Result};
 use bases::{Bound, LawInfo, LevelTable};
 use std::sync::OnceLock;
+use transition::Transition;
 
 /// Most switching laws a system may have for this propagator.
 pub const MAX_LAWS: usize = 4;
@@ -144,6 +146,9 @@ pub struct ExactPropagator {
     /// Per set of held (law, threshold) pairs, by the mixed-radix code of
     /// [`ExactPropagator::sliding_base`].
     pub(crate) sliding: Vec<SlidingCell>,
+    /// `transitions[a · n_reg + b]`: the modal map of a switch from regime `a` to `b`, built on
+    /// first use ([`Self::transition`]).
+    transitions: Vec<OnceLock<Transition>>,
 }
 
 /// One side of the admissible band of a law.
@@ -288,6 +293,7 @@ impl ExactPropagator {
         };
         let sliding = (0..n_sets).map(|_| OnceLock::new()).collect();
         let tol_t = opts.time_tolerance * if sys.omega > 0.0 { period } else { dt };
+        let n_reg = regimes.len();
         let mut prop = ExactPropagator {
             n,
             omega: sys.omega,
@@ -301,9 +307,17 @@ impl ExactPropagator {
             opts: opts.clone(),
             sys: jumps.then(|| Box::new(sys.clone())),
             sliding,
+            transitions: (0..n_reg * n_reg).map(|_| OnceLock::new()).collect(),
         };
         prop.fill_bands();
         Ok(prop)
+    }
+
+    /// The modal map of a transversal switch from regime `a` to regime `b`.
+    pub(crate) fn transition(&self, a: usize, b: usize) -> &Transition {
+        let n_reg = self.regimes.len();
+        self.transitions[a * n_reg + b]
+            .get_or_init(|| Transition::new(&self.regimes[a], &self.regimes[b]))
     }
 
     /// Recompute the band table from the laws and regimes.

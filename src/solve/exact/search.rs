@@ -28,6 +28,8 @@ pub(crate) struct Scratch {
     pub root_z: Vec<c64>,
     pub x: Vec<f64>,
     pub xtmp: Vec<f64>,
+    /// The accumulator of a switch's modal map (`transition`), 2 × the state length.
+    pub acc: Vec<f64>,
     /// Modal states of the two candidate regimes at a threshold (regime choice).
     pub cand: [Vec<c64>; 2],
     pub touches: usize,
@@ -44,6 +46,7 @@ impl Scratch {
             root_z: vec![ZERO; nn],
             x: vec![0.0; nn],
             xtmp: vec![0.0; nn],
+            acc: vec![0.0; 2 * nn],
             cand: [vec![ZERO; nn], vec![ZERO; nn]],
             touches: 0,
         }

@@ -593,16 +593,10 @@ impl<'p> ExactStepper<'p> {
         let law = &prop.laws[l];
         let rold = prop.regimes[old].regime[l];
         let th = r.bound.th;
-        let rm_old = &prop.regimes[old];
-        rm_old.physical(
-            &self.sc.root_z[..rm_old.nk()],
-            r.t,
-            prop.omega,
-            &mut self.sc.x,
-        );
         let grazing = prop.sd_within(old, &self.sc.root_z, l, r.sd, GRAZING_REL);
         let mut rnew = r.bound.enter;
         if grazing {
+            self.form_root_state(old, r.t);
             let x = std::mem::take(&mut self.sc.x);
             let entry = prop.entry_at(l, th, old, &x, r.t, &mut self.sc);
             self.sc.x = x;
@@ -661,18 +655,32 @@ impl<'p> ExactStepper<'p> {
         self.switches_in_step += 1;
         self.switches += 1;
         if self.switches_in_step > prop.opts.max_switches_per_step {
+            if !grazing {
+                self.form_root_state(old, r.t);
+            }
             return self.accumulation(r, rold, rnew).map(Some);
         }
-        // The new regime's modal coordinates.
+        // The new regime's modal coordinates: from the physical state where a grazing formed
+        // it, else by the pair's map (no physical state: `transition`).
         let rm_new = &prop.regimes[new];
         let nk_new = rm_new.nk();
-        rm_new.project(
-            &self.sc.x,
-            r.t,
-            prop.omega,
-            &mut self.sc.xtmp,
-            &mut self.zeta[..nk_new],
-        );
+        if grazing {
+            rm_new.project(
+                &self.sc.x,
+                r.t,
+                prop.omega,
+                &mut self.sc.xtmp,
+                &mut self.zeta[..nk_new],
+            );
+        } else {
+            let nk_old = prop.regimes[old].nk();
+            prop.transition(old, new).apply(
+                &self.sc.root_z[..nk_old],
+                rotation(prop.omega, r.t),
+                &mut self.sc.acc,
+                &mut self.zeta[..nk_new],
+            );
+        }
         // Tangent: bring to the switch instant, apply the saltation matrix, re-project.
         if let Some(tg) = self.tangent.as_mut() {
             tg.age += r.t - self.t;
@@ -722,6 +730,18 @@ impl<'p> ExactStepper<'p> {
 
     /// Too many switches within one output step: an accumulation of impacts. On a force jump
     /// where the sliding condition holds it ends in sliding; otherwise the run stops.
+    /// The physical state at the located root (`sc.root_z`, regime `reg`, time `t`) into `sc.x`.
+    fn form_root_state(&mut self, reg: usize, t: f64) {
+        let rm = &self.prop.regimes[reg];
+        rm.physical(
+            &self.sc.root_z[..rm.nk()],
+            t,
+            self.prop.omega,
+            &mut self.sc.x,
+        );
+    }
+
+    /// An accumulation of switches (`sc.x` holds the root state).
     fn accumulation(&mut self, r: Root, rold: usize, rnew: usize) -> Result<StepEvent> {
         let prop = self.prop;
         let l = r.law;
