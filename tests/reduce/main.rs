@@ -9,5 +9,6 @@ mod common;
 
 mod reduce_certificate;
 mod reduce_convergence;
+mod reduce_direct;
 mod reduce_reproduce;
 mod reduce_runup_continue;

@@ -11,7 +11,10 @@
 //! with `S` the boundary dynamic stiffness of the structure without the laws (the same for every
 //! regime). [`BoundaryStiffness`] evaluates `S(ω)` for many `ω` from one eigendecomposition of the
 //! interior's (scaled) first-order form, `Z_ii(ω)⁻¹ = P diag(1/(iω − λ_j)) Q`, at O(n_b²·n_i)
-//! per frequency. The same evaluator applied to the reduced matrices gives the reduced `S`.
+//! per frequency. The same evaluator applied to the reduced matrices gives the reduced `S`; the
+//! full model's `S` comes from [`DirectBoundary`](super::direct::DirectBoundary) (a banded LU of
+//! `Z_ii(ω)` per frequency, cheaper than the full interior's eigendecomposition), and
+//! [`responses`] takes either through [`BoundaryModel`].
 //!
 //! The certificate is the largest, over every regime combination and every frequency of the
 //! grid (see [`frequency_grid`]), of the scaled receptance error
@@ -29,6 +32,42 @@ use crate::fault::SwitchingLaw;
 use crate::linalg::{eigen, ScaledStateSpace};
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat};
+
+/// A system's boundary dynamic stiffness `S(ω)` and its condensed loads
+/// `g(ω) = f_b − Z_bi Z_ii⁻¹ f_i`, evaluated frequency by frequency: by the interior's modes
+/// ([`BoundaryStiffness`], the small reduced models) or by direct sparse solves
+/// ([`DirectBoundary`](super::direct::DirectBoundary), the full model).
+pub trait BoundaryModel {
+    /// Boundary DOFs.
+    fn nb(&self) -> usize;
+    /// Loads.
+    fn n_loads(&self) -> usize;
+    /// `S(ω)` into the row-major `s` (n_b²) and `g(ω)` into the row-major `g` (n_b × n_loads).
+    fn eval_into(&self, w: f64, s: &mut [c64], g: &mut [c64]) -> Result<()>;
+    /// `S(ω)` and `g(ω)` as matrices.
+    fn evaluate(&self, w: f64) -> Result<(Mat<c64>, Mat<c64>)> {
+        let (nb, nl) = (self.nb(), self.n_loads());
+        let (mut s, mut g) = (vec![ZERO; nb * nb], vec![ZERO; nb * nl]);
+        self.eval_into(w, &mut s, &mut g)?;
+        Ok((
+            Mat::from_fn(nb, nb, |i, j| s[i * nb + j]),
+            Mat::from_fn(nb, nl, |i, l| g[i * nl + l]),
+        ))
+    }
+}
+
+impl BoundaryModel for BoundaryStiffness {
+    fn nb(&self) -> usize {
+        self.nb
+    }
+    fn n_loads(&self) -> usize {
+        self.loads_b.len()
+    }
+    fn eval_into(&self, w: f64, s: &mut [c64], g: &mut [c64]) -> Result<()> {
+        self.modal_into(w, s, g);
+        Ok(())
+    }
+}
 
 /// `S(ω)` and the condensed loads of one system (full or reduced) on its boundary DOFs.
 #[derive(Debug, Clone)]
@@ -50,7 +89,7 @@ pub struct BoundaryStiffness {
     /// Per load: its boundary part (n_b) and `Q f_i` (2n_i).
     loads_b: Vec<Vec<c64>>,
     loads_q: Vec<Vec<c64>>,
-    /// The same data laid out for [`BoundaryStiffness::eval_into`]: per interior mode `j`, the
+    /// The same data laid out for [`BoundaryStiffness::eval`]: per interior mode `j`, the
     /// contiguous rows `[X_bi P]_{·j}`, `[Q X_ib]_{j·}` (n_b each, X = K, M, D) and `[Q f_i]_j`
     /// (one per load).
     flat: Flat,
@@ -202,7 +241,7 @@ impl BoundaryStiffness {
     pub fn eval(&self, w: f64) -> (Mat<c64>, Mat<c64>) {
         let (nb, nl) = (self.nb, self.loads_b.len());
         let (mut s, mut g) = (vec![ZERO; nb * nb], vec![ZERO; nb * nl]);
-        self.eval_into(w, &mut s, &mut g);
+        self.modal_into(w, &mut s, &mut g);
         (
             Mat::from_fn(nb, nb, |i, j| s[i * nb + j]),
             Mat::from_fn(nb, nl, |i, l| g[i * nl + l]),
@@ -211,7 +250,7 @@ impl BoundaryStiffness {
 
     /// [`BoundaryStiffness::eval`] into row-major buffers `s` (n_b²) and `g` (n_b·n_loads):
     /// the same sums, over contiguous mode-major data and without allocation.
-    fn eval_into(&self, w: f64, s: &mut [c64], g: &mut [c64]) {
+    fn modal_into(&self, w: f64, s: &mut [c64], g: &mut [c64]) {
         let (nb, nl) = (self.nb, self.loads_b.len());
         let jw = c64::new(0.0, w);
         let w2 = w * w;
@@ -404,8 +443,12 @@ impl Responses {
 pub type RegimeLoad = Vec<Vec<(usize, usize, f64, f64)>>;
 
 /// The responses of `bs` on `grid` in every regime of `regimes`.
-pub fn responses(bs: &BoundaryStiffness, regimes: &RegimeLoad, grid: &[f64]) -> Result<Responses> {
-    let (nb, nl) = (bs.nb, bs.loads_b.len());
+pub fn responses<B: BoundaryModel + ?Sized>(
+    bs: &B,
+    regimes: &RegimeLoad,
+    grid: &[f64],
+) -> Result<Responses> {
+    let (nb, nl) = (bs.nb(), bs.n_loads());
     let finite = |h: &[c64]| h.iter().all(|z| z.re.is_finite() && z.im.is_finite());
     let mut out = Responses {
         nb,
@@ -415,7 +458,7 @@ pub fn responses(bs: &BoundaryStiffness, regimes: &RegimeLoad, grid: &[f64]) -> 
     let (mut s, mut g) = (vec![ZERO; nb * nb], vec![ZERO; nb * nl]);
     let mut z = vec![ZERO; nb * nb];
     for &w in grid {
-        bs.eval_into(w, &mut s, &mut g);
+        bs.eval_into(w, &mut s, &mut g)?;
         let mut per = Vec::with_capacity(regimes.len());
         for reg in regimes {
             z.copy_from_slice(&s);

@@ -29,11 +29,13 @@
 
 pub mod basis;
 pub mod certificate;
+pub mod direct;
 pub mod nonlinear;
 mod search;
 
 pub use basis::CbBasis;
-pub use certificate::{BoundaryStiffness, Certificate};
+pub use certificate::{BoundaryModel, BoundaryStiffness, Certificate};
+pub use direct::DirectBoundary;
 pub use nonlinear::{choose_nonlinear, NonlinearReduceSpec, ReducedNonlinear};
 
 use crate::error::{Error, Result};
@@ -341,7 +343,9 @@ impl<'a> Reducer<'a> {
             sys.omega,
             band_samples_per_rev(sys.omega, samples_per_rev, law_omega),
         );
-        let full_bs = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
+        // The full side by banded LU per frequency: the modal evaluator's eigendecomposition
+        // of the interior's 2n_i first-order form costs more than all its solves (direct.rs).
+        let full_bs = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
         let full = responses(&full_bs, &regimes, &grid)?;
         let nf = grid.len();
         let coarse: Vec<usize> = (0..nf)
