@@ -89,11 +89,14 @@ fn rel_to(a: &Mat<c64>, b: &Mat<c64>, scale: &Mat<c64>) -> f64 {
 /// direct, 6.2e-10 modal, at 1680 r/min). Measured worst (S, g): 1680 r/min (270 frequencies,
 /// n_i = 102, b = 7) direct–dense 3.4e-14, 1.1e-13; modal–dense 4.1e-13, 7.4e-13;
 /// direct–modal 4.1e-13, 7.3e-13; 6450 r/min (257 frequencies) direct–dense 2.6e-15, 3.6e-14;
-/// modal–dense 6.9e-14, 1.7e-13. Bounds: direct–dense 1e-12 (a backward stable band solve),
+/// modal–dense 6.9e-14, 1.7e-13; 1835.79 r/min direct–dense 1.7e-15, 2.5e-14; modal–dense
+/// 1.3e-13, 7.1e-13. Bounds: direct–dense 1e-12 (a backward stable band solve),
 /// direct–modal 1e-10 (the modal evaluator is the less accurate one).
 #[test]
 fn direct_boundary_stiffness_matches_the_modal_and_dense_ones() {
-    for rpm in [1680.0, 6450.0] {
+    // 1835.79 r/min: the sweep point (840:10080:400) whose model choice the direct side moved
+    // (26 modes certified 9.99990e-7, modal full side 1.0000021e-6 > tol: 28 modes).
+    for rpm in [1680.0, 6450.0, 1835.7894736842106] {
         let (sys, boundary, loads, grid) = seed(rpm);
         let direct = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &boundary, &loads).unwrap();
         let modal = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &boundary, &loads).unwrap();
