@@ -101,6 +101,7 @@ fn direct_boundary_stiffness_matches_the_modal_and_dense_ones() {
         let direct = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &boundary, &loads).unwrap();
         let modal = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &boundary, &loads).unwrap();
         assert_eq!(direct.bandwidth(), 7);
+        assert!(direct.cheaper_than_modal(grid.len()));
         let (mut dd, mut md, mut dm) = ([0.0f64; 2], [0.0f64; 2], [0.0f64; 2]);
         let mut gself = [0.0f64; 2];
         for &w in &grid {
@@ -189,4 +190,25 @@ fn singular_interior_is_reported() {
         "{err}"
     );
     assert!(db.evaluate(1.0).is_ok());
+}
+
+/// A dense interior (no ordering narrows it) is left to the modal evaluator, which agrees
+/// with the direct one there too.
+#[test]
+fn a_dense_interior_goes_modal() {
+    let n = 30;
+    let m = Mat::from_fn(n, n, |i, j| if i == j { 2.0 } else { 0.01 });
+    let k = Mat::from_fn(n, n, |i, j| if i == j { 100.0 + i as f64 } else { -1.0 });
+    let d = Mat::from_fn(n, n, |i, j| {
+        0.02 * (i as f64 - j as f64) + if i == j { 0.5 } else { 0.0 }
+    });
+    let direct = DirectBoundary::new(&m, &d, &k, &[0, 7], &[]).unwrap();
+    assert_eq!(direct.bandwidth(), n - 3);
+    assert!(!direct.cheaper_than_modal(270));
+    let modal = BoundaryStiffness::new(&m, &d, &k, &[0, 7], &[]).unwrap();
+    for w in [0.0, 3.0, 7.1, 20.0] {
+        let (sd, _) = direct.evaluate(w).unwrap();
+        let (sm, _) = modal.evaluate(w).unwrap();
+        assert!(rel(&sd, &sm) < 1e-10, "{w}: {}", rel(&sd, &sm));
+    }
 }

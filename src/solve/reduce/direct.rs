@@ -152,6 +152,22 @@ impl DirectBoundary {
         })
     }
 
+    /// Whether `n_freq` evaluations cost less than the modal evaluator's one eigendecomposition,
+    /// by operation counts weighted with their measured cost on the seed rig (n_i = 102,
+    /// b = 7, 270 frequencies: 5.3 ms direct against 15 ms for the eigenproblem alone): the band
+    /// LU and solves `n_freq n_i (2b² + 3b (n_b + n_loads))` complex multiply-adds at ~1 ns
+    /// against `(2n_i)³` at ~1.8 ns. A pattern that no ordering narrows (`b` near `n_i`) goes
+    /// modal: there each factorisation alone costs about a seventh of the eigenproblem.
+    pub fn cheaper_than_modal(&self, n_freq: usize) -> bool {
+        let (ni, b, nr) = (
+            self.ni as f64,
+            self.b as f64,
+            self.cols.len() + self.loads_i.len(),
+        );
+        let direct = n_freq as f64 * ni * (2.0 * b * b + 3.0 * b * nr as f64);
+        direct < 1.8 * (2.0 * ni).powi(3)
+    }
+
     /// The half-bandwidth of the permuted interior (the cost of a factorisation is
     /// O(n_i b²)).
     pub fn bandwidth(&self) -> usize {

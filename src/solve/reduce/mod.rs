@@ -344,9 +344,15 @@ impl<'a> Reducer<'a> {
             band_samples_per_rev(sys.omega, samples_per_rev, law_omega),
         );
         // The full side by banded LU per frequency: the modal evaluator's eigendecomposition
-        // of the interior's 2n_i first-order form costs more than all its solves (direct.rs).
-        let full_bs = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
-        let full = responses(&full_bs, &regimes, &grid)?;
+        // of the interior's 2n_i first-order form costs more than all its solves (direct.rs),
+        // unless no ordering makes the interior narrow.
+        let direct = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
+        let full = if direct.cheaper_than_modal(grid.len()) {
+            responses(&direct, &regimes, &grid)?
+        } else {
+            let modal = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
+            responses(&modal, &regimes, &grid)?
+        };
         let nf = grid.len();
         let coarse: Vec<usize> = (0..nf)
             .filter(|&f| f % COARSE_STRIDE == 0 || f == 2 || f + nf.div_ceil(COARSE_TOP) >= nf)
