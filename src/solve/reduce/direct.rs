@@ -17,9 +17,10 @@
 //! O(n_i b²) per factorisation and O(n_i b) per right-hand side.
 //!
 //! Why a hand-written band solver and not faer's sparse LU: measured on the seed rig's full
-//! system (n_i = 102, b = 7, 4 right-hand sides, the certificate's 257 frequencies sharing one
-//! symbolic analysis), faer 0.24's `Lu::try_new_with_symbolic` with the solve took
-//! 71 µs per frequency against 20 µs here (its simplicial numeric LU and allocations dominate).
+//! system (n_i = 102, b = 7, 5 right-hand sides, the 270 frequencies of the 1680 r/min grid
+//! sharing one symbolic analysis), faer 0.24's `Lu::try_new_with_symbolic` and its solve took
+//! 71 µs per frequency against 20 µs here, 3.5× (its simplicial numeric LU and allocations
+//! dominate at this size); both agree on `S` to 5e-14.
 
 use super::certificate::BoundaryModel;
 use crate::error::{Error, Result};
