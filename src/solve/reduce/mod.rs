@@ -29,11 +29,13 @@
 
 pub mod basis;
 pub mod certificate;
+pub mod direct;
 pub mod nonlinear;
 mod search;
 
 pub use basis::CbBasis;
-pub use certificate::{BoundaryStiffness, Certificate};
+pub use certificate::{BoundaryModel, BoundaryStiffness, Certificate};
+pub use direct::DirectBoundary;
 pub use nonlinear::{choose_nonlinear, NonlinearReduceSpec, ReducedNonlinear};
 
 use crate::error::{Error, Result};
@@ -341,8 +343,16 @@ impl<'a> Reducer<'a> {
             sys.omega,
             band_samples_per_rev(sys.omega, samples_per_rev, law_omega),
         );
-        let full_bs = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
-        let full = responses(&full_bs, &regimes, &grid)?;
+        // The full side by banded LU per frequency: the modal evaluator's eigendecomposition
+        // of the interior's 2n_i first-order form costs more than all its solves (direct.rs),
+        // unless no ordering makes the interior narrow.
+        let direct = DirectBoundary::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
+        let full = if direct.cheaper_than_modal(grid.len()) {
+            responses(&direct, &regimes, &grid)?
+        } else {
+            let modal = BoundaryStiffness::new(&sys.m, &sys.d, &sys.k, &basis.boundary, &loads)?;
+            responses(&modal, &regimes, &grid)?
+        };
         let nf = grid.len();
         let coarse: Vec<usize> = (0..nf)
             .filter(|&f| f % COARSE_STRIDE == 0 || f == 2 || f + nf.div_ceil(COARSE_TOP) >= nf)
