@@ -184,24 +184,40 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         "linear" => Initial::LinearSteadyState,
         _ => Initial::Equilibrium,
     };
-    let x_start = if faults {
-        let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
-        let x0 = model0.fault_initial_state(omega0, &initial)?;
-        solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
-            .0
-            .final_state
-    } else {
-        let sys0 = piecewise(p0)?;
-        if implicit {
-            let ns = NonlinearSystem::from_piecewise(&sys0);
-            let x0 = solve::initial_state(&sys0, &initial)?;
-            solve::implicit::simulate_implicit(&ns, &io, &x0, &opts)?
-                .0
-                .final_state
-        } else {
-            solve::simulate(&sys0, Method::Exact, &initial, &opts)?.final_state
-        }
+    // The engine's time run from the state `x0` over `revs` revolutions: its end state.
+    let sys0 = if faults { None } else { Some(piecewise(p0)?) };
+    let time_run = |x0: &[f64], revs: usize| -> crate::Result<Vec<f64>> {
+        let mut o = opts.clone();
+        o.discard_samples = 64 * revs.saturating_sub(1);
+        let end = match &sys0 {
+            None => {
+                let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
+                solve::implicit::simulate_implicit(&ns, &io, x0, &o)?
+                    .0
+                    .final_state
+            }
+            Some(sys0) if implicit => {
+                let ns = NonlinearSystem::from_piecewise(sys0);
+                solve::implicit::simulate_implicit(&ns, &io, x0, &o)?
+                    .0
+                    .final_state
+            }
+            Some(sys0) => {
+                let n = x0.len() / 2;
+                let given = Initial::Given {
+                    u: x0[..n].to_vec(),
+                    v: x0[n..].to_vec(),
+                };
+                solve::simulate(sys0, Method::Exact, &given, &o)?.final_state
+            }
+        };
+        Ok(end)
     };
+    let x0 = match &sys0 {
+        None => model0.fault_initial_state(omega0, &initial)?,
+        Some(sys0) => solve::initial_state(sys0, &initial)?,
+    };
+    let mut x_start = time_run(&x0, a.transient + 1)?;
     // How far off centre the time run ended at the reported node: a start that fell into
     // another attractor (a rub's dry-friction whip) shows as a radius far beyond the clearance.
     let dof_z_full = model0.dof(node, NodeDof::Z);
@@ -209,7 +225,6 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         Some((_, boundary, _)) => boundary.binary_search(&dof_z_full).unwrap_or(dof),
         None => dof_z_full,
     };
-    let start_r = x_start[dof].hypot(x_start[dof_z]);
     let mut copts = ContinuationOptions::new(p0, p1);
     copts.method = match a.method.as_str() {
         "natural" => ContinuationMethod::Natural,
@@ -227,14 +242,25 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         copts.corrector_tol = copts.corrector_tol.max(100.0 * a.rtol);
     }
     let integrator = if implicit { "implicit" } else { "exact" };
-    let branch = continue_periodic(family, &x_start, &copts)?;
+    let mut branch = continue_periodic(&family, &x_start, &copts)?;
+    // Where the orbit sought is unstable the time run wanders (a P2 or chaotic motion around
+    // an unstable P1) and whether Newton converges from its end is luck: the next revolutions
+    // are tried as starts before giving up.
+    let mut retries = 0;
+    while matches!(branch.stop, StopReason::StartFailed(_)) && retries < START_RETRIES {
+        x_start = time_run(&x_start, a.periods)?;
+        branch = continue_periodic(&family, &x_start, &copts)?;
+        retries += 1;
+    }
     if let StopReason::StartFailed(f) = &branch.stop {
+        let start_r = x_start[dof].hypot(x_start[dof_z]);
         return Err(CliError {
             code: 1,
             message: format!(
                 "continue: no P{} orbit found at {path} = {p0}: shooting from the end of the \
-                 {}-revolution time run started from --initial {initial_name} failed ({f}; \
-                 that run ended {start_r:.4e} m off centre at node {node}); the motion \
+                 {}-revolution time run started from --initial {initial_name} and from the \
+                 ends of its next {START_RETRIES} periods failed (last: {f}; the run ended \
+                 {start_r:.4e} m off centre at node {node}); the motion \
                  there may not be P{} (on a rub, a start inside the stator can fall into \
                  dry-friction backward whirl, which is not periodic: try --initial \
                  equilibrium, another --periods, START or --transient)",
@@ -458,6 +484,10 @@ fn branch_figure(branch: &Branch, path: &str, periods: usize, node: usize, dof: 
 /// Samples per revolution whose Nyquist band the branch's reduction is certified over (the
 /// resolution of the time run that starts the branch).
 const BRANCH_SAMPLES_PER_REV: usize = 64;
+
+/// Further starts of the first orbit, one period of the time run apart, when shooting from
+/// its end fails.
+const START_RETRIES: usize = 8;
 
 /// The basis of a reduced branch: chosen by `opts` at the start of the range (`sys0`) and
 /// certified there and at its end (`sys1`) with the same basis; `None` for the full model.
