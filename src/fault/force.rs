@@ -104,6 +104,15 @@ pub trait ForceElement: Send + Sync + std::fmt::Debug {
     fn clearance_circle(&self) -> Option<ClearanceCircle> {
         None
     }
+
+    /// For a contact element: displacements of its DOFs (`m` values each) with the contact
+    /// closed, over the directions it can close in. A reduction certifies the structure at the
+    /// element's tangent there, and its band reaches the ringing a closure excites
+    /// ([`crate::solve::reduce::nonlinear`]): the contact is usually open at the start, where
+    /// the other tangents are sampled. Default: none.
+    fn closed_states(&self) -> Vec<Vec<f64>> {
+        Vec::new()
+    }
 }
 
 /// A circular clearance in the `(y, z)` plane of a node: contact when the node's distance from

@@ -146,6 +146,78 @@ fn reduced_switching_runup_matches_the_full_one() {
     assert!(e_red <= 2.0 * e_full, "{e_red:.3e} vs {e_full:.3e}");
 }
 
+/// A rub's contact is open at the start, where the smooth elements' tangents are sampled; its
+/// closed tangent is certified at 8 contact directions, and the band reaches the ringing of the
+/// node on the contact, which grows as √k_c once the contact dominates. On
+/// cases/jeffcott_rub_jump.toml's reversing rub (2000 → 8000 r/min at 200 r/min/s) with the
+/// contact stiffened 1000× (8e8 N/m): ringing 4759 Hz against 1525 Hz at 8e7 (ratio 3.12, √10 =
+/// 3.16), the band raised from 4321 to 4818 Hz, and the reduced run-up's 1X amplitude within
+/// 2.2e-6 of the full model's peak (11 coordinates against 30; 2026-12-24).
+#[test]
+fn a_stiff_rub_contact_is_certified_closed_up_to_its_ringing() {
+    let run = |k: &str, reduce: &str| {
+        cli_json(&[
+            "runup",
+            "cases/jeffcott_rub_jump.toml",
+            "--from",
+            "2000",
+            "--to",
+            "8000",
+            "--rate",
+            "200",
+            "--node",
+            "3",
+            "--set",
+            &format!("fault[0].stiffness={k}"),
+            "--reduce",
+            reduce,
+        ])
+    };
+    let number_after = |text: &str, key: &str| -> f64 {
+        text.split(key)
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no {key:?} in {text:?}"))
+    };
+    let ringing = |v: &serde_json::Value| {
+        let certifies = v["model"]["certifies"].as_str().unwrap().to_string();
+        assert!(
+            certifies.contains("closed contact at 8 tangent samples"),
+            "{certifies}"
+        );
+        (
+            number_after(&certifies, "ringing at "),
+            number_after(&certifies, "up to "),
+        )
+    };
+    let soft = run("8e7", "auto");
+    let stiff = run("8e8", "auto");
+    let full = run("8e8", "off");
+    assert_eq!(stiff["model"]["kind"], "reduced", "{}", stiff["model"]);
+    let ((f_soft, _), (f_stiff, band)) = (ringing(&soft), ringing(&stiff));
+    let ratio = f_stiff / f_soft;
+    assert!(
+        (2.9..=10f64.sqrt()).contains(&ratio),
+        "ringing {f_soft} → {f_stiff} Hz"
+    );
+    assert!(
+        band >= f_stiff,
+        "band {band} Hz below the ringing {f_stiff} Hz"
+    );
+    let amp = |v: &serde_json::Value| floats(&v["bode"]["amplitude_y"]);
+    let (a, b) = (amp(&stiff), amp(&full));
+    let peak = b.iter().copied().fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    eprintln!("stiff rub: reduced {worst:.3e} of the full peak {peak:.3e} m");
+    // Measured 2.2e-6; the bound is the integrator's own (rtol 1e-6) level.
+    assert!(worst <= 2e-5 * peak, "{worst:.3e} of {peak:.3e}");
+}
+
 fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rotorfault"))
 }

@@ -318,4 +318,58 @@ impl ForceElement for RubElement {
             moves_with: self.has_stator().then_some([2, 3]),
         })
     }
+
+    /// The rotor on the stator at [`CLOSED_DIRECTIONS`] angles, pressed in by
+    /// [`CLOSED_DEPTH`] of the clearance (a flexible stator at rest).
+    fn closed_states(&self) -> Vec<Vec<f64>> {
+        let r = self.clearance * (1.0 + CLOSED_DEPTH);
+        (0..CLOSED_DIRECTIONS)
+            .map(|a| {
+                let th = 2.0 * std::f64::consts::PI * a as f64 / CLOSED_DIRECTIONS as f64;
+                let mut q = vec![0.0; self.dofs.len()];
+                q[0] = self.offset[0] + r * th.cos();
+                q[1] = self.offset[1] + r * th.sin();
+                q
+            })
+            .collect()
+    }
+}
+
+/// Directions of contact at which a rub's closed tangent is sampled ([`RubElement::closed_states`]).
+pub const CLOSED_DIRECTIONS: usize = 8;
+
+/// Penetration of a closed sample state, as a fraction of the clearance: deep enough to be in
+/// contact, shallow enough that the contact stiffness dominates the tangent.
+pub const CLOSED_DEPTH: f64 = 1e-3;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every closed sample state is in contact (the closed mode, a positive normal force),
+    /// on the clearance circle pressed in by `CLOSED_DEPTH`, with and without a stator.
+    #[test]
+    fn closed_states_are_in_contact() {
+        let plain = RubElement::new("rub", [4, 5], 3.5e-4, 8e5, 20.0, 0.05, [1e-5, -2e-5], 0.04);
+        let flexible = plain.clone().with_stator([8, 9]);
+        for rub in [plain, flexible] {
+            let states = rub.closed_states();
+            assert_eq!(states.len(), CLOSED_DIRECTIONS);
+            for q in &states {
+                assert_eq!(q.len(), rub.dofs().len());
+                let qd = vec![0.0; q.len()];
+                let x = ForceInput {
+                    t: 0.0,
+                    phi: 0.0,
+                    omega: 300.0,
+                    q,
+                    qd: &qd,
+                };
+                let k = rub.kinematics(&x);
+                assert!((k.e - CLOSED_DEPTH * rub.clearance).abs() < 1e-12 * rub.clearance);
+                assert_eq!(rub.initial_mode(&x), CLOSED);
+                assert!(rub.normal_force(&x) > 0.0);
+            }
+        }
+    }
 }

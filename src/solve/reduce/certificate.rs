@@ -385,6 +385,30 @@ pub fn law_frequency(m: &Mat<f64>, k: &Mat<f64>, laws: &[SwitchingLaw]) -> f64 {
     top
 }
 
+/// The highest ringing frequency of closed contacts (rad/s; 0 without): per tangent sample
+/// `(i, j, k, c)` of a contact in closed contact ([`crate::fault::ForceElement::closed_states`])
+/// and DOF `i` it stiffens (`k_ii > 0`), the Rayleigh quotient of the DOF's unit direction with
+/// the contact's stiffness added,
+///
+/// ```text
+/// ω_i² = (K_ii + k_ii) / M_ii,
+/// ```
+///
+/// the contact analogue of [`law_frequency`]: the node ringing on the contact with the rest of
+/// the structure held, which every closure excites.
+pub fn contact_frequency(
+    m: &Mat<f64>,
+    k: &Mat<f64>,
+    contacts: &[Vec<(usize, usize, f64, f64)>],
+) -> f64 {
+    contacts
+        .iter()
+        .flatten()
+        .filter(|&&(i, j, kc, _)| i == j && kc > 0.0 && m[(i, i)] > 0.0)
+        .map(|&(i, _, kc, _)| ((k[(i, i)] + kc) / m[(i, i)]).sqrt())
+        .fold(0.0, f64::max)
+}
+
 /// Samples per revolution at `omega` whose band (half of them, in harmonics of `omega`) reaches
 /// both the run's own resolution `samples_per_rev` and [`LAW_BAND_MARGIN`] times the laws'
 /// ringing frequency `law_omega` (rad/s).
@@ -553,6 +577,19 @@ pub fn certify(
 mod tests {
     use super::*;
     use crate::fault::{Functional, Regime};
+
+    /// A contact on DOF 0 (`k_c = 400`) of two masses on a spring: `√((k₁ + k_c)/m₁)`; the
+    /// off-diagonal and softening entries of a tangent do not count.
+    #[test]
+    fn contact_frequency_is_the_contact_dofs_rayleigh_quotient() {
+        let (m1, m2, k1, kc) = (2.0, 3.0, 50.0, 400.0);
+        let m = Mat::from_fn(2, 2, |i, j| [[m1, 0.0], [0.0, m2]][i][j]);
+        let k = Mat::from_fn(2, 2, |i, j| [[k1, -k1], [-k1, k1]][i][j]);
+        let closed = vec![vec![(0, 0, kc, 1.0), (0, 1, 7.0, 0.0), (1, 1, -9.0, 0.0)]];
+        let w = contact_frequency(&m, &k, &closed);
+        assert!((w - ((k1 + kc) / m1).sqrt()).abs() < 1e-12 * w, "{w}");
+        assert_eq!(contact_frequency(&m, &k, &[]), 0.0);
+    }
 
     /// Two masses on a spring, a law on the first: its ringing frequency with the second held is
     /// `√((k₁ + k_r)/m₁)` in the stiffest regime; a relative functional `u₀ − u₁` (weights ±1)

@@ -252,21 +252,23 @@ impl<'a> Reducer<'a> {
     /// Boundary: every DOF of a law of `sys` and `record`; the certificate's grid resolves
     /// `samples_per_rev` samples per revolution of `sys.omega`.
     pub fn new(sys: &'a PiecewiseSystem, record: &[usize], samples_per_rev: usize) -> Result<Self> {
-        Self::new_with(sys, record, samples_per_rev, &[], &[])
+        Self::new_with(sys, record, samples_per_rev, &[], 0.0, &[])
     }
 
     /// [`Reducer::new`] with further boundary dynamic stiffnesses certified: each entry of
     /// `tangents` (`(dof_i, dof_j, k, c)` in physical boundary DOFs, adding `k + iωc`) is one
-    /// more state, combined with every regime combination of the laws. Each matrix of
+    /// more state, combined with every regime combination of the laws; the band reaches
+    /// `ringing` (rad/s) too, as it reaches the laws' own ([`law_frequency`]). Each matrix of
     /// `damping` adds a damping residual block to the basis ([`CbBasis::new_damped`]).
     pub fn new_with(
         sys: &'a PiecewiseSystem,
         record: &[usize],
         samples_per_rev: usize,
         tangents: &[Vec<(usize, usize, f64, f64)>],
+        ringing: f64,
         damping: &[&Mat<f64>],
     ) -> Result<Self> {
-        Self::build(sys, record, samples_per_rev, tangents, damping)
+        Self::build(sys, record, samples_per_rev, tangents, ringing, damping)
     }
 
     /// This reducer with the interior's *dynamic* response to the harmonic load at `Ω`,
@@ -302,6 +304,7 @@ impl<'a> Reducer<'a> {
         record: &[usize],
         samples_per_rev: usize,
         tangents: &[Vec<(usize, usize, f64, f64)>],
+        ringing: f64,
         damping: &[&Mat<f64>],
     ) -> Result<Self> {
         let mut boundary: Vec<usize> = sys
@@ -338,7 +341,7 @@ impl<'a> Reducer<'a> {
             }
         }
         regimes.extend(extra);
-        let law_omega = law_frequency(&sys.m, &sys.k, &sys.laws);
+        let law_omega = law_frequency(&sys.m, &sys.k, &sys.laws).max(ringing);
         let grid = frequency_grid(
             sys.omega,
             band_samples_per_rev(sys.omega, samples_per_rev, law_omega),

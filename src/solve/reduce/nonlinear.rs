@@ -16,10 +16,13 @@
 //! (`D = C + Ω_s G`), on the grid `kΩ_s/2` up to the Nyquist frequency of the largest speed,
 //! in every regime of every piecewise-affine law and, for a smooth element (crack,
 //! misalignment, rub, oil film), at its tangent `L = −∂f/∂q − iω ∂f/∂q̇` sampled at the start
-//! state over 8 shaft angles. A smooth element's force away from those tangents (a rub's
-//! contact, which is open at the start) is not part of the certificate: it acts on physical
-//! coordinates, so only the structure's receptance between contacts is in error, and that
-//! error is what the certificate bounds. [`ModelInfo::certifies`] says this per run.
+//! state over 8 shaft angles, and for a contact element (a rub) also at its tangent in closed
+//! contact ([`ForceElement::closed_states`]): the contact is usually open at the start. Every
+//! closure rings the node on the contact's stiffness, so the band also reaches that ringing
+//! ([`super::certificate::contact_frequency`]), as it reaches a piecewise law's. A smooth
+//! element's force away from those tangents is not part of the certificate: it acts on
+//! physical coordinates, so only the structure's receptance is in error, and that error is
+//! what the certificate bounds. [`ModelInfo::certifies`] says this per run.
 
 use std::sync::Arc;
 
@@ -160,7 +163,11 @@ pub fn choose_nonlinear(
     }
     keep.sort_unstable();
     keep.dedup();
-    let tangents = tangent_samples(ns, spec.x0, top);
+    let mut tangents = tangent_samples(ns, spec.x0, top);
+    let contacts = closed_samples(ns, top);
+    let ringing = super::certificate::contact_frequency(&ns.m, &ns.k, &contacts);
+    let n_open = tangents.len();
+    tangents.extend(contacts.iter().cloned());
     let systems: Vec<PiecewiseSystem> = spec
         .speeds
         .iter()
@@ -178,7 +185,7 @@ pub fn choose_nonlinear(
         .iter()
         .map(|sys| {
             let spr = (spec.samples_per_rev as f64 * top / sys.omega).ceil() as usize;
-            Reducer::new_with(sys, &keep, spr, &tangents, &damping)
+            Reducer::new_with(sys, &keep, spr, &tangents, ringing, &damping)
         })
         .collect::<Result<Vec<_>>>()
     {
@@ -254,20 +261,31 @@ pub fn choose_nonlinear(
         .map(|e| e.name())
         .collect();
     let mut certifies = format!(
-        "boundary receptances at {} speeds ({:.0}–{:.0} r/min) up to {:.0} Hz, every regime of \
-         the {} piecewise-affine laws",
+        "boundary receptances at {} speeds ({:.0}–{:.0} r/min) up to {:.0} Hz",
         spec.speeds.len(),
         rpm(lo),
         rpm(top),
         band / (2.0 * std::f64::consts::PI),
-        spec.laws.len()
     );
+    if !spec.laws.is_empty() {
+        certifies.push_str(&format!(
+            ", every regime of the {} piecewise-affine laws",
+            spec.laws.len()
+        ));
+    }
     if !smooth.is_empty() {
         certifies.push_str(&format!(
             "; {} at their tangent at the start over {TANGENT_ANGLES} shaft angles ({} \
              tangent samples); their forces act on physical coordinates",
             smooth.join(", "),
-            tangents.len()
+            n_open
+        ));
+    }
+    if !contacts.is_empty() {
+        certifies.push_str(&format!(
+            "; closed contact at {} tangent samples, the band reaching its ringing at {:.0} Hz",
+            contacts.len(),
+            ringing / (2.0 * std::f64::consts::PI)
         ));
     }
     let info = ModelInfo {
@@ -321,6 +339,62 @@ fn certificate_system(ns: &NonlinearSystem, laws: &[SwitchingLaw], omega: f64) -
     }
 }
 
+/// The tangents of every contact element in closed contact ([`ForceElement::closed_states`]):
+/// at rest there, at shaft angle 0 and spin `omega`.
+fn closed_samples(ns: &NonlinearSystem, omega: f64) -> Vec<Vec<(usize, usize, f64, f64)>> {
+    let mut out = Vec::new();
+    for e in &ns.elements {
+        for q in e.closed_states() {
+            let qd = vec![0.0; q.len()];
+            out.extend(tangent_at(e.as_ref(), &q, &qd, 0.0, omega));
+        }
+    }
+    out
+}
+
+/// The tangent `(dof_i, dof_j, −∂f_i/∂q_j, −∂f_i/∂q̇_j)` of `e` at its DOFs' `q`, `q̇` and shaft
+/// angle `phi`, in the mode holding there; `None` where it is zero (an open contact) or not
+/// finite.
+fn tangent_at(
+    e: &dyn ForceElement,
+    q: &[f64],
+    qd: &[f64],
+    phi: f64,
+    omega: f64,
+) -> Option<Vec<(usize, usize, f64, f64)>> {
+    let d = e.dofs();
+    let m = d.len();
+    let x = ForceInput {
+        t: phi / omega,
+        phi,
+        omega,
+        q,
+        qd,
+    };
+    let (mut f, mut dq, mut dqd) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m * m]);
+    let mode = e.initial_mode(&x);
+    e.eval(
+        mode,
+        &x,
+        &mut ForceOutput {
+            f: &mut f,
+            dfdq: &mut dq,
+            dfdqd: &mut dqd,
+        },
+    );
+    let jac = || dq.iter().chain(&dqd);
+    if jac().all(|v| *v == 0.0) || !jac().all(|v| v.is_finite()) {
+        return None;
+    }
+    let mut s = Vec::with_capacity(m * m);
+    for i in 0..m {
+        for j in 0..m {
+            s.push((d[i], d[j], -dq[i * m + j], -dqd[i * m + j]));
+        }
+    }
+    Some(s)
+}
+
 /// The tangents `(dof_i, dof_j, −∂f_i/∂q_j, −∂f_i/∂q̇_j)` of every smooth element at the start
 /// state `x0`, over [`TANGENT_ANGLES`] shaft angles at spin `omega`; all-zero samples (an open
 /// contact) are dropped.
@@ -333,7 +407,6 @@ fn tangent_samples(
     let mut out = Vec::new();
     for e in ns.elements.iter().filter(|e| !e.piecewise_affine()) {
         let d = e.dofs();
-        let m = d.len();
         let q: Vec<f64> = d
             .iter()
             .map(|&i| x0.get(i).copied().unwrap_or(0.0))
@@ -344,37 +417,7 @@ fn tangent_samples(
             .collect();
         for a in 0..TANGENT_ANGLES {
             let phi = 2.0 * std::f64::consts::PI * a as f64 / TANGENT_ANGLES as f64;
-            let x = ForceInput {
-                t: phi / omega,
-                phi,
-                omega,
-                q: &q,
-                qd: &qd,
-            };
-            let (mut f, mut dq, mut dqd) = (vec![0.0; m], vec![0.0; m * m], vec![0.0; m * m]);
-            let mode = e.initial_mode(&x);
-            e.eval(
-                mode,
-                &x,
-                &mut ForceOutput {
-                    f: &mut f,
-                    dfdq: &mut dq,
-                    dfdqd: &mut dqd,
-                },
-            );
-            if dq.iter().chain(&dqd).all(|v| *v == 0.0) {
-                continue;
-            }
-            if !dq.iter().chain(&dqd).all(|v| v.is_finite()) {
-                continue;
-            }
-            let mut s = Vec::with_capacity(m * m);
-            for i in 0..m {
-                for j in 0..m {
-                    s.push((d[i], d[j], -dq[i * m + j], -dqd[i * m + j]));
-                }
-            }
-            out.push(s);
+            out.extend(tangent_at(e.as_ref(), &q, &qd, phi, omega));
         }
     }
     out
