@@ -10,7 +10,8 @@ use rotorfault::solve::reduce::{ModelKind, ReduceChoice, ReduceOptions};
 /// c1 λ=8 1.2e-7, 6.6e-8, 0.54; λ=6 2.5e-7, 2.6e-7, 1.02; λ=4 6.4e-7, 2.1e-7, 0.33;
 /// c2 λ=8 9.1e-6, 3.2e-6, 0.36; λ=6 9.1e-6, 6.9e-6, 0.76; λ=5 9.1e-6, 8.5e-7, 0.09; the
 /// clearance points as their λ (δ1 = 1 mm is not reached by these P1 orbits); c2 with δ1 at
-/// λ = 3, 1, 0: 9.1e-6 and 1.6e-6, 7.2e-7, 1.2e-6 (ratios 0.17, 0.08, 0.13; session 10).
+/// λ = 1, 0: 9.1e-6 and 7.2e-7, 1.2e-6 (ratios 0.08, 0.13; session 10; λ = 3, ratio 0.17
+/// then, is left out since session 12: see the case list).
 /// λ = 2 (P2 on both models until session 9: error 1.9e-5, ratio **2.06**, a likely reason,
 /// not measured: a periodic orbit's error is the per-period model error amplified by
 /// `(I − J)⁻¹` of its Poincaré map, large where a multiplier nears −1) is left out since
@@ -50,7 +51,11 @@ fn certificate_bounds_the_poincare_error_of_periodic_runs() {
         // Low λ: the periodic points of `reproduce` down to λ = 0 (condition 2 with the
         // clearance stays periodic there, P2 at λ = 2; c1 λ = 3 is P1 only after 1200
         // revolutions, not yet after 300: not used).
-        ("c2-lambda-clearance", 3.0),
+        // λ = 3 left out since session 12, like λ = 2: two P1 orbits coexist there (y at the
+        // section 5.883e-4 and 6.808e-4 m), each the same on both models (6.80767e-4 full,
+        // 6.80768e-4 reduced), and which one a run from the linear start reaches moved with
+        // the session's round-off changes (the full model now takes 600 transient revolutions
+        // to the larger one, the reduced settles on the smaller): a basin, not a model error.
         // λ = 2 left out: a P1 and a P2 orbit coexist there, and which one a 300-revolution
         // transient reaches moves with round-off (session 10, after the event refinement's
         // new start: the full model reaches the P1, the reduced one the P2; before, both the
