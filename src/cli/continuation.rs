@@ -242,14 +242,14 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         copts.corrector_tol = copts.corrector_tol.max(100.0 * a.rtol);
     }
     let integrator = if implicit { "implicit" } else { "exact" };
-    let mut branch = continue_periodic(&family, &x_start, &copts)?;
+    let mut branch = continue_periodic(family, &x_start, &copts)?;
     // Where the orbit sought is unstable the time run wanders (a P2 or chaotic motion around
     // an unstable P1) and whether Newton converges from its end is luck: the next revolutions
     // are tried as starts before giving up.
     let mut retries = 0;
     while matches!(branch.stop, StopReason::StartFailed(_)) && retries < START_RETRIES {
         x_start = time_run(&x_start, a.periods)?;
-        branch = continue_periodic(&family, &x_start, &copts)?;
+        branch = continue_periodic(family, &x_start, &copts)?;
         retries += 1;
     }
     if let StopReason::StartFailed(f) = &branch.stop {
