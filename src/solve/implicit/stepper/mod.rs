@@ -342,7 +342,9 @@ impl<'s> ImplicitStepper<'s> {
             // smaller of the standard and the predicted factor, which damps the growth that
             // runs into the next rejection.
             let safe = (0.9 * 21.0 / (iters as f64 + 20.0)).min(0.9);
-            let mut fac_h = (safe * err.max(1e-10).powf(-0.25)).clamp(0.2, 4.0);
+            // x^{-1/4} as two square roots (a `powf` per step was 1.6 % of an implicit run;
+            // the factor is quantised to a level next, so the last bit does not matter).
+            let mut fac_h = (safe / err.max(1e-10).sqrt().sqrt()).clamp(0.2, 4.0);
             if err > 1.0 {
                 self.n_rejected += 1;
                 self.rejected_last = true;
@@ -355,7 +357,7 @@ impl<'s> ImplicitStepper<'s> {
             // landing is the one before it, as with a plain ramp.
             if lv.is_some() {
                 if let Some((h_acc, err_acc)) = self.last_accepted {
-                    let g = safe * (h / h_acc) * (err_acc / (err * err).max(1e-20)).powf(0.25);
+                    let g = safe * (h / h_acc) * (err_acc / (err * err).max(1e-20)).sqrt().sqrt();
                     fac_h = fac_h.min(g.clamp(0.2, 4.0));
                 }
                 self.last_accepted = Some((h, err.max(1e-2)));
