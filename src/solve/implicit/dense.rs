@@ -16,7 +16,7 @@
 use faer::Mat;
 
 /// Whether the AVX2 copies of the kernels can run here (detected once).
-fn avx2() -> bool {
+pub(crate) fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();

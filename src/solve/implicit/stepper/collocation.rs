@@ -10,7 +10,40 @@ use faer::c64;
 /// `V_i = v + h Σ a_ij A_j` and `U_i = u + h c_i v + h² Σ (A²)_ij A_j` (module documentation)
 /// for the three stage accelerations `sa = [A_1; A_2; A_3]`: the step's own stages and, with
 /// the perturbations `(δu, δv, δA)`, the tangent's.
+///
+/// Run from an AVX2 copy where the CPU has it, as the products of
+/// [`crate::solve::implicit::dense`]: each entry takes the same operations in the same order.
 pub(crate) fn stage_states(
+    tb: &Tableau,
+    h: f64,
+    uv: (&[f64], &[f64]),
+    sa: &[f64],
+    su: &mut [f64],
+    sv: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::solve::implicit::dense::avx2() {
+        // SAFETY: the CPU has AVX2 (checked above).
+        return unsafe { stage_states_avx2(tb, h, uv, sa, su, sv) };
+    }
+    stage_states_body(tb, h, uv, sa, su, sv)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn stage_states_avx2(
+    tb: &Tableau,
+    h: f64,
+    uv: (&[f64], &[f64]),
+    sa: &[f64],
+    su: &mut [f64],
+    sv: &mut [f64],
+) {
+    stage_states_body(tb, h, uv, sa, su, sv)
+}
+
+#[inline(always)]
+fn stage_states_body(
     tb: &Tableau,
     h: f64,
     (u, v): (&[f64], &[f64]),
@@ -19,13 +52,16 @@ pub(crate) fn stage_states(
     sv: &mut [f64],
 ) {
     let n = u.len();
+    // Every slice cut to `n` so that the loops index within proven bounds (and vectorise).
+    let (v, a0, a1, a2) = (&v[..n], &sa[..n], &sa[n..2 * n], &sa[2 * n..3 * n]);
+    let hh = h * h;
     for i in 0..3 {
+        let (ai, a2i, hc) = (tb.a[i], tb.a2[i], h * tb.c[i]);
+        let svi = &mut sv[i * n..(i + 1) * n];
+        let sui = &mut su[i * n..(i + 1) * n];
         for d in 0..n {
-            let (a0, a1, a2) = (sa[d], sa[n + d], sa[2 * n + d]);
-            sv[i * n + d] = v[d] + h * (tb.a[i][0] * a0 + tb.a[i][1] * a1 + tb.a[i][2] * a2);
-            su[i * n + d] = u[d]
-                + h * tb.c[i] * v[d]
-                + h * h * (tb.a2[i][0] * a0 + tb.a2[i][1] * a1 + tb.a2[i][2] * a2);
+            svi[d] = v[d] + h * (ai[0] * a0[d] + ai[1] * a1[d] + ai[2] * a2[d]);
+            sui[d] = u[d] + hc * v[d] + hh * (a2i[0] * a0[d] + a2i[1] * a1[d] + a2i[2] * a2[d]);
         }
     }
 }
@@ -112,6 +148,15 @@ impl<'s> ImplicitStepper<'s> {
     /// from any start.
     pub(super) fn newton(&mut self, h: f64, fac: &Factor) -> Option<(f64, usize)> {
         let n = self.n;
+        if let Some(map) = &fac.affine {
+            // A piecewise-affine step: the stages as a map of the start (`super::affine`).
+            map.stages(self.t, &self.u, &self.v, &mut self.sa);
+            if !self.sa.iter().all(|x| x.is_finite()) {
+                return None;
+            }
+            self.stages(h);
+            return Some((0.0, 1));
+        }
         match self.prev_h.filter(|_| !self.exact_jac) {
             Some(hp) => {
                 let c = self.tb.c;

@@ -34,6 +34,8 @@ pub(super) enum Lus {
 
 pub(super) struct Factor {
     lus: Lus,
+    /// The stages of a piecewise-affine step as a map of its start ([`super::affine`]).
+    pub affine: Option<super::affine::AffineStep>,
     pub ktil: Op,
     /// Spin at which `ΩG` entered `C̃`.
     pub omega: f64,
@@ -156,11 +158,17 @@ impl<'s> ImplicitStepper<'s> {
             }
         };
         self.n_factor += 1;
-        Factor {
+        let dense = matches!(lus, Lus::Inverse { .. });
+        let mut f = Factor {
             lus,
+            affine: None,
             ktil: Op::new(&kt),
             omega: om,
+        };
+        if self.affine_map && dense {
+            f.affine = Some(self.affine_step(h, &f, (&ct, &kt)));
         }
+        f
     }
 
     /// The factorisation for step `h` at `level` (`None`: a one-off length), refreshed when
@@ -191,25 +199,44 @@ impl<'s> ImplicitStepper<'s> {
 }
 
 /// Factorisations by (modes, level), looked up without allocating: the modes index a map of
-/// levels (a lookup per step attempt; a `(Vec, level)` key cloned the modes each time).
+/// levels (a lookup per step attempt; a `(Vec, level)` key cloned the modes each time), and
+/// the last pair found is compared first (most attempts repeat it; hashing the modes cost
+/// 2 % of an implicit run).
 #[derive(Default)]
 pub(super) struct FactorCache {
     by_modes: HashMap<Vec<usize>, BTreeMap<i64, Rc<Factor>>>,
     len: usize,
+    last: Option<(Vec<usize>, i64, Rc<Factor>)>,
 }
 
 impl FactorCache {
-    fn get(&self, modes: &[usize], level: i64) -> Option<&Rc<Factor>> {
-        self.by_modes.get(modes)?.get(&level)
+    fn get(&mut self, modes: &[usize], level: i64) -> Option<&Rc<Factor>> {
+        let hit = matches!(&self.last, Some((m, l, _)) if *l == level && m[..] == *modes);
+        if !hit {
+            let f = self.by_modes.get(modes)?.get(&level)?.clone();
+            self.remember(modes, level, f);
+        }
+        self.last.as_ref().map(|(_, _, f)| f)
+    }
+    fn remember(&mut self, modes: &[usize], level: i64, f: Rc<Factor>) {
+        match &mut self.last {
+            Some((m, l, g)) => {
+                m.clear();
+                m.extend_from_slice(modes);
+                (*l, *g) = (level, f);
+            }
+            None => self.last = Some((modes.to_vec(), level, f)),
+        }
     }
     fn insert(&mut self, modes: &[usize], level: i64, f: Rc<Factor>) {
         let levels = match self.by_modes.get_mut(modes) {
             Some(l) => l,
             None => self.by_modes.entry(modes.to_vec()).or_default(),
         };
-        if levels.insert(level, f).is_none() {
+        if levels.insert(level, f.clone()).is_none() {
             self.len += 1;
         }
+        self.remember(modes, level, f);
     }
     fn len(&self) -> usize {
         self.len
@@ -217,5 +244,6 @@ impl FactorCache {
     fn clear(&mut self) {
         self.by_modes.clear();
         self.len = 0;
+        self.last = None;
     }
 }

@@ -11,7 +11,9 @@
 //! **Factorisations** are cached per (modes of the elements, step level): steps are quantised
 //! to `h = 2^{ℓ/8}` s, so a piecewise-affine case refactorises only when it meets a new
 //! (regime, level) pair, and its Newton iteration — the Jacobian being exact — takes one
-//! solve per step. Otherwise (smooth nonlinear elements, a varying speed) the simplified Newton
+//! solve per step. On a reduced model's dense factorisations, at constant speed, that solve is
+//! itself precomputed per pair as an affine map of the step's start ([`affine`]): two dense
+//! products and one `sin_cos` per step. Otherwise (smooth nonlinear elements, a varying speed) the simplified Newton
 //! iteration runs to convergence and the Jacobian is refreshed when it contracts slowly.
 //!
 //! **Error.** RADAU5's estimate in second-order form: `r = h(Σ e_i F_i − γ₀ f₀)`,
@@ -38,6 +40,7 @@ use faer::linalg::solvers::PartialPivLu;
 use faer::{c64, Mat};
 use std::collections::HashMap;
 
+mod affine;
 mod collocation;
 mod events;
 mod factor;
@@ -103,6 +106,8 @@ pub struct ImplicitStepper<'s> {
     h_max: f64,
     atol_v: f64,
     exact_jac: bool,
+    /// Solve the stages of a step by the precomputed map of [`affine`] where it applies.
+    affine_map: bool,
     m_lu: PartialPivLu<f64>,
     ops: Ops,
     elems: Vec<ElemInfo>,
@@ -231,6 +236,7 @@ impl<'s> ImplicitStepper<'s> {
             h_max,
             atol_v: opts.atol * w_ref.max(1.0),
             exact_jac,
+            affine_map: false,
             m_lu,
             ops: Ops::new(sys, &elems),
             elems,
@@ -268,6 +274,7 @@ impl<'s> ImplicitStepper<'s> {
             n_rejected: 0,
             n_factor: 0,
         };
+        st.affine_map = st.affine_map_applies();
         st.modes = st.initial_modes();
         st.consistent_acceleration();
         Ok(st)
