@@ -45,6 +45,14 @@ impl AffineStep {
         gemv_add(&self.pu, u, 1.0, sa);
         gemv_add(&self.pv, v, 1.0, sa);
     }
+
+    /// The tangent stages `δ𝐀 = P_u δu + P_v δv` of a perturbation of the start into `sa`:
+    /// the load and the offsets drop out of the variational equations.
+    pub(super) fn tangent_stages(&self, du: &[f64], dv: &[f64], sa: &mut [f64]) {
+        sa.fill(0.0);
+        gemv_add(&self.pu, du, 1.0, sa);
+        gemv_add(&self.pv, dv, 1.0, sa);
+    }
 }
 
 impl<'s> ImplicitStepper<'s> {
@@ -233,5 +241,35 @@ mod tests {
         assert_eq!(a.stats(), b.stats());
         assert!(a.stats().switches > 100, "{:?}", a.stats());
         assert!(diff <= 1e-10 * size, "{diff:e} of {size:e}");
+    }
+
+    /// The monodromy-style tangent (every unit perturbation of the start) carried through
+    /// ten revolutions, switches and their saltations included, with and without the map:
+    /// the same matrix to 1e-9 of its largest entry (2.1e-10 measured).
+    #[test]
+    fn the_tangent_of_the_map_is_the_tangent_of_the_newton_step() {
+        let (sys, _) = seed_reduced();
+        let (mut a, mut b) = (stepper(&sys, true), stepper(&sys, false));
+        for st in [&mut a, &mut b] {
+            while st.sample_index() < 256 {
+                st.step().unwrap();
+            }
+            st.set_tangents(&faer::Mat::<f64>::identity(2 * sys.n(), 2 * sys.n()));
+            while st.sample_index() < 11 * 256 {
+                st.step().unwrap();
+            }
+        }
+        let (ya, yb) = (
+            a.tangent_matrix_at_output().unwrap(),
+            b.tangent_matrix_at_output().unwrap(),
+        );
+        let size = (0..yb.ncols())
+            .flat_map(|j| (0..yb.nrows()).map(move |i| (i, j)))
+            .fold(0.0f64, |m, (i, j)| m.max(yb[(i, j)].abs()));
+        let diff = (0..yb.ncols())
+            .flat_map(|j| (0..yb.nrows()).map(move |i| (i, j)))
+            .fold(0.0f64, |m, (i, j)| m.max((ya[(i, j)] - yb[(i, j)]).abs()));
+        assert!(a.stats().switches > 50 && a.stats() == b.stats());
+        assert!(size > 0.0 && diff <= 1e-9 * size, "{diff:e} of {size:e}");
     }
 }

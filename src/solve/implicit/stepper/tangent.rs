@@ -260,6 +260,25 @@ impl<'s> ImplicitStepper<'s> {
             self.tan = Some(ts);
             return Ok(());
         }
+        if let Some(map) = &fac.affine {
+            // A piecewise-affine step: the tangent stages are the map's linear part.
+            let tb = self.tb.clone();
+            let mut finite = true;
+            for col in ts.cols.iter_mut() {
+                map.tangent_stages(&col.du, &col.dv, &mut ts.sa);
+                finite &= ts.sa.iter().all(|x| x.is_finite());
+                finish_column(&ts.sa, col, h, &tb);
+            }
+            ts.seg_valid = finite;
+            self.tan = Some(ts);
+            return match finite {
+                true => Ok(()),
+                false => Err(crate::error::Error::numerical(format!(
+                    "implicit: the tangent is not finite at t = {:.9} s",
+                    self.t
+                ))),
+            };
+        }
         let jac = self.stage_jacobians(h);
         let mut cols = std::mem::take(&mut ts.cols);
         let mut res = Ok(());
