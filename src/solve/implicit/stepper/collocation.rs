@@ -300,3 +300,33 @@ impl<'s> ImplicitStepper<'s> {
         (err / (2 * n) as f64).sqrt()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The AVX2 copy and the baseline one give the same bits, and both the textbook sums.
+    #[test]
+    fn stage_states_copies_agree_bitwise() {
+        let tb = Tableau::radau_iia5();
+        let (n, h) = (7, 3.7e-4);
+        let f = |k: usize, s: f64| (0..k).map(|i| (i as f64 * s).sin()).collect::<Vec<f64>>();
+        let (u, v, sa) = (f(n, 0.3), f(n, 1.1), f(3 * n, 0.7));
+        let (mut su1, mut sv1) = (vec![0.0; 3 * n], vec![0.0; 3 * n]);
+        let (mut su2, mut sv2) = (su1.clone(), sv1.clone());
+        stage_states_body(&tb, h, (&u, &v), &sa, &mut su1, &mut sv1);
+        stage_states(&tb, h, (&u, &v), &sa, &mut su2, &mut sv2);
+        assert_eq!((&su1, &sv1), (&su2, &sv2));
+        for i in 0..3 {
+            for d in 0..n {
+                let a = |j: usize| sa[j * n + d];
+                let vi = v[d] + h * (0..3).map(|j| tb.a[i][j] * a(j)).sum::<f64>();
+                let ui = u[d]
+                    + h * tb.c[i] * v[d]
+                    + h * h * (0..3).map(|j| tb.a2[i][j] * a(j)).sum::<f64>();
+                assert!((sv1[i * n + d] - vi).abs() <= 1e-15 * (1.0 + vi.abs()));
+                assert!((su1[i * n + d] - ui).abs() <= 1e-15 * (1.0 + ui.abs()));
+            }
+        }
+    }
+}
