@@ -55,7 +55,11 @@ impl<'s> ImplicitStepper<'s> {
             if ne == 0 {
                 continue;
             }
-            let mut vals = vec![[0.0; 5]; ne];
+            // The values at the checks, in a buffer kept across steps (an allocation per step
+            // was 1.5 % of an implicit run).
+            let mut vals = std::mem::take(&mut self.loc.checks);
+            vals.clear();
+            vals.resize(ne, [0.0; 5]);
             for (c, &th) in CHECKS.iter().enumerate() {
                 self.event_values(e, seg, th);
                 for j in 0..ne {
@@ -107,6 +111,7 @@ impl<'s> ImplicitStepper<'s> {
                     best = Some((e, j, hi));
                 }
             }
+            self.loc.checks = vals;
         }
         best
     }

@@ -82,6 +82,8 @@ struct Local {
     jq: Vec<f64>,
     jv: Vec<f64>,
     g: Vec<f64>,
+    /// Event values at the checks of one step, per event (`find_event`).
+    checks: Vec<[f64; 5]>,
 }
 
 /// One accepted step kept for dense output: Hermite data on `[t, t + h]`, used up to `θ_end`.
@@ -220,6 +222,7 @@ impl<'s> ImplicitStepper<'s> {
             jq: vec![0.0; mmax * mmax],
             jv: vec![0.0; mmax * mmax],
             g: vec![0.0; gmax],
+            checks: Vec::with_capacity(gmax),
         };
         let exact_jac = sys.elements.iter().all(|e| e.piecewise_affine())
             && (sys.gyro.is_none() || sys.speed.is_constant());
