@@ -1,7 +1,9 @@
 //! The stages of a piecewise-affine step as one precomputed affine map of the step's start.
 //!
 //! Inside one combination of modes an affine element's force is `f_e0 + J_q u + J_v u̇`, and at
-//! constant speed with no unbalance of its own the load is `f_c + Re(F e^{iωt})`. The stage
+//! constant speed, with the unbalance carried as the fixed-frequency load (as
+//! `NonlinearSystem::from_piecewise` builds it; no entry in `unbalances`), the load is
+//! `f_c + Re(F e^{iωt})`. The stage
 //! equations of the parent module, `M A_i + C̃ V_i + K̃ U_i = f̃(t_i)` with `C̃ = C + ΩG − J_v`,
 //! `K̃ = K − J_q`, `f̃ = f_c + f_e0 + Re(F e^{iωt})`, are then linear with constant
 //! coefficients: with `V = 1⊗v + h(A⊗I)𝐀` and `U = 1⊗u + h c⊗v + h²(A²⊗I)𝐀`,
@@ -57,7 +59,8 @@ impl AffineStep {
 
 impl<'s> ImplicitStepper<'s> {
     /// Whether the stage map applies to this run: every element piecewise affine (the Jacobian
-    /// exact), constant speed, and a load of one frequency (no unbalance at varying speed).
+    /// exact), constant speed, and a load of one frequency (`f_c` and the fixed-frequency
+    /// load; an entry in `unbalances` keeps the Newton path).
     pub(super) fn affine_map_applies(&self) -> bool {
         self.exact_jac && self.sys.speed.is_constant() && self.sys.unbalances.is_empty()
     }
