@@ -278,24 +278,53 @@ fn contact_reports(
         .collect()
 }
 
-/// The full model for a case with `[[fault]]` elements (the reduction covers the pedestal laws'
-/// piecewise system only): `auto` says why in the model's `reason`, a mode count is refused.
-fn full_for_faults(
+/// A case with `[[fault]]` elements on the implicit integrator: its nonlinear system at
+/// constant speed, reduced when `spec.reduce` allows and the certificate passes
+/// ([`reduce::choose_nonlinear`]: every element's DOFs, the unbalances' and the recorded ones
+/// stay physical), run from the faults' initial state. Returns the trajectory (the recorded
+/// DOFs in `opts.record`'s order), the Lyapunov exponent when asked for, and the model that ran.
+fn run_faults(
     model: &Model,
-    opts: &ReduceOptions,
-) -> Result<(Option<reduce::ReducedSystem>, ModelInfo)> {
-    let names: Vec<&str> = model.faults.iter().map(|f| f.name()).collect();
-    let why = format!(
-        "the case's faults ({}) run on the full model: the certified reduction covers the \
-         pedestal laws only",
-        names.join(", ")
-    );
-    match opts.choice {
-        reduce::ReduceChoice::Modes(m) => Err(Error::input(format!("--reduce {m}: {why}"))),
-        reduce::ReduceChoice::Auto => {
-            Ok((None, ModelInfo::full(model.ndof_with_stators(), Some(why))))
+    spec: &RunSpec,
+    io: &solve::ImplicitOptions,
+    (opts, lopts): (&RunOptions, &LyapunovOptions),
+    omega: f64,
+) -> Result<(solve::Trajectory, Option<solve::Lyapunov>, ModelInfo)> {
+    let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
+    // Start from the linear state of the piecewise system (the faults' forces are not in it);
+    // the transient settles the rest.
+    let x0 = model.fault_initial_state(omega, &spec.initial)?;
+    let laws = model.system(omega).laws;
+    let (reduced, info) = reduce::choose_nonlinear(
+        &ns,
+        &reduce::NonlinearReduceSpec {
+            laws: &laws,
+            record: &opts.record,
+            speeds: &[omega],
+            samples_per_rev: spec.samples_per_rev,
+            x0: &x0,
+        },
+        &spec.reduce,
+    )?;
+    let (ns, x0, opts) = match &reduced {
+        Some(r) => {
+            let record = opts.record.iter().map(|&d| r.coordinate(d).unwrap());
+            let ropts = RunOptions {
+                record: record.collect(),
+                ..opts.clone()
+            };
+            (&r.system, r.state(&x0), ropts)
         }
-        reduce::ReduceChoice::Off => Ok((None, ModelInfo::full(model.ndof_with_stators(), None))),
+        None => (&ns, x0, opts.clone()),
+    };
+    if spec.lyapunov {
+        // The discrete tangent of the Radau step carries the perturbation.
+        let (tr, _, l) =
+            solve::implicit::simulate_implicit_with_lyapunov(ns, io, &x0, &opts, lopts, omega)?;
+        Ok((tr, Some(l), info))
+    } else {
+        let (tr, _) = solve::implicit::simulate_implicit(ns, io, &x0, &opts)?;
+        Ok((tr, None, info))
     }
 }
 
@@ -342,10 +371,10 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         Error::Numerical(m) => Error::numerical(format!("at {} r/min: {m}", spec.speed_rpm)),
         other => other,
     };
-    // The model that runs: the recorded DOFs stay physical coordinates of a reduced model. The
-    // reduction covers the piecewise system; `[[fault]]` elements run on the full model.
-    let (reduced, model_info) = if model.has_faults() {
-        full_for_faults(model, &spec.reduce)?
+    // The model that runs: the recorded DOFs stay physical coordinates of a reduced model. A
+    // case with `[[fault]]` elements chooses its own on its nonlinear system (`run_faults`).
+    let (reduced, mut model_info) = if model.has_faults() {
+        (None, ModelInfo::full(model.ndof_with_stators(), None))
     } else {
         reduce::choose(&full, &record, spec.samples_per_rev, &spec.reduce).map_err(at)?
     };
@@ -404,22 +433,17 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
             None,
         ),
         None => match method {
+            Method::Implicit(io) if model.has_faults() => {
+                let (tr, l, info) =
+                    run_faults(model, spec, &io, (&opts, &lopts), omega).map_err(at)?;
+                model_info = info;
+                (tr, l)
+            }
             Method::Implicit(io) => {
-                let (ns, x0) = if model.has_faults() {
-                    // Start from the linear state of the piecewise system (the faults' forces
-                    // are not in it); the transient settles the rest.
-                    (
-                        model.nonlinear_system(solve::speed::SpeedProfile::constant(omega)),
-                        model
-                            .fault_initial_state(omega, &spec.initial)
-                            .map_err(at)?,
-                    )
-                } else {
-                    (
-                        solve::NonlinearSystem::from_piecewise(sys),
-                        solve::initial_state(sys, &initial).map_err(at)?,
-                    )
-                };
+                let (ns, x0) = (
+                    solve::NonlinearSystem::from_piecewise(sys),
+                    solve::initial_state(sys, &initial).map_err(at)?,
+                );
                 if spec.lyapunov {
                     // The discrete tangent of the Radau step carries the perturbation.
                     let (tr, _, l) = solve::implicit::simulate_implicit_with_lyapunov(

@@ -57,6 +57,9 @@ fn spec(method: Method, revs: usize) -> RunSpec {
     s.transient = 0;
     s.revs = revs;
     s.samples_per_rev = 64;
+    // The full model: these checks compare the contact's physics with linear runs to 1e-10
+    // (the reduced fault runs are bounded by their certificate in tests/reduce).
+    s.reduce.choice = rotorfault::solve::reduce::ReduceChoice::Off;
     s.initial = Initial::Zero;
     s.lyapunov = false;
     s.floquet = false;

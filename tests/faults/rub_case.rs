@@ -27,6 +27,9 @@ fn spec(rpm: f64, method: Method) -> RunSpec {
     s.transient = 200;
     s.revs = 20;
     s.samples_per_rev = 64;
+    // The full model: the force check is calibrated on it (the reduced fault runs are bounded
+    // by their certificate in tests/reduce).
+    s.reduce.choice = rotorfault::solve::reduce::ReduceChoice::Off;
     s.initial = Initial::Zero;
     s.lyapunov = false;
     s.floquet = false;

@@ -346,6 +346,9 @@ fn case_run(m: &rotorfault::model::Model) -> rotorfault::run::RunResult {
     s.transient = 200;
     s.revs = 20;
     s.samples_per_rev = 64;
+    // The full model: the stiff-stator limit is compared with the rigid rub to 1e-6 (the
+    // reduced fault runs are bounded by their certificate in tests/reduce).
+    s.reduce.choice = rotorfault::solve::reduce::ReduceChoice::Off;
     s.initial = rotorfault::solve::Initial::Zero;
     s.lyapunov = false;
     s.floquet = false;

@@ -148,6 +148,9 @@ fn the_backward_fraction_of_an_elliptic_orbit_is_that_of_its_1x_circles() {
             "20",
             "--transient",
             "200",
+            // The full model: the identity holds to round-off there.
+            "--reduce",
+            "off",
         ],
     );
     let p = &json["points"][0];

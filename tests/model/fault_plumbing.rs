@@ -101,9 +101,13 @@ fn auto_resolving_to_exact_warns_of_nothing_missing() {
     );
 }
 
-/// A model with faults runs full: `auto` says why, a forced mode count is refused.
+/// A model with faults chooses its model on its nonlinear system (`reduce::choose_nonlinear`).
+/// Here the pedestal's law is a fault element on a pedestal with no support of its own, so
+/// the structure the certificate sees has a free pedestal mass and no basis is certified:
+/// `auto` runs full and says why; a forced mode count runs reduced and reports its
+/// certificate, far above the tolerance.
 #[test]
-fn a_model_with_faults_runs_full_and_says_why() {
+fn a_model_with_faults_chooses_its_model_and_says_why() {
     let (_, moved) = law_as_fault();
     let mut s = spec(Method::Auto(ImplicitOptions::default()));
     s.revs = 2;
@@ -111,8 +115,10 @@ fn a_model_with_faults_runs_full_and_says_why() {
     let r = run_point(&moved, &s).unwrap();
     assert_eq!(r.model.kind, ModelKind::Full);
     let why = r.model.reason.clone().unwrap_or_default();
-    assert!(why.contains("faults"), "{why}");
+    assert!(why.contains("certified"), "{why}");
     s.reduce.choice = ReduceChoice::Modes(10);
-    let err = run_point(&moved, &s).unwrap_err().to_string();
-    assert!(err.contains("--reduce 10"), "{err}");
+    let r = run_point(&moved, &s).unwrap();
+    assert_eq!(r.model.kind, ModelKind::Reduced);
+    assert_eq!(r.model.interior_modes, Some(10));
+    assert!(r.model.certified_error > 1e-3, "{:?}", r.model);
 }

@@ -10,5 +10,6 @@ mod common;
 mod reduce_certificate;
 mod reduce_convergence;
 mod reduce_direct;
+mod reduce_faults;
 mod reduce_reproduce;
 mod reduce_runup_continue;
