@@ -281,10 +281,12 @@ fn contact_reports(
 /// A case with `[[fault]]` elements on the implicit integrator: its nonlinear system at
 /// constant speed, reduced when `spec.reduce` allows and the certificate passes
 /// ([`reduce::choose_nonlinear`]: every element's DOFs, the unbalances' and the recorded ones
-/// stay physical), run from the faults' initial state. Returns the trajectory (the recorded
-/// DOFs in `opts.record`'s order), the Lyapunov exponent when asked for, and the model that ran.
+/// stay physical), run from the faults' initial state; `laws` are the pedestal laws of the
+/// case's piecewise system at the run's speed. Returns the trajectory (the recorded DOFs in
+/// `opts.record`'s order), the Lyapunov exponent when asked for, and the model that ran.
 fn run_faults(
     model: &Model,
+    laws: &[crate::fault::SwitchingLaw],
     spec: &RunSpec,
     io: &solve::ImplicitOptions,
     (opts, lopts): (&RunOptions, &LyapunovOptions),
@@ -294,11 +296,10 @@ fn run_faults(
     // Start from the linear state of the piecewise system (the faults' forces are not in it);
     // the transient settles the rest.
     let x0 = model.fault_initial_state(omega, &spec.initial)?;
-    let laws = model.system(omega).laws;
     let (reduced, info) = reduce::choose_nonlinear(
         &ns,
         &reduce::NonlinearReduceSpec {
-            laws: &laws,
+            laws,
             record: &opts.record,
             speeds: &[omega],
             samples_per_rev: spec.samples_per_rev,
@@ -435,7 +436,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         None => match method {
             Method::Implicit(io) if model.has_faults() => {
                 let (tr, l, info) =
-                    run_faults(model, spec, &io, (&opts, &lopts), omega).map_err(at)?;
+                    run_faults(model, &full.laws, spec, &io, (&opts, &lopts), omega).map_err(at)?;
                 model_info = info;
                 (tr, l)
             }
