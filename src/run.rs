@@ -281,12 +281,10 @@ fn contact_reports(
 /// A case with `[[fault]]` elements on the implicit integrator: its nonlinear system at
 /// constant speed, reduced when `spec.reduce` allows and the certificate passes
 /// ([`reduce::choose_nonlinear`]: every element's DOFs, the unbalances' and the recorded ones
-/// stay physical), run from the faults' initial state; `laws` are the pedestal laws of the
-/// case's piecewise system at the run's speed. Returns the trajectory (the recorded DOFs in
+/// stay physical), run from the faults' initial state. Returns the trajectory (the recorded DOFs in
 /// `opts.record`'s order), the Lyapunov exponent when asked for, and the model that ran.
 fn run_faults(
     model: &Model,
-    laws: &[crate::fault::SwitchingLaw],
     spec: &RunSpec,
     io: &solve::ImplicitOptions,
     (opts, lopts): (&RunOptions, &LyapunovOptions),
@@ -299,11 +297,11 @@ fn run_faults(
     let (reduced, info) = reduce::choose_nonlinear(
         &ns,
         &reduce::NonlinearReduceSpec {
-            laws,
             record: &opts.record,
             speeds: &[omega],
             samples_per_rev: spec.samples_per_rev,
             x0: &x0,
+            also: &[],
         },
         &spec.reduce,
     )?;
@@ -436,7 +434,7 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         None => match method {
             Method::Implicit(io) if model.has_faults() => {
                 let (tr, l, info) =
-                    run_faults(model, &full.laws, spec, &io, (&opts, &lopts), omega).map_err(at)?;
+                    run_faults(model, spec, &io, (&opts, &lopts), omega).map_err(at)?;
                 model_info = info;
                 (tr, l)
             }

@@ -252,7 +252,6 @@ pub fn run_runup_with(
         model.dof(spec.node, NodeDof::Z),
     );
     let n_samples = (duration / dt).floor() as usize;
-    let laws = model.system(0.0).laws;
     let ns =
         (((hi - lo) / (CERTIFIED_SPACING * hi)).ceil() as usize + 1).clamp(3, MAX_CERTIFIED_SPEEDS);
     let speeds: Vec<f64> = (0..ns)
@@ -261,11 +260,11 @@ pub fn run_runup_with(
     let (reduced, model_info) = reduce::choose_nonlinear(
         &sys,
         &NonlinearReduceSpec {
-            laws: &laws,
             record: &[dy, dz],
             speeds: &speeds,
             samples_per_rev: spr,
             x0: &x0,
+            also: &[],
         },
         reduce,
     )?;

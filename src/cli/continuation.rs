@@ -99,75 +99,6 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         Ok(m.system(s * std::f64::consts::PI / 30.0))
     };
     let sys0_full = model0.system(omega0);
-    // One basis for the whole branch (the state is the continuation's unknown, so its
-    // coordinates must not change along it): chosen and certified at both ends of the range.
-    // `[[fault]]` elements run on the full model (the reduction covers the pedestal laws).
-    let record = [dof_full, model0.dof(node, NodeDof::Z)];
-    let reduced = if faults {
-        if let crate::solve::reduce::ReduceChoice::Modes(m) = a.reduce.reduce {
-            return Err(CliError::usage(format!(
-                "--reduce {m}: the case's faults run on the full model (the certified \
-                 reduction covers the pedestal laws only)"
-            )));
-        }
-        None
-    } else {
-        reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?
-    };
-    let model_info = match &reduced {
-        Some((_, _, info)) => info.clone(),
-        None if faults => crate::solve::reduce::ModelInfo::full(
-            model0.ndof_with_stators(),
-            (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
-                "the case's faults run on the full model: the certified reduction covers the \
-                 pedestal laws only"
-                    .into()
-            }),
-        ),
-        None => crate::solve::reduce::ModelInfo::full(
-            model0.ndof,
-            (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
-                "no reduction is certified below --reduce-tol at both ends of the range".into()
-            }),
-        ),
-    };
-    let piecewise = |p: f64| -> crate::Result<_> {
-        let sys = full_family(p)?;
-        Ok(match &reduced {
-            Some((t, boundary, _)) => crate::solve::reduce::project_system(&sys, t, boundary),
-            None => sys,
-        })
-    };
-    let family = |p: f64| -> crate::Result<PeriodicSystem> {
-        if faults {
-            let (m, s) = build(p)?;
-            let w = s * std::f64::consts::PI / 30.0;
-            return Ok(PeriodicSystem::Implicit(
-                m.nonlinear_system(SpeedProfile::constant(w)),
-                io,
-            ));
-        }
-        let sys = piecewise(p)?;
-        Ok(match implicit {
-            true => PeriodicSystem::Implicit(NonlinearSystem::from_piecewise(&sys), io),
-            false => PeriodicSystem::Exact(sys),
-        })
-    };
-    let dof = match &reduced {
-        Some((_, boundary, _)) => boundary.binary_search(&dof_full).unwrap(),
-        None => dof_full,
-    };
-    let period = 2.0 * std::f64::consts::PI / omega0;
-    let opts = RunOptions {
-        step: StepOptions {
-            dt: Some(period / 64.0),
-            ..Default::default()
-        },
-        n_samples: 64,
-        discard_samples: 64 * a.transient,
-        record: vec![],
-        ..Default::default()
-    };
     // The first guess: the end of a time run at START with the same engine, from
     // `--initial`. A fault case starts by default where `simulate` does, at rest in static
     // equilibrium: its linear steady state ignores the faults' forces, and on a rub it starts
@@ -184,25 +115,88 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         "linear" => Initial::LinearSteadyState,
         _ => Initial::Equilibrium,
     };
+    // One basis for the whole branch (the state is the continuation's unknown, so its
+    // coordinates must not change along it): chosen and certified at both ends of the range.
+    let record = [dof_full, model0.dof(node, NodeDof::Z)];
+    let (reduced, faults_reduced, model_info) = if faults {
+        let (r, info) = reduce_fault_branch(&model0, omega0, &build(p1)?, &initial, &record, &a)?;
+        (None, r, info)
+    } else {
+        let r = reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?;
+        let info = match &r {
+            Some((_, _, info)) => info.clone(),
+            None => crate::solve::reduce::ModelInfo::full(
+                model0.ndof,
+                (a.reduce.reduce == crate::solve::reduce::ReduceChoice::Auto).then(|| {
+                    "no reduction is certified below --reduce-tol at both ends of the range".into()
+                }),
+            ),
+        };
+        (r, None, info)
+    };
+    let piecewise = |p: f64| -> crate::Result<_> {
+        let sys = full_family(p)?;
+        Ok(match &reduced {
+            Some((t, boundary, _)) => crate::solve::reduce::project_system(&sys, t, boundary),
+            None => sys,
+        })
+    };
+    // A fault case's equations at `p`, on the branch's basis when it is reduced.
+    let nonlinear = |p: f64| -> crate::Result<NonlinearSystem> {
+        let (m, s) = build(p)?;
+        let ns = m.nonlinear_system(SpeedProfile::constant(s * std::f64::consts::PI / 30.0));
+        Ok(match &faults_reduced {
+            Some(r) => crate::solve::reduce::project_nonlinear(&ns, &r.t, &r.boundary),
+            None => ns,
+        })
+    };
+    let family = |p: f64| -> crate::Result<PeriodicSystem> {
+        if faults {
+            return Ok(PeriodicSystem::Implicit(nonlinear(p)?, io));
+        }
+        let sys = piecewise(p)?;
+        Ok(match implicit {
+            true => PeriodicSystem::Implicit(NonlinearSystem::from_piecewise(&sys), io),
+            false => PeriodicSystem::Exact(sys),
+        })
+    };
+    // The branch's coordinate of a recorded physical DOF.
+    let coordinate = |d: usize| match (&reduced, &faults_reduced) {
+        (Some((_, boundary, _)), _) => boundary.binary_search(&d).unwrap(),
+        (_, Some(r)) => r.coordinate(d).unwrap(),
+        _ => d,
+    };
+    let dof = coordinate(dof_full);
+    let period = 2.0 * std::f64::consts::PI / omega0;
+    let opts = RunOptions {
+        step: StepOptions {
+            dt: Some(period / 64.0),
+            ..Default::default()
+        },
+        n_samples: 64,
+        discard_samples: 64 * a.transient,
+        record: vec![],
+        ..Default::default()
+    };
     // The engine's time run from the state `x0` over `revs` revolutions: its end state.
     let sys0 = if faults { None } else { Some(piecewise(p0)?) };
+    let ns0 = if faults { Some(nonlinear(p0)?) } else { None };
     let time_run = |x0: &[f64], revs: usize| -> crate::Result<Vec<f64>> {
         let mut o = opts.clone();
         o.discard_samples = 64 * revs.saturating_sub(1);
-        let end = match &sys0 {
-            None => {
-                let ns = model0.nonlinear_system(SpeedProfile::constant(omega0));
-                solve::implicit::simulate_implicit(&ns, &io, x0, &o)?
+        let end = match (&sys0, &ns0) {
+            (_, Some(ns)) => {
+                solve::implicit::simulate_implicit(ns, &io, x0, &o)?
                     .0
                     .final_state
             }
-            Some(sys0) if implicit => {
+            (Some(sys0), _) if implicit => {
                 let ns = NonlinearSystem::from_piecewise(sys0);
                 solve::implicit::simulate_implicit(&ns, &io, x0, &o)?
                     .0
                     .final_state
             }
-            Some(sys0) => {
+            (Some(sys0), _) => {
                 let n = x0.len() / 2;
                 let given = Initial::Given {
                     u: x0[..n].to_vec(),
@@ -210,21 +204,24 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
                 };
                 solve::simulate(sys0, Method::Exact, &given, &o)?.final_state
             }
+            (None, None) => unreachable!("a branch has a piecewise or a nonlinear system"),
         };
         Ok(end)
     };
     let x0 = match &sys0 {
-        None => model0.fault_initial_state(omega0, &initial)?,
+        None => {
+            let x = model0.fault_initial_state(omega0, &initial)?;
+            match &faults_reduced {
+                Some(r) => r.state(&x),
+                None => x,
+            }
+        }
         Some(sys0) => solve::initial_state(sys0, &initial)?,
     };
     let mut x_start = time_run(&x0, a.transient + 1)?;
     // How far off centre the time run ended at the reported node: a start that fell into
     // another attractor (a rub's dry-friction whip) shows as a radius far beyond the clearance.
-    let dof_z_full = model0.dof(node, NodeDof::Z);
-    let dof_z = match &reduced {
-        Some((_, boundary, _)) => boundary.binary_search(&dof_z_full).unwrap_or(dof),
-        None => dof_z_full,
-    };
+    let dof_z = coordinate(model0.dof(node, NodeDof::Z));
     let mut copts = ContinuationOptions::new(p0, p1);
     copts.method = match a.method.as_str() {
         "natural" => ContinuationMethod::Natural,
@@ -488,6 +485,52 @@ const BRANCH_SAMPLES_PER_REV: usize = 64;
 /// Further starts of the first orbit, one period of the time run apart, when shooting from
 /// its end fails.
 const START_RETRIES: usize = 8;
+
+/// The model of a fault case's branch: its nonlinear system at START (`model0`, spin `omega0`)
+/// reduced under `--reduce` ([`crate::solve::reduce::choose_nonlinear`]: the faults', the
+/// pedestal laws', the unbalances' and the recorded DOFs physical), with the same basis
+/// certified at STOP (`end`: its model and speed in r/min), each at its start from `initial`.
+/// `None` for the full model; what ran either way.
+fn reduce_fault_branch(
+    model0: &Model,
+    omega0: f64,
+    end: &(Model, f64),
+    initial: &Initial,
+    record: &[usize],
+    a: &ContinueArgs,
+) -> CliResult<(
+    Option<crate::solve::reduce::ReducedNonlinear>,
+    crate::solve::reduce::ModelInfo,
+)> {
+    use crate::solve::reduce::{choose_nonlinear, CertifiedAt, NonlinearReduceSpec};
+    let omega1 = end.1 * std::f64::consts::PI / 30.0;
+    let ns0 = model0.nonlinear_system(SpeedProfile::constant(omega0));
+    let ns1 = end.0.nonlinear_system(SpeedProfile::constant(omega1));
+    let x0 = model0.fault_initial_state(omega0, initial)?;
+    let x1 = end.0.fault_initial_state(omega1, initial)?;
+    let (r, mut info) = choose_nonlinear(
+        &ns0,
+        &NonlinearReduceSpec {
+            record,
+            speeds: &[omega0],
+            samples_per_rev: BRANCH_SAMPLES_PER_REV,
+            x0: &x0,
+            also: &[CertifiedAt {
+                system: &ns1,
+                speed: omega1,
+                x0: &x1,
+            }],
+        },
+        &a.reduce.options(),
+    )?;
+    if let Some(c) = info.certifies.as_mut() {
+        c.push_str(
+            "; one basis for the branch, certified at both ends of the range; amplitude and \
+             size are in the reduced coordinates",
+        );
+    }
+    Ok((r, info))
+}
 
 /// The basis of a reduced branch: chosen by `opts` at the start of the range (`sys0`) and
 /// certified there and at its end (`sys1`) with the same basis; `None` for the full model.

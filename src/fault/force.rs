@@ -91,6 +91,13 @@ pub trait ForceElement: Send + Sync + std::fmt::Debug {
         false
     }
 
+    /// For a piecewise-affine law on the system's own DOFs ([`super::SwitchingElement`]): the
+    /// law, whose every regime a reduction certifies. Default `None`: the element enters the
+    /// certificate through its tangents ([`crate::solve::reduce::nonlinear`]).
+    fn switching_law(&self) -> Option<&super::SwitchingLaw> {
+        None
+    }
+
     /// For a contact element: the normal contact force (N, ≥ 0; zero out of contact) at `x`, a
     /// function of the state alone, so that a run can report it from its recorded DOFs.
     /// Default `None` (not a contact element).

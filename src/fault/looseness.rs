@@ -105,6 +105,10 @@ impl ForceElement for SwitchingElement {
     fn piecewise_affine(&self) -> bool {
         true
     }
+
+    fn switching_law(&self) -> Option<&SwitchingLaw> {
+        Some(&self.law)
+    }
 }
 
 #[cfg(test)]

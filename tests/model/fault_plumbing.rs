@@ -102,23 +102,38 @@ fn auto_resolving_to_exact_warns_of_nothing_missing() {
 }
 
 /// A model with faults chooses its model on its nonlinear system (`reduce::choose_nonlinear`).
-/// Here the pedestal's law is a fault element on a pedestal with no support of its own, so
-/// the structure the certificate sees has a free pedestal mass and no basis is certified:
-/// `auto` runs full and says why; a forced mode count runs reduced and reports its
-/// certificate, far above the tolerance.
+/// Here the pedestal's law is a fault element on a pedestal with no support of its own: the
+/// certificate takes the law from the element itself and covers every regime of it (the free
+/// pedestal mass of the open regime included; before session 14 the law was missing there and
+/// no basis passed). `auto` reduces, says what it certified, and the reduced run follows the
+/// full one.
 #[test]
 fn a_model_with_faults_chooses_its_model_and_says_why() {
     let (_, moved) = law_as_fault();
     let mut s = spec(Method::Auto(ImplicitOptions::default()));
-    s.revs = 2;
+    s.revs = 10;
+    let full = run_point(&moved, &s).unwrap();
+    assert_eq!(full.model.kind, ModelKind::Full);
     s.reduce.choice = ReduceChoice::Auto;
     let r = run_point(&moved, &s).unwrap();
-    assert_eq!(r.model.kind, ModelKind::Full);
-    let why = r.model.reason.clone().unwrap_or_default();
-    assert!(why.contains("certified"), "{why}");
-    s.reduce.choice = ReduceChoice::Modes(10);
-    let r = run_point(&moved, &s).unwrap();
-    assert_eq!(r.model.kind, ModelKind::Reduced);
-    assert_eq!(r.model.interior_modes, Some(10));
-    assert!(r.model.certified_error > 1e-3, "{:?}", r.model);
+    assert_eq!(r.model.kind, ModelKind::Reduced, "{:?}", r.model);
+    assert!(r.model.certified_error <= 1e-6, "{:?}", r.model);
+    let certifies = r.model.certifies.clone().unwrap_or_default();
+    assert!(
+        certifies.contains("every regime of the 1 piecewise-affine laws"),
+        "{certifies}"
+    );
+    let size = full.peak_to_peak[0].hypot(full.peak_to_peak[1]);
+    let worst = r
+        .poincare
+        .iter()
+        .zip(&full.poincare)
+        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) / size)
+        .fold(0.0, f64::max);
+    // Measured 3.4e-6 (35 coordinates; the integrator's rtol is 1e-6).
+    eprintln!(
+        "measured: {} coordinates, {worst:e} of the orbit",
+        r.model.coordinates
+    );
+    assert!(worst < 3e-5, "{worst:e}");
 }

@@ -36,7 +36,9 @@ mod search;
 pub use basis::CbBasis;
 pub use certificate::{BoundaryModel, BoundaryStiffness, Certificate};
 pub use direct::DirectBoundary;
-pub use nonlinear::{choose_nonlinear, NonlinearReduceSpec, ReducedNonlinear};
+pub use nonlinear::{
+    choose_nonlinear, project_nonlinear, CertifiedAt, NonlinearReduceSpec, ReducedNonlinear,
+};
 
 use crate::error::{Error, Result};
 use crate::fault::{Functional, SwitchingLaw};

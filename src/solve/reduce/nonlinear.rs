@@ -114,11 +114,11 @@ impl ReducedNonlinear {
     }
 }
 
-/// What the certificate of a nonlinear reduction covers.
+/// What the certificate of a nonlinear reduction covers. The piecewise-affine laws among the
+/// system's elements ([`ForceElement::switching_law`]) are certified in every regime; every
+/// other element at its tangents.
 #[derive(Debug, Clone)]
 pub struct NonlinearReduceSpec<'a> {
-    /// The piecewise-affine laws among the system's elements (their regimes are certified).
-    pub laws: &'a [SwitchingLaw],
     /// DOFs the run records (kept physical).
     pub record: &'a [usize],
     /// Speeds (rad/s, > 0) at which the certificate is computed; the largest sets the band.
@@ -127,6 +127,42 @@ pub struct NonlinearReduceSpec<'a> {
     pub samples_per_rev: usize,
     /// The start state (2n), where the smooth elements' tangents are sampled.
     pub x0: &'a [f64],
+    /// Further systems the same basis must hold on (the other end of a continuation range),
+    /// each certified at its own speed and start state. Their elements and unbalances must act
+    /// on the same DOFs as the system's.
+    pub also: &'a [CertifiedAt<'a>],
+}
+
+/// A further system a reduction's basis is certified on ([`NonlinearReduceSpec::also`]).
+#[derive(Debug, Clone, Copy)]
+pub struct CertifiedAt<'a> {
+    pub system: &'a NonlinearSystem,
+    /// Speed (rad/s, > 0).
+    pub speed: f64,
+    /// Its start state (2n).
+    pub x0: &'a [f64],
+}
+
+/// The DOFs a reduction of `ns` keeps physical: every element's, every unbalance's and `record`.
+fn boundary_of(ns: &NonlinearSystem, record: &[usize]) -> Vec<usize> {
+    let mut keep: Vec<usize> = record.to_vec();
+    for e in &ns.elements {
+        keep.extend_from_slice(e.dofs());
+    }
+    for u in &ns.unbalances {
+        keep.extend([u.dof_y, u.dof_z]);
+    }
+    keep.sort_unstable();
+    keep.dedup();
+    keep
+}
+
+/// The piecewise-affine laws among the elements of `ns`.
+fn laws_of(ns: &NonlinearSystem) -> Vec<SwitchingLaw> {
+    ns.elements
+        .iter()
+        .filter_map(|e| e.switching_law().cloned())
+        .collect()
 }
 
 /// The model a nonlinear run uses under `opts`: the reduced system or `None` for the full one,
@@ -148,34 +184,68 @@ pub fn choose_nonlinear(
             )));
         }
     }
-    let top = spec.speeds.iter().copied().fold(0.0, f64::max);
-    if spec.speeds.is_empty() || spec.speeds.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
+    // Every (system, speed, start) the certificate covers: the system at each speed, then the
+    // further systems.
+    let points: Vec<CertifiedAt> = spec
+        .speeds
+        .iter()
+        .map(|&speed| CertifiedAt {
+            system: ns,
+            speed,
+            x0: spec.x0,
+        })
+        .chain(spec.also.iter().copied())
+        .collect();
+    if spec.speeds.is_empty()
+        || points
+            .iter()
+            .any(|p| !(p.speed.is_finite() && p.speed > 0.0))
+    {
         return Err(Error::input(
             "reduction: the certificate needs positive speeds",
         ));
     }
-    let mut keep: Vec<usize> = spec.record.to_vec();
-    for e in &ns.elements {
-        keep.extend_from_slice(e.dofs());
+    let top = points.iter().map(|p| p.speed).fold(0.0, f64::max);
+    let keep = boundary_of(ns, spec.record);
+    for p in spec.also {
+        if p.system.n() != n || boundary_of(p.system, spec.record) != keep {
+            let why = "the faults' DOFs change over the range: one basis cannot keep them all \
+                       physical"
+                .to_string();
+            return match opts.choice {
+                ReduceChoice::Auto => Ok((None, ModelInfo::full(n, Some(why)))),
+                _ => Err(Error::input(format!("--reduce: {why}"))),
+            };
+        }
     }
-    for u in &ns.unbalances {
-        keep.extend([u.dof_y, u.dof_z]);
+    // The tangents and closed contacts of every system, each certified on every system.
+    let mut tangents = Vec::new();
+    let mut contacts = Vec::new();
+    let mut ringing = 0.0f64;
+    for (i, p) in points.iter().enumerate() {
+        if points[..i].iter().any(|q| std::ptr::eq(q.system, p.system)) {
+            continue;
+        }
+        tangents.extend(tangent_samples(p.system, p.x0, top));
+        let c = closed_samples(p.system, top);
+        ringing = ringing.max(super::certificate::contact_frequency(
+            &p.system.m,
+            &p.system.k,
+            &c,
+        ));
+        contacts.extend(c);
     }
-    keep.sort_unstable();
-    keep.dedup();
-    let mut tangents = tangent_samples(ns, spec.x0, top);
-    let contacts = closed_samples(ns, top);
-    let ringing = super::certificate::contact_frequency(&ns.m, &ns.k, &contacts);
     let n_open = tangents.len();
     tangents.extend(contacts.iter().cloned());
-    let systems: Vec<PiecewiseSystem> = spec
-        .speeds
+    let laws = laws_of(ns);
+    let systems: Vec<PiecewiseSystem> = points
         .iter()
-        .map(|&w| certificate_system(ns, spec.laws, w))
+        .map(|p| certificate_system(p.system, &laws_of(p.system), p.speed))
         .collect();
     // The damping residual blocks of C and G: with the discs' DOFs on the boundary (their
     // unbalance loads), the undamped fixed-interface modes alone leave a certificate floor
     // near 3e-6 that no mode count lowers; with the blocks it is 4e-8 (docs/validation.md).
+    // Only the first system's basis is used; the others supply their side of the certificate.
     let mut damping = vec![&ns.c];
     if let Some(g) = &ns.gyro {
         damping.push(g);
@@ -242,6 +312,19 @@ pub fn choose_nonlinear(
         }
     };
     let t = r0.basis.transformation(modes);
+    if opts.choice == ReduceChoice::Auto && t.ncols() >= n {
+        // The boundary, the modes and the residual vectors of the tangents and of the damping
+        // can fill the whole space on a small model (the 28-DOF crack rotor): that is the full
+        // model in other coordinates, not a reduction.
+        let why = format!(
+            "the smallest certified basis spans the whole model ({} of {n} coordinates: the \
+             boundary, {modes} interior mode{} and the residual vectors); nothing would be \
+             dropped",
+            t.ncols(),
+            if modes == 1 { "" } else { "s" }
+        );
+        return Ok((None, ModelInfo::full(n, Some(why))));
+    }
     let error = worst(modes, false)?;
     // The band certified: the run's resolution or the laws' ringing, whichever is higher.
     let band = reducers
@@ -253,24 +336,34 @@ pub fn choose_nonlinear(
     let mt = ns.m.as_ref() * &t;
     let projector = system.m.partial_piv_lu().solve(mt.transpose().to_owned());
     let rpm = |w: f64| w * 30.0 / std::f64::consts::PI;
-    let lo = spec.speeds.iter().copied().fold(f64::INFINITY, f64::min);
+    let lo = points.iter().map(|p| p.speed).fold(f64::INFINITY, f64::min);
     let smooth: Vec<&str> = ns
         .elements
         .iter()
-        .filter(|e| !e.piecewise_affine())
+        .filter(|e| e.switching_law().is_none())
         .map(|e| e.name())
         .collect();
+    let speeds = match spec.speeds.len() {
+        1 => "1 speed".to_string(),
+        k => format!("{k} speeds"),
+    };
     let mut certifies = format!(
-        "boundary receptances at {} speeds ({:.0}–{:.0} r/min) up to {:.0} Hz",
-        spec.speeds.len(),
+        "boundary receptances at {speeds} ({:.0}–{:.0} r/min) up to {:.0} Hz",
         rpm(lo),
         rpm(top),
         band / (2.0 * std::f64::consts::PI),
     );
-    if !spec.laws.is_empty() {
+    if !spec.also.is_empty() {
+        certifies.push_str(&format!(
+            " and on {} further system{} (the ends of the range) with the same basis",
+            spec.also.len(),
+            if spec.also.len() == 1 { "" } else { "s" }
+        ));
+    }
+    if !laws.is_empty() {
         certifies.push_str(&format!(
             ", every regime of the {} piecewise-affine laws",
-            spec.laws.len()
+            laws.len()
         ));
     }
     if !smooth.is_empty() {
@@ -405,7 +498,7 @@ fn tangent_samples(
 ) -> Vec<Vec<(usize, usize, f64, f64)>> {
     let n = ns.n();
     let mut out = Vec::new();
-    for e in ns.elements.iter().filter(|e| !e.piecewise_affine()) {
+    for e in ns.elements.iter().filter(|e| e.switching_law().is_none()) {
         let d = e.dofs();
         let q: Vec<f64> = d
             .iter()
