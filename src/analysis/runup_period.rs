@@ -50,7 +50,7 @@
 //! The run's window ([`choose_window`]) is the least common multiple of the tracked orders'
 //! windows and of every period `p ≥ 2` that holds over a stretch of at least `4p`
 //! revolutions (two or more such periods: P2 and P3 → 6), at most
-//! [`MAX_WINDOW_REVS`](super::order_tracking::MAX_WINDOW_REVS).
+//! [`MAX_WINDOW_REVS`].
 
 use super::order_tracking::{hermite_at, window_revs, MAX_WINDOW_REVS};
 use crate::solve::speed::SpeedProfile;

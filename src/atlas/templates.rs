@@ -106,7 +106,7 @@ pub struct Variant {
     pub revs_factor: usize,
     /// Run-up revolutions relative to the budget's, at the same range: a slower ramp (rub: 5,
     /// so that its period-2 motion, which sets in only once the contacts lock, holds over
-    /// four periods; [`super::rub::RUB_RUNUP_FACTOR`]).
+    /// four periods; `atlas::rub::RUB_RUNUP_FACTOR`).
     pub runup_factor: usize,
     /// The band (r/min) a sub-synchronous line locks into, when the fault has one: oil whip
     /// locks to the first mode, between its frequency on the film at the onset and `1.05 N₁`

@@ -14,7 +14,7 @@
 //! `−C r̂ r̂ᵀ ṙ` (the impact damping of the radial approach), so the contact is a mode with an
 //! event: mode 0 free (`g = δ − ρ > 0`), mode 1 in contact (`g = ρ − δ > 0`). With δ = 0 the law
 //! is the linear bearing `F = −K r − C ṙ` exactly and has no event. Jacobians are the exact
-//! derivatives of `F` in its mode (dual numbers, [`super::dual`]).
+//! derivatives of `F` in its mode (dual numbers, `fault::dual`).
 
 use super::force::{ClearanceCircle, ForceElement, ForceInput, ForceOutput};
 use super::journal::{dual_inputs, Journal, Law2};

@@ -39,7 +39,7 @@
 //! **Jacobian.** The boundaries `π − β` move with the state, but the integrand vanishes on them
 //! (they are the zeros of `a sin α + b cos α`), so by Leibniz's rule they do not enter the
 //! derivatives. The rest is differentiated exactly by carrying the closed form on dual numbers
-//! ([`super::dual`]).
+//! (`fault::dual`).
 //!
 //! At `ε ≥ 1` (journal through the wall) the force is NaN: the implicit integrator rejects the
 //! step and retries shorter.

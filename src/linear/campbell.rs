@@ -15,7 +15,7 @@ pub struct Campbell {
     pub whirl: Vec<Vec<Whirl>>,
     pub damping_ratio: Vec<Vec<f64>>,
     /// Ellipticity of each mode's shape ([`super::modal::ellipticity`]): 1 circular whirl,
-    /// 0 planar; below [`PLANAR_ELLIPTICITY`] a mode is planar, its whirl sense a matter of
+    /// 0 planar; below `PLANAR_ELLIPTICITY` a mode is planar, its whirl sense a matter of
     /// round-off (a pedestal moving vertically only).
     pub ellipticity: Vec<Vec<f64>>,
     /// Forward-whirl crossings with 1X inside the speed range (r/min).
@@ -82,7 +82,7 @@ pub const PLANAR_FRACTION_OF_MEDIAN: f64 = 0.1;
 
 impl Campbell {
     /// `planar[i][j]`: mode j at speed i is planar — its ellipticity below both
-    /// [`PLANAR_ELLIPTICITY`] and [`PLANAR_FRACTION_OF_MEDIAN`] × the median at that speed. At
+    /// `PLANAR_ELLIPTICITY` and `PLANAR_FRACTION_OF_MEDIAN` × the median at that speed. At
     /// rest every mode on anisotropic supports is planar; a speed-0 column takes the flags of
     /// the next speed (the limit Ω → 0⁺, as the whirl labels do), so that a curve keeps one
     /// name along the speed axis.

@@ -59,7 +59,7 @@ pub struct Modal {
 const REAL_EIG_TOL: f64 = 1e-3;
 
 /// Whirl sense of a displacement shape: forward when the shaft's sections turn y → z, i.e.
-/// `w(φ, φ) < 0` for the whirl form `w` of [`whirl_form`] (`x ∝ Re(φ e^{iωt})`, ω > 0).
+/// `w(φ, φ) < 0` for the whirl form `w` of `whirl_form` (`x ∝ Re(φ e^{iωt})`, ω > 0).
 pub fn whirl_of(model: &Model, shape: &[c64]) -> Whirl {
     if whirl_form(model, shape, shape).re < 0.0 {
         Whirl::Forward

@@ -11,16 +11,16 @@
 //! | function | figure |
 //! |---|---|
 //! | [`line_plot`] | curves in stacked panels: unbalance response (amplitude, phase), time histories |
-//! | [`campbell`] | natural frequencies vs speed, forward/backward whirl, 1X line, critical speeds |
+//! | [`campbell`](fn@campbell) | natural frequencies vs speed, forward/backward whirl, 1X line, critical speeds |
 //! | [`orbit`] | y–z orbits at equal axis scales, one or a grid of small multiples |
-//! | [`spectrum`] | amplitude vs order of 1X with labelled peaks |
-//! | [`full_spectrum`] | two-sided spectrum of y + iz: backward whirl left, forward right |
+//! | [`spectrum`](fn@spectrum) | amplitude vs order of 1X with labelled peaks |
+//! | [`full_spectrum`](fn@full_spectrum) | two-sided spectrum of y + iz: backward whirl left, forward right |
 //! | [`waterfall`] | spectrum cascade (pseudo-3-D, hidden lines removed) |
 //! | [`poincare`] | Poincaré sections, small multiples with verdicts |
 //! | [`bifurcation`] | Poincaré values vs a parameter |
 //! | [`verdict_map`] | verdict categories over two parameters |
-//! | [`mode_shape`] | normalised mode shapes along the shaft |
-//! | [`polar`] | polar (Nyquist) plot of a tracked order vector with speed marks |
+//! | [`mode_shape`](fn@mode_shape) | normalised mode shapes along the shaft |
+//! | [`polar`](fn@polar) | polar (Nyquist) plot of a tracked order vector with speed marks |
 
 pub mod line;
 mod pen;

@@ -1,13 +1,15 @@
-//! A small cache of regime modal data ([`RegimeModal`]) across propagator set-ups.
+//! A small cache of regime modal data (`RegimeModal`) across propagator set-ups.
 //!
 //! Continuation builds a new [`ExactPropagator`] at every parameter value it tries (every
 //! Newton iterate, every finite difference in `p`), and each set-up diagonalises every regime
 //! combination. A parameter usually enters only some of them: on the seed rig `k_b1` is the
 //! stiffness of the "bolts" regime of the looseness law, so the "contact" regime's matrices are
 //! the same at every `p`, and its eigendecomposition was recomputed ~5 times per branch point
-//! for nothing. [`RegimeModal::new`] is a deterministic function of the regime's `(M, D_r, K_r,
+//! for nothing. `RegimeModal::new` is a deterministic function of the regime's `(M, D_r, K_r,
 //! f_r)`, `Ω`, the harmonic load and the laws' functionals, so when all of these are bitwise
 //! equal to a cached entry's the cached modal data is exactly what it would compute again.
+//!
+//! [`ExactPropagator`]: super::ExactPropagator
 
 use super::modal::RegimeModal;
 use super::PiecewiseSystem;

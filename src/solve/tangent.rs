@@ -12,13 +12,13 @@
 //!
 //! Where the restoring force is continuous the jump is `−M⁻¹wΔc ṡ` and `S = I − [0; M⁻¹wΔc][wᵀ 0]`
 //! is bounded, grazings included (applied in that closed form, see
-//! [`super::exact::saltation`]). A grazing switch on a force jump (`ṡ → 0` with a non-zero
+//! `solve::exact::saltation`). A grazing switch on a force jump (`ṡ → 0` with a non-zero
 //! jump) that the motion crosses makes `S` unbounded: there the tangent is dropped; the Lyapunov
 //! exponent of the run is then *undefined* with the reason ([`Lyapunov::undefined`]), not an
 //! error, and the monodromy matrix is an [`Error::Numerical`] with the reason. A sliding motion
 //! carries the tangent: the entry projection removes `δu_p`, `δv_p`, the reduced modal propagator
 //! carries the rest exactly, and the exit saltation is the identity (see
-//! [`super::exact::sliding`] and `docs/theory.md`), so a sliding orbit has two zero multipliers.
+//! `solve::exact::sliding` and `docs/theory.md`), so a sliding orbit has two zero multipliers.
 
 use super::exact::{ExactPropagator, ExactStepper, StepEvent};
 use crate::error::{Error, Result};

@@ -139,9 +139,9 @@
 //!   a fold bracket already found in the same step (a smooth fold's own +1 crossing is inside its
 //!   bracket and is not reported twice). The crossing multiplier is the one outside the circle on
 //!   the unstable end of the final bracket with modulus nearest 1; its type comes from
-//!   [`classify_multipliers`] applied to it (and its conjugate) projected onto the circle: `+1`
-//!   cyclic fold (without a turn in `p`: a branch point or a non-smooth jump), `−1` period
-//!   doubling, complex pair Neimark–Sacker.
+//!   [`classify_multipliers`](crate::analysis::classify_multipliers) applied to it (and its
+//!   conjugate) projected onto the circle: `+1` cyclic fold (without a turn in `p`: a branch
+//!   point or a non-smooth jump), `−1` period doubling, complex pair Neimark–Sacker.
 
 /// `Ok(v)` → `v`; a failed attempt returns it from the enclosing function (`Ok(Err(m))`).
 macro_rules! attempt {

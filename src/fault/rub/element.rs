@@ -319,8 +319,8 @@ impl ForceElement for RubElement {
         })
     }
 
-    /// The rotor on the stator at [`CLOSED_DIRECTIONS`] angles, pressed in by
-    /// [`CLOSED_DEPTH`] of the clearance (a flexible stator at rest).
+    /// The rotor on the stator at `CLOSED_DIRECTIONS` angles, pressed in by
+    /// `CLOSED_DEPTH` of the clearance (a flexible stator at rest).
     fn closed_states(&self) -> Vec<Vec<f64>> {
         let r = self.clearance * (1.0 + CLOSED_DEPTH);
         (0..CLOSED_DIRECTIONS)

@@ -1,5 +1,6 @@
 //! Checks of a case: the schema (keys, types, required keys, finite numbers) on the TOML
-//! document, then the physics (signs, ranges, cross references) on the deserialized [`Case`].
+//! document, then the physics (signs, ranges, cross references) on the deserialized
+//! [`Case`](crate::model::Case).
 //!
 //! Both checks return **all** the problems they find, as [`Issue`]s (a key path and what is
 //! wrong); [`crate::model::load`] turns each into one line `FILE:LINE:COL: key `PATH`: what`.
@@ -11,7 +12,7 @@
 //! drift apart) and drives unknown-key suggestions, type checks and `--set` path checks.
 //!
 //! Layout: [`schema`] (the key list and the structure check on the TOML document) and
-//! [`physics`] (the checks on the deserialized case).
+//! `physics` (the checks on the deserialized case, [`check_case`]).
 
 mod physics;
 pub mod schema;

@@ -135,7 +135,7 @@ pub static MATERIAL_SCHEMA: &[Field] = &[
     req("rho", Number),
     opt("nu", Number),
 ];
-/// `[[shaft]]` ([`ShaftRow`]).
+/// `[[shaft]]` ([`ShaftRow`](crate::model::case::ShaftRow)).
 pub static SHAFT_SCHEMA: &[Field] = &[
     req("length", Number),
     req("od", Number),
@@ -149,7 +149,7 @@ pub static SHAFT_SCHEMA: &[Field] = &[
 ];
 /// `[[shaft.layer]]` ([`crate::model::case::ShaftLayer`]).
 pub static LAYER_SCHEMA: &[Field] = &[req("od", Number), opt("id", Number), req("material", Text)];
-/// `[[disc]]` ([`DiscSpec`]).
+/// `[[disc]]` ([`DiscSpec`](crate::model::case::DiscSpec)).
 pub static DISC_SCHEMA: &[Field] = &[
     req("node", Count),
     opt("mass", Number),
@@ -160,7 +160,7 @@ pub static DISC_SCHEMA: &[Field] = &[
     opt("width", Number),
     opt("material", Text),
 ];
-/// `[pedestal.support]` ([`SupportSpec`]).
+/// `[pedestal.support]` ([`SupportSpec`](crate::model::case::SupportSpec)).
 pub static SUPPORT_SCHEMA: &[Field] = &[
     req("law", Choice(&["linear", "looseness"])),
     opt("model", Choice(&["simplified", "full"])),
@@ -174,7 +174,7 @@ pub static SUPPORT_SCHEMA: &[Field] = &[
     opt("cb2", Number),
     opt("clearance", NumberOrInf),
 ];
-/// `[[pedestal]]` ([`PedestalSpec`]).
+/// `[[pedestal]]` ([`PedestalSpec`](crate::model::case::PedestalSpec)).
 pub static PEDESTAL_SCHEMA: &[Field] = &[
     req("name", Text),
     req("mass", Number),
@@ -194,7 +194,7 @@ pub static RAYLEIGH_SCHEMA: &[Field] = &[
     opt("n1_rpm", Number),
     opt("n2_rpm", Number),
 ];
-/// `[damping]` ([`DampingSpec`]).
+/// `[damping]` ([`DampingSpec`](crate::model::case::DampingSpec)).
 pub static DAMPING_SCHEMA: &[Field] = &[
     opt("rayleigh", Table(RAYLEIGH_SCHEMA)),
     opt("alpha", Number),
@@ -202,7 +202,7 @@ pub static DAMPING_SCHEMA: &[Field] = &[
 ];
 /// `[gravity]` ([`crate::model::case::GravitySpec`]).
 pub static GRAVITY_SCHEMA: &[Field] = &[opt("enabled", Bool), opt("g", Number)];
-/// The whole file ([`Case`]).
+/// The whole file ([`Case`](crate::model::Case)).
 pub static CASE_SCHEMA: &[Field] = &[
     opt("name", Text),
     opt("description", Text),

@@ -48,20 +48,20 @@
 //! # On the threshold
 //! At a transversal crossing the regime entered is the neighbour across the crossed (active)
 //! threshold. Where the motion is on a threshold with `ṡ ≈ 0` — a start at rest on the kink, or
-//! a grazing root — the regime is chosen from the motion itself ([`threshold`]): the regime the
+//! a grazing root — the regime is chosen from the motion itself (`threshold`): the regime the
 //! motion actually enters is the one whose closed-form motion from that state moves into its own
 //! band, judged at growing lengths `dt/2^m` until `s − τ` leaves round-off. This is the sign of
 //! the first non-vanishing derivative of `s`, evaluated without differentiating. Where both
-//! fields push into a threshold with a force jump the motion slides on it ([`sliding`]).
+//! fields push into a threshold with a force jump the motion slides on it (`sliding`).
 //! More than [`StepOptions::max_switches_per_step`] switches inside one output step (an
 //! accumulation of impacts) end in sliding where the sliding condition holds, and stop the run
 //! with [`Error::Numerical`] otherwise.
 //!
 //! # Layout
-//! [`bases`]: per-regime step tables, laws, bands, evaluation of `s` · [`search`]: the
-//! branch-and-bound event search · [`threshold`]: the regime choice on a threshold ·
-//! [`saltation`]: the tangent dynamics across a switch · [`sliding`]: the constrained motion on
-//! a force jump · [`stepper`]: [`ExactStepper`], which drives them.
+//! `bases`: per-regime step tables, laws, bands, evaluation of `s` · `search`: the
+//! branch-and-bound event search · `threshold`: the regime choice on a threshold ·
+//! `saltation`: the tangent dynamics across a switch · `sliding`: the constrained motion on
+//! a force jump · `stepper`: [`ExactStepper`], which drives them.
 
 pub(crate) mod bases;
 pub(crate) mod saltation;
@@ -366,7 +366,7 @@ impl ExactPropagator {
 
     /// Start a stepper at time `t0` in state `x0 = [u; v]` (length 2n). The regime is
     /// [`crate::fault::SwitchingLaw::regime_at`] of the state off the thresholds; on a
-    /// threshold it is the regime the motion enters ([`threshold`]), or a sliding motion.
+    /// threshold it is the regime the motion enters (`exact::threshold`), or a sliding motion.
     pub fn stepper(&self, t0: f64, x0: &[f64]) -> Result<ExactStepper<'_>> {
         ExactStepper::start(self, t0, x0)
     }

@@ -238,7 +238,7 @@ impl<'p> ExactStepper<'p> {
             .map_or_else(Vec::new, |s| s.base.held.iter().map(|h| h.law).collect())
     }
     /// Why the tangent dynamics stopped being carried (a grazing of a force jump that the
-    /// motion crosses), if they did. A sliding motion carries them ([`super::sliding`]).
+    /// motion crosses), if they did. A sliding motion carries them (`exact::sliding`).
     pub fn tangent_lost(&self) -> Option<&str> {
         self.tangent_lost
             .as_deref()
@@ -282,7 +282,7 @@ impl<'p> ExactStepper<'p> {
 
     /// [`Self::dof`] of every DOF of `dofs` into `out` (the same length), bitwise: the
     /// displacement and velocity rows of `V_w` of three DOFs are read in one pass over `ζ`
-    /// ([`re_dot_many`]; the rest two at a time).
+    /// (`re_dot_many`; the rest two at a time).
     pub fn dofs(&self, dofs: &[usize], out: &mut [(f64, f64)]) {
         if self.slide.is_some() {
             for (o, &d) in out.iter_mut().zip(dofs) {
@@ -321,7 +321,7 @@ impl<'p> ExactStepper<'p> {
 
     /// Start carrying `p` perturbation vectors, the columns of `y0` (2n × p), from now. While
     /// sliding they are first mapped by the entry projection (their `δu_p`, `δv_p` removed, see
-    /// [`super::sliding`]).
+    /// `exact::sliding`).
     pub fn set_tangent(&mut self, y0: &Mat<f64>) {
         if let Some(sl) = self.slide.as_mut() {
             sl.sub.set_tangent(&sl.base.reduce_cols(y0));

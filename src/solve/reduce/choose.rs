@@ -75,7 +75,7 @@ fn remember(
 /// full one, and what ran. `record` are the DOFs the run records; `samples_per_rev` its
 /// resolution. A reduction that cannot be built (a singular interior) falls back to the full
 /// model under `Auto` and is an error under `Modes`. Results are cached per process (see
-/// [`CacheEntry`]): a sweep's points that share every input reduce once.
+/// `CacheEntry`): a sweep's points that share every input reduce once.
 pub fn choose(
     sys: &PiecewiseSystem,
     record: &[usize],
