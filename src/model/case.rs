@@ -267,11 +267,31 @@ fn default_g() -> f64 {
 }
 
 /// The quantity and unit a case path stands for, for axis labels: `speed_rpm` → `speed (r/min)`,
-/// `pedestal[0].support.kb1` → `k_b1 (N/m)`; an unknown key gives the path itself.
+/// `pedestal[0].support.kb1` → `k_b1 (N/m)`, `fault[0].friction` → `friction coefficient` (not
+/// μ: the branch figure's multipliers are μ); an unknown key gives the path itself. A key
+/// shared by several tables (`clearance`, `damping`) is named for the table it is in.
 pub fn quantity_label(path: &str) -> String {
     let key = path.rsplit('.').next().unwrap_or(path);
     let key = key.split('[').next().unwrap_or(key);
+    let table = path.split(['[', '.']).next().unwrap_or("");
+    let fault = match key {
+        "clearance" => Some("fault clearance (m)"),
+        "stiffness" => Some("contact stiffness (N/m)"),
+        "damping" => Some("contact damping (N·s/m)"),
+        "friction" => Some("friction coefficient"),
+        "depth" => Some("crack depth a/D"),
+        "angle_deg" => Some("crack angle (°)"),
+        "stator_mass" => Some("stator mass (kg)"),
+        "stator_stiffness" => Some("stator stiffness (N/m)"),
+        "stator_damping" => Some("stator damping (N·s/m)"),
+        _ => None,
+    };
+    if let (Some(q), "fault") = (fault, table) {
+        return q.to_string();
+    }
     let q = match key {
+        "radial_clearance" => "bearing radial clearance (m)",
+        "clearance" if table != "pedestal" => "clearance (m)",
         "speed_rpm" => "speed (r/min)",
         "kb" => "k_b (N/m)",
         "kb1" => "k_b1 (N/m)",
@@ -305,4 +325,27 @@ pub fn quantity_label(path: &str) -> String {
         _ => return path.to_string(),
     };
     q.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::quantity_label;
+
+    /// A key shared by several tables is labelled for its own: δ1 is the pedestal's clearance.
+    #[test]
+    fn labels_name_the_table_of_a_shared_key() {
+        assert_eq!(quantity_label("speed_rpm"), "speed (r/min)");
+        assert_eq!(
+            quantity_label("pedestal[0].support.clearance"),
+            "clearance δ1 (m)"
+        );
+        assert_eq!(quantity_label("fault[0].clearance"), "fault clearance (m)");
+        assert_eq!(quantity_label("fault[1].friction"), "friction coefficient");
+        assert_eq!(
+            quantity_label("bearing[0].radial_clearance"),
+            "bearing radial clearance (m)"
+        );
+        assert_eq!(quantity_label("pedestal[0].support.kb1"), "k_b1 (N/m)");
+        assert_eq!(quantity_label("disc[0].unknown"), "disc[0].unknown");
+    }
 }
