@@ -150,7 +150,12 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             None => ns,
         })
     };
+    let bar = Progress(progress_bar(a.common.json, p0, p1));
+    let bar = &bar.0;
+    bar.set_message("time run to the first orbit".to_string());
     let family = |p: f64| -> crate::Result<PeriodicSystem> {
+        bar.set_position(((p - p0) / (p1 - p0) * 1000.0).clamp(0.0, 1000.0) as u64);
+        bar.set_message(format!("{path} = {}", sig7(p)));
         if faults {
             return Ok(PeriodicSystem::Implicit(nonlinear(p)?, io));
         }
@@ -265,6 +270,7 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
             ),
         });
     }
+    bar.finish_and_clear();
     // Every reported number checked first: a NaN would print as `null` or `NaN`.
     for (i, b) in branch.points.iter().enumerate() {
         super::output::require_finite(
@@ -381,6 +387,39 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         });
     }
     Ok(())
+}
+
+/// A progress bar cleared however the command ends (an error return included), so that an
+/// error message never lands after a half-drawn bar.
+struct Progress(indicatif::ProgressBar);
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// The progress of a branch on a terminal's stderr (hidden under `--json` or off a terminal):
+/// the share of START..STOP the parameter has reached, and the value now being solved.
+fn progress_bar(quiet: bool, p0: f64, p1: f64) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    use std::io::IsTerminal;
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(1000), target);
+    // `wide_msg` is cut to the terminal's width, so the line never wraps.
+    let template = format!(
+        "continue {}..{} [{{bar:24}}] {{percent:>3}}% {{elapsed:>4}} {{wide_msg}}",
+        sig7(p0),
+        sig7(p1)
+    );
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
 }
 
 /// Short marker label of a bifurcation: `fold`, `PD`, `NS`; `BC→PD` for a border collision
