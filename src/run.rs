@@ -7,7 +7,9 @@
 //! largest Lyapunov exponent from the tangent dynamics (exact propagator or the implicit
 //! integrator's discrete tangent), and classify the motion.
 
-use crate::analysis::{self, Classification, Evidence, PoincareOptions, SpectralEvidence};
+use crate::analysis::{
+    self, Classification, Evidence, PeriodicSystem, PoincareOptions, SpectralEvidence,
+};
 use crate::error::{Error, Result};
 use crate::model::{Model, NodeDof};
 use crate::solve::reduce::{self, ModelInfo, ReduceOptions};
@@ -40,8 +42,9 @@ pub struct RunSpec {
     /// Revolutions averaged for the Lyapunov exponent: the last ones of the recorded run, after
     /// 10 % more (10 to 50) that align the perturbation (default 400).
     pub lyapunov_revs: usize,
-    /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the exact
-    /// monodromy matrix and its Floquet multipliers (default true).
+    /// Confirm a P`n` candidate (n ≤ [`MAX_SHOOTING_PERIOD`]) by shooting on the monodromy
+    /// matrix and its Floquet multipliers: the exact propagator's, or the implicit
+    /// integrator's discrete tangent (default true).
     pub floquet: bool,
     /// Full or certified reduced model (default `auto`, tolerance 1e-6; see
     /// [`crate::solve::reduce`]).
@@ -282,14 +285,20 @@ fn contact_reports(
 /// constant speed, reduced when `spec.reduce` allows and the certificate passes
 /// ([`reduce::choose_nonlinear`]: every element's DOFs, the unbalances' and the recorded ones
 /// stay physical), run from the faults' initial state. Returns the trajectory (the recorded DOFs in
-/// `opts.record`'s order), the Lyapunov exponent when asked for, and the model that ran.
+/// `opts.record`'s order), the Lyapunov exponent when asked for, the model that ran and its
+/// equations (for the Floquet check).
 fn run_faults(
     model: &Model,
     spec: &RunSpec,
     io: &solve::ImplicitOptions,
     (opts, lopts): (&RunOptions, &LyapunovOptions),
     omega: f64,
-) -> Result<(solve::Trajectory, Option<solve::Lyapunov>, ModelInfo)> {
+) -> Result<(
+    solve::Trajectory,
+    Option<solve::Lyapunov>,
+    ModelInfo,
+    solve::NonlinearSystem,
+)> {
     let ns = model.nonlinear_system(solve::speed::SpeedProfile::constant(omega));
     // Start from the linear state of the piecewise system (the faults' forces are not in it);
     // the transient settles the rest.
@@ -305,26 +314,42 @@ fn run_faults(
         },
         &spec.reduce,
     )?;
-    let (ns, x0, opts) = match &reduced {
+    let (ns, x0, opts) = match reduced {
         Some(r) => {
             let record = opts.record.iter().map(|&d| r.coordinate(d).unwrap());
             let ropts = RunOptions {
                 record: record.collect(),
                 ..opts.clone()
             };
-            (&r.system, r.state(&x0), ropts)
+            let x0 = r.state(&x0);
+            (r.system, x0, ropts)
         }
-        None => (&ns, x0, opts.clone()),
+        None => (ns, x0, opts.clone()),
     };
-    if spec.lyapunov {
-        // The discrete tangent of the Radau step carries the perturbation.
-        let (tr, _, l) =
-            solve::implicit::simulate_implicit_with_lyapunov(ns, io, &x0, &opts, lopts, omega)?;
-        Ok((tr, Some(l), info))
-    } else {
-        let (tr, _) = solve::implicit::simulate_implicit(ns, io, &x0, &opts)?;
-        Ok((tr, None, info))
-    }
+    let (tr, l) = run_implicit(&ns, io, &x0, (&opts, lopts), spec.lyapunov.then_some(omega))?;
+    Ok((tr, l, info, ns))
+}
+
+/// The implicit integrator's run of `ns` from `x0`, with the largest Lyapunov exponent when
+/// `lyapunov` gives the spin (the discrete tangent of the Radau step carries the perturbation).
+fn run_implicit(
+    ns: &solve::NonlinearSystem,
+    io: &solve::ImplicitOptions,
+    x0: &[f64],
+    (opts, lopts): (&RunOptions, &LyapunovOptions),
+    lyapunov: Option<f64>,
+) -> Result<(solve::Trajectory, Option<solve::Lyapunov>)> {
+    Ok(match lyapunov {
+        Some(omega) => {
+            let (tr, _, l) =
+                solve::implicit::simulate_implicit_with_lyapunov(ns, io, x0, opts, lopts, omega)?;
+            (tr, Some(l))
+        }
+        None => (
+            solve::implicit::simulate_implicit(ns, io, x0, opts)?.0,
+            None,
+        ),
+    })
 }
 
 /// Relative spectral line threshold for the verdict evidence (lines below 1 % of the largest
@@ -421,6 +446,8 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         discard_intervals: (spec.lyapunov_revs / 10).clamp(10, 50),
         intervals: spec.lyapunov_revs.max(10),
     };
+    // The implicit run's equations, kept for its Floquet check.
+    let mut implicit_sys = None;
     let (tr, lyap) = match &prop {
         Some(p) if spec.lyapunov => {
             let (tr, l) =
@@ -433,28 +460,19 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         ),
         None => match method {
             Method::Implicit(io) if model.has_faults() => {
-                let (tr, l, info) =
+                let (tr, l, info, ns) =
                     run_faults(model, spec, &io, (&opts, &lopts), omega).map_err(at)?;
                 model_info = info;
+                implicit_sys = Some((ns, io));
                 (tr, l)
             }
             Method::Implicit(io) => {
-                let (ns, x0) = (
-                    solve::NonlinearSystem::from_piecewise(sys),
-                    solve::initial_state(sys, &initial).map_err(at)?,
-                );
-                if spec.lyapunov {
-                    // The discrete tangent of the Radau step carries the perturbation.
-                    let (tr, _, l) = solve::implicit::simulate_implicit_with_lyapunov(
-                        &ns, &io, &x0, &opts, &lopts, omega,
-                    )
-                    .map_err(at)?;
-                    (tr, Some(l))
-                } else {
-                    let (tr, _) =
-                        solve::implicit::simulate_implicit(&ns, &io, &x0, &opts).map_err(at)?;
-                    (tr, None)
-                }
+                let ns = solve::NonlinearSystem::from_piecewise(sys);
+                let x0 = solve::initial_state(sys, &initial).map_err(at)?;
+                let lyapunov = spec.lyapunov.then_some(omega);
+                let (tr, l) = run_implicit(&ns, &io, &x0, (&opts, &lopts), lyapunov).map_err(at)?;
+                implicit_sys = Some((ns, io));
+                (tr, l)
             }
             _ => (
                 solve::simulate(sys, method, &initial, &opts).map_err(at)?,
@@ -471,12 +489,12 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
                 method.name()
             ));
         }
-        if spec.floquet {
-            warnings.push(
-                "no Floquet check: shooting needs the exact propagator's monodromy (use \
-                 --method exact)"
-                    .to_string(),
-            );
+        if spec.floquet && implicit_sys.is_none() {
+            warnings.push(format!(
+                "no Floquet check: the {} integrator has no monodromy matrix (the exact \
+                 propagator and the implicit integrator have)",
+                method.name()
+            ));
         }
     }
     if let Some(l) = &lyap {
@@ -549,20 +567,31 @@ pub fn run_point(model: &Model, spec: &RunSpec) -> Result<RunResult> {
         peaks: spectrum_y.peaks(LINE_THRESHOLD),
         resolution: 1.0 / spec.revs as f64,
     });
-    if spec.floquet && matches!(method, Method::Exact) {
-        if let Some(n) = evidence
-            .poincare
-            .period
-            .filter(|&n| n <= MAX_SHOOTING_PERIOD)
-        {
-            let sopts = analysis::ShootingOptions {
-                periods: n,
-                t0: tr.final_time,
-                ..Default::default()
-            };
-            // Start from the end of the run, on the settled orbit; a failure is evidence too.
-            let sh = analysis::shoot(sys, &tr.final_state, &sopts).map_err(at)?;
-            evidence.floquet = Some(sh.evidence());
+    let period_n = evidence
+        .poincare
+        .period
+        .filter(|&n| n <= MAX_SHOOTING_PERIOD);
+    if let (true, Some(n)) = (spec.floquet, period_n) {
+        let mut sopts = analysis::ShootingOptions {
+            periods: n,
+            t0: tr.final_time,
+            ..Default::default()
+        };
+        // Start from the end of the run, on the settled orbit; a failure is evidence too.
+        let sh = match (method, implicit_sys) {
+            (Method::Exact, _) => Some(analysis::shoot(sys, &tr.final_state, &sopts)),
+            (_, Some((ns, io))) => {
+                // The implicit map is accurate to its tolerance: shooting converges to 10 ×
+                // rtol, as in `continue` (docs/theory.md, "Shooting on the implicit
+                // integrator").
+                sopts.tol = sopts.tol.max(10.0 * io.rtol);
+                let shooter = analysis::Shooter::of(PeriodicSystem::Implicit(ns, io), &sopts);
+                Some(shooter.and_then(|s| s.solve(&tr.final_state)))
+            }
+            _ => None,
+        };
+        if let Some(sh) = sh {
+            evidence.floquet = Some(sh.map_err(at)?.evidence());
         }
     }
     if evidence.zero_one.is_none() {

@@ -146,3 +146,45 @@ fn simulate_reports_the_contact_and_writes_its_force() {
     assert!(out.join("orbit.png").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The full annular rub at 2600 r/min gets its Floquet check on the implicit integrator (it
+/// used to warn "no Floquet check" on every fault run): shooting from the end of the run
+/// converges to the P1 orbit, stable, and its largest multiplier is the one `continue` finds
+/// there. Reference: at rtol 1e-8, atol 1e-11, `simulate --speed 2600` and `continue --param
+/// speed_rpm=2600:2601` (both on the reduced model) give 0.937272508840 and 0.937272508840
+/// (2026-12-24, 3e-13 apart). The discrete tangent carries the integrator's error, which falls
+/// with the tolerance: here (full model, 200 revolutions from rest) 0.937172925 at the default
+/// rtol 1e-6 (1.0e-4 off; the reduced model's other step sequence: 8.8e-4) and 0.937275941 at
+/// rtol 1e-8 (3.4e-6 off). Bounds 2e-3 and 1e-5.
+#[test]
+fn a_rub_orbit_gets_its_floquet_check_on_the_implicit_integrator() {
+    const MU_TIGHT: f64 = 0.937272508840;
+    let m = model(&[]);
+    let check = |io: ImplicitOptions, tol: f64| {
+        let mut s = spec(2600.0, Method::Auto(io));
+        s.floquet = true;
+        let r = run_point(&m, &s).unwrap();
+        assert_eq!(r.classification.verdict.to_string(), "P1");
+        assert!(
+            r.classification.reason.contains("confirmed by shooting"),
+            "{}",
+            r.classification.reason
+        );
+        assert!(
+            r.warnings.iter().all(|w| !w.contains("Floquet")),
+            "{:?}",
+            r.warnings
+        );
+        let f = r.evidence.floquet.clone().unwrap();
+        let mu = f.classification().max_modulus;
+        eprintln!("measured: rtol {:e}: largest |μ| {mu:.12}", io.rtol);
+        assert!((mu - MU_TIGHT).abs() < tol, "{mu} against {MU_TIGHT}");
+    };
+    check(ImplicitOptions::default(), 2e-3);
+    let tight = ImplicitOptions {
+        rtol: 1e-8,
+        atol: 1e-11,
+        h_max: None,
+    };
+    check(tight, 1e-5);
+}

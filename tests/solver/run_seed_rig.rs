@@ -116,3 +116,49 @@ fn newmark_run_warns_about_what_it_cannot_deliver() {
         );
     }
 }
+
+/// The implicit integrator's Floquet check (shooting on its discrete-tangent monodromy) against
+/// the exact propagator's on the same P1 orbit (λ = 4, 1680 r/min), multipliers sorted by
+/// modulus. Measured (2026-12-24, reduced model, 24 coordinates): the largest |μ| 0.7758678406
+/// against 0.7758678051 (3.6e-8), the worst of all the moduli 2.8e-6 apart (a small one; the
+/// full model's largest: 0.7758678045). Bounds 1e-6 on the largest, 1e-5 on every one.
+#[test]
+fn implicit_floquet_check_has_the_exact_multipliers() {
+    use rotorfault::solve::{ImplicitOptions, Method};
+    let model = Model::from_case(&seed_case()).unwrap();
+    let run = |method: Method| {
+        let mut spec = RunSpec::new(1680.0);
+        spec.lyapunov = false;
+        spec.revs = 100;
+        spec.method = method;
+        let r = run_point(&model, &spec).unwrap();
+        assert_eq!(r.classification.verdict.to_string(), "P1");
+        assert!(
+            r.warnings.iter().all(|w| !w.contains("Floquet")),
+            "{:?}",
+            r.warnings
+        );
+        let f = r.evidence.floquet.clone().expect("a Floquet check");
+        assert!(f.converged && f.period == 1, "{f:?}");
+        let mut m: Vec<(f64, f64)> = f.multipliers.clone();
+        m.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+        (r.method, m)
+    };
+    let (me, exact) = run(Method::Exact);
+    let (mi, implicit) = run(Method::Implicit(ImplicitOptions::default()));
+    assert_eq!((me, mi), ("exact", "implicit"));
+    assert_eq!(exact.len(), implicit.len());
+    let worst = exact
+        .iter()
+        .zip(&implicit)
+        .map(|(a, b)| a.0.hypot(a.1) - b.0.hypot(b.1))
+        .fold(0.0f64, |w, d| w.max(d.abs()));
+    eprintln!(
+        "measured: largest |μ| exact {:.10}, implicit {:.10}; worst |μ| difference {worst:.1e}",
+        exact[0].0.hypot(exact[0].1),
+        implicit[0].0.hypot(implicit[0].1)
+    );
+    let largest = (exact[0].0.hypot(exact[0].1) - implicit[0].0.hypot(implicit[0].1)).abs();
+    assert!(largest < 1e-6, "{largest:e}");
+    assert!(worst < 1e-5, "{worst:e}");
+}
