@@ -564,8 +564,8 @@ fn reduce_fault_branch(
     )?;
     if let Some(c) = info.certifies.as_mut() {
         c.push_str(
-            "; one basis for the branch, certified at both ends of the range; amplitude and \
-             size are in the reduced coordinates",
+            "; one basis for the branch, certified at both ends of the range (the further \
+             system is STOP's); amplitude and size are in the reduced coordinates",
         );
     }
     Ok((r, info))

@@ -347,19 +347,19 @@ pub fn choose_nonlinear(
         1 => "1 speed".to_string(),
         k => format!("{k} speeds"),
     };
+    let at = match spec.also.len() {
+        0 => speeds,
+        k => format!(
+            "{speeds} and on {k} further system{} with the same basis",
+            if k == 1 { "" } else { "s" }
+        ),
+    };
     let mut certifies = format!(
-        "boundary receptances at {speeds} ({:.0}–{:.0} r/min) up to {:.0} Hz",
+        "boundary receptances at {at} ({:.0}–{:.0} r/min) up to {:.0} Hz",
         rpm(lo),
         rpm(top),
         band / (2.0 * std::f64::consts::PI),
     );
-    if !spec.also.is_empty() {
-        certifies.push_str(&format!(
-            " and on {} further system{} (the ends of the range) with the same basis",
-            spec.also.len(),
-            if spec.also.len() == 1 { "" } else { "s" }
-        ));
-    }
     if !laws.is_empty() {
         certifies.push_str(&format!(
             ", every regime of the {} piecewise-affine laws",
