@@ -354,10 +354,12 @@ pub fn choose_nonlinear(
             if k == 1 { "" } else { "s" }
         ),
     };
+    let range = match (rpm(lo).round(), rpm(top).round()) {
+        (a, b) if a == b => format!("{a:.0} r/min"),
+        (a, b) => format!("{a:.0}–{b:.0} r/min"),
+    };
     let mut certifies = format!(
-        "boundary receptances at {at} ({:.0}–{:.0} r/min) up to {:.0} Hz",
-        rpm(lo),
-        rpm(top),
+        "boundary receptances at {at} ({range}) up to {:.0} Hz",
         band / (2.0 * std::f64::consts::PI),
     );
     if !laws.is_empty() {
@@ -367,11 +369,18 @@ pub fn choose_nonlinear(
         ));
     }
     if !smooth.is_empty() {
+        // A contact open at the start has a zero tangent there: say so rather than count none.
+        let sampled = match n_open {
+            0 => "with no tangent at the start (open there)".to_string(),
+            k => format!(
+                "at their tangent at the start over {TANGENT_ANGLES} shaft angles ({k} tangent \
+                 sample{})",
+                if k == 1 { "" } else { "s" }
+            ),
+        };
         certifies.push_str(&format!(
-            "; {} at their tangent at the start over {TANGENT_ANGLES} shaft angles ({} \
-             tangent samples); their forces act on physical coordinates",
+            "; {} {sampled}; their forces act on physical coordinates",
             smooth.join(", "),
-            n_open
         ));
     }
     if !contacts.is_empty() {
