@@ -206,3 +206,78 @@ fn the_laws_among_the_elements_are_certified_in_every_regime() {
     );
     assert!(info.certified_error < 1e-6, "{info:?}");
 }
+
+/// `NonlinearReduceSpec::also` is certified, not only listed: the same forced basis (2 modes of
+/// the rub rotor at 2600 r/min, contact stiffness 8e5 N/m) reports a larger certificate when it
+/// must also hold on a system with a ten times stiffer contact (whose closed-contact ringing
+/// lies higher), and `auto` then needs at least as many modes for both ends as for the start
+/// alone.
+#[test]
+fn a_further_system_enters_the_certificate() {
+    use rotorfault::model::NodeDof;
+    use rotorfault::solve::reduce::{
+        choose_nonlinear, CertifiedAt, NonlinearReduceSpec, ReduceOptions,
+    };
+    use rotorfault::solve::speed::SpeedProfile;
+    let load = |sets: &[&str]| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        Model::from_case(&load_case(&path, &sets).unwrap()).unwrap()
+    };
+    let omega = 2600.0 * std::f64::consts::PI / 30.0;
+    let (m0, m1) = (load(&[]), load(&["fault[0].stiffness=8e6"]));
+    let (ns0, ns1) = (
+        m0.nonlinear_system(SpeedProfile::constant(omega)),
+        m1.nonlinear_system(SpeedProfile::constant(omega)),
+    );
+    let x0 = m0
+        .fault_initial_state(omega, &Initial::Equilibrium)
+        .unwrap();
+    let x1 = m1
+        .fault_initial_state(omega, &Initial::Equilibrium)
+        .unwrap();
+    let record = [m0.dof(3, NodeDof::Y), m0.dof(3, NodeDof::Z)];
+    let further = [CertifiedAt {
+        system: &ns1,
+        speed: omega,
+        x0: &x1,
+    }];
+    let info = |also: &[CertifiedAt], choice: ReduceChoice| {
+        let spec = NonlinearReduceSpec {
+            record: &record,
+            speeds: &[omega],
+            samples_per_rev: 64,
+            x0: &x0,
+            also,
+        };
+        let opts = ReduceOptions {
+            choice,
+            ..Default::default()
+        };
+        choose_nonlinear(&ns0, &spec, &opts).unwrap().1
+    };
+    let (alone, both) = (
+        info(&[], ReduceChoice::Modes(2)),
+        info(&further, ReduceChoice::Modes(2)),
+    );
+    eprintln!(
+        "measured: 2 modes, start alone {:.3e}, both ends {:.3e}",
+        alone.certified_error, both.certified_error
+    );
+    // Measured 1.659e-5 alone, 1.914e-5 with the stiffer end (2026-12-24); ignoring the
+    // further system would give the same number.
+    assert!(
+        both.certified_error > 1.05 * alone.certified_error,
+        "{alone:?} / {both:?}"
+    );
+    let (alone, both) = (
+        info(&[], ReduceChoice::Auto),
+        info(&further, ReduceChoice::Auto),
+    );
+    eprintln!("measured: auto, start alone {alone:?}, both ends {both:?}");
+    assert!(both.certified_error <= 1e-6, "{both:?}");
+    assert!(
+        both.interior_modes.unwrap_or(usize::MAX) >= alone.interior_modes.unwrap_or(0),
+        "{alone:?} / {both:?}"
+    );
+}
