@@ -118,8 +118,16 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
     // One basis for the whole branch (the state is the continuation's unknown, so its
     // coordinates must not change along it): chosen and certified at both ends of the range.
     let record = [dof_full, model0.dof(node, NodeDof::Z)];
-    let (reduced, faults_reduced, model_info) = if faults {
-        let (r, info) = reduce_fault_branch(&model0, omega0, &build(p1)?, &initial, &record, &a)?;
+    // A fault case's start state at START (full coordinates), where its tangents are sampled.
+    let fault_x0 = if faults {
+        Some(model0.fault_initial_state(omega0, &initial)?)
+    } else {
+        None
+    };
+    let (reduced, faults_reduced, model_info) = if let Some(x0) = &fault_x0 {
+        let (m1, s1) = build(p1)?;
+        let end = (&m1, s1 * std::f64::consts::PI / 30.0);
+        let (r, info) = reduce_fault_branch((&model0, omega0, x0), end, &initial, &record, &a)?;
         (None, r, info)
     } else {
         let r = reduce_for_branch(&sys0_full, &full_family(p1)?, &record, &a.reduce.options())?;
@@ -213,15 +221,13 @@ pub fn continuation(a: ContinueArgs) -> CliResult<()> {
         };
         Ok(end)
     };
-    let x0 = match &sys0 {
-        None => {
-            let x = model0.fault_initial_state(omega0, &initial)?;
-            match &faults_reduced {
-                Some(r) => r.state(&x),
-                None => x,
-            }
-        }
-        Some(sys0) => solve::initial_state(sys0, &initial)?,
+    let x0 = match (&sys0, fault_x0) {
+        (Some(sys0), _) => solve::initial_state(sys0, &initial)?,
+        (None, Some(x)) => match &faults_reduced {
+            Some(r) => r.state(&x),
+            None => x,
+        },
+        (None, None) => unreachable!("a fault case has its start state"),
     };
     let mut x_start = time_run(&x0, a.transient + 1)?;
     // How far off centre the time run ended at the reported node: a start that fell into
@@ -525,15 +531,15 @@ const BRANCH_SAMPLES_PER_REV: usize = 64;
 /// its end fails.
 const START_RETRIES: usize = 8;
 
-/// The model of a fault case's branch: its nonlinear system at START (`model0`, spin `omega0`)
-/// reduced under `--reduce` ([`crate::solve::reduce::choose_nonlinear`]: the faults', the
-/// pedestal laws', the unbalances' and the recorded DOFs physical), with the same basis
-/// certified at STOP (`end`: its model and speed in r/min), each at its start from `initial`.
-/// `None` for the full model; what ran either way.
+/// The model of a fault case's branch: its nonlinear system at START (`model0`, spin `omega0`
+/// in rad/s, start state `x0`) reduced under `--reduce`
+/// ([`crate::solve::reduce::choose_nonlinear`]: the faults', the pedestal laws', the
+/// unbalances' and the recorded DOFs physical), with the same basis certified at STOP (`end`:
+/// its model and spin, at its start from `initial`). `None` for the full model; what ran
+/// either way.
 fn reduce_fault_branch(
-    model0: &Model,
-    omega0: f64,
-    end: &(Model, f64),
+    (model0, omega0, x0): (&Model, f64, &[f64]),
+    (model1, omega1): (&Model, f64),
     initial: &Initial,
     record: &[usize],
     a: &ContinueArgs,
@@ -542,18 +548,16 @@ fn reduce_fault_branch(
     crate::solve::reduce::ModelInfo,
 )> {
     use crate::solve::reduce::{choose_nonlinear, CertifiedAt, NonlinearReduceSpec};
-    let omega1 = end.1 * std::f64::consts::PI / 30.0;
     let ns0 = model0.nonlinear_system(SpeedProfile::constant(omega0));
-    let ns1 = end.0.nonlinear_system(SpeedProfile::constant(omega1));
-    let x0 = model0.fault_initial_state(omega0, initial)?;
-    let x1 = end.0.fault_initial_state(omega1, initial)?;
+    let ns1 = model1.nonlinear_system(SpeedProfile::constant(omega1));
+    let x1 = model1.fault_initial_state(omega1, initial)?;
     let (r, mut info) = choose_nonlinear(
         &ns0,
         &NonlinearReduceSpec {
             record,
             speeds: &[omega0],
             samples_per_rev: BRANCH_SAMPLES_PER_REV,
-            x0: &x0,
+            x0,
             also: &[CertifiedAt {
                 system: &ns1,
                 speed: omega1,

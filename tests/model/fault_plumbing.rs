@@ -8,7 +8,7 @@ use std::sync::Arc;
 use common::*;
 use rotorfault::fault::SwitchingElement;
 use rotorfault::model::{Model, Support};
-use rotorfault::run::{run_point, RunSpec};
+use rotorfault::run::{run_point, RunResult, RunSpec};
 use rotorfault::solve::reduce::{ModelKind, ReduceChoice};
 use rotorfault::solve::{ImplicitOptions, Initial, Method};
 
@@ -28,6 +28,17 @@ fn spec(method: Method) -> RunSpec {
     // Both runs on the full model: this compares the engines, not the reduction.
     s.reduce.choice = ReduceChoice::Off;
     s
+}
+
+/// Largest distance between the once-per-revolution points of `a` and `b`, relative to the
+/// size of `b`'s orbit.
+fn section_gap(a: &RunResult, b: &RunResult) -> f64 {
+    let size = b.peak_to_peak[0].hypot(b.peak_to_peak[1]);
+    a.poincare
+        .iter()
+        .zip(&b.poincare)
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) / size)
+        .fold(0.0, f64::max)
 }
 
 /// The seed rig's looseness law moved from the pedestal into `model.faults`.
@@ -52,13 +63,7 @@ fn a_fault_element_runs_implicit_and_matches_the_exact_law() {
     let implicit = run_point(&moved, &spec(Method::Auto(io))).unwrap();
     assert_eq!(exact.method, "exact");
     assert_eq!(implicit.method, "implicit");
-    let size = exact.peak_to_peak[0].hypot(exact.peak_to_peak[1]);
-    let worst = exact
-        .poincare
-        .iter()
-        .zip(&implicit.poincare)
-        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) / size)
-        .fold(0.0, f64::max);
+    let worst = section_gap(&implicit, &exact);
     eprintln!("worst Poincaré difference / orbit size: {worst:e}");
     assert!(worst < TOL_SAME_LAW, "{worst:e}");
     // The run says what it could not give.
@@ -123,13 +128,7 @@ fn a_model_with_faults_chooses_its_model_and_says_why() {
         certifies.contains("every regime of the 1 piecewise-affine laws"),
         "{certifies}"
     );
-    let size = full.peak_to_peak[0].hypot(full.peak_to_peak[1]);
-    let worst = r
-        .poincare
-        .iter()
-        .zip(&full.poincare)
-        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) / size)
-        .fold(0.0, f64::max);
+    let worst = section_gap(&r, &full);
     // Measured 3.4e-6 (35 coordinates; the integrator's rtol is 1e-6).
     eprintln!(
         "measured: {} coordinates, {worst:e} of the orbit",

@@ -1,17 +1,24 @@
 //! `[[fault]]` cases reduced in `run_point` (`simulate`, `sweep`): the rub on its certified
 //! reduced model against the full one, point by point; the crack, whose certified basis fills
 //! its whole 28-DOF model, on the full model with the reason.
+use crate::common::cli_json;
 use std::path::Path;
 
 use rotorfault::model::load::load_case;
-use rotorfault::model::Model;
+use rotorfault::model::{Case, Model};
 use rotorfault::run::{run_point, RunResult, RunSpec};
 use rotorfault::solve::reduce::{ModelKind, ReduceChoice};
 use rotorfault::solve::{ImplicitOptions, Initial, Method};
 
-fn model(case: &str) -> Model {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("cases/{case}.toml"));
-    Model::from_case(&load_case(&path, &[]).unwrap()).unwrap()
+/// The shipped case `cases/NAME.toml` with the `--set` overrides `sets`.
+fn case_with(name: &str, sets: &[&str]) -> Case {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("cases/{name}.toml"));
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    load_case(&path, &sets).unwrap()
+}
+
+fn model(name: &str) -> Model {
+    Model::from_case(&case_with(name, &[])).unwrap()
 }
 
 fn run(m: &Model, rpm: f64, node: usize, choice: ReduceChoice) -> RunResult {
@@ -99,27 +106,17 @@ fn a_basis_that_fills_the_model_is_not_a_reduction() {
 /// 1.8e-7 relative; 4.1 s against 7.0 s.
 #[test]
 fn a_reduced_rub_branch_has_the_full_ones_bifurcation() {
-    let branch = |reduce: &str| -> serde_json::Value {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rotorfault"))
-            .args([
-                "continue",
-                concat!(env!("CARGO_MANIFEST_DIR"), "/cases/jeffcott_rub.toml"),
-                "--param",
-                "fault[0].friction=0.1:0.12",
-                "--speed",
-                "2600",
-                "--json",
-                "--reduce",
-                reduce,
-            ])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).unwrap()
+    let branch = |reduce: &str| {
+        cli_json(&[
+            "continue",
+            "cases/jeffcott_rub.toml",
+            "--param",
+            "fault[0].friction=0.1:0.12",
+            "--speed",
+            "2600",
+            "--reduce",
+            reduce,
+        ])
     };
     let (red, full) = (branch("auto"), branch("off"));
     assert_eq!(red["model"]["kind"], "reduced", "{}", red["model"]);
@@ -177,8 +174,7 @@ fn the_laws_among_the_elements_are_certified_in_every_regime() {
     use rotorfault::model::NodeDof;
     use rotorfault::solve::reduce::{choose_nonlinear, NonlinearReduceSpec, ReduceOptions};
     use rotorfault::solve::speed::SpeedProfile;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ma2013.toml");
-    let case = load_case(&path, &[]).unwrap();
+    let case = case_with("ma2013", &[]);
     let m = Model::from_case(&case).unwrap();
     let omega = 1680.0 * std::f64::consts::PI / 30.0;
     let ns = m.nonlinear_system(SpeedProfile::constant(omega));
@@ -219,11 +215,7 @@ fn a_further_system_enters_the_certificate() {
         choose_nonlinear, CertifiedAt, NonlinearReduceSpec, ReduceOptions,
     };
     use rotorfault::solve::speed::SpeedProfile;
-    let load = |sets: &[&str]| {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/jeffcott_rub.toml");
-        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        Model::from_case(&load_case(&path, &sets).unwrap()).unwrap()
-    };
+    let load = |sets: &[&str]| Model::from_case(&case_with("jeffcott_rub", sets)).unwrap();
     let omega = 2600.0 * std::f64::consts::PI / 30.0;
     let (m0, m1) = (load(&[]), load(&["fault[0].stiffness=8e6"]));
     let (ns0, ns1) = (
